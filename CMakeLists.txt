@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(axo-ident VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AXO_WERROR "Treat compiler warnings as errors" ON)
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(AXO_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# Dependencies: all from Debian 12 packages (scripts/setup.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+# Debian ships the C and the C++ flavours of NLopt under the same package name; ask for the C++ one.
+find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+if(NOT TARGET NLopt::nlopt_cxx)
+  message(FATAL_ERROR "NLopt's C++ API (libnlopt-cxx-dev) not found; run scripts/setup.sh")
+endif()
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
+find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
+find_package(Threads REQUIRED)
+
+set(AXO_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(AXO_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder with the shared specification, golden vectors and real logs (tests skip when absent)")
+
+add_subdirectory(libmodels)
+add_subdirectory(libident)
+add_subdirectory(apps)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

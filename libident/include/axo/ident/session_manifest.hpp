@@ -1,0 +1,40 @@
+// Recording-session manifests (FORMATS.md section 6): the JSON file that ties a wearer's Kin-Com
+// exercises to their Myo EMG and IMU logs. The structure is checked against a JSON Schema with
+// valijson (Debian: libvalijson-dev); the meaning (roles, bands, files that exist inside the
+// manifest's folder) is checked here. Every refusal names the manifest and the field.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace axo::ident {
+
+enum class ExerciseRole { fit, validate };
+const char* to_string(ExerciseRole r);
+
+struct SessionExercise {
+  std::string name;
+  ExerciseRole role{ExerciseRole::fit};
+  std::string kincom_path;              ///< resolved against the manifest's folder
+  std::map<int, std::string> emg_path;  ///< band -> file
+  std::map<int, std::string> imu_path;  ///< band -> file
+  std::optional<double> offset_s;       ///< Kin-Com start after band 0's first EMG sample
+};
+
+struct SessionManifest {
+  std::string path;
+  std::string folder;
+  std::string subject;
+  double lever_arm_m{};
+  std::map<int, std::string> bands;  ///< band -> "upper-arm" | "forearm"
+  std::vector<SessionExercise> exercises;
+};
+
+/// The JSON Schema the manifest is validated against (documented in the README).
+const char* session_manifest_schema();
+
+SessionManifest read_session_manifest(const std::string& path);
+
+}  // namespace axo::ident

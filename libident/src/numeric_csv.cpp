@@ -1,0 +1,195 @@
+#include "axo/ident/numeric_csv.hpp"
+
+// fast-cpp-csv-parser: synchronous reading (no helper thread); its fixed-size file-name buffer
+// trips GCC's truncation warning when inlined here (our messages use our own copy of the path).
+#define CSV_IO_NO_THREAD
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wstringop-truncation"
+#include <libfccp/csv.h>
+#pragma GCC diagnostic pop
+
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include "axo/ident/input_error.hpp"
+
+namespace axo::ident {
+
+std::vector<double> NumericTable::column(std::size_t col) const {
+  std::vector<double> out(rows());
+  for (std::size_t r = 0; r < rows(); ++r) out[r] = at(r, col);
+  return out;
+}
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, "read failed");
+  std::string text = ss.str();
+  const auto nul = text.find('\0');
+  if (nul != std::string::npos) {
+    const long line = 1 + static_cast<long>(std::count(text.begin(), text.begin() + nul, '\n'));
+    throw InputError(path, line, "binary content (NUL byte): not a text log");
+  }
+  return text;
+}
+
+double parse_finite_number(const std::string& path, long line, const std::string& column,
+                           const char* field) {
+  const char* begin = field;
+  const char* end = field + std::strlen(field);
+  if (begin == end) throw InputError(path, line, "column '" + column + "': empty field");
+  const char* p = begin;
+  if (*p == '+') ++p;  // from_chars does not take a leading '+'
+  double value = 0.0;
+  const auto [ptr, ec] = std::from_chars(p, end, value, std::chars_format::general);
+  if (ec == std::errc::result_out_of_range)
+    throw InputError(path, line, "column '" + column + "': '" + field + "' is out of range");
+  if (ec != std::errc() || ptr != end || p == end)
+    throw InputError(path, line, "column '" + column + "': '" + field + "' is not a number");
+  if (!std::isfinite(value))
+    throw InputError(path, line, "column '" + column + "': '" + field + "' is not finite");
+  return value;
+}
+
+namespace {
+
+std::string join(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ",") + n;
+  return s;
+}
+
+using Trim = io::trim_chars<' ', '\t'>;
+using Quote = io::no_quote_escape<','>;
+
+template <unsigned N>
+NumericTable parse_fixed(const std::string& path, const std::string& text,
+                         const std::vector<std::string>& columns, const NumericCsvOptions& opt) {
+  const bool tagged = !opt.row_tag.empty();
+  std::array<std::string, N> names;
+  {
+    std::size_t k = 0;
+    if (tagged) names[k++] = "tag";
+    for (const auto& c : columns) names[k++] = c;
+  }
+  // Skip the lines the caller already interpreted.
+  std::size_t offset = 0;
+  for (long l = 0; l < opt.skip_lines && offset < text.size(); ++l) {
+    const auto nl = text.find('\n', offset);
+    offset = nl == std::string::npos ? text.size() : nl + 1;
+  }
+  const char* data = text.data() + offset;
+  const char* data_end = text.data() + text.size();
+
+  io::CSVReader<N, Trim, Quote, io::throw_on_overflow, io::empty_line_comment> in(path, data,
+                                                                                 data_end);
+  in.set_file_line(static_cast<unsigned>(opt.skip_lines));
+
+  NumericTable table;
+  table.path = path;
+  table.columns = columns;
+  std::string header_text = join(columns);
+
+  try {
+    if (opt.header) {
+      std::apply([&](const auto&... n) { in.read_header(io::ignore_no_column, n...); }, names);
+    } else {
+      std::apply([&](const auto&... n) { in.set_header(n...); }, names);
+    }
+  } catch (const io::error::header_missing&) {
+    throw InputError(path, 0, "empty file: expected a header line '" + header_text + "'");
+  } catch (const io::error::missing_column_in_header& e) {
+    throw InputError(path, static_cast<long>(in.get_file_line()),
+                     std::string("header lacks column '") + e.column_name + "' (expected '" +
+                         header_text + "')");
+  } catch (const io::error::extra_column_in_header& e) {
+    char* end = nullptr;
+    std::strtod(e.column_name, &end);
+    if (end != e.column_name)
+      throw InputError(path, static_cast<long>(in.get_file_line()),
+                       "no header line: expected '" + header_text + "'");
+    throw InputError(path, static_cast<long>(in.get_file_line()),
+                     std::string("unexpected column '") + e.column_name + "' in header (expected '" +
+                         header_text + "')");
+  } catch (const io::error::duplicated_column_in_header& e) {
+    throw InputError(path, static_cast<long>(in.get_file_line()),
+                     std::string("column '") + e.column_name + "' appears twice in the header");
+  } catch (const io::error::base& e) {
+    throw InputError(path, static_cast<long>(in.get_file_line()), e.what());
+  }
+
+  std::array<char*, N> field{};
+  const std::size_t first = tagged ? 1 : 0;
+  for (;;) {
+    bool got = false;
+    try {
+      got = std::apply([&](auto&... f) { return in.read_row(f...); }, field);
+    } catch (const io::error::too_few_columns&) {
+      throw InputError(path, static_cast<long>(in.get_file_line()),
+                       "row has fewer than the " + std::to_string(N) + " fields of '" +
+                           (tagged ? opt.row_tag + "," : "") + header_text + "'");
+    } catch (const io::error::too_many_columns&) {
+      throw InputError(path, static_cast<long>(in.get_file_line()),
+                       "row has more than the " + std::to_string(N) + " fields of '" +
+                           (tagged ? opt.row_tag + "," : "") + header_text + "'");
+    } catch (const io::error::base& e) {
+      throw InputError(path, static_cast<long>(in.get_file_line()), e.what());
+    }
+    if (!got) break;
+    const long line = static_cast<long>(in.get_file_line());
+    if (tagged && opt.row_tag != field[0])
+      throw InputError(path, line,
+                       "expected the row to start with '" + opt.row_tag + "', found '" +
+                           std::string(field[0]) + "'");
+    if (opt.header && std::string(field[first]) == columns[0]) {
+      bool all = true;
+      for (std::size_t c = 0; c < columns.size(); ++c) all = all && columns[c] == field[first + c];
+      if (all)
+        throw InputError(path, line, "the header is repeated (two logs concatenated?)");
+    }
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      table.values.push_back(parse_finite_number(path, line, columns[c], field[first + c]));
+    table.line.push_back(line);
+  }
+  if (table.rows() == 0)
+    throw InputError(path, 0,
+                     opt.header ? "no data rows after the header" : "empty file: no data rows");
+  return table;
+}
+
+template <unsigned... Ns>
+NumericTable dispatch(std::integer_sequence<unsigned, Ns...>, unsigned n, const std::string& path,
+                      const std::string& text, const std::vector<std::string>& columns,
+                      const NumericCsvOptions& opt) {
+  NumericTable out;
+  bool done = false;
+  ((n == Ns ? (out = parse_fixed<Ns>(path, text, columns, opt), done = true) : false), ...);
+  if (!done) throw std::logic_error("read_numeric_csv: unsupported column count");
+  return out;
+}
+
+}  // namespace
+
+NumericTable parse_numeric_csv(const std::string& path, const std::string& text,
+                               const std::vector<std::string>& columns,
+                               const NumericCsvOptions& options) {
+  const unsigned n = static_cast<unsigned>(columns.size() + (options.row_tag.empty() ? 0 : 1));
+  return dispatch(std::integer_sequence<unsigned, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 20>{}, n, path,
+                  text, columns, options);
+}
+
+NumericTable read_numeric_csv(const std::string& path, const std::vector<std::string>& columns,
+                              const NumericCsvOptions& options) {
+  return parse_numeric_csv(path, read_text_file(path), columns, options);
+}
+
+}  // namespace axo::ident

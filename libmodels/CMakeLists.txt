@@ -1,0 +1,9 @@
+# libmodels: the physics and the on-arm runtime. Deployable: Eigen, nlohmann-json and libsodium only.
+add_library(axo_models
+  src/nmse.cpp
+  src/pack.cpp
+)
+add_library(axo::models ALIAS axo_models)
+target_include_directories(axo_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(axo_models PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                                 PRIVATE PkgConfig::SODIUM)

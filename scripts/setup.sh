@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Installs everything axo-ident needs on Debian 12, from Debian's own packages.
+# Idempotent: packages already present are skipped by apt-get. Quiet unless it fails.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libceres-dev libnlopt-cxx-dev libnlopt-dev libeigen3-dev
+  libsundials-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libsodium-dev libfccp-dev libvalijson-dev
+  clang-format
+)
+
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO=sudo
+else
+  SUDO=
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+echo "setup: installing ${#missing[@]} package(s): ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+log=$(mktemp)
+if ! { $SUDO apt-get update -qq && $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"; } >"$log" 2>&1; then
+  echo "setup: apt-get failed; its output follows" >&2
+  cat "$log" >&2
+  rm -f "$log"
+  exit 1
+fi
+rm -f "$log"
+echo "setup: done"

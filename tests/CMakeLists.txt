@@ -1,0 +1,14 @@
+include(GoogleTest)
+
+function(axo_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE axo::ident GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    AXO_TEST_SHARED_DIR="${AXO_SHARED_DIR}" AXO_TEST_SOURCE_DIR="${AXO_SOURCE_DIR}"
+    AXO_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+axo_test(models_test models_friction_test.cpp models_arm_dynamics_test.cpp models_misc_test.cpp)
+axo_test(simulation_test simulation_test.cpp)
+axo_test(readers_test readers_test.cpp)
