@@ -14,6 +14,11 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(AXO_WERROR)
   add_compile_options(-Werror)
 endif()
+# GCC 12 reports false -Wrestrict positives on std::string concatenation at -O2/-O3
+# (GCC bugs 105329, 105651); the check is off for GCC 12 only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 # Dependencies: all from Debian 12 packages (scripts/setup.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

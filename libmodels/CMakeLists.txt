@@ -2,6 +2,7 @@
 add_library(axo_models
   src/nmse.cpp
   src/pack.cpp
+  src/pack_parameters.cpp
 )
 add_library(axo::models ALIAS axo_models)
 target_include_directories(axo_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -89,8 +89,9 @@ bool looks_unconnected(const MotorLog& log) {
       std::minmax_element(log.angle_joint_rad.begin(), log.angle_joint_rad.end());
   const auto [vmin, vmax] =
       std::minmax_element(log.velocity_motor_rad_s.begin(), log.velocity_motor_rad_s.end());
-  const double one_adc_step_rad = 0.3 * kDegToRad;
-  return (*amax - *amin) < one_adc_step_rad && (*vmax - *vmin) > 10.0;
+  // A connected joint cannot swing its motor by tens of rad/s (a joint speed of tens of deg/s)
+  // while its angle stays within a few ADC steps (0.296 deg each).
+  return (*amax - *amin) < 1.0 * kDegToRad && (*vmax - *vmin) > 30.0;
 }
 
 }  // namespace axo::ident

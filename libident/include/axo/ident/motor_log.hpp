@@ -42,8 +42,8 @@ struct MotorLog {
 MotorLog read_motor_log(const std::string& path, AngleUnitChoice unit = AngleUnitChoice::detect,
                         const MotorLogLimits& limits = {});
 
-/// True when the channel looks like an unconnected driver input: the angle never moves while the
-/// velocity floats (the bench logs' motor2, pinned at 204 deg).
+/// True when the channel looks like an unconnected driver input: the angle stays within 1 deg while
+/// the velocity swings by more than 30 rad/s (the bench logs' motor2, pinned at 204 deg).
 bool looks_unconnected(const MotorLog& log);
 
 }  // namespace axo::ident

@@ -1,0 +1,15 @@
+// Writing output files so that a crash never leaves half a file: the content goes to a temporary
+// file in the same folder, is flushed to disk, and is renamed over the target in one step.
+#pragma once
+
+#include <string>
+
+namespace axo::ident {
+
+/// Writes `content` to `path` atomically; throws std::runtime_error naming the path on failure.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+/// Throws std::runtime_error unless a file can be created in `folder` (checked before long work).
+void check_folder_writable(const std::string& folder);
+
+}  // namespace axo::ident

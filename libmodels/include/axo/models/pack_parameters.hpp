@@ -1,0 +1,48 @@
+// The `parameters` object of joint-motor and arm packs (FORMATS.md section 5), to and from the
+// model types. Field names follow FORMATS.md; values are SI, motor side unless named otherwise.
+//
+// Reading checks presence, type and finiteness of every field and throws std::invalid_argument
+// naming the field ("parameters.joints.elbow.k_t: ..."); physical range checks against MODEL.md
+// belong to the runtime's pack loader.
+#pragma once
+
+#include <array>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "axo/models/arm_dynamics.hpp"
+#include "axo/models/friction.hpp"
+#include "axo/models/joint_motor.hpp"
+
+namespace axo::models {
+
+/// Everything a joint-motor pack states about one joint: the dynamics (JointMotor) plus the
+/// thesis's non-identifiable split of the friction into k_f x (beta, gamma).
+struct JointMotorParameters {
+  JointId joint{JointId::elbow};
+  JointMotor<double> motor{};
+  double k_f_Nm_per_A{};
+  FrictionCurrent<double> friction_current{};
+};
+
+/// Builds consistent parameters from the dynamics and a chosen k_f: beta = b/k_f, gamma = tau_c/k_f.
+JointMotorParameters joint_parameters_from_dynamics(JointId joint, const JointMotor<double>& motor,
+                                                    double k_f_Nm_per_A);
+
+struct ArmParameters {
+  std::array<JointMotorParameters, 2> joint{};  ///< 0 shoulder, 1 elbow
+  ArmLinks links{};
+  ArmModel<double> model() const;
+};
+
+nlohmann::json to_json(const JointMotorParameters& p);
+nlohmann::json to_json(const ArmParameters& p);
+
+JointId parse_joint_id(const std::string& text);  ///< "shoulder" | "elbow"
+
+JointMotorParameters joint_parameters_from_json(const nlohmann::json& j,
+                                                const std::string& where = "parameters");
+ArmParameters arm_parameters_from_json(const nlohmann::json& j,
+                                       const std::string& where = "parameters");
+
+}  // namespace axo::models

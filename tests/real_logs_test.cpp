@@ -1,0 +1,59 @@
+// Every real log of the thesis experiments (../shared/data/exo-arm-logs) loads, with the channel
+// roles and units its README states.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+
+#include "axo/ident/input_log.hpp"
+#include "axo/ident/log_summary.hpp"
+#include "axo/ident/motor_log.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace axo::ident;
+
+TEST(RealLogs, EveryLogLoadsWithTheDocumentedChannelsAndUnits) {
+  AXO_REQUIRE_SHARED("data/exo-arm-logs/README.md");
+  const fs::path root = axo::test::shared_dir() / "data/exo-arm-logs";
+  int motor = 0, input = 0;
+  for (const char* folder : {"elbow", "shoulder", "both"}) {
+    for (const auto& e : fs::directory_iterator(root / folder)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("input_", 0) == 0) {
+        const InputLog log = read_input_log(e.path().string());
+        std::cout << folder << "/" << summarize(log) << "\n";
+        ++input;
+        continue;
+      }
+      const MotorLog log = read_motor_log(e.path().string(), AngleUnitChoice::detect);
+      std::cout << folder << "/" << summarize(log) << "\n";
+      ++motor;
+      const bool bench = std::string(folder) != "both";
+      const bool motor2 = name.rfind("motor2_", 0) == 0;
+      // Bench logs: motor2 is an unconnected input (README "Layout and channels").
+      EXPECT_EQ(looks_unconnected(log), bench && motor2) << name;
+      // Units (README "Units and timing"): radians only in both_new* and both_march_*.
+      const bool radians = name.find("both_new") != std::string::npos ||
+                           name.find("both_march") != std::string::npos;
+      if (!(bench && motor2)) {
+        EXPECT_EQ(log.angle_unit, radians ? AngleUnit::radians : AngleUnit::degrees) << name;
+      }
+    }
+  }
+  EXPECT_EQ(motor, 2 * input);
+  EXPECT_GT(input, 30);
+}
+
+TEST(RealLogs, TimingAndQuantisationAreAsTheReadmeSays) {
+  AXO_REQUIRE_SHARED("data/exo-arm-logs/elbow/motor1_rs_60_0.1.log");
+  const fs::path root = axo::test::shared_dir() / "data/exo-arm-logs";
+  const MotorLog log = read_motor_log((root / "elbow/motor1_rs_60_0.1.log").string());
+  const MotorLogStats s = motor_log_stats(log);
+  EXPECT_NEAR(s.median_interval_s, 0.010, 1e-12);
+  EXPECT_NEAR(s.angle_joint_rad.quantum * 180 / std::numbers::pi, 0.296, 0.001);
+  EXPECT_NEAR(s.velocity_motor_rad_s.quantum, 0.614, 0.001);
+  EXPECT_NEAR(s.current_A.quantum, 0.005865, 1e-6);
+  EXPECT_EQ(log.size(), 5999u);  // wc -l says 6000 with the header
+}
