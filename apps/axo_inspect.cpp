@@ -33,12 +33,15 @@ std::string first_line(const std::string& path) {
 std::string inspect(const std::string& path, AngleUnitChoice unit) {
   const std::string head = first_line(path);
   const std::string name = fs::path(path).filename().string();
-  if (head.rfind("on1", 0) == 0 || name.rfind("input_", 0) == 0) return summarize(read_input_log(path));
+  if (head.rfind("on1", 0) == 0 || name.rfind("input_", 0) == 0)
+    return summarize(read_input_log(path));
   if (head.find("pod1") != std::string::npos) {
     const MyoEmgLog l = read_myo_emg(path);
     const double span = l.time_s.back() - l.time_s.front();
-    return name + ": Myo EMG, " + std::to_string(l.size()) + " samples over " + format_number(span) +
-           " s (" + format_number(span > 0 ? static_cast<double>(l.size() - 1) / span : 0.0) + " Hz effective)";
+    return name + ": Myo EMG, " + std::to_string(l.size()) + " samples over " +
+           format_number(span) + " s (" +
+           format_number(span > 0 ? static_cast<double>(l.size() - 1) / span : 0.0) +
+           " Hz effective)";
   }
   if (head.find("ax") != std::string::npos && head.find("gz") != std::string::npos) {
     const MyoImuLog l = read_myo_imu(path);
@@ -48,8 +51,8 @@ std::string inspect(const std::string& path, AngleUnitChoice unit) {
   if (head.rfind("# kincom-export", 0) == 0) {
     const KinComExport k = read_kincom_export(path);
     return name + ": Kin-Com " + to_string(k.exercise) + ", " + std::to_string(k.size()) +
-           " samples at " + format_number(k.sample_rate_Hz) + " Hz (" + format_number(k.duration_s()) +
-           " s), lever arm " + format_number(k.lever_arm_m) + " m";
+           " samples at " + format_number(k.sample_rate_Hz) + " Hz (" +
+           format_number(k.duration_s()) + " s), lever arm " + format_number(k.lever_arm_m) + " m";
   }
   if (head.rfind("S,", 0) == 0) {
     const ControllerLog c = read_controller_log(path);
@@ -60,13 +63,13 @@ std::string inspect(const std::string& path, AngleUnitChoice unit) {
     const std::string text = read_text_file(path);
     if (text.find("\"axo-session\"") != std::string::npos) {
       const SessionManifest m = read_session_manifest(path);
-      return name + ": session of subject " + m.subject + ", " + std::to_string(m.exercises.size()) +
-             " exercises, " + std::to_string(m.bands.size()) + " band(s)";
+      return name + ": session of subject " + m.subject + ", " +
+             std::to_string(m.exercises.size()) + " exercises, " + std::to_string(m.bands.size()) +
+             " band(s)";
     }
     const auto pack = read_pack_file(path);
-    return name + ": " + pack.value("kind", "?") + " pack from " +
-           pack["tool"].value("name", "?") + ", created " + pack.value("created", "?") +
-           ", checksum ok";
+    return name + ": " + pack.value("kind", "?") + " pack from " + pack["tool"].value("name", "?") +
+           ", created " + pack.value("created", "?") + ", checksum ok";
   }
   return summarize(read_motor_log(path, unit));
 }
@@ -74,9 +77,10 @@ std::string inspect(const std::string& path, AngleUnitChoice unit) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"axo-inspect: reads AXO-arm lab logs (motor, input, controller, Myo EMG/IMU, Kin-Com), "
-               "session manifests and parameter packs with the strict readers and prints one line per "
-               "file: duration, rate and ranges, or the first problem with its file and line."};
+  CLI::App app{
+      "axo-inspect: reads AXO-arm lab logs (motor, input, controller, Myo EMG/IMU, Kin-Com), "
+      "session manifests and parameter packs with the strict readers and prints one line per "
+      "file: duration, rate and ranges, or the first problem with its file and line."};
   std::vector<std::string> files;
   std::string unit = "detect";
   app.add_option("files", files, "Files to read")->required()->check(CLI::ExistingFile);

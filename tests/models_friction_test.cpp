@@ -18,7 +18,8 @@ TEST(Sigmoid, EqualsTheLogisticFormAndIsOdd) {
 
 TEST(Friction, MatchesGoldenVectors) {
   AXO_REQUIRE_SHARED("spec/vectors/friction_current.json");
-  const auto v = axo::test::read_json(axo::test::shared_dir() / "spec/vectors/friction_current.json");
+  const auto v =
+      axo::test::read_json(axo::test::shared_dir() / "spec/vectors/friction_current.json");
   const auto omega = v["omega"].get<std::vector<double>>();
   for (const char* joint : {"shoulder", "elbow"}) {
     const auto& j = v[joint];

@@ -61,7 +61,8 @@ TEST(PackChecksum, Sha256KnownAnswers) {
 
 TEST(PackChecksum, CanonicalFormSortsKeysDropsChecksumAndDetectsTampering) {
   nlohmann::json p = {{"version", 1}, {"format", "axo-pack"}, {"parameters", {{"k_t", 0.0764}}}};
-  EXPECT_EQ(canonical_pack_text(p), R"({"format":"axo-pack","parameters":{"k_t":0.0764},"version":1})");
+  EXPECT_EQ(canonical_pack_text(p),
+            R"({"format":"axo-pack","parameters":{"k_t":0.0764},"version":1})");
   const nlohmann::json sealed = seal_pack(p);
   EXPECT_EQ(sealed["checksum"], "sha256:" + sha256_hex(canonical_pack_text(p)));
   EXPECT_TRUE(pack_checksum_matches(sealed));

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 
 #include "axo/ident/controller_log.hpp"
 #include "axo/ident/input_error.hpp"
@@ -78,7 +78,8 @@ TEST(MotorLogReader, ReadsIntoSiUnitsWithLayoutLeniency) {
 
 TEST(MotorLogReader, DetectsRadiansFromTheAdcStep) {
   TempDir d;
-  const auto p = d.write("m.log", kMotorHeader + "0,0.7394,-1.5,0\n10,0.7443,-0.9,0\n20,0.7492,0,0\n");
+  const auto p =
+      d.write("m.log", kMotorHeader + "0,0.7394,-1.5,0\n10,0.7443,-0.9,0\n20,0.7492,0,0\n");
   const MotorLog log = read_motor_log(p);
   EXPECT_EQ(log.angle_unit, AngleUnit::radians);
   EXPECT_DOUBLE_EQ(log.angle_joint_rad[0], 0.7394);
@@ -104,7 +105,8 @@ TEST_P(MotorLogBad, ExactMessage) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, MotorLogBad,
     ::testing::Values(
-        BadCase{"empty", "", "<dir>/m.log: empty file: expected a header line 'time,angle,velocity,current'"},
+        BadCase{"empty", "",
+                "<dir>/m.log: empty file: expected a header line 'time,angle,velocity,current'"},
         BadCase{"header_only", kMotorHeader, "<dir>/m.log: no data rows after the header"},
         BadCase{"short_row", kMotorHeader + "0,1,2,3\n10,1,2\n",
                 "<dir>/m.log:3: row has fewer than the 4 fields of 'time,angle,velocity,current'"},
@@ -114,34 +116,46 @@ INSTANTIATE_TEST_SUITE_P(
                 "<dir>/m.log:3: column 'angle': 'abc' is not a number"},
         BadCase{"trailing_junk", kMotorHeader + "0,1,2,3x\n",
                 "<dir>/m.log:2: column 'current': '3x' is not a number"},
-        BadCase{"empty_field", kMotorHeader + "0,,2,3\n", "<dir>/m.log:2: column 'angle': empty field"},
-        BadCase{"nan", kMotorHeader + "0,1,nan,3\n", "<dir>/m.log:2: column 'velocity': 'nan' is not finite"},
-        BadCase{"inf", kMotorHeader + "0,1,2,-inf\n", "<dir>/m.log:2: column 'current': '-inf' is not finite"},
-        BadCase{"huge", kMotorHeader + "0,1,2,1e999\n", "<dir>/m.log:2: column 'current': '1e999' is out of range"},
+        BadCase{"empty_field", kMotorHeader + "0,,2,3\n",
+                "<dir>/m.log:2: column 'angle': empty field"},
+        BadCase{"nan", kMotorHeader + "0,1,nan,3\n",
+                "<dir>/m.log:2: column 'velocity': 'nan' is not finite"},
+        BadCase{"inf", kMotorHeader + "0,1,2,-inf\n",
+                "<dir>/m.log:2: column 'current': '-inf' is not finite"},
+        BadCase{"huge", kMotorHeader + "0,1,2,1e999\n",
+                "<dir>/m.log:2: column 'current': '1e999' is out of range"},
         BadCase{"backwards", kMotorHeader + "10,1,2,3\n20,1,2,3\n15,1,2,3\n",
-                "<dir>/m.log:4: column 'time': 15 ms is before the previous row's 20 ms (time going backwards)"},
+                "<dir>/m.log:4: column 'time': 15 ms is before the previous row's 20 ms (time "
+                "going backwards)"},
         BadCase{"repeat_time", kMotorHeader + "10,1,2,3\n10,1,2,3\n",
                 "<dir>/m.log:3: column 'time': 10 ms repeats the previous row's time"},
         BadCase{"fractional_ms", kMotorHeader + "10.5,1,2,3\n",
-                "<dir>/m.log:2: column 'time': 10.5 is not a whole, non-negative number of milliseconds"},
+                "<dir>/m.log:2: column 'time': 10.5 is not a whole, non-negative number of "
+                "milliseconds"},
         BadCase{"repeated_header", kMotorHeader + "10,1,2,3\n" + kMotorHeader + "20,1,2,3\n",
                 "<dir>/m.log:3: the header is repeated (two logs concatenated?)"},
         BadCase{"duplicate_column", "time,angle,velocity,time\n0,1,2,3\n",
                 "<dir>/m.log:1: column 'time' appears twice in the header"},
         BadCase{"missing_column", "time,angle,velocity\n0,1,2\n",
-                "<dir>/m.log:1: header lacks column 'current' (expected 'time,angle,velocity,current')"},
+                "<dir>/m.log:1: header lacks column 'current' (expected "
+                "'time,angle,velocity,current')"},
         BadCase{"extra_column", "time,angle,velocity,current,torque\n0,1,2,3,4\n",
-                "<dir>/m.log:1: unexpected column 'torque' in header (expected 'time,angle,velocity,current')"},
+                "<dir>/m.log:1: unexpected column 'torque' in header (expected "
+                "'time,angle,velocity,current')"},
         BadCase{"no_header", "0,1,2,3\n10,1,2,3\n",
                 "<dir>/m.log:1: no header line: expected 'time,angle,velocity,current'"},
         BadCase{"wrong_delimiter", "time;angle;velocity;current\n0;1;2;3\n",
-                "<dir>/m.log:1: unexpected column 'time;angle;velocity;current' in header (expected 'time,angle,velocity,current')"},
-        BadCase{"absurd_current", kMotorHeader + "0,1,2,300\n",
-                "<dir>/m.log:2: column 'current': 300 A is outside the plausible range [-10, 10] A"},
+                "<dir>/m.log:1: unexpected column 'time;angle;velocity;current' in header "
+                "(expected 'time,angle,velocity,current')"},
+        BadCase{
+            "absurd_current", kMotorHeader + "0,1,2,300\n",
+            "<dir>/m.log:2: column 'current': 300 A is outside the plausible range [-10, 10] A"},
         BadCase{"absurd_velocity", kMotorHeader + "0,1,-5000,0\n",
-                "<dir>/m.log:2: column 'velocity': -5000 rad/s is outside the plausible range [-400, 400] rad/s"},
+                "<dir>/m.log:2: column 'velocity': -5000 rad/s is outside the plausible range "
+                "[-400, 400] rad/s"},
         BadCase{"absurd_angle", kMotorHeader + "0,720,0,0\n",
-                "<dir>/m.log:2: column 'angle': 720 deg is outside the plausible range [-360, 360] deg"},
+                "<dir>/m.log:2: column 'angle': 720 deg is outside the plausible range [-360, 360] "
+                "deg"},
         BadCase{"binary", kMotorHeader + "0,1,2,3\n" + std::string("\x01\x00\xff", 3),
                 "<dir>/m.log:3: binary content (NUL byte): not a text log"}),
     [](const auto& info) { return std::string(info.param.name); });
@@ -162,7 +176,8 @@ TEST(MotorLogReader, AmbiguousUnitIsRefusedWhenDetecting) {
 
 TEST(InputLogReader, ReadsCommandsAndMapsPwmToCurrent) {
   TempDir d;
-  const auto p = d.write("i.log", "on1,dir1,pwm1,on2,dir2,pwm2\n1,0.0,25.0,0,1,1.0\n1,1.0,46.0,0,1,1.0\n");
+  const auto p =
+      d.write("i.log", "on1,dir1,pwm1,on2,dir2,pwm2\n1,0.0,25.0,0,1,1.0\n1,1.0,46.0,0,1,1.0\n");
   const InputLog log = read_input_log(p);
   ASSERT_EQ(log.size(), 2u);
   EXPECT_TRUE(log.command[1][0].enabled);
@@ -185,7 +200,8 @@ TEST(InputLogReader, RefusesBadFlagsAndPwm) {
   EXPECT_EQ(error_of(d, [&] { read_input_log(d.write("b.log", h + "1,0.5,25,0,1,1\n")); }),
             "<dir>/b.log:2: column 'dir1': 0.5 is not an integer");
   EXPECT_EQ(error_of(d, [&] { read_input_log(d.write("c.log", h + "1,0,300,0,1,1\n")); }),
-            "<dir>/c.log:2: column 'pwm1': 300 (8-bit PWM) is outside the plausible range [0, 255] (8-bit PWM)");
+            "<dir>/c.log:2: column 'pwm1': 300 (8-bit PWM) is outside the plausible range [0, 255] "
+            "(8-bit PWM)");
 }
 
 TEST(ControllerLogReader, ReadsTheTwentyFieldMessage) {
@@ -200,13 +216,19 @@ TEST(ControllerLogReader, ReadsTheTwentyFieldMessage) {
   EXPECT_DOUBLE_EQ(log.joint[1][1].theta_rad, 0.99);
   EXPECT_DOUBLE_EQ(log.joint[1][1].current_A, -0.2);
   EXPECT_EQ(log.joint[0][0].dir, 1);
-  EXPECT_EQ(error_of(d, [&] { read_controller_log(d.write("x.log", "X,1000,1,157,10,-3,150,12,85,120,1,2,100,0,0,99,-5,-20,60,0\n")); }),
-            "<dir>/x.log:1: expected the row to start with 'S', found 'X'");
-  EXPECT_EQ(error_of(d, [&] { read_controller_log(d.write("y.log", "S,1000,1,157\n")); }),
-            "<dir>/y.log:1: row has fewer than the 20 fields of 'S,time_ms,shoulder.id,shoulder.theta_d,"
-            "shoulder.dtheta_d,shoulder.int_e,shoulder.theta,shoulder.dtheta,shoulder.i,shoulder.pwm,"
-            "shoulder.dir,elbow.id,elbow.theta_d,elbow.dtheta_d,elbow.int_e,elbow.theta,elbow.dtheta,"
-            "elbow.i,elbow.pwm,elbow.dir'");
+  EXPECT_EQ(
+      error_of(d,
+               [&] {
+                 read_controller_log(d.write(
+                     "x.log", "X,1000,1,157,10,-3,150,12,85,120,1,2,100,0,0,99,-5,-20,60,0\n"));
+               }),
+      "<dir>/x.log:1: expected the row to start with 'S', found 'X'");
+  EXPECT_EQ(
+      error_of(d, [&] { read_controller_log(d.write("y.log", "S,1000,1,157\n")); }),
+      "<dir>/y.log:1: row has fewer than the 20 fields of 'S,time_ms,shoulder.id,shoulder.theta_d,"
+      "shoulder.dtheta_d,shoulder.int_e,shoulder.theta,shoulder.dtheta,shoulder.i,shoulder.pwm,"
+      "shoulder.dir,elbow.id,elbow.theta_d,elbow.dtheta_d,elbow.int_e,elbow.theta,elbow.dtheta,"
+      "elbow.i,elbow.pwm,elbow.dir'");
 }
 
 TEST(MyoReaders, ReadEmgAndImu) {
@@ -219,7 +241,8 @@ TEST(MyoReaders, ReadEmgAndImu) {
   ASSERT_EQ(emg.size(), 2u);  // a shared packet time is fine
   EXPECT_EQ(emg.pod[0][3], -128);
   EXPECT_EQ(emg.pod[1][0], 127);
-  const auto i = d.write("s_imu0.csv", "time,ax,ay,az,gx,gy,gz\n1485951230.13,0.02,-0.98,0.11,1.5,-0.3,0.0\n");
+  const auto i =
+      d.write("s_imu0.csv", "time,ax,ay,az,gx,gy,gz\n1485951230.13,0.02,-0.98,0.11,1.5,-0.3,0.0\n");
   const MyoImuLog imu = read_myo_imu(i);
   EXPECT_NEAR(imu.accel_m_s2[0][1], -0.98 * kStandardGravity_m_s2, 1e-12);
   EXPECT_NEAR(imu.gyro_rad_s[0][0], 1.5 * std::numbers::pi / 180, 1e-15);
@@ -228,18 +251,31 @@ TEST(MyoReaders, ReadEmgAndImu) {
 TEST(MyoReaders, RefuseAbsurdSamples) {
   TempDir d;
   const std::string h = "time,pod1,pod2,pod3,pod4,pod5,pod6,pod7,pod8\n";
-  EXPECT_EQ(error_of(d, [&] { read_myo_emg(d.write("a.csv", h + "1485951230.1,300,0,0,0,0,0,0,0\n")); }),
-            "<dir>/a.csv:2: column 'pod1': 300 is outside [-128, 127]");
-  EXPECT_EQ(error_of(d, [&] { read_myo_emg(d.write("b.csv", h + "1485951230.1,1.5,0,0,0,0,0,0,0\n")); }),
-            "<dir>/b.csv:2: column 'pod1': 1.5 is not an integer");
-  EXPECT_EQ(error_of(d, [&] {
-              read_myo_emg(d.write("c.csv", h + "1485951230.2,0,0,0,0,0,0,0,0\n1485951230.1,0,0,0,0,0,0,0,0\n"));
-            }),
-            "<dir>/c.csv:3: column 'time': 1485951230.1 s is before the previous row's 1485951230.2 s (time going backwards)");
-  EXPECT_EQ(error_of(d, [&] { read_myo_imu(d.write("d.csv", "time,ax,ay,az,gx,gy,gz\n1485951230.1,0,0,40,0,0,0\n")); }),
+  EXPECT_EQ(
+      error_of(d, [&] { read_myo_emg(d.write("a.csv", h + "1485951230.1,300,0,0,0,0,0,0,0\n")); }),
+      "<dir>/a.csv:2: column 'pod1': 300 is outside [-128, 127]");
+  EXPECT_EQ(
+      error_of(d, [&] { read_myo_emg(d.write("b.csv", h + "1485951230.1,1.5,0,0,0,0,0,0,0\n")); }),
+      "<dir>/b.csv:2: column 'pod1': 1.5 is not an integer");
+  EXPECT_EQ(
+      error_of(d,
+               [&] {
+                 read_myo_emg(d.write(
+                     "c.csv", h + "1485951230.2,0,0,0,0,0,0,0,0\n1485951230.1,0,0,0,0,0,0,0,0\n"));
+               }),
+      "<dir>/c.csv:3: column 'time': 1485951230.1 s is before the previous row's 1485951230.2 s "
+      "(time going backwards)");
+  EXPECT_EQ(error_of(d,
+                     [&] {
+                       read_myo_imu(
+                           d.write("d.csv", "time,ax,ay,az,gx,gy,gz\n1485951230.1,0,0,40,0,0,0\n"));
+                     }),
             "<dir>/d.csv:2: column 'az': 40 g is outside the plausible range [-16, 16] g");
-  EXPECT_EQ(error_of(d, [&] { read_myo_imu(d.write("e.csv", "time,ax,ay,az,gx,gy,gz\n12.5,0,0,1,0,0,0\n")); }),
-            "<dir>/e.csv:2: column 'time': 12.5 s since the epoch is outside the plausible range [1e+09, 1e+10] s since the epoch");
+  EXPECT_EQ(
+      error_of(
+          d, [&] { read_myo_imu(d.write("e.csv", "time,ax,ay,az,gx,gy,gz\n12.5,0,0,1,0,0,0\n")); }),
+      "<dir>/e.csv:2: column 'time': 12.5 s since the epoch is outside the plausible range [1e+09, "
+      "1e+10] s since the epoch");
 }
 
 namespace {
@@ -270,23 +306,33 @@ TEST(KinComReader, RefusesBadMetadataAndRows) {
   };
   EXPECT_EQ(error_of(d, [&] { read_kincom_export(d.write("a.txt", with("extension", "curl"))); }),
             "<dir>/a.txt:3: unknown exercise 'curl' (expected flexion or extension)");
-  EXPECT_EQ(error_of(d, [&] { read_kincom_export(d.write("b.txt", with("# sample_rate_hz: 100\n", ""))); }),
-            "<dir>/b.txt: metadata key 'sample_rate_hz' is missing");
-  EXPECT_EQ(error_of(d, [&] { read_kincom_export(d.write("c.txt", with("13.0,60.0,10", "13.0,60.0,-10"))); }),
-            "<dir>/c.txt:10: column 'force_n': -10 N is outside the plausible range [0, 5000] N");
-  EXPECT_EQ(error_of(d, [&] { read_kincom_export(d.write("e.txt", with("# kincom-export 1", "# kincom-export 2"))); }),
-            "<dir>/e.txt:1: expected the first line '# kincom-export 1', found '# kincom-export 2'");
+  EXPECT_EQ(
+      error_of(d,
+               [&] { read_kincom_export(d.write("b.txt", with("# sample_rate_hz: 100\n", ""))); }),
+      "<dir>/b.txt: metadata key 'sample_rate_hz' is missing");
+  EXPECT_EQ(
+      error_of(
+          d, [&] { read_kincom_export(d.write("c.txt", with("13.0,60.0,10", "13.0,60.0,-10"))); }),
+      "<dir>/c.txt:10: column 'force_n': -10 N is outside the plausible range [0, 5000] N");
+  EXPECT_EQ(
+      error_of(d,
+               [&] {
+                 read_kincom_export(
+                     d.write("e.txt", with("# kincom-export 1", "# kincom-export 2")));
+               }),
+      "<dir>/e.txt:1: expected the first line '# kincom-export 1', found '# kincom-export 2'");
   EXPECT_EQ(error_of(d, [&] { read_kincom_export(d.write("f.txt", with("0.22", "zero"))); }),
             "<dir>/f.txt:6: column 'lever_arm_m': 'zero' is not a number");
-  EXPECT_EQ(error_of(d, [&] { read_kincom_export(d.write("g.txt", "")); }), "<dir>/g.txt: empty file");
+  EXPECT_EQ(error_of(d, [&] { read_kincom_export(d.write("g.txt", "")); }),
+            "<dir>/g.txt: empty file");
 }
 
 namespace {
 std::string manifest(const std::string& exercise_extra = "", const std::string& kincom = "k.txt") {
   return R"({"format":"axo-session","version":1,"subject":"S01","lever_arm_m":0.22,
     "bands":{"0":"upper-arm"},
-    "exercises":[{"name":"flexion-1","role":"fit","kincom":")" + kincom +
-         R"(","emg":{"0":"e0.csv"},"offset_s":null)" + exercise_extra + "}]}";
+    "exercises":[{"name":"flexion-1","role":"fit","kincom":")" +
+         kincom + R"(","emg":{"0":"e0.csv"},"offset_s":null)" + exercise_extra + "}]}";
 }
 }  // namespace
 
@@ -311,13 +357,20 @@ TEST(SessionManifestReader, RefusesWithTheFieldNamed) {
   bad_role.replace(bad_role.find("\"fit\""), 5, "\"train\"");
   EXPECT_EQ(error_of(d, [&] { read_session_manifest(d.write("s/b.json", bad_role)); }),
             "<dir>/s/b.json: field 'exercises[0].role': Failed to match against any enum values.");
-  EXPECT_EQ(error_of(d, [&] { read_session_manifest(d.write("s/c.json", manifest("", "../outside.txt"))); }),
-            "<dir>/s/c.json: field 'exercises[0].kincom': '../outside.txt' points outside the manifest's folder");
-  EXPECT_EQ(error_of(d, [&] { read_session_manifest(d.write("s/e.json", manifest("", "missing.txt"))); }),
-            "<dir>/s/e.json: field 'exercises[0].kincom': file 'missing.txt' does not exist");
-  EXPECT_EQ(error_of(d, [&] { read_session_manifest(d.write("s/f.json", "{\"format\": \"axo-session\",\n")); }),
-            "<dir>/s/f.json:2: not valid JSON: parse error at line 2, column 1: syntax error while "
-            "parsing object key - unexpected end of input; expected string literal");
+  EXPECT_EQ(
+      error_of(d,
+               [&] { read_session_manifest(d.write("s/c.json", manifest("", "../outside.txt"))); }),
+      "<dir>/s/c.json: field 'exercises[0].kincom': '../outside.txt' points outside the manifest's "
+      "folder");
+  EXPECT_EQ(
+      error_of(d, [&] { read_session_manifest(d.write("s/e.json", manifest("", "missing.txt"))); }),
+      "<dir>/s/e.json: field 'exercises[0].kincom': file 'missing.txt' does not exist");
+  EXPECT_EQ(
+      error_of(
+          d,
+          [&] { read_session_manifest(d.write("s/f.json", "{\"format\": \"axo-session\",\n")); }),
+      "<dir>/s/f.json:2: not valid JSON: parse error at line 2, column 1: syntax error while "
+      "parsing object key - unexpected end of input; expected string literal");
   std::string bad_band = manifest();
   bad_band.replace(bad_band.find("{\"0\":\"e0.csv\"}"), 14, "{\"1\":\"e0.csv\"}");
   EXPECT_EQ(error_of(d, [&] { read_session_manifest(d.write("s/g.json", bad_band)); }),

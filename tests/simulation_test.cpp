@@ -65,7 +65,8 @@ TEST_P(JointVectors, CvodesEulerAndDriverFilterMatch) {
     worst_filt = std::max(worst_filt, std::abs(sim.omega_filtered_rad_s[k] -
                                                cols.at("omega_filtered_continuous")[k]));
     worst_foh = std::max(worst_foh, std::abs(y - cols.at("omega_filtered_discrete_foh")[k]));
-    worst_euler = std::max(worst_euler, std::abs(eul.omega_motor_rad_s[k] - cols.at("omega_euler")[k]));
+    worst_euler =
+        std::max(worst_euler, std::abs(eul.omega_motor_rad_s[k] - cols.at("omega_euler")[k]));
   }
   // Tolerances from the vectors' README: simulations 1e-6 (accurate) and 1e-9 (Euler); the CSV
   // carries 12 significant digits (velocities up to ~100 rad/s: 1e-10 absolute).
@@ -127,8 +128,10 @@ TEST(ArmSimulation, FrictionlessUnforcedArmConservesEnergy) {
   double kin_max = 0, drift = 0;
   for (const auto& s : sim.state) {
     const Vec2<double> dq(s.dtheta_rad_s[0], s.dtheta_rad_s[1]);
-    kin_max = std::max(kin_max, 0.5 * dq.dot(models::arm_inertia_matrix(
-                                          arm, Vec2<double>(s.theta_rad[0], s.theta_rad[1])) * dq));
+    kin_max = std::max(
+        kin_max,
+        0.5 * dq.dot(models::arm_inertia_matrix(arm, Vec2<double>(s.theta_rad[0], s.theta_rad[1])) *
+                     dq));
     drift = std::max(drift, std::abs(energy(s) - e0));
   }
   ASSERT_GT(kin_max, 0.1);  // the arm really swings
@@ -169,8 +172,7 @@ TEST(ArmSimulation, ClosedLoopHookSeesEveryTickAndHoldsItsCurrent) {
   const ArmState x0{{0.0, 0.5}, {0.0, 0.0}};
   // A PD position loop through the hook must pull the elbow to its target.
   const auto traj = simulate_arm_closed_loop(
-      arm, 0.0, 0.005, 800, x0,
-      [&](double, const ArmState& s) -> std::array<double, 2> {
+      arm, 0.0, 0.005, 800, x0, [&](double, const ArmState& s) -> std::array<double, 2> {
         ++calls;
         return {std::clamp(20.0 * (0.4 - s.theta_rad[0]) - 2.0 * s.dtheta_rad_s[0], -2.0, 2.0),
                 std::clamp(8.0 * (1.0 - s.theta_rad[1]) - 0.8 * s.dtheta_rad_s[1], -0.95, 0.95)};
@@ -195,7 +197,8 @@ TEST(JointSimulation, FirstOrderHoldOfALinearRampIsExact) {
   opt.integrator.absolute_tolerance = 1e-12;
   const auto sim = simulate_joint(p, t, i, 0.2, 0.0, opt);
   for (std::size_t k = 0; k < t.size(); ++k) {
-    const double w = 0.2 + p.torque_constant_Nm_per_A * 0.5 * t[k] * t[k] / (2 * p.inertia_motor_side_kg_m2);
+    const double w =
+        0.2 + p.torque_constant_Nm_per_A * 0.5 * t[k] * t[k] / (2 * p.inertia_motor_side_kg_m2);
     EXPECT_NEAR(sim.omega_motor_rad_s[k], w, 1e-6 * std::max(1.0, w));
   }
 }

@@ -19,11 +19,11 @@ inline std::filesystem::path shared_dir() { return AXO_TEST_SHARED_DIR; }
 inline std::filesystem::path source_dir() { return AXO_TEST_SOURCE_DIR; }
 
 /// Skips the calling test, saying why, when a file under ../shared is absent.
-#define AXO_REQUIRE_SHARED(rel)                                                          \
-  do {                                                                                   \
-    if (!std::filesystem::exists(::axo::test::shared_dir() / (rel)))                     \
-      GTEST_SKIP() << "needs " << (::axo::test::shared_dir() / (rel)).string()           \
-                   << " (the shared reference data is not on this machine)";             \
+#define AXO_REQUIRE_SHARED(rel)                                                \
+  do {                                                                         \
+    if (!std::filesystem::exists(::axo::test::shared_dir() / (rel)))           \
+      GTEST_SKIP() << "needs " << (::axo::test::shared_dir() / (rel)).string() \
+                   << " (the shared reference data is not on this machine)";   \
   } while (0)
 
 /// Reads a CSV whose header names its columns, by name.
@@ -55,8 +55,8 @@ inline nlohmann::json read_json(const std::filesystem::path& p) {
 inline ::testing::AssertionResult near_rel(double a, double b, double tol) {
   const double scale = std::max(1.0, std::abs(b));
   if (std::abs(a - b) <= tol * scale) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << a << " vs " << b << " (diff " << a - b << ", tol "
-                                       << tol * scale << ")";
+  return ::testing::AssertionFailure()
+         << a << " vs " << b << " (diff " << a - b << ", tol " << tol * scale << ")";
 }
 
 }  // namespace axo::test

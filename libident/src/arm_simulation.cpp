@@ -50,10 +50,10 @@ ArmTrajectory simulate_arm(const models::ArmModel<double>& arm, const std::vecto
                  initial.dtheta_rad_s[1]};
   std::size_t k = 0;
   auto u = [&](double t) -> std::array<double, 2> {
-    return {hold_value(options.hold, t, time_s[k], time_s[k + 1], current_A[k][0],
-                       current_A[k + 1][0]),
-            hold_value(options.hold, t, time_s[k], time_s[k + 1], current_A[k][1],
-                       current_A[k + 1][1])};
+    return {
+        hold_value(options.hold, t, time_s[k], time_s[k + 1], current_A[k][0], current_A[k + 1][0]),
+        hold_value(options.hold, t, time_s[k], time_s[k + 1], current_A[k][1],
+                   current_A[k + 1][1])};
   };
   auto rhs = [&](double t, const double* y, double* dy) {
     const Vec2<double> a = acceleration(arm, y, u(t));

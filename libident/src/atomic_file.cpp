@@ -28,7 +28,8 @@ std::string folder_of(const std::string& path) {
 
 void write_file_atomically(const std::string& path, const std::string& content) {
   const std::string folder = folder_of(path);
-  std::string tmpl = (fs::path(folder) / ("." + fs::path(path).filename().string() + ".tmp-XXXXXX")).string();
+  std::string tmpl =
+      (fs::path(folder) / ("." + fs::path(path).filename().string() + ".tmp-XXXXXX")).string();
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0) fail(path, "cannot create a temporary file in " + folder, errno);
   std::size_t done = 0;

@@ -37,9 +37,9 @@ void add_bench(std::vector<DatasetEntry>& plan, JointId joint, const char* role,
                double amplitude, std::uint64_t seed) {
   // Thesis Table 6.1 and the authors' notes: elbow offset 0.4 A, pulses up to 0.5 s, sweeps
   // 1..10 Hz; shoulder offset 1.0 A, sweeps 1..5 Hz (the thesis's 0.02 Hz start would swing the
-  // bench joint several turns in its first half period; below 1 Hz it swings beyond 150 deg) and pulses up to 0.6 s, not the thesis's
-  // 1 s (1 s at 1.5 A swings the joint through 250 deg; the real rs_60_0.5 ran its angle sensor
-  // out of range).
+  // bench joint several turns in its first half period; below 1 Hz it swings beyond 150 deg) and
+  // pulses up to 0.6 s, not the thesis's 1 s (1 s at 1.5 A swings the joint through 250 deg; the
+  // real rs_60_0.5 ran its angle sensor out of range).
   const bool elbow = joint == JointId::elbow;
   const double offset = elbow ? 0.4 : 1.0;
   DatasetEntry e;
@@ -55,8 +55,7 @@ void add_bench(std::vector<DatasetEntry>& plan, JointId joint, const char* role,
         derive_seed(seed, e.folder + "/" + e.bench.name + "/pulses"), e.bench.initial_angle_deg,
         30.0);
   else
-    e.bench.command = std::make_shared<SineSweep>(offset, amplitude, 1.0,
-                                                  elbow ? 10.0 : 5.0, 60.0);
+    e.bench.command = std::make_shared<SineSweep>(offset, amplitude, 1.0, elbow ? 10.0 : 5.0, 60.0);
   plan.push_back(std::move(e));
 }
 
@@ -134,39 +133,42 @@ std::vector<std::string> write_bundled_dataset(const std::string& folder,
       if (t.angle_min_deg[c] < lo[c] || t.angle_max_deg[c] > hi[c]) {
         char buf[200];
         std::snprintf(buf, sizeof buf, "%s/%s: motor%d's joint leaves its range (%.1f..%.1f deg)",
-                      e.folder.c_str(), name.c_str(), c + 1, t.angle_min_deg[c], t.angle_max_deg[c]);
+                      e.folder.c_str(), name.c_str(), c + 1, t.angle_min_deg[c],
+                      t.angle_max_deg[c]);
         throw std::runtime_error(buf);
       }
-    for (const auto& [prefix, text] : {std::pair{"motor1_", &t.motor1_log},
-                                       std::pair{"motor2_", &t.motor2_log},
-                                       std::pair{"input_", &t.input_log}}) {
+    for (const auto& [prefix, text] :
+         {std::pair{"motor1_", &t.motor1_log}, std::pair{"motor2_", &t.motor2_log},
+          std::pair{"input_", &t.input_log}}) {
       const std::string rel = e.folder + "/" + prefix + name + ".log";
       write_file_atomically((fs::path(folder) / rel).string(), *text);
       written.push_back(rel);
       if (options.progress) options.progress(rel);
     }
     char row[400];
-    std::snprintf(row, sizeof row, "| `%s/%s` | %s | %s | %.1f..%.1f deg%s |\n", e.folder.c_str(),
-                  name.c_str(), e.role.c_str(), t.description.c_str(), t.angle_min_deg[0],
-                  t.angle_max_deg[0],
-                  arm ? (" elbow; " + std::to_string(static_cast<int>(std::round(t.angle_min_deg[1]))) +
-                         ".." + std::to_string(static_cast<int>(std::round(t.angle_max_deg[1]))) +
-                         " deg shoulder").c_str()
-                      : "");
+    std::snprintf(
+        row, sizeof row, "| `%s/%s` | %s | %s | %.1f..%.1f deg%s |\n", e.folder.c_str(),
+        name.c_str(), e.role.c_str(), t.description.c_str(), t.angle_min_deg[0], t.angle_max_deg[0],
+        arm ? (" elbow; " + std::to_string(static_cast<int>(std::round(t.angle_min_deg[1]))) +
+               ".." + std::to_string(static_cast<int>(std::round(t.angle_max_deg[1]))) +
+               " deg shoulder")
+                  .c_str()
+            : "");
     table += row;
   }
 
-  nlohmann::json pack = {{"format", models::kPackFormat},
-                         {"version", models::kPackVersion},
-                         {"kind", "arm"},
-                         {"created", options.created},
-                         {"tool", {{"name", "axo-simulate"}, {"version", AXO_VERSION},
-                                   {"command", options.command}}},
-                         {"inputs", nlohmann::json::array()},
-                         {"parameters", models::to_json(truth)},
-                         {"notes", {"ground truth of the synthetic dataset: " + options.truth_source,
-                                    "k_f, beta, gamma are not separately identifiable; the truth "
-                                    "uses k_f = tau_c / gamma"}}};
+  nlohmann::json pack = {
+      {"format", models::kPackFormat},
+      {"version", models::kPackVersion},
+      {"kind", "arm"},
+      {"created", options.created},
+      {"tool", {{"name", "axo-simulate"}, {"version", AXO_VERSION}, {"command", options.command}}},
+      {"inputs", nlohmann::json::array()},
+      {"parameters", models::to_json(truth)},
+      {"notes",
+       {"ground truth of the synthetic dataset: " + options.truth_source,
+        "k_f, beta, gamma are not separately identifiable; the truth "
+        "uses k_f = tau_c / gamma"}}};
   if (!options.truth_sha256.empty())
     pack["inputs"].push_back({{"path", options.truth_source}, {"sha256", options.truth_sha256}});
   write_file_atomically((fs::path(folder) / "truth.pack.json").string(),
@@ -175,8 +177,9 @@ std::vector<std::string> write_bundled_dataset(const std::string& folder,
 
   const std::string readme =
       "# Synthetic AXO-arm identification logs\n\n"
-      "Generated by `axo-simulate dataset` (seed " + std::to_string(options.seed) +
-      ") from the parameters in `truth.pack.json` (" + options.truth_source +
+      "Generated by `axo-simulate dataset` (seed " +
+      std::to_string(options.seed) + ") from the parameters in `truth.pack.json` (" +
+      options.truth_source +
       "). Do not edit by hand: `tests/dataset_regeneration_test` regenerates this folder and "
       "compares it byte for byte.\n\n"
       "Same layout and formats as the real thesis logs (FORMATS.md section 1): one folder per "
@@ -188,7 +191,8 @@ std::vector<std::string> write_bundled_dataset(const std::string& folder,
       "0.005865 A), noise, the driver's 36 ms current lag and 5 Hz velocity filter.\n\n"
       "Current mapping (PWM 25..230): elbow G = 1 A, offset 0.4 A; shoulder G = 1 A, offset 1.0 A; "
       "in `both/` motor1 (elbow) G = 1 A and motor2 (shoulder) G = 3 A, no offset.\n\n"
-      "| test | role | command | true angle range |\n|---|---|---|---|\n" + table;
+      "| test | role | command | true angle range |\n|---|---|---|---|\n" +
+      table;
   write_file_atomically((fs::path(folder) / "README.md").string(), readme);
   written.push_back("README.md");
   return written;

@@ -8,7 +8,8 @@ namespace axo::ident {
 ControllerLog read_controller_log(const std::string& path) {
   std::vector<std::string> cols{"time_ms"};
   for (const char* j : {"shoulder", "elbow"})
-    for (const char* f : {"id", "theta_d", "dtheta_d", "int_e", "theta", "dtheta", "i", "pwm", "dir"})
+    for (const char* f :
+         {"id", "theta_d", "dtheta_d", "int_e", "theta", "dtheta", "i", "pwm", "dir"})
       cols.push_back(std::string(j) + "." + f);
   NumericCsvOptions opt;
   opt.header = false;

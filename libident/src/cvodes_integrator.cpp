@@ -11,9 +11,7 @@
 
 namespace axo::ident {
 
-const char* to_string(IntegratorKind k) {
-  return k == IntegratorKind::cvodes ? "cvodes" : "euler";
-}
+const char* to_string(IntegratorKind k) { return k == IntegratorKind::cvodes ? "cvodes" : "euler"; }
 
 IntegratorKind parse_integrator_kind(const std::string& text) {
   if (text == "cvodes") return IntegratorKind::cvodes;
@@ -55,8 +53,8 @@ struct CvodesIntegrator::Impl {
 namespace {
 void check(int flag, const char* what) {
   if (flag < 0)
-    throw std::runtime_error(std::string("CVODES ") + what + " failed: " +
-                             CVodeGetReturnFlagName(flag));
+    throw std::runtime_error(std::string("CVODES ") + what +
+                             " failed: " + CVodeGetReturnFlagName(flag));
 }
 }  // namespace
 

@@ -6,7 +6,6 @@
 #include <numbers>
 #include <stdexcept>
 
-
 namespace axo::ident {
 
 namespace {
@@ -21,8 +20,12 @@ std::string fmt(const char* f, A... a) {
 RandomSquarePulses::RandomSquarePulses(double offset_A, double amplitude_A, double min_width_s,
                                        double max_width_s, std::uint64_t seed, double centre_deg,
                                        double guard_deg)
-    : level_A_(offset_A + amplitude_A), min_width_s_(min_width_s), max_width_s_(max_width_s),
-      centre_deg_(centre_deg), guard_deg_(guard_deg), rng_(seed) {
+    : level_A_(offset_A + amplitude_A),
+      min_width_s_(min_width_s),
+      max_width_s_(max_width_s),
+      centre_deg_(centre_deg),
+      guard_deg_(guard_deg),
+      rng_(seed) {
   if (!(min_width_s > 0) || !(max_width_s >= min_width_s))
     throw std::invalid_argument("RandomSquarePulses: need 0 < min_width_s <= max_width_s");
   if (!(guard_deg > 0)) throw std::invalid_argument("RandomSquarePulses: guard_deg must be > 0");
@@ -44,9 +47,13 @@ std::string RandomSquarePulses::describe() const {
 
 SineSweep::SineSweep(double offset_A, double amplitude_A, double f0_Hz, double f1_Hz,
                      double duration_s)
-    : offset_A_(offset_A), amplitude_A_(amplitude_A), f0_Hz_(f0_Hz), f1_Hz_(f1_Hz),
+    : offset_A_(offset_A),
+      amplitude_A_(amplitude_A),
+      f0_Hz_(f0_Hz),
+      f1_Hz_(f1_Hz),
       duration_s_(duration_s) {
-  if (!(f0_Hz > 0) || !(f1_Hz > 0)) throw std::invalid_argument("SineSweep: frequencies must be > 0");
+  if (!(f0_Hz > 0) || !(f1_Hz > 0))
+    throw std::invalid_argument("SineSweep: frequencies must be > 0");
   if (!(duration_s > 0)) throw std::invalid_argument("SineSweep: duration_s must be > 0");
 }
 
@@ -59,8 +66,8 @@ double SineSweep::current_A(double t_s, double) {
 }
 
 std::string SineSweep::describe() const {
-  return fmt("sine sweep +-(%.3f + %.3f abs(sin)) A, %.2f -> %.2f Hz", offset_A_, amplitude_A_, f0_Hz_,
-             f1_Hz_);
+  return fmt("sine sweep +-(%.3f + %.3f abs(sin)) A, %.2f -> %.2f Hz", offset_A_, amplitude_A_,
+             f0_Hz_, f1_Hz_);
 }
 
 TwoLevelWave::TwoLevelWave(Shape shape, double frequency_Hz, double low_A, double high_A, Trim trim)
@@ -71,8 +78,8 @@ TwoLevelWave::TwoLevelWave(Shape shape, double frequency_Hz, double low_A, doubl
 }
 
 double TwoLevelWave::current_A(double t_s, double angle_deg) {
-  const double shift = std::clamp(trim_.gain_A_per_deg * (trim_.centre_deg - angle_deg),
-                                  -trim_.max_A, trim_.max_A);
+  const double shift =
+      std::clamp(trim_.gain_A_per_deg * (trim_.centre_deg - angle_deg), -trim_.max_A, trim_.max_A);
   const double cycles = t_s * frequency_Hz_;
   if (shape_ == Shape::square)
     return shift + ((cycles - std::floor(cycles)) < 0.5 ? high_A_ : low_A_);
@@ -81,10 +88,11 @@ double TwoLevelWave::current_A(double t_s, double angle_deg) {
 }
 
 std::string TwoLevelWave::describe() const {
-  return fmt(shape_ == Shape::square
-                 ? "square wave %.2f Hz between %.3f and %.3f A, trim %.3f A/deg (max %.2f A) to %.0f deg"
-                 : "sinusoid %.2f Hz between %.3f and %.3f A, trim %.3f A/deg (max %.2f A) to %.0f deg",
-             frequency_Hz_, low_A_, high_A_, trim_.gain_A_per_deg, trim_.max_A, trim_.centre_deg);
+  return fmt(
+      shape_ == Shape::square
+          ? "square wave %.2f Hz between %.3f and %.3f A, trim %.3f A/deg (max %.2f A) to %.0f deg"
+          : "sinusoid %.2f Hz between %.3f and %.3f A, trim %.3f A/deg (max %.2f A) to %.0f deg",
+      frequency_Hz_, low_A_, high_A_, trim_.gain_A_per_deg, trim_.max_A, trim_.centre_deg);
 }
 
 }  // namespace axo::ident

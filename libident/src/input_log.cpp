@@ -20,7 +20,8 @@ InputLog read_input_log(const std::string& path) {
     for (std::size_t ch = 0; ch < 2; ++ch) {
       const long line = t.line[r];
       row[ch].enabled = check_integer(path, line, cols[3 * ch], t.at(r, 3 * ch), 0, 1) == 1;
-      row[ch].positive = check_integer(path, line, cols[3 * ch + 1], t.at(r, 3 * ch + 1), 0, 1) == 1;
+      row[ch].positive =
+          check_integer(path, line, cols[3 * ch + 1], t.at(r, 3 * ch + 1), 0, 1) == 1;
       check_range(path, line, cols[3 * ch + 2], t.at(r, 3 * ch + 2), 0.0, 255.0, "(8-bit PWM)");
       row[ch].pwm = t.at(r, 3 * ch + 2);
     }

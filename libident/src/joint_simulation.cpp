@@ -53,8 +53,8 @@ JointTrajectory simulate_joint(const models::JointMotor<double>& joint,
   // State: motor speed, filtered speed, joint angle.
   std::size_t k = 0;
   auto rhs = [&](double t, const double* x, double* dx) {
-    const double i = hold_value(options.hold, t, time_s[k], time_s[k + 1], current_A[k],
-                                current_A[k + 1]);
+    const double i =
+        hold_value(options.hold, t, time_s[k], time_s[k + 1], current_A[k], current_A[k + 1]);
     dx[0] = models::joint_acceleration_motor_side(joint, i, x[0]);
     dx[1] = models::driver_velocity_filter_derivative(x[1], x[0], tau_f);
     dx[2] = x[0] / N;

@@ -59,8 +59,8 @@ nlohmann::json parse_json_text(const std::string& path, const std::string& text)
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     const std::size_t byte = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    const long line =
-        1 + static_cast<long>(std::count(text.begin(), text.begin() + static_cast<long>(byte), '\n'));
+    const long line = 1 + static_cast<long>(std::count(
+                              text.begin(), text.begin() + static_cast<long>(byte), '\n'));
     std::string what = e.what();
     const auto tag = what.find("] ");  // drop nlohmann's "[json.exception.parse_error.101] "
     if (tag != std::string::npos) what = what.substr(tag + 2);

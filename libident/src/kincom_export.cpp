@@ -63,8 +63,8 @@ KinComExport read_kincom_export(const std::string& path) {
     throw InputError(path, text.empty() ? 0 : 1,
                      text.empty() ? "empty file" : "expected the first line '# kincom-export 1'");
 
-  static const char* known[] = {"subject",     "exercise",      "mode",          "speed_deg_s",
-                                "lever_arm_m", "sample_rate_hz"};
+  static const char* known[] = {"subject",     "exercise",    "mode",
+                                "speed_deg_s", "lever_arm_m", "sample_rate_hz"};
   for (const auto& [key, v] : meta) {
     bool ok = false;
     for (const char* kk : known) ok = ok || key == kk;
@@ -99,7 +99,8 @@ KinComExport read_kincom_export(const std::string& path) {
 
   NumericCsvOptions opt;
   opt.skip_lines = meta_lines;
-  const NumericTable t = parse_numeric_csv(path, text, {"angle_deg", "velocity_deg_s", "force_n"}, opt);
+  const NumericTable t =
+      parse_numeric_csv(path, text, {"angle_deg", "velocity_deg_s", "force_n"}, opt);
   constexpr double kDegToRad = std::numbers::pi / 180.0;
   const double sign = k.exercise == Exercise::flexion ? 1.0 : -1.0;
   k.line = t.line;

@@ -47,15 +47,16 @@ std::string summarize(const MotorLog& log) {
   const double rate = s.duration_s > 0 ? static_cast<double>(s.rows - 1) / s.duration_s : 0.0;
   const double to_deg = 180.0 / std::numbers::pi;
   char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "%s: %zu rows, %.1f s, %.1f Hz (dt %.0f..%.0f ms, median %.0f), angle %.1f..%.1f deg "
-                "(%s%s), velocity %.1f..%.1f rad/s, current %.3f..%.3f A%s",
-                std::filesystem::path(log.path).filename().c_str(), s.rows, s.duration_s, rate,
-                s.min_interval_s * 1e3, s.max_interval_s * 1e3, s.median_interval_s * 1e3,
-                s.angle_joint_rad.min * to_deg, s.angle_joint_rad.max * to_deg,
-                log.angle_unit_detected ? "detected " : "", to_string(log.angle_unit),
-                s.velocity_motor_rad_s.min, s.velocity_motor_rad_s.max, s.current_A.min,
-                s.current_A.max, looks_unconnected(log) ? "  [UNCONNECTED INPUT: angle still while velocity floats]" : "");
+  std::snprintf(
+      buf, sizeof buf,
+      "%s: %zu rows, %.1f s, %.1f Hz (dt %.0f..%.0f ms, median %.0f), angle %.1f..%.1f deg "
+      "(%s%s), velocity %.1f..%.1f rad/s, current %.3f..%.3f A%s",
+      std::filesystem::path(log.path).filename().c_str(), s.rows, s.duration_s, rate,
+      s.min_interval_s * 1e3, s.max_interval_s * 1e3, s.median_interval_s * 1e3,
+      s.angle_joint_rad.min * to_deg, s.angle_joint_rad.max * to_deg,
+      log.angle_unit_detected ? "detected " : "", to_string(log.angle_unit),
+      s.velocity_motor_rad_s.min, s.velocity_motor_rad_s.max, s.current_A.min, s.current_A.max,
+      looks_unconnected(log) ? "  [UNCONNECTED INPUT: angle still while velocity floats]" : "");
   return buf;
 }
 

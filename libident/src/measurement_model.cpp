@@ -21,7 +21,8 @@ double measure_velocity_rad_s(const MeasurementModel& m, double filtered_velocit
 }
 
 double measure_current_A(const MeasurementModel& m, double current_A, RandomStream& rng) {
-  const double code = std::round(current_A / m.current_step_A + m.current_noise_steps * rng.normal());
+  const double code =
+      std::round(current_A / m.current_step_A + m.current_noise_steps * rng.normal());
   return micro(code * m.current_step_A);
 }
 

@@ -51,13 +51,13 @@ MotorLog read_motor_log(const std::string& path, AngleUnitChoice unit,
   log.path = path;
   log.line = t.line;
   log.angle_unit_detected = unit == AngleUnitChoice::detect;
-  log.angle_unit = unit == AngleUnitChoice::detect   ? detect_angle_unit(t, 1)
+  log.angle_unit = unit == AngleUnitChoice::detect    ? detect_angle_unit(t, 1)
                    : unit == AngleUnitChoice::degrees ? AngleUnit::degrees
                                                       : AngleUnit::radians;
   const double angle_scale = log.angle_unit == AngleUnit::degrees ? kDegToRad : 1.0;
-  const double max_abs_angle =
-      log.angle_unit == AngleUnit::degrees ? limits.max_abs_angle_deg
-                                           : limits.max_abs_angle_deg * kDegToRad;
+  const double max_abs_angle = log.angle_unit == AngleUnit::degrees
+                                   ? limits.max_abs_angle_deg
+                                   : limits.max_abs_angle_deg * kDegToRad;
   const char* angle_unit_name = log.angle_unit == AngleUnit::degrees ? "deg" : "rad";
 
   const std::size_t n = t.rows();

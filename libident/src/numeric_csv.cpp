@@ -91,7 +91,7 @@ NumericTable parse_fixed(const std::string& path, const std::string& text,
   const char* data_end = text.data() + text.size();
 
   io::CSVReader<N, Trim, Quote, io::throw_on_overflow, io::empty_line_comment> in(path, data,
-                                                                                 data_end);
+                                                                                  data_end);
   in.set_file_line(static_cast<unsigned>(opt.skip_lines));
 
   NumericTable table;
@@ -118,8 +118,8 @@ NumericTable parse_fixed(const std::string& path, const std::string& text,
       throw InputError(path, static_cast<long>(in.get_file_line()),
                        "no header line: expected '" + header_text + "'");
     throw InputError(path, static_cast<long>(in.get_file_line()),
-                     std::string("unexpected column '") + e.column_name + "' in header (expected '" +
-                         header_text + "')");
+                     std::string("unexpected column '") + e.column_name +
+                         "' in header (expected '" + header_text + "')");
   } catch (const io::error::duplicated_column_in_header& e) {
     throw InputError(path, static_cast<long>(in.get_file_line()),
                      std::string("column '") + e.column_name + "' appears twice in the header");
@@ -153,8 +153,7 @@ NumericTable parse_fixed(const std::string& path, const std::string& text,
     if (opt.header && std::string(field[first]) == columns[0]) {
       bool all = true;
       for (std::size_t c = 0; c < columns.size(); ++c) all = all && columns[c] == field[first + c];
-      if (all)
-        throw InputError(path, line, "the header is repeated (two logs concatenated?)");
+      if (all) throw InputError(path, line, "the header is repeated (two logs concatenated?)");
     }
     for (std::size_t c = 0; c < columns.size(); ++c)
       table.values.push_back(parse_finite_number(path, line, columns[c], field[first + c]));
@@ -183,8 +182,8 @@ NumericTable parse_numeric_csv(const std::string& path, const std::string& text,
                                const std::vector<std::string>& columns,
                                const NumericCsvOptions& options) {
   const unsigned n = static_cast<unsigned>(columns.size() + (options.row_tag.empty() ? 0 : 1));
-  return dispatch(std::integer_sequence<unsigned, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 20>{}, n, path,
-                  text, columns, options);
+  return dispatch(std::integer_sequence<unsigned, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 20>{}, n,
+                  path, text, columns, options);
 }
 
 NumericTable read_numeric_csv(const std::string& path, const std::vector<std::string>& columns,

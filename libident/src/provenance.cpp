@@ -12,7 +12,8 @@ namespace axo::ident {
 
 std::string iso_time_now() {
   std::time_t t = std::time(nullptr);
-  if (const char* sde = std::getenv("SOURCE_DATE_EPOCH")) t = static_cast<std::time_t>(std::atoll(sde));
+  if (const char* sde = std::getenv("SOURCE_DATE_EPOCH"))
+    t = static_cast<std::time_t>(std::atoll(sde));
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[32];
@@ -67,7 +68,8 @@ nlohmann::json read_pack_file(const std::string& path) {
   if (!pack.contains("checksum"))
     throw InputError(path, 0, "field 'checksum': missing (an unsealed pack is refused)");
   if (!models::pack_checksum_matches(pack))
-    throw InputError(path, 0, "field 'checksum': does not match the pack's content (edited or damaged)");
+    throw InputError(path, 0,
+                     "field 'checksum': does not match the pack's content (edited or damaged)");
   return pack;
 }
 

@@ -58,8 +58,9 @@ std::string resolve_inside(const std::string& manifest, const fs::path& folder,
   const fs::path p(rel);
   if (p.is_absolute())
     throw InputError(manifest, 0,
-                     "field '" + field + "': '" + rel + "' is absolute; paths are relative to the "
-                     "manifest's folder");
+                     "field '" + field + "': '" + rel +
+                         "' is absolute; paths are relative to the "
+                         "manifest's folder");
   const fs::path base = fs::weakly_canonical(folder);
   const fs::path full = fs::weakly_canonical(folder / p);
   const auto [b, f] = std::mismatch(base.begin(), base.end(), full.begin(), full.end());
@@ -100,7 +101,8 @@ SessionManifest read_session_manifest(const std::string& path) {
     if (!names.insert(s.name).second)
       throw InputError(path, 0, "field '" + where + ".name': exercise '" + s.name + "' repeated");
     s.role = e["role"].get<std::string>() == "fit" ? ExerciseRole::fit : ExerciseRole::validate;
-    s.kincom_path = resolve_inside(path, m.folder, where + ".kincom", e["kincom"].get<std::string>());
+    s.kincom_path =
+        resolve_inside(path, m.folder, where + ".kincom", e["kincom"].get<std::string>());
     for (const char* kind : {"emg", "imu"}) {
       if (!e.contains(kind)) continue;
       for (const auto& [k, v] : e[kind].items()) {
@@ -110,11 +112,12 @@ SessionManifest read_session_manifest(const std::string& path) {
                            "field '" + where + "." + kind + "." + k + "': band " + k +
                                " is not declared in 'bands'");
         auto& target = std::string(kind) == "emg" ? s.emg_path : s.imu_path;
-        target[band] = resolve_inside(path, m.folder, where + "." + kind + "." + k,
-                                      v.get<std::string>());
+        target[band] =
+            resolve_inside(path, m.folder, where + "." + kind + "." + k, v.get<std::string>());
       }
     }
-    if (e.contains("offset_s") && !e["offset_s"].is_null()) s.offset_s = e["offset_s"].get<double>();
+    if (e.contains("offset_s") && !e["offset_s"].is_null())
+      s.offset_s = e["offset_s"].get<double>();
     m.exercises.push_back(std::move(s));
   }
   return m;

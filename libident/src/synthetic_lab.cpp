@@ -34,17 +34,20 @@ MotorLogRows unconnected_channel(const MeasurementModel& meas, const std::vector
     u = std::clamp(0.98 * u + 0.01 + 0.08 * rng.normal(), 0.0, 1.0);
     const double code = std::round(380.0 * u);
     r.time_ms.push_back(t_ms[k]);
-    r.angle.push_back(micro(204.0 - meas.angle_step_deg * std::round(std::abs(rng.normal()) * 0.4)));
+    r.angle.push_back(
+        micro(204.0 - meas.angle_step_deg * std::round(std::abs(rng.normal()) * 0.4)));
     r.velocity_rad_s.push_back(micro((code - 511.5) * meas.velocity_step_rad_s));
-    r.current_A.push_back(micro(std::round((-7.5 + 4.5 * u) / meas.current_step_A) * meas.current_step_A));
+    r.current_A.push_back(
+        micro(std::round((-7.5 + 4.5 * u) / meas.current_step_A) * meas.current_step_A));
   }
   return r;
 }
 
 }  // namespace
 
-SyntheticTest simulate_bench_test(const models::JointMotor<double>& truth, const BenchTestSpec& spec,
-                                  const MeasurementModel& meas, std::uint64_t seed) {
+SyntheticTest simulate_bench_test(const models::JointMotor<double>& truth,
+                                  const BenchTestSpec& spec, const MeasurementModel& meas,
+                                  std::uint64_t seed) {
   if (!spec.command) throw std::invalid_argument("simulate_bench_test: no command signal");
   RandomStream clock_rng(derive_seed(seed, "clock")), noise_rng(derive_seed(seed, "noise")),
       dead_rng(derive_seed(seed, "motor2"));
@@ -113,21 +116,23 @@ SyntheticTest simulate_arm_test(const models::ArmModel<double>& truth, const Arm
   using models::Vec2;
   // State: currents (2), angles (2), joint speeds (2), filtered motor speeds (2); index 0 shoulder.
   auto rhs = [&](double, const double* x, double* dx) {
-    const Vec2<double> a = models::arm_acceleration(truth, Vec2<double>(x[2], x[3]),
-                                                    Vec2<double>(x[4], x[5]), Vec2<double>(x[0], x[1]));
+    const Vec2<double> a = models::arm_acceleration(
+        truth, Vec2<double>(x[2], x[3]), Vec2<double>(x[4], x[5]), Vec2<double>(x[0], x[1]));
     for (int j = 0; j < 2; ++j) {
       dx[j] = (i_ref[j] - x[j]) / meas.driver_current_lag_s;
       dx[2 + j] = x[4 + j];
       dx[4 + j] = a(j);
-      dx[6 + j] = models::driver_velocity_filter_derivative(x[6 + j], truth.joints[j].gear_ratio * x[4 + j], tau_f);
+      dx[6 + j] = models::driver_velocity_filter_derivative(
+          x[6 + j], truth.joints[j].gear_ratio * x[4 + j], tau_f);
     }
   };
   IntegratorOptions opt;
   opt.relative_tolerance = 1e-9;
   opt.absolute_tolerance = 1e-10;
   CvodesIntegrator ode(8, rhs, opt);
-  double x[8] = {0, 0, spec.initial_angle_deg[0] / kRadToDeg, spec.initial_angle_deg[1] / kRadToDeg,
-                 0, 0, 0, 0};
+  double x[8] = {
+      0, 0, spec.initial_angle_deg[0] / kRadToDeg, spec.initial_angle_deg[1] / kRadToDeg, 0, 0,
+      0, 0};
   // Start at rest with the drivers holding nothing: the arm is held by hand until row 1, so the
   // first interval starts from the initial pose at rest.
   SyntheticTest out;
@@ -156,10 +161,10 @@ SyntheticTest simulate_arm_test(const models::ArmModel<double>& truth, const Arm
       ch[c].velocity_rad_s.push_back(measure_velocity_rad_s(meas, x[6 + j], noise_rng));
       ch[c].current_A.push_back(measure_current_A(meas, x[j], noise_rng));
     }
-    const DriverCommand cs = command(*spec.shoulder_command, spec.shoulder_mapping, t_ms, k,
-                                     kRadToDeg * x[2]);
-    const DriverCommand ce = command(*spec.elbow_command, spec.elbow_mapping, t_ms, k,
-                                     kRadToDeg * x[3]);
+    const DriverCommand cs =
+        command(*spec.shoulder_command, spec.shoulder_mapping, t_ms, k, kRadToDeg * x[2]);
+    const DriverCommand ce =
+        command(*spec.elbow_command, spec.elbow_mapping, t_ms, k, kRadToDeg * x[3]);
     input.push_back({ce, cs});
     i_ref = {current_reference_A(cs, spec.shoulder_mapping),
              current_reference_A(ce, spec.elbow_mapping)};

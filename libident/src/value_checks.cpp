@@ -20,8 +20,8 @@ void check_strictly_increasing(const std::string& path, const std::vector<long>&
     if (t[r] < t[r - 1])
       throw InputError(path, line[r],
                        "column '" + column + "': " + format_number(t[r]) + " " + unit +
-                           " is before the previous row's " + format_number(t[r - 1]) + " " +
-                           unit + " (time going backwards)");
+                           " is before the previous row's " + format_number(t[r - 1]) + " " + unit +
+                           " (time going backwards)");
     if (t[r] == t[r - 1])
       throw InputError(path, line[r],
                        "column '" + column + "': " + format_number(t[r]) + " " + unit +
@@ -36,8 +36,8 @@ void check_non_decreasing(const std::string& path, const std::vector<long>& line
     if (t[r] < t[r - 1])
       throw InputError(path, line[r],
                        "column '" + column + "': " + format_number(t[r]) + " " + unit +
-                           " is before the previous row's " + format_number(t[r - 1]) + " " +
-                           unit + " (time going backwards)");
+                           " is before the previous row's " + format_number(t[r - 1]) + " " + unit +
+                           " (time going backwards)");
 }
 
 void check_whole_milliseconds(const std::string& path, const std::vector<long>& line,

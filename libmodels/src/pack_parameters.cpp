@@ -45,8 +45,8 @@ nlohmann::json to_json(const JointMotorParameters& p) {
 nlohmann::json to_json(const ArmParameters& p) {
   nlohmann::json links = nlohmann::json::array();
   for (const Link& l : p.links.link)
-    links.push_back({{"a", l.length_m}, {"m", l.mass_kg}, {"c", l.com_distance_m},
-                     {"I", l.inertia_com_kg_m2}});
+    links.push_back(
+        {{"a", l.length_m}, {"m", l.mass_kg}, {"c", l.com_distance_m}, {"I", l.inertia_com_kg_m2}});
   return {{"joints", {{"shoulder", to_json(p.joint[0])}, {"elbow", to_json(p.joint[1])}}},
           {"links", links},
           {"gravity", p.links.gravity_m_s2}};
@@ -87,8 +87,8 @@ JointMotorParameters joint_parameters_from_json(const nlohmann::json& j, const s
   p.friction_current.beta_A_s_per_rad = number(j, where, "beta");
   p.friction_current.gamma_A = number(j, where, "gamma");
   p.friction_current.sigma_s_per_rad = number(j, where, "sigma");
-  p.motor.friction = {number(j, where, "viscous_motor_side"), number(j, where, "coulomb_motor_side"),
-                      p.friction_current.sigma_s_per_rad};
+  p.motor.friction = {number(j, where, "viscous_motor_side"),
+                      number(j, where, "coulomb_motor_side"), p.friction_current.sigma_s_per_rad};
   return p;
 }
 

@@ -27,8 +27,8 @@ struct ArmSimulationOptions {
 
 struct ArmTrajectory {
   std::vector<double> time_s;
-  std::vector<ArmState> state;                      ///< at each sample instant
-  std::vector<std::array<double, 2>> current_A;     ///< the current applied from each instant on
+  std::vector<ArmState> state;                   ///< at each sample instant
+  std::vector<std::array<double, 2>> current_A;  ///< the current applied from each instant on
 };
 
 /// Open loop: currents sampled at time_s (one pair per instant).

@@ -14,12 +14,13 @@
 
 namespace axo::ident {
 
-inline constexpr std::uint64_t kBundledDatasetSeed = 20170214;  ///< the date of the authors' test plan
+inline constexpr std::uint64_t kBundledDatasetSeed =
+    20170214;  ///< the date of the authors' test plan
 
 /// Role of a test in the fits that use the dataset.
 struct DatasetEntry {
-  std::string folder;  ///< "elbow", "shoulder" or "both"
-  std::string role;    ///< "fit" or "validate"
+  std::string folder;   ///< "elbow", "shoulder" or "both"
+  std::string role;     ///< "fit" or "validate"
   BenchTestSpec bench;  ///< used when folder != "both"
   ArmTestSpec arm;      ///< used when folder == "both"
 };

@@ -26,7 +26,8 @@ struct MotorLogStats {
 SeriesStats series_stats(const std::vector<double>& x);
 MotorLogStats motor_log_stats(const MotorLog& log);
 
-/// "motor1_rs_60_0.1.log: 6000 rows, 60.2 s, 99.9 Hz (dt 7..21 ms, median 10), angle 12.3..140.2 deg
+/// "motor1_rs_60_0.1.log: 6000 rows, 60.2 s, 99.9 Hz (dt 7..21 ms, median 10), angle 12.3..140.2
+/// deg
 ///  (detected degrees), velocity -50.1..60.3 rad/s, current -0.70..0.70 A"
 std::string summarize(const MotorLog& log);
 std::string summarize(const InputLog& log);

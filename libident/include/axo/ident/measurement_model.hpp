@@ -1,7 +1,7 @@
 // What the lab's logger does to the true signals (the data README, "Units and timing"): a jittered
-// 10 ms microcontroller clock with an idle first row, 10-bit ADC quantisation of angle, velocity and
-// current with the velocity channel's zero offset, and sensor noise. The simulator applies it; the
-// defaults are the figures measured on the real logs.
+// 10 ms microcontroller clock with an idle first row, 10-bit ADC quantisation of angle, velocity
+// and current with the velocity channel's zero offset, and sensor noise. The simulator applies it;
+// the defaults are the figures measured on the real logs.
 #pragma once
 
 #include <vector>
@@ -11,10 +11,10 @@
 namespace axo::ident {
 
 struct MeasurementModel {
-  double angle_step_deg{0.296};        ///< potentiometer ADC step
-  double angle_noise_steps{0.3};       ///< std. dev. of angle noise before quantisation [steps]
-  double velocity_step_rad_s{0.61418}; ///< 5.865 rpm
-  double velocity_zero_code{509.0};    ///< zero speed reads ADC 509 of 0..1023 (mid-scale 511.5)
+  double angle_step_deg{0.296};         ///< potentiometer ADC step
+  double angle_noise_steps{0.3};        ///< std. dev. of angle noise before quantisation [steps]
+  double velocity_step_rad_s{0.61418};  ///< 5.865 rpm
+  double velocity_zero_code{509.0};     ///< zero speed reads ADC 509 of 0..1023 (mid-scale 511.5)
   double velocity_noise_steps{0.3};
   double current_step_A{0.005865};
   double current_noise_steps{0.5};
@@ -29,7 +29,8 @@ double micro(double v);
 /// Quantised, noisy angle reading [deg] of a true joint angle [deg].
 double measure_angle_deg(const MeasurementModel& m, double angle_deg, RandomStream& rng);
 /// Quantised, noisy "averaged speed" reading [rad/s], clipped to the ADC's 0..1023 codes.
-double measure_velocity_rad_s(const MeasurementModel& m, double filtered_velocity, RandomStream& rng);
+double measure_velocity_rad_s(const MeasurementModel& m, double filtered_velocity,
+                              RandomStream& rng);
 /// Quantised, noisy current reading [A].
 double measure_current_A(const MeasurementModel& m, double current_A, RandomStream& rng);
 

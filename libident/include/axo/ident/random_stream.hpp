@@ -21,7 +21,8 @@ inline std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-/// A sub-seed for the part `name` of a job seeded with `seed` (FNV-1a of the name, then SplitMix64).
+/// A sub-seed for the part `name` of a job seeded with `seed` (FNV-1a of the name, then
+/// SplitMix64).
 inline std::uint64_t derive_seed(std::uint64_t seed, std::string_view name) {
   std::uint64_t h = 0xcbf29ce484222325ull;
   for (char c : name) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;

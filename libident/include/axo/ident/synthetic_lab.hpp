@@ -23,7 +23,8 @@ namespace axo::ident {
 
 /// The three files of one test, as text, plus a line for the dataset's README.
 struct SyntheticTest {
-  std::string name;       ///< e.g. "rs_60_0.1": files motor1_<name>.log, motor2_<name>.log, input_<name>.log
+  std::string
+      name;  ///< e.g. "rs_60_0.1": files motor1_<name>.log, motor2_<name>.log, input_<name>.log
   std::string motor1_log;
   std::string motor2_log;
   std::string input_log;
@@ -40,8 +41,9 @@ struct BenchTestSpec {
   double initial_angle_deg{90.0};
 };
 
-SyntheticTest simulate_bench_test(const models::JointMotor<double>& truth, const BenchTestSpec& spec,
-                                  const MeasurementModel& meas, std::uint64_t seed);
+SyntheticTest simulate_bench_test(const models::JointMotor<double>& truth,
+                                  const BenchTestSpec& spec, const MeasurementModel& meas,
+                                  std::uint64_t seed);
 
 /// The assembled arm (vertical plane): motor1 drives the elbow, motor2 the shoulder (as in the real
 /// both/ logs); angles are written in degrees.

@@ -6,8 +6,8 @@
 //   n(theta, theta')  = V(theta, theta') + G(theta) + N tau_f,m(N theta')
 //
 // Index 0 is the shoulder, 1 the elbow. Gravity acts along the base x axis, which points down, so
-// theta = 0 is the arm hanging. Friction is evaluated at the MOTOR speed N theta' and reflected by N
-// (MODEL.md section 10, erratum 1: the authors' simulation used the joint speed; that variant is
+// theta = 0 is the arm hanging. Friction is evaluated at the MOTOR speed N theta' and reflected by
+// N (MODEL.md section 10, erratum 1: the authors' simulation used the joint speed; that variant is
 // offered only to reproduce their figures).
 //
 // Every function is templated on the scalar so Ceres' Jet types can flow through a fit.
@@ -23,10 +23,10 @@ namespace axo::models {
 
 /// Geometry and mass of one link (never fitted, so plain doubles).
 struct Link {
-  double length_m{};             ///< a_i, joint i to joint i+1
-  double mass_kg{};              ///< m_i
-  double com_distance_m{};       ///< c_i, joint i to the centre of mass along the link
-  double inertia_com_kg_m2{};    ///< I_i about the centre of mass, around z
+  double length_m{};           ///< a_i, joint i to joint i+1
+  double mass_kg{};            ///< m_i
+  double com_distance_m{};     ///< c_i, joint i to the centre of mass along the link
+  double inertia_com_kg_m2{};  ///< I_i about the centre of mass, around z
 };
 
 struct ArmLinks {
@@ -37,7 +37,8 @@ struct ArmLinks {
 /// Where the friction of each motor is evaluated.
 enum class FrictionSpeed {
   motor,          ///< N theta' (MODEL.md section 3, thesis 5.41): the model
-  joint_erratum,  ///< theta' (the authors' simulation code, MODEL.md section 10.1): for contrast only
+  joint_erratum,  ///< theta' (the authors' simulation code, MODEL.md section 10.1): for contrast
+                  ///< only
 };
 
 template <class T = double>
@@ -64,9 +65,8 @@ Mat2<T> link_mass_matrix(const ArmLinks& L, const Vec2<T>& theta) {
               l0.mass_kg * l0.com_distance_m * l0.com_distance_m) +
             T(l1.mass_kg) * (T(l0.length_m * l0.length_m + l1.com_distance_m * l1.com_distance_m) +
                              T(2.0 * l0.length_m * l1.com_distance_m) * c1);
-  M(0, 1) = T(l1.inertia_com_kg_m2) +
-            T(l1.mass_kg) * (T(l1.com_distance_m * l1.com_distance_m) +
-                             T(l0.length_m * l1.com_distance_m) * c1);
+  M(0, 1) = T(l1.inertia_com_kg_m2) + T(l1.mass_kg) * (T(l1.com_distance_m * l1.com_distance_m) +
+                                                       T(l0.length_m * l1.com_distance_m) * c1);
   M(1, 0) = M(0, 1);
   M(1, 1) = T(l1.inertia_com_kg_m2 + l1.mass_kg * l1.com_distance_m * l1.com_distance_m);
   return M;
@@ -91,9 +91,9 @@ Vec2<T> gravity_torque_Nm(const ArmLinks& L, const Vec2<T>& theta) {
   const Link& l1 = L.link[1];
   const T s01 = sin(theta(0) + theta(1));
   Vec2<T> G;
-  G(0) = T(L.gravity_m_s2) * (T(l0.mass_kg * l0.com_distance_m + l1.mass_kg * l0.length_m) *
-                                  sin(theta(0)) +
-                              T(l1.mass_kg * l1.com_distance_m) * s01);
+  G(0) = T(L.gravity_m_s2) *
+         (T(l0.mass_kg * l0.com_distance_m + l1.mass_kg * l0.length_m) * sin(theta(0)) +
+          T(l1.mass_kg * l1.com_distance_m) * s01);
   G(1) = T(L.gravity_m_s2 * l1.mass_kg * l1.com_distance_m) * s01;
   return G;
 }
@@ -163,8 +163,8 @@ Vec2<T> solve_2x2(const Mat2<T>& B, const Vec2<T>& r) {
 template <class T>
 Vec2<T> arm_acceleration(const ArmModel<T>& a, const Vec2<T>& theta, const Vec2<T>& dtheta,
                          const Vec2<T>& current_A) {
-  return solve_2x2(arm_inertia_matrix(a, theta),
-                   Vec2<T>(motor_torque_joint_side_Nm(a, current_A) - arm_bias_Nm(a, theta, dtheta)));
+  return solve_2x2(arm_inertia_matrix(a, theta), Vec2<T>(motor_torque_joint_side_Nm(a, current_A) -
+                                                         arm_bias_Nm(a, theta, dtheta)));
 }
 
 /// Inverse dynamics: the joint torque N tau_m that produces theta'' [N m].

@@ -18,10 +18,10 @@ inline const char* to_string(JointId j) { return j == JointId::shoulder ? "shoul
 /// Parameters of one joint's motor and gear, motor side unless a name says otherwise.
 template <class T = double>
 struct JointMotor {
-  T inertia_motor_side_kg_m2{};     ///< J (rotor + gearbox, optionally the reflected link)
-  T torque_constant_Nm_per_A{};     ///< k_t
-  MotorFriction<T> friction{};      ///< b, tau_c, sigma (motor side)
-  double gear_ratio{50.0};          ///< N: theta_m = N theta
+  T inertia_motor_side_kg_m2{};  ///< J (rotor + gearbox, optionally the reflected link)
+  T torque_constant_Nm_per_A{};  ///< k_t
+  MotorFriction<T> friction{};   ///< b, tau_c, sigma (motor side)
+  double gear_ratio{50.0};       ///< N: theta_m = N theta
 };
 
 /// dw/dt [rad/s^2] of the single-joint model.

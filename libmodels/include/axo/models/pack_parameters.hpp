@@ -25,7 +25,8 @@ struct JointMotorParameters {
   FrictionCurrent<double> friction_current{};
 };
 
-/// Builds consistent parameters from the dynamics and a chosen k_f: beta = b/k_f, gamma = tau_c/k_f.
+/// Builds consistent parameters from the dynamics and a chosen k_f: beta = b/k_f, gamma =
+/// tau_c/k_f.
 JointMotorParameters joint_parameters_from_dynamics(JointId joint, const JointMotor<double>& motor,
                                                     double k_f_Nm_per_A);
 

@@ -20,8 +20,7 @@ inline FrictionCurrent<double> friction_current(JointId j) {
 
 /// Single-joint motor model (thesis Tables 6.3 and 7.2).
 inline JointMotor<double> joint_motor(JointId j) {
-  if (j == JointId::shoulder)
-    return {1.492e-4, 0.0708, {194.69e-6, 0.066, 0.1383}, kGearRatio};
+  if (j == JointId::shoulder) return {1.492e-4, 0.0708, {194.69e-6, 0.066, 0.1383}, kGearRatio};
   return {0.463e-4, 0.0764, {44.05e-6, 0.0359, 0.0889}, kGearRatio};
 }
 
