@@ -44,6 +44,7 @@ set(AXO_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
 add_subdirectory(libmodels)
 add_subdirectory(libident)
 add_subdirectory(apps)
+add_subdirectory(bench)
 
 include(CTest)
 if(BUILD_TESTING)

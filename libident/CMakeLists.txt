@@ -1,5 +1,6 @@
 # libident: the offline side. Readers, simulation, (later) fitting and reports.
 add_library(axo_ident
+  src/arm_refit.cpp
   src/arm_simulation.cpp
   src/atomic_file.cpp
   src/bundled_dataset.cpp
@@ -9,22 +10,31 @@ add_library(axo_ident
   src/input_error.cpp
   src/input_log.cpp
   src/joint_simulation.cpp
+  src/joint_motor_fit.cpp
   src/json_schema_check.cpp
   src/kincom_export.cpp
   src/log_summary.cpp
   src/log_writers.cpp
   src/measurement_model.cpp
+  src/motor_pack.cpp
+  src/motor_fit_config.cpp
   src/motor_log.cpp
   src/myo_log.cpp
   src/provenance.cpp
   src/numeric_csv.cpp
+  src/parameter_estimate.cpp
   src/session_manifest.cpp
   src/synthetic_lab.cpp
   src/value_checks.cpp
 )
 add_library(axo::ident ALIAS axo_ident)
-target_compile_definitions(axo_ident PRIVATE AXO_VERSION="${PROJECT_VERSION}")
+# The tools' defaults are the JSON files in configs/, compiled in (one place per fact).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AXO_SOURCE_DIR}/configs/fit-motor.json)
+file(READ ${AXO_SOURCE_DIR}/configs/fit-motor.json AXO_FIT_MOTOR_JSON)
+configure_file(src/default_configs.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_configs.cpp @ONLY)
+target_sources(axo_ident PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_configs.cpp)
+target_compile_definitions(axo_ident PUBLIC AXO_VERSION="${PROJECT_VERSION}")
 target_include_directories(axo_ident PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(axo_ident SYSTEM PRIVATE ${FCCP_INCLUDE_DIR} ${VALIJSON_INCLUDE_DIR})
-target_link_libraries(axo_ident PUBLIC axo::models
+target_link_libraries(axo_ident PUBLIC axo::models Ceres::ceres
                                 PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared)
