@@ -253,7 +253,13 @@ nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config, c
       "authors' code used the joint speed, erratum 10.1)",
       "k_t is identified relative to J; gamma = tau_c / k_f with k_f kept from the joint pack",
       "link parameters from the configuration (MODEL.md section 9), not fitted"};
-  if (!ab.empty()) notes.push_back("some parameters sit on a bound (see at_bound)");
+  if (!ab.empty())
+    notes.push_back("some parameters sit on a bound (see at_bound): their values are limits, not "
+                    "estimates");
+  for (const auto& [a, b] : r.stats.strongly_correlated)
+    notes.push_back(a + " and " + b + " are correlated beyond 0.99: the data determine only a "
+                    "combination of them (for tau_c and sigma: the slope tau_c sigma / 2 near zero "
+                    "speed, which acts like viscous friction)");
   return models::seal_pack({{"format", models::kPackFormat},
                             {"version", models::kPackVersion},
                             {"kind", "arm"},
@@ -292,6 +298,8 @@ std::string arm_refit_summary(const ArmRefitResult& r) {
                   b.joint_nmse[1]);
     out += buf;
   };
+  for (const auto& [a, b] : r.stats.strongly_correlated)
+    out += "  note: " + a + " and " + b + " are correlated beyond 0.99 (only a combination is identified)\n";
   line("fit", r.fit_before, r.fit_after);
   line("validation", r.validation_before, r.validation_after);
   return out;

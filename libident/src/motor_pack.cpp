@@ -161,6 +161,9 @@ nlohmann::json joint_motor_pack(const JointFitResult& r, const std::optional<One
   };
   if (!c["at_bound"].empty())
     notes.push_back("some parameters sit on a bound (see at_bound): their values are limits, not estimates");
+  const FitStatistics& chosen_stats = chose_one ? os->stats : r.dynamic;
+  for (const auto& [a, b] : chosen_stats.strongly_correlated)
+    notes.push_back(a + " and " + b + " are correlated beyond 0.99: the data determine only a combination of them");
 
   nlohmann::json pack = {
       {"format", models::kPackFormat},

@@ -77,6 +77,16 @@ FitStatistics parameter_statistics(ceres::Problem& problem,
       std::vector<double> full(free_blocks.size() * free_blocks.size());
       cov.GetCovarianceMatrix(free_blocks, full.data());
       const double scale = st.residual_std * st.residual_std * st.variance_inflation;
+      std::vector<std::string> free_names;
+      for (const auto& e : st.parameters)
+        if (e.at_bound.empty()) free_names.push_back(e.name);
+      const std::size_t nf = free_blocks.size();
+      for (std::size_t a = 0; a < nf; ++a)
+        for (std::size_t b = a + 1; b < nf; ++b) {
+          const double d = std::sqrt(full[a * nf + a] * full[b * nf + b]);
+          if (d > 0 && std::abs(full[a * nf + b] / d) > 0.99)
+            st.strongly_correlated.emplace_back(free_names[a], free_names[b]);
+        }
       for (std::size_t k = 0, fk = 0; k < parameters.size(); ++k) {
         if (!st.parameters[k].at_bound.empty()) continue;
         const double var = full[fk * free_blocks.size() + fk];

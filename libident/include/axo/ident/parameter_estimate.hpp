@@ -37,6 +37,9 @@ struct FitStatistics {
   double residual_std{};           ///< sqrt(RSS / (n - p))
   double lag1_autocorrelation{};   ///< pooled within records
   double variance_inflation{1.0};  ///< (1 + rho) / (1 - rho), at least 1
+  /// Pairs of free parameters whose estimates are correlated beyond +-0.99: only a combination
+  /// of the two is determined by the data.
+  std::vector<std::pair<std::string, std::string>> strongly_correlated;
 };
 
 struct ScalarParameter {

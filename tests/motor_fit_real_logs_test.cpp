@@ -1,0 +1,140 @@
+// axo-fit-motor on the thesis's own logs (../shared/data/exo-arm-logs), compared with thesis
+// Tables 6.2, 6.3, 7.3 and the NMSE figures of sections 6.2-6.3 and 7.4. The comparison is printed;
+// the test fails when a value departs from the thesis by more than the tolerance documented here
+// and in the README ("Real logs against the thesis"), where each departure is explained.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "axo/ident/arm_refit.hpp"
+#include "axo/ident/joint_motor_fit.hpp"
+#include "axo/models/reference_values.hpp"
+#include "test_support.hpp"
+
+using namespace axo;
+using namespace axo::ident;
+
+namespace {
+
+const std::string kLogs = "data/exo-arm-logs/";
+
+std::vector<JointFitRecord> real(const std::string& joint, const std::vector<std::string>& specs,
+                                 const MotorFitConfig& c) {
+  std::vector<JointFitRecord> out;
+  for (const auto& s : specs) {
+    const LogSelection sel = parse_log_selection((test::shared_dir() / kLogs / joint / s).string());
+    out.push_back(prepare_joint_record(read_motor_log(sel.path), c, sel.start_s, sel.end_s));
+  }
+  return out;
+}
+
+void row(const char* what, double thesis, double ours) {
+  std::printf("  %-34s thesis %10.5g   ours %10.5g   ratio %6.3f\n", what, thesis, ours, ours / thesis);
+}
+
+// The fit and validation sets (data README "Which tests are which"; the end-stop contacts of
+// elbow rs_60_0.3 at 33.9 s and sw_60_0.3 from 58.5 s and the stall of sw_60_0.2 are cut off).
+const std::vector<std::string> kElbowFit = {"motor1_rs_60_0.1.log", "motor1_rs_60_0.2.log",
+                                            "motor1_rs_60_0.3.log@0:33.5", "motor1_sw_60_0.2.log@0:58",
+                                            "motor1_sw_60_0.3.log@0:58"};
+const std::vector<std::string> kElbowVal = {"motor1_rs_60_0.15.log", "motor1_e_sin_no_0.7.log"};
+const std::vector<std::string> kShoulderFit = {"motor1_rs_60_0.1.log", "motor1_rs_60_0.3.log",
+                                               "motor1_rs_60_0.5.log", "motor1_sw_60_0.3.log",
+                                               "motor1_sw_60_0.5.log"};
+const std::vector<std::string> kShoulderVal = {"motor1_s_sin_no_1.3.log", "motor1_s_sin_no_1.5.log"};
+
+struct Thesis {
+  double beta, gamma, sigma, k_t, fit_nmse, validation_nmse;
+};
+// Tables 6.2, 6.3 and sections 6.2.4 / 6.3.
+const Thesis kThesis[2] = {{0.0030, 1.0245, 0.1383, 0.0708, 0.971, 0.953},
+                           {0.0007, 0.5394, 0.0889, 0.0764, 0.927, 0.968}};
+
+JointFitResult fit_real(models::JointId j, const MotorFitConfig& c) {
+  const bool elbow = j == models::JointId::elbow;
+  return fit_joint_two_stage(j, real(elbow ? "elbow" : "shoulder", elbow ? kElbowFit : kShoulderFit, c),
+                             real(elbow ? "elbow" : "shoulder", elbow ? kElbowVal : kShoulderVal, c), c);
+}
+
+}  // namespace
+
+class ThesisJoint : public ::testing::TestWithParam<models::JointId> {};
+
+TEST_P(ThesisJoint, TablesSixTwoSixThreeAndNmse) {
+  AXO_REQUIRE_SHARED(kLogs + "README.md");
+  const models::JointId j = GetParam();
+  const MotorFitConfig c = load_motor_fit_config();
+  const JointFitResult r = fit_real(j, c);
+  const Thesis& t = kThesis[static_cast<int>(j)];
+  const auto& f = r.params.friction_current;
+  std::printf("%s, two-stage, against the thesis:\n", models::to_string(j));
+  row("beta = b/k_t [A s/rad] (Table 6.2)", t.beta, f.beta_A_s_per_rad);
+  row("gamma = tau_c/k_t [A] (Table 6.2)", t.gamma, f.gamma_A);
+  row("sigma [s/rad] (Table 6.2)", t.sigma, f.sigma_s_per_rad);
+  row("k_t [N m/A] (Table 6.3)", t.k_t, r.params.motor.torque_constant_Nm_per_A);
+  row("fit NMSE (6.2.4)", t.fit_nmse, r.fit.pooled_nmse);
+  row("validation NMSE (6.3)", t.validation_nmse, r.validation.pooled_nmse);
+  // The thesis's own Table 6.3 parameters, re-simulated on the same logs with J = I_m.
+  const Scores thesis_on_logs = score_joint(models::reference::joint_motor(j),
+                                            real(j == models::JointId::elbow ? "elbow" : "shoulder",
+                                                 j == models::JointId::elbow ? kElbowFit : kShoulderFit, c),
+                                            c.simulation);
+  row("fit NMSE of Table 6.3 on these logs", t.fit_nmse, thesis_on_logs.pooled_nmse);
+
+  // Documented tolerances (README): the Coulomb current within 20 %; viscous current and sigma
+  // within a factor 3 (our steady-state selection undoes the driver's 5 Hz filter, which moves
+  // them); NMSE no worse than the thesis by more than 0.05.
+  EXPECT_NEAR(f.gamma_A, t.gamma, 0.20 * t.gamma);
+  EXPECT_GT(f.beta_A_s_per_rad, t.beta / 3);
+  EXPECT_LT(f.beta_A_s_per_rad, t.beta * 3);
+  EXPECT_GT(f.sigma_s_per_rad, t.sigma / 3);
+  EXPECT_LT(f.sigma_s_per_rad, t.sigma * 3);
+  EXPECT_GT(r.fit.pooled_nmse, t.fit_nmse - 0.05);
+  EXPECT_GT(r.validation.pooled_nmse, t.validation_nmse - 0.05);
+  // k_t departs from Table 6.3 by a factor 2-3: with J = I_m the thesis's k_t cannot produce the
+  // logged accelerations, and its parameters fit these logs far worse than ours (README).
+  EXPECT_GT(r.params.motor.torque_constant_Nm_per_A, 1.5 * t.k_t);
+  EXPECT_LT(r.params.motor.torque_constant_Nm_per_A, 4.0 * t.k_t);
+  EXPECT_LT(thesis_on_logs.pooled_nmse, r.fit.pooled_nmse);
+}
+
+INSTANTIATE_TEST_SUITE_P(Real, ThesisJoint,
+                         ::testing::Values(models::JointId::shoulder, models::JointId::elbow),
+                         [](const auto& info) { return std::string(models::to_string(info.param)); });
+
+TEST(ThesisArm, TableSevenThreeAndTheRefitNmse) {
+  AXO_REQUIRE_SHARED(kLogs + "README.md");
+  const MotorFitConfig c = load_motor_fit_config();
+  // The joint packs as axo-fit-motor writes them by default: the one-stage fit.
+  models::ArmParameters start;
+  for (models::JointId j : {models::JointId::shoulder, models::JointId::elbow}) {
+    const bool elbow = j == models::JointId::elbow;
+    const auto two = fit_real(j, c);
+    start.joint[static_cast<int>(j)] =
+        fit_joint_one_stage(j, real(elbow ? "elbow" : "shoulder", elbow ? kElbowFit : kShoulderFit, c), {}, c,
+                            &two.params.motor)
+            .params;
+  }
+  start.links = c.links;
+  const std::string both = (test::shared_dir() / kLogs / "both").string() + "/";
+  auto pair = [&](const char* t) { return both + "motor2_" + t + ".log:" + both + "motor1_" + t + ".log"; };
+  // Square waves (both_new*) and sinusoids (both_sine*), thesis Table 7.1; motor2 is the shoulder.
+  const auto fit = load_arm_records({pair("both_new"), pair("both_sine")}, AngleUnitChoice::detect, c);
+  const auto val = load_arm_records({pair("both_new_1"), pair("both_sine2")}, AngleUnitChoice::detect, c);
+  EXPECT_EQ(fit[0].angle_unit[0], AngleUnit::radians);  // both_new*: radians (data README)
+  EXPECT_EQ(fit[1].angle_unit[0], AngleUnit::degrees);  // both_sine*: degrees
+  const ArmRefitResult r = refit_arm(start, fit, val, c);
+  std::printf("arm refit against the thesis (Table 7.3, section 7.4):\n");
+  row("velocity NMSE before refit", 0.533, r.fit_before.pooled_nmse);
+  row("velocity NMSE after refit (fit)", 0.845, r.fit_after.pooled_nmse);
+  row("velocity NMSE after refit (validation)", 0.826, r.validation_after.pooled_nmse);
+  row("shoulder tau_c motor side [N m]", 0.0964, r.after.joint[0].motor.friction.coulomb_Nm);
+  row("elbow tau_c motor side [N m]", 0.0072, r.after.joint[1].motor.friction.coulomb_Nm);
+  row("shoulder sigma", 0.0475, r.after.joint[0].motor.friction.sigma_s_per_rad);
+  row("elbow sigma", 0.1299, r.after.joint[1].motor.friction.sigma_s_per_rad);
+  // The refit must help, and reach the thesis's figures within 0.05 (its requirement is 0.8).
+  EXPECT_GT(r.fit_after.pooled_nmse, r.fit_before.pooled_nmse);
+  EXPECT_GT(r.fit_after.pooled_nmse, 0.845 - 0.05);
+  EXPECT_GT(r.validation_after.pooled_nmse, 0.826 - 0.05);
+}
