@@ -7,6 +7,29 @@ bash scripts/setup.sh
 bash scripts/build.sh
 echo "== Bundled dataset: every log through the strict readers"
 ./build/apps/axo-inspect datasets/synthetic/truth.pack.json datasets/synthetic/*/*.log
+out=reports/bundled
+mkdir -p "$out"
+d=datasets/synthetic
+echo "== axo-fit-motor joint: elbow (bench logs; truth in $d/truth.pack.json)"
+./build/apps/axo-fit-motor joint --joint elbow \
+  --fit $d/elbow/motor1_rs_60_0.1.log $d/elbow/motor1_rs_60_0.2.log $d/elbow/motor1_rs_60_0.3.log \
+        $d/elbow/motor1_sw_60_0.2.log $d/elbow/motor1_sw_60_0.3.log \
+  --validate $d/elbow/motor1_rs_60_0.15.log $d/elbow/motor1_sw_60_0.25.log \
+  --out "$out/elbow.pack.json"
+echo "== axo-fit-motor joint: shoulder"
+./build/apps/axo-fit-motor joint --joint shoulder \
+  --fit $d/shoulder/motor1_rs_60_0.1.log $d/shoulder/motor1_rs_60_0.3.log $d/shoulder/motor1_rs_60_0.5.log \
+        $d/shoulder/motor1_sw_60_0.3.log $d/shoulder/motor1_sw_60_0.5.log \
+  --validate $d/shoulder/motor1_rs_60_0.2.log $d/shoulder/motor1_sw_60_0.4.log \
+  --out "$out/shoulder.pack.json"
+echo "== axo-fit-motor arm: full-arm refit on the two-joint logs (motor2 = shoulder, motor1 = elbow)"
+./build/apps/axo-fit-motor arm --shoulder "$out/shoulder.pack.json" --elbow "$out/elbow.pack.json" \
+  --fit $d/both/motor2_both_square.log:$d/both/motor1_both_square.log \
+        $d/both/motor2_both_sine.log:$d/both/motor1_both_sine.log \
+  --validate $d/both/motor2_both_square_2.log:$d/both/motor1_both_square_2.log \
+             $d/both/motor2_both_sine_2.log:$d/both/motor1_both_sine_2.log \
+  --out "$out/arm.pack.json"
+echo "packs written to $out/ (elbow, shoulder, arm)"
 echo "== Regenerating the dataset from its ground truth (must match the committed files)"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
