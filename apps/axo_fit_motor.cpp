@@ -22,9 +22,9 @@ std::vector<ident::JointFitRecord> load_records(const std::vector<std::string>& 
   std::vector<ident::JointFitRecord> out;
   for (const auto& a : args) {
     const ident::LogSelection sel = ident::parse_log_selection(a);
-    out.push_back(ident::prepare_joint_record(
-        ident::read_motor_log(sel.path, ident::AngleUnitChoice::detect), config, sel.start_s,
-        sel.end_s));
+    out.push_back(
+        ident::prepare_joint_record(ident::read_motor_log(sel.path, ident::AngleUnitChoice::detect),
+                                    config, sel.start_s, sel.end_s));
     inputs.push_back(sel.path);
   }
   return out;
@@ -38,9 +38,10 @@ void check_output(const std::string& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"axo-fit-motor: identifies the AXO-arm's motor and friction parameters from ESCON "
-               "motor logs (FORMATS.md section 1) with Ceres, scores them by NMSE of the velocity "
-               "re-simulated with SUNDIALS CVODES, and writes a parameter pack (FORMATS.md section 5)."};
+  CLI::App app{
+      "axo-fit-motor: identifies the AXO-arm's motor and friction parameters from ESCON "
+      "motor logs (FORMATS.md section 1) with Ceres, scores them by NMSE of the velocity "
+      "re-simulated with SUNDIALS CVODES, and writes a parameter pack (FORMATS.md section 5)."};
   app.require_subcommand(1);
   std::string config_path, out;
 
@@ -48,37 +49,58 @@ int main(int argc, char** argv) {
   std::vector<std::string> fit_logs, validate_logs;
   bool one_stage = true;
   auto* joint = app.add_subcommand(
-      "joint", "Single-joint fit from bench logs of the tested channel: the thesis's two-stage "
-               "procedure (steady-state friction, then k_t and k_f by simulation error) and a "
-               "one-stage fit of the dynamics for comparison");
-  joint->add_option("--joint", joint_name, "shoulder or elbow")->required()->check(CLI::IsMember({"shoulder", "elbow"}));
-  joint->add_option("--fit", fit_logs,
-                    "Motor logs to fit (motor1_*.log of the bench tests); PATH@START:END keeps only "
-                    "that window, in seconds from the first row (to leave out an end stop)")
+      "joint",
+      "Single-joint fit from bench logs of the tested channel: the thesis's two-stage "
+      "procedure (steady-state friction, then k_t and k_f by simulation error) and a "
+      "one-stage fit of the dynamics for comparison");
+  joint->add_option("--joint", joint_name, "shoulder or elbow")
+      ->required()
+      ->check(CLI::IsMember({"shoulder", "elbow"}));
+  joint
+      ->add_option("--fit", fit_logs,
+                   "Motor logs to fit (motor1_*.log of the bench tests); PATH@START:END keeps only "
+                   "that window, in seconds from the first row (to leave out an end stop)")
       ->required();
-  joint->add_option("--validate", validate_logs, "Held-out motor logs to score (PATH@START:END as --fit)");
-  joint->add_option("--config", config_path, "JSON merged over configs/fit-motor.json (see configs/README.md)")->check(CLI::ExistingFile);
+  joint->add_option("--validate", validate_logs,
+                    "Held-out motor logs to score (PATH@START:END as --fit)");
+  joint
+      ->add_option("--config", config_path,
+                   "JSON merged over configs/fit-motor.json (see configs/README.md)")
+      ->check(CLI::ExistingFile);
   std::string method = "one-stage";
-  joint->add_option("--method", method,
-                    "Which fit the pack's parameters come from: one-stage (k_t, b, tau_c, sigma by "
-                    "simulation error, started from the two-stage result) or two-stage (the thesis's "
-                    "procedure); both are always run and recorded unless --no-one-stage")
-      ->check(CLI::IsMember({"one-stage", "two-stage"}))->capture_default_str();
-  joint->add_flag("!--no-one-stage", one_stage, "Skip the one-stage fit (implies --method two-stage)");
+  joint
+      ->add_option(
+          "--method", method,
+          "Which fit the pack's parameters come from: one-stage (k_t, b, tau_c, sigma by "
+          "simulation error, started from the two-stage result) or two-stage (the thesis's "
+          "procedure); both are always run and recorded unless --no-one-stage")
+      ->check(CLI::IsMember({"one-stage", "two-stage"}))
+      ->capture_default_str();
+  joint->add_flag("!--no-one-stage", one_stage,
+                  "Skip the one-stage fit (implies --method two-stage)");
   joint->add_option("--out", out, "Pack to write (atomically)")->required();
 
   std::string shoulder_pack, elbow_pack, angle_unit = "detect";
   std::vector<std::string> arm_fit, arm_validate;
   auto* arm = app.add_subcommand(
-      "arm", "Two-joint refit (thesis 7.4): k_t and b from the joint packs fixed, tau_c and sigma of "
-             "both joints refitted by simulation error on the assembled arm");
-  arm->add_option("--shoulder", shoulder_pack, "joint-motor pack of the shoulder")->required()->check(CLI::ExistingFile);
-  arm->add_option("--elbow", elbow_pack, "joint-motor pack of the elbow")->required()->check(CLI::ExistingFile);
-  arm->add_option("--fit", arm_fit, "SHOULDER_LOG:ELBOW_LOG pairs to fit (in the real both/ logs: motor2:motor1)")->required();
+      "arm",
+      "Two-joint refit (thesis 7.4): k_t and b from the joint packs fixed, tau_c and sigma of "
+      "both joints refitted by simulation error on the assembled arm");
+  arm->add_option("--shoulder", shoulder_pack, "joint-motor pack of the shoulder")
+      ->required()
+      ->check(CLI::ExistingFile);
+  arm->add_option("--elbow", elbow_pack, "joint-motor pack of the elbow")
+      ->required()
+      ->check(CLI::ExistingFile);
+  arm->add_option("--fit", arm_fit,
+                  "SHOULDER_LOG:ELBOW_LOG pairs to fit (in the real both/ logs: motor2:motor1)")
+      ->required();
   arm->add_option("--validate", arm_validate, "SHOULDER_LOG:ELBOW_LOG pairs to score");
   arm->add_option("--angle-unit", angle_unit, "Angle unit of the logs: detect, degrees or radians")
-      ->check(CLI::IsMember({"detect", "degrees", "radians"}))->capture_default_str();
-  arm->add_option("--config", config_path, "JSON merged over configs/fit-motor.json")->check(CLI::ExistingFile);
+      ->check(CLI::IsMember({"detect", "degrees", "radians"}))
+      ->capture_default_str();
+  arm->add_option("--config", config_path, "JSON merged over configs/fit-motor.json")
+      ->check(CLI::ExistingFile);
   arm->add_option("--out", out, "Pack to write (atomically)")->required();
 
   CLI11_PARSE(app, argc, argv);
@@ -86,7 +108,8 @@ int main(int argc, char** argv) {
   try {
     const ident::MotorFitConfig config = ident::load_motor_fit_config(config_path);
     check_output(out);
-    ident::Provenance prov{"axo-fit-motor", ident::command_line(argc, argv), ident::iso_time_now(), {}};
+    ident::Provenance prov{
+        "axo-fit-motor", ident::command_line(argc, argv), ident::iso_time_now(), {}};
     if (!config_path.empty()) prov.inputs.push_back(config_path);
     nlohmann::json pack;
     if (joint->parsed()) {
@@ -99,8 +122,8 @@ int main(int argc, char** argv) {
       const auto m = one_stage && method == "one-stage" ? ident::JointFitMethod::one_stage
                                                         : ident::JointFitMethod::two_stage;
       pack = ident::joint_motor_pack(two, one, m, config, prov);
-      std::cout << "pack parameters from the " << (m == ident::JointFitMethod::one_stage ? "one" : "two")
-                << "-stage fit\n";
+      std::cout << "pack parameters from the "
+                << (m == ident::JointFitMethod::one_stage ? "one" : "two") << "-stage fit\n";
       std::cout << ident::joint_fit_summary(two, one);
     } else {
       const auto unit = ident::parse_angle_unit_choice(angle_unit);
@@ -113,8 +136,9 @@ int main(int argc, char** argv) {
         }
       prov.inputs.push_back(shoulder_pack);
       prov.inputs.push_back(elbow_pack);
-      const auto start = ident::arm_from_joint_packs(ident::read_pack_file(shoulder_pack), shoulder_pack,
-                                                     ident::read_pack_file(elbow_pack), elbow_pack, config);
+      const auto start =
+          ident::arm_from_joint_packs(ident::read_pack_file(shoulder_pack), shoulder_pack,
+                                      ident::read_pack_file(elbow_pack), elbow_pack, config);
       const auto result = ident::refit_arm(start, fit, val, config);
       pack = ident::arm_pack(result, config, prov);
       std::cout << ident::arm_refit_summary(result);

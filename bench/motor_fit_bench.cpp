@@ -27,7 +27,8 @@ std::vector<JointFitRecord> elbow_fit_logs(const MotorFitConfig& c) {
 void BM_TwoStageFit_Elbow5x60s(benchmark::State& state) {
   const MotorFitConfig c = load_motor_fit_config();
   const auto logs = elbow_fit_logs(c);
-  for (auto _ : state) benchmark::DoNotOptimize(fit_joint_two_stage(axo::models::JointId::elbow, logs, {}, c));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(fit_joint_two_stage(axo::models::JointId::elbow, logs, {}, c));
 }
 
 void BM_TwoPlusOneStageFit_Elbow5x60s(benchmark::State& state) {
@@ -35,7 +36,8 @@ void BM_TwoPlusOneStageFit_Elbow5x60s(benchmark::State& state) {
   const auto logs = elbow_fit_logs(c);
   for (auto _ : state) {
     const auto two = fit_joint_two_stage(axo::models::JointId::elbow, logs, {}, c);
-    benchmark::DoNotOptimize(fit_joint_one_stage(axo::models::JointId::elbow, logs, {}, c, &two.params.motor));
+    benchmark::DoNotOptimize(
+        fit_joint_one_stage(axo::models::JointId::elbow, logs, {}, c, &two.params.motor));
   }
 }
 
@@ -48,9 +50,10 @@ void BM_CvodesScore_Elbow5x60s(benchmark::State& state) {
 
 void BM_ArmRefit_Bundled(benchmark::State& state) {
   const MotorFitConfig c = load_motor_fit_config();
-  const auto fit = load_arm_records({kData + "both/motor2_both_square.log:" + kData + "both/motor1_both_square.log",
-                                     kData + "both/motor2_both_sine.log:" + kData + "both/motor1_both_sine.log"},
-                                    AngleUnitChoice::degrees, c);
+  const auto fit = load_arm_records(
+      {kData + "both/motor2_both_square.log:" + kData + "both/motor1_both_square.log",
+       kData + "both/motor2_both_sine.log:" + kData + "both/motor1_both_sine.log"},
+      AngleUnitChoice::degrees, c);
   const auto start = reference_truth();
   for (auto _ : state) benchmark::DoNotOptimize(refit_arm(start, fit, {}, c));
 }

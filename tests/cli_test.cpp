@@ -32,7 +32,9 @@ RunResult run(const std::string& args) {
 
 class Dir {
  public:
-  Dir() : p_(fs::temp_directory_path() / ("axo-cli-" + std::to_string(::getpid()) + "-" + std::to_string(n_++))) {
+  Dir()
+      : p_(fs::temp_directory_path() /
+           ("axo-cli-" + std::to_string(::getpid()) + "-" + std::to_string(n_++))) {
     fs::create_directories(p_);
   }
   ~Dir() { fs::remove_all(p_); }
@@ -56,16 +58,19 @@ TEST(FitMotorCli, BadLogNamesFileAndLineAndWritesNothing) {
   const std::string good = kData + "/elbow/motor1_rs_60_0.1.log";
   const std::string bad = d.file("bad.log", "time,angle,velocity,current\n0,1,2,3\n10,1,nan,3\n");
   const std::string out = d.path("out.pack.json");
-  const RunResult r = run("axo-fit-motor joint --joint elbow --fit " + good + " " + bad + " --out " + out);
+  const RunResult r =
+      run("axo-fit-motor joint --joint elbow --fit " + good + " " + bad + " --out " + out);
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find(bad + ":3: column 'velocity': 'nan' is not finite"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(bad + ":3: column 'velocity': 'nan' is not finite"), std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(FitMotorCli, UnconnectedChannelIsRefused) {
   Dir d;
   const std::string out = d.path("out.pack.json");
-  const RunResult r = run("axo-fit-motor joint --joint elbow --fit " + kData + "/elbow/motor2_rs_60_0.1.log --out " + out);
+  const RunResult r = run("axo-fit-motor joint --joint elbow --fit " + kData +
+                          "/elbow/motor2_rs_60_0.1.log --out " + out);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("looks unconnected"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
@@ -75,8 +80,8 @@ TEST(FitMotorCli, BadConfigValueNamesTheField) {
   Dir d;
   const std::string cfg = d.file("c.json", R"({"dynamic": {"substeps": 0}})");
   const std::string out = d.path("out.pack.json");
-  const RunResult r = run("axo-fit-motor joint --joint elbow --fit " + kData + "/elbow/motor1_rs_60_0.1.log --config " +
-                    cfg + " --out " + out);
+  const RunResult r = run("axo-fit-motor joint --joint elbow --fit " + kData +
+                          "/elbow/motor1_rs_60_0.1.log --config " + cfg + " --out " + out);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("field 'dynamic.substeps'"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
@@ -84,7 +89,7 @@ TEST(FitMotorCli, BadConfigValueNamesTheField) {
 
 TEST(FitMotorCli, UnwritableOutputFolderIsReportedBeforeTheFit) {
   const RunResult r = run("axo-fit-motor joint --joint elbow --fit " + kData +
-                    "/elbow/motor1_rs_60_0.1.log --out /nonexistent-folder/out.pack.json");
+                          "/elbow/motor1_rs_60_0.1.log --out /nonexistent-folder/out.pack.json");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("/nonexistent-folder"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("two-stage fit"), std::string::npos) << "the fit ran before the check";
@@ -103,19 +108,23 @@ TEST(FitMotorCli, WritesASealedPackWithProvenance) {
   EXPECT_NE(pack["tool"]["command"].get<std::string>().find("--joint elbow"), std::string::npos);
   bool says_relative_to_J = false;
   for (const auto& n : pack["notes"])
-    says_relative_to_J = says_relative_to_J || n.get<std::string>().find("relative to J") != std::string::npos;
+    says_relative_to_J =
+        says_relative_to_J || n.get<std::string>().find("relative to J") != std::string::npos;
   EXPECT_TRUE(says_relative_to_J);
   for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
-    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "temporary file left behind";
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos)
+        << "temporary file left behind";
 }
 
 TEST(InspectCli, SummarisesGoodFilesAndFailsOnBadOnes) {
   Dir d;
-  const RunResult ok = run("axo-inspect " + kData + "/elbow/motor1_rs_60_0.1.log " + kData + "/elbow/motor2_rs_60_0.1.log");
+  const RunResult ok = run("axo-inspect " + kData + "/elbow/motor1_rs_60_0.1.log " + kData +
+                           "/elbow/motor2_rs_60_0.1.log");
   EXPECT_EQ(ok.status, 0) << ok.output;
   EXPECT_NE(ok.output.find("UNCONNECTED INPUT"), std::string::npos);
   const std::string bad = d.file("short.log", "time,angle,velocity,current\n0,1,2\n");
   const RunResult ko = run("axo-inspect " + bad);
   EXPECT_NE(ko.status, 0);
-  EXPECT_NE(ko.output.find(bad + ":2: row has fewer than the 4 fields"), std::string::npos) << ko.output;
+  EXPECT_NE(ko.output.find(bad + ":2: row has fewer than the 4 fields"), std::string::npos)
+      << ko.output;
 }

@@ -30,19 +30,21 @@ std::vector<JointFitRecord> real(const std::string& joint, const std::vector<std
 }
 
 void row(const char* what, double thesis, double ours) {
-  std::printf("  %-34s thesis %10.5g   ours %10.5g   ratio %6.3f\n", what, thesis, ours, ours / thesis);
+  std::printf("  %-34s thesis %10.5g   ours %10.5g   ratio %6.3f\n", what, thesis, ours,
+              ours / thesis);
 }
 
 // The fit and validation sets (data README "Which tests are which"; the end-stop contacts of
 // elbow rs_60_0.3 at 33.9 s and sw_60_0.3 from 58.5 s and the stall of sw_60_0.2 are cut off).
-const std::vector<std::string> kElbowFit = {"motor1_rs_60_0.1.log", "motor1_rs_60_0.2.log",
-                                            "motor1_rs_60_0.3.log@0:33.5", "motor1_sw_60_0.2.log@0:58",
-                                            "motor1_sw_60_0.3.log@0:58"};
+const std::vector<std::string> kElbowFit = {
+    "motor1_rs_60_0.1.log", "motor1_rs_60_0.2.log", "motor1_rs_60_0.3.log@0:33.5",
+    "motor1_sw_60_0.2.log@0:58", "motor1_sw_60_0.3.log@0:58"};
 const std::vector<std::string> kElbowVal = {"motor1_rs_60_0.15.log", "motor1_e_sin_no_0.7.log"};
 const std::vector<std::string> kShoulderFit = {"motor1_rs_60_0.1.log", "motor1_rs_60_0.3.log",
                                                "motor1_rs_60_0.5.log", "motor1_sw_60_0.3.log",
                                                "motor1_sw_60_0.5.log"};
-const std::vector<std::string> kShoulderVal = {"motor1_s_sin_no_1.3.log", "motor1_s_sin_no_1.5.log"};
+const std::vector<std::string> kShoulderVal = {"motor1_s_sin_no_1.3.log",
+                                               "motor1_s_sin_no_1.5.log"};
 
 struct Thesis {
   double beta, gamma, sigma, k_t, fit_nmse, validation_nmse;
@@ -53,8 +55,9 @@ const Thesis kThesis[2] = {{0.0030, 1.0245, 0.1383, 0.0708, 0.971, 0.953},
 
 JointFitResult fit_real(models::JointId j, const MotorFitConfig& c) {
   const bool elbow = j == models::JointId::elbow;
-  return fit_joint_two_stage(j, real(elbow ? "elbow" : "shoulder", elbow ? kElbowFit : kShoulderFit, c),
-                             real(elbow ? "elbow" : "shoulder", elbow ? kElbowVal : kShoulderVal, c), c);
+  return fit_joint_two_stage(
+      j, real(elbow ? "elbow" : "shoulder", elbow ? kElbowFit : kShoulderFit, c),
+      real(elbow ? "elbow" : "shoulder", elbow ? kElbowVal : kShoulderVal, c), c);
 }
 
 }  // namespace
@@ -76,10 +79,11 @@ TEST_P(ThesisJoint, TablesSixTwoSixThreeAndNmse) {
   row("fit NMSE (6.2.4)", t.fit_nmse, r.fit.pooled_nmse);
   row("validation NMSE (6.3)", t.validation_nmse, r.validation.pooled_nmse);
   // The thesis's own Table 6.3 parameters, re-simulated on the same logs with J = I_m.
-  const Scores thesis_on_logs = score_joint(models::reference::joint_motor(j),
-                                            real(j == models::JointId::elbow ? "elbow" : "shoulder",
-                                                 j == models::JointId::elbow ? kElbowFit : kShoulderFit, c),
-                                            c.simulation);
+  const Scores thesis_on_logs =
+      score_joint(models::reference::joint_motor(j),
+                  real(j == models::JointId::elbow ? "elbow" : "shoulder",
+                       j == models::JointId::elbow ? kElbowFit : kShoulderFit, c),
+                  c.simulation);
   row("fit NMSE of Table 6.3 on these logs", t.fit_nmse, thesis_on_logs.pooled_nmse);
 
   // Documented tolerances (README): the Coulomb current within 20 %; viscous current and sigma
@@ -101,7 +105,9 @@ TEST_P(ThesisJoint, TablesSixTwoSixThreeAndNmse) {
 
 INSTANTIATE_TEST_SUITE_P(Real, ThesisJoint,
                          ::testing::Values(models::JointId::shoulder, models::JointId::elbow),
-                         [](const auto& info) { return std::string(models::to_string(info.param)); });
+                         [](const auto& info) {
+                           return std::string(models::to_string(info.param));
+                         });
 
 TEST(ThesisArm, TableSevenThreeAndTheRefitNmse) {
   AXO_REQUIRE_SHARED(kLogs + "README.md");
@@ -112,16 +118,21 @@ TEST(ThesisArm, TableSevenThreeAndTheRefitNmse) {
     const bool elbow = j == models::JointId::elbow;
     const auto two = fit_real(j, c);
     start.joint[static_cast<int>(j)] =
-        fit_joint_one_stage(j, real(elbow ? "elbow" : "shoulder", elbow ? kElbowFit : kShoulderFit, c), {}, c,
-                            &two.params.motor)
+        fit_joint_one_stage(j,
+                            real(elbow ? "elbow" : "shoulder", elbow ? kElbowFit : kShoulderFit, c),
+                            {}, c, &two.params.motor)
             .params;
   }
   start.links = c.links;
   const std::string both = (test::shared_dir() / kLogs / "both").string() + "/";
-  auto pair = [&](const char* t) { return both + "motor2_" + t + ".log:" + both + "motor1_" + t + ".log"; };
+  auto pair = [&](const char* t) {
+    return both + "motor2_" + t + ".log:" + both + "motor1_" + t + ".log";
+  };
   // Square waves (both_new*) and sinusoids (both_sine*), thesis Table 7.1; motor2 is the shoulder.
-  const auto fit = load_arm_records({pair("both_new"), pair("both_sine")}, AngleUnitChoice::detect, c);
-  const auto val = load_arm_records({pair("both_new_1"), pair("both_sine2")}, AngleUnitChoice::detect, c);
+  const auto fit =
+      load_arm_records({pair("both_new"), pair("both_sine")}, AngleUnitChoice::detect, c);
+  const auto val =
+      load_arm_records({pair("both_new_1"), pair("both_sine2")}, AngleUnitChoice::detect, c);
   EXPECT_EQ(fit[0].angle_unit[0], AngleUnit::radians);  // both_new*: radians (data README)
   EXPECT_EQ(fit[1].angle_unit[0], AngleUnit::degrees);  // both_sine*: degrees
   const ArmRefitResult r = refit_arm(start, fit, val, c);

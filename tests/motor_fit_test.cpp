@@ -29,8 +29,10 @@ std::vector<JointFitRecord> logs(const std::string& joint, const std::vector<std
                                  const MotorFitConfig& c) {
   std::vector<JointFitRecord> out;
   for (const auto& t : tests)
-    out.push_back(prepare_joint_record(
-        read_motor_log((kData / joint / ("motor1_" + t + ".log")).string(), AngleUnitChoice::detect), c));
+    out.push_back(
+        prepare_joint_record(read_motor_log((kData / joint / ("motor1_" + t + ".log")).string(),
+                                            AngleUnitChoice::detect),
+                             c));
   return out;
 }
 
@@ -53,14 +55,16 @@ TEST_P(Recovery, IdentifiableQuantitiesFromTheBundledLogs) {
   const std::string name = models::to_string(c.joint);
   const auto truth_pack = read_pack_file((kData / "truth.pack.json").string());
   const auto truth = models::arm_parameters_from_json(truth_pack["parameters"])
-                         .joint[static_cast<int>(c.joint)].motor;
+                         .joint[static_cast<int>(c.joint)]
+                         .motor;
   const auto fit = logs(name, c.fit, config), val = logs(name, c.validate, config);
   const auto two = fit_joint_two_stage(c.joint, fit, val, config);
   const auto one = fit_joint_one_stage(c.joint, fit, val, config, &two.params.motor);
 
   const double J = truth.inertia_motor_side_kg_m2;
   ASSERT_EQ(one.params.motor.inertia_motor_side_kg_m2, J);  // J is given, not fitted
-  const double expected[4] = {truth.torque_constant_Nm_per_A / J, truth.friction.viscous_Nm_s_per_rad / J,
+  const double expected[4] = {truth.torque_constant_Nm_per_A / J,
+                              truth.friction.viscous_Nm_s_per_rad / J,
                               truth.friction.coulomb_Nm / J, truth.friction.sigma_s_per_rad};
   const double scale[4] = {1 / J, 1 / J, 1 / J, 1};
   const char* label[4] = {"k_t/J", "b/J", "tau_c/J", "sigma"};
@@ -71,7 +75,8 @@ TEST_P(Recovery, IdentifiableQuantitiesFromTheBundledLogs) {
     const double got = e.value * scale[p];
     const double tol = std::min(0.05 * expected[p], std::max(4 * se, 0.01 * expected[p]));
     std::cout << name << " " << label[p] << ": " << got << " vs truth " << expected[p] << " ("
-              << 100 * (got / expected[p] - 1) << " %, tolerance " << 100 * tol / expected[p] << " %)\n";
+              << 100 * (got / expected[p] - 1) << " %, tolerance " << 100 * tol / expected[p]
+              << " %)\n";
     EXPECT_NEAR(got, expected[p], tol) << label[p];
   }
   // Both procedures explain held-out data; the one-stage fit at least as well as the thesis's.
@@ -112,15 +117,18 @@ TEST(Recovery, IsUnbiasedWhenTheDataFollowTheModel) {
     JointSimulationOptions opt;
     opt.integrator.relative_tolerance = opt.integrator.absolute_tolerance = 1e-10;
     const auto sim = simulate_joint(truth, rec.time_s, rec.current_A, 0.0, 0.0, opt);
-    for (double w : sim.omega_filtered_rad_s) rec.velocity_rad_s.push_back(0.61418 * std::round(w / 0.61418));
+    for (double w : sim.omega_filtered_rad_s)
+      rec.velocity_rad_s.push_back(0.61418 * std::round(w / 0.61418));
     fit.push_back(std::move(rec));
   }
   const auto two = fit_joint_two_stage(models::JointId::elbow, fit, {}, config);
   const auto one = fit_joint_one_stage(models::JointId::elbow, fit, {}, config, &two.params.motor);
   const auto& m = one.params.motor;
-  EXPECT_NEAR(m.torque_constant_Nm_per_A, truth.torque_constant_Nm_per_A, 0.002 * truth.torque_constant_Nm_per_A);
+  EXPECT_NEAR(m.torque_constant_Nm_per_A, truth.torque_constant_Nm_per_A,
+              0.002 * truth.torque_constant_Nm_per_A);
   EXPECT_NEAR(m.friction.coulomb_Nm, truth.friction.coulomb_Nm, 0.002 * truth.friction.coulomb_Nm);
-  EXPECT_NEAR(m.friction.sigma_s_per_rad, truth.friction.sigma_s_per_rad, 0.005 * truth.friction.sigma_s_per_rad);
+  EXPECT_NEAR(m.friction.sigma_s_per_rad, truth.friction.sigma_s_per_rad,
+              0.005 * truth.friction.sigma_s_per_rad);
   EXPECT_NEAR(m.friction.viscous_Nm_s_per_rad, truth.friction.viscous_Nm_s_per_rad,
               0.02 * truth.friction.viscous_Nm_s_per_rad);
 }
@@ -139,7 +147,8 @@ TEST(FitIntegrator, Rk4AgreesWithCvodes) {
     opt.hold = sim.hold;
     opt.integrator.relative_tolerance = 1e-10;
     opt.integrator.absolute_tolerance = 1e-10;
-    const auto cv = simulate_joint(truth, rec.time_s, rec.current_A, rec.velocity_rad_s[0], 0.0, opt);
+    const auto cv =
+        simulate_joint(truth, rec.time_s, rec.current_A, rec.velocity_rad_s[0], 0.0, opt);
     const auto& ref = filtered ? cv.omega_filtered_rad_s : cv.omega_motor_rad_s;
     double worst = 0;
     for (std::size_t k = 0; k < rk.size(); ++k) worst = std::max(worst, std::abs(rk[k] - ref[k]));

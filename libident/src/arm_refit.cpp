@@ -32,16 +32,19 @@ std::vector<ArmFitRecord> load_arm_records(const std::vector<std::string>& pairs
     const MotorLog e = read_motor_log(r.elbow_path, unit);
     for (const MotorLog* l : {&s, &e})
       if (looks_unconnected(*l))
-        throw InputError(l->path, 0, "this channel looks unconnected (angle still while the velocity floats)");
+        throw InputError(l->path, 0,
+                         "this channel looks unconnected (angle still while the velocity floats)");
     const std::size_t n = std::min(s.size(), e.size());
     if (n < config.skip_first_rows + 50)
-      throw InputError(r.shoulder_path, 0, "too short to fit (" + std::to_string(n) + " common rows)");
+      throw InputError(r.shoulder_path, 0,
+                       "too short to fit (" + std::to_string(n) + " common rows)");
     for (std::size_t k = 0; k < n; ++k)
       if (s.time_s[k] != e.time_s[k])
         throw InputError(r.elbow_path, e.line[k],
                          "time differs from the shoulder log's line " + std::to_string(s.line[k]) +
                              ": the two files are not one test");
-    r.name = fs::path(r.shoulder_path).filename().string() + ":" + fs::path(r.elbow_path).filename().string();
+    r.name = fs::path(r.shoulder_path).filename().string() + ":" +
+             fs::path(r.elbow_path).filename().string();
     r.angle_unit = {s.angle_unit, e.angle_unit};
     r.angle_unit_detected = {s.angle_unit_detected, e.angle_unit_detected};
     const std::size_t k0 = config.skip_first_rows;
@@ -49,34 +52,40 @@ std::vector<ArmFitRecord> load_arm_records(const std::vector<std::string>& pairs
     for (std::size_t k = k0; k < n; ++k) {
       r.time_s.push_back(s.time_s[k]);
       r.current_A.push_back({s.current_A[k], e.current_A[k]});
-      r.velocity_motor_rad_s.push_back({s.velocity_motor_rad_s[k] - config.velocity_zero_offset_rad_s,
-                                        e.velocity_motor_rad_s[k] - config.velocity_zero_offset_rad_s});
+      r.velocity_motor_rad_s.push_back(
+          {s.velocity_motor_rad_s[k] - config.velocity_zero_offset_rad_s,
+           e.velocity_motor_rad_s[k] - config.velocity_zero_offset_rad_s});
     }
     out.push_back(std::move(r));
   }
   return out;
 }
 
-models::ArmParameters arm_from_joint_packs(const nlohmann::json& shoulder, const std::string& shoulder_path,
-                                           const nlohmann::json& elbow, const std::string& elbow_path,
+models::ArmParameters arm_from_joint_packs(const nlohmann::json& shoulder,
+                                           const std::string& shoulder_path,
+                                           const nlohmann::json& elbow,
+                                           const std::string& elbow_path,
                                            const MotorFitConfig& config) {
   models::ArmParameters p;
-  const std::pair<const nlohmann::json*, const std::string*> packs[2] = {{&shoulder, &shoulder_path},
-                                                                         {&elbow, &elbow_path}};
+  const std::pair<const nlohmann::json*, const std::string*> packs[2] = {
+      {&shoulder, &shoulder_path}, {&elbow, &elbow_path}};
   for (int j = 0; j < 2; ++j) {
     const auto& pack = *packs[j].first;
     const std::string& path = *packs[j].second;
     if (pack.value("kind", "") != "joint-motor")
-      throw InputError(path, 0, "field 'kind': expected a joint-motor pack, found '" + pack.value("kind", "") + "'");
+      throw InputError(
+          path, 0,
+          "field 'kind': expected a joint-motor pack, found '" + pack.value("kind", "") + "'");
     try {
       p.joint[j] = models::joint_parameters_from_json(pack.at("parameters"));
     } catch (const std::exception& e) {
       throw InputError(path, 0, std::string("field '") + e.what() + "'");
     }
     if (p.joint[j].joint != static_cast<models::JointId>(j))
-      throw InputError(path, 0, std::string("field 'parameters.joint': this is the ") +
-                                    models::to_string(p.joint[j].joint) + "'s pack, expected the " +
-                                    models::to_string(static_cast<models::JointId>(j)) + "'s");
+      throw InputError(path, 0,
+                       std::string("field 'parameters.joint': this is the ") +
+                           models::to_string(p.joint[j].joint) + "'s pack, expected the " +
+                           models::to_string(static_cast<models::JointId>(j)) + "'s");
   }
   p.links = config.links;
   return p;
@@ -89,8 +98,9 @@ std::vector<std::array<double, 2>> simulate_cvodes(const models::ArmModel<double
                                                    const JointVelocitySimulation& sim) {
   ArmSimulationOptions opt;
   opt.hold = sim.hold;
-  const ArmState x0{r.theta0_rad, {r.velocity_motor_rad_s[0][0] / arm.joints[0].gear_ratio,
-                                   r.velocity_motor_rad_s[0][1] / arm.joints[1].gear_ratio}};
+  const ArmState x0{r.theta0_rad,
+                    {r.velocity_motor_rad_s[0][0] / arm.joints[0].gear_ratio,
+                     r.velocity_motor_rad_s[0][1] / arm.joints[1].gear_ratio}};
   const ArmTrajectory tr = simulate_arm(arm, r.time_s, r.current_A, x0, opt);
   std::vector<std::array<double, 2>> w(r.time_s.size());
   const double tau = models::driver_velocity_filter_time_constant_s();
@@ -128,8 +138,8 @@ struct ArmResidual {
     std::vector<std::array<T, 2>> w(n);
     const std::array<double, 2> dq0{rec->velocity_motor_rad_s[0][0] / base.joints[0].gear_ratio,
                                     rec->velocity_motor_rad_s[0][1] / base.joints[1].gear_ratio};
-    simulate_arm_velocity(a, rec->time_s.data(), rec->current_A.data(), n, rec->theta0_rad, dq0, sim,
-                          w.data());
+    simulate_arm_velocity(a, rec->time_s.data(), rec->current_A.data(), n, rec->theta0_rad, dq0,
+                          sim, w.data());
     for (std::size_t k = 0; k < n; ++k)
       for (int j = 0; j < 2; ++j) r[2 * k + j] = w[k][j] - T(rec->velocity_motor_rad_s[k][j]);
     return true;
@@ -174,7 +184,8 @@ ArmScores score_arm(const models::ArmModel<double>& arm, const std::vector<ArmFi
 }
 
 ArmRefitResult refit_arm(const models::ArmParameters& start, const std::vector<ArmFitRecord>& fit,
-                         const std::vector<ArmFitRecord>& validation, const MotorFitConfig& config) {
+                         const std::vector<ArmFitRecord>& validation,
+                         const MotorFitConfig& config) {
   if (fit.empty()) throw std::invalid_argument("refit_arm: no fit records");
   ArmRefitResult out;
   out.before = start;
@@ -188,14 +199,16 @@ ArmRefitResult refit_arm(const models::ArmParameters& start, const std::vector<A
   ceres::Problem problem;
   std::vector<std::size_t> sizes;
   for (const auto& rec : fit) {
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<ArmResidual, 4>(new ArmResidual{&rec, base, config.simulation});
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<ArmResidual, 4>(
+        new ArmResidual{&rec, base, config.simulation});
     for (int b = 0; b < 4; ++b) cost->AddParameterBlock(1);
     cost->SetNumResiduals(static_cast<int>(2 * rec.time_s.size()));
     problem.AddResidualBlock(cost, nullptr, {&p[0], &p[1], &p[2], &p[3]});
     sizes.push_back(2 * rec.time_s.size());
   }
   const std::vector<ScalarParameter> params{
-      {"shoulder.coulomb_motor_side", &p[0], config.arm_coulomb_lower[0], config.arm_coulomb_upper[0]},
+      {"shoulder.coulomb_motor_side", &p[0], config.arm_coulomb_lower[0],
+       config.arm_coulomb_upper[0]},
       {"shoulder.sigma", &p[1], config.arm_sigma_lower[0], config.arm_sigma_upper[0]},
       {"elbow.coulomb_motor_side", &p[2], config.arm_coulomb_lower[1], config.arm_coulomb_upper[1]},
       {"elbow.sigma", &p[3], config.arm_sigma_lower[1], config.arm_sigma_upper[1]}};
@@ -233,19 +246,23 @@ nlohmann::json arm_scores_json(const ArmScores& s) {
   for (const auto& [name, e] : s.records)
     recs.push_back({{"name", name}, {"nmse_shoulder", e[0]}, {"nmse_elbow", e[1]}});
   if (s.records.empty()) return {{"nmse", nullptr}, {"records", recs}};
-  return {{"nmse", s.pooled_nmse}, {"nmse_shoulder", s.joint_nmse[0]}, {"nmse_elbow", s.joint_nmse[1]},
+  return {{"nmse", s.pooled_nmse},
+          {"nmse_shoulder", s.joint_nmse[0]},
+          {"nmse_elbow", s.joint_nmse[1]},
           {"records", recs}};
 }
 
 }  // namespace
 
-nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config, const Provenance& prov) {
+nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
+                        const Provenance& prov) {
   nlohmann::json se = nlohmann::json::object(), ab = nlohmann::json::array();
   estimates_json(r.stats, se, ab);
   nlohmann::json fit = arm_scores_json(r.fit_after);
   fit["nmse_before_refit"] = r.fit_before.pooled_nmse;
   nlohmann::json val = arm_scores_json(r.validation_after);
-  if (!r.validation_before.records.empty()) val["nmse_before_refit"] = r.validation_before.pooled_nmse;
+  if (!r.validation_before.records.empty())
+    val["nmse_before_refit"] = r.validation_before.pooled_nmse;
   nlohmann::json notes = {
       "full-arm refit (thesis 7.4): k_t and b of both joints fixed from the joint packs; tau_c and "
       "sigma refitted by simulation error of the motor-side velocities of both joints",
@@ -254,29 +271,33 @@ nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config, c
       "k_t is identified relative to J; gamma = tau_c / k_f with k_f kept from the joint pack",
       "link parameters from the configuration (MODEL.md section 9), not fitted"};
   if (!ab.empty())
-    notes.push_back("some parameters sit on a bound (see at_bound): their values are limits, not "
-                    "estimates");
+    notes.push_back(
+        "some parameters sit on a bound (see at_bound): their values are limits, not "
+        "estimates");
   for (const auto& [a, b] : r.stats.strongly_correlated)
-    notes.push_back(a + " and " + b + " are correlated beyond 0.99: the data determine only a "
+    notes.push_back(a + " and " + b +
+                    " are correlated beyond 0.99: the data determine only a "
                     "combination of them (for tau_c and sigma: the slope tau_c sigma / 2 near zero "
                     "speed, which acts like viscous friction)");
-  return models::seal_pack({{"format", models::kPackFormat},
-                            {"version", models::kPackVersion},
-                            {"kind", "arm"},
-                            {"created", prov.created},
-                            {"tool", {{"name", prov.tool}, {"version", AXO_VERSION}, {"command", prov.command}}},
-                            {"inputs", input_records(prov.inputs)},
-                            {"parameters", models::to_json(r.after)},
-                            {"parameters_before_refit", models::to_json(r.before)},
-                            {"std_error", se},
-                            {"at_bound", ab},
-                            {"fit", fit},
-                            {"validation", val},
-                            {"procedure", {{"solver", r.solver_report},
-                                           {"hold", to_string(config.simulation.hold)},
-                                           {"scored_after_driver_filter", config.simulation.driver_filter}}},
-                            {"config", config.source},
-                            {"notes", notes}});
+  return models::seal_pack(
+      {{"format", models::kPackFormat},
+       {"version", models::kPackVersion},
+       {"kind", "arm"},
+       {"created", prov.created},
+       {"tool", {{"name", prov.tool}, {"version", AXO_VERSION}, {"command", prov.command}}},
+       {"inputs", input_records(prov.inputs)},
+       {"parameters", models::to_json(r.after)},
+       {"parameters_before_refit", models::to_json(r.before)},
+       {"std_error", se},
+       {"at_bound", ab},
+       {"fit", fit},
+       {"validation", val},
+       {"procedure",
+        {{"solver", r.solver_report},
+         {"hold", to_string(config.simulation.hold)},
+         {"scored_after_driver_filter", config.simulation.driver_filter}}},
+       {"config", config.source},
+       {"notes", notes}});
 }
 
 std::string arm_refit_summary(const ArmRefitResult& r) {
@@ -284,22 +305,26 @@ std::string arm_refit_summary(const ArmRefitResult& r) {
   char buf[256];
   for (const auto& p : r.stats.parameters) {
     if (p.std_error)
-      std::snprintf(buf, sizeof buf, "  %-28s %10.5g +- %.3g\n", p.name.c_str(), p.value, *p.std_error);
+      std::snprintf(buf, sizeof buf, "  %-28s %10.5g +- %.3g\n", p.name.c_str(), p.value,
+                    *p.std_error);
     else
-      std::snprintf(buf, sizeof buf, "  %-28s %10.5g   %s\n", p.name.c_str(), p.value,
-                    p.at_bound.empty() ? "not identifiable" : ("AT " + p.at_bound + " BOUND").c_str());
+      std::snprintf(
+          buf, sizeof buf, "  %-28s %10.5g   %s\n", p.name.c_str(), p.value,
+          p.at_bound.empty() ? "not identifiable" : ("AT " + p.at_bound + " BOUND").c_str());
     out += buf;
   }
   auto line = [&](const char* what, const ArmScores& a, const ArmScores& b) {
     if (a.records.empty()) return;
     std::snprintf(buf, sizeof buf,
-                  "  %-10s velocity NMSE before %.4f -> after %.4f (shoulder %.4f -> %.4f, elbow %.4f -> %.4f)\n",
-                  what, a.pooled_nmse, b.pooled_nmse, a.joint_nmse[0], b.joint_nmse[0], a.joint_nmse[1],
-                  b.joint_nmse[1]);
+                  "  %-10s velocity NMSE before %.4f -> after %.4f (shoulder %.4f -> %.4f, elbow "
+                  "%.4f -> %.4f)\n",
+                  what, a.pooled_nmse, b.pooled_nmse, a.joint_nmse[0], b.joint_nmse[0],
+                  a.joint_nmse[1], b.joint_nmse[1]);
     out += buf;
   };
   for (const auto& [a, b] : r.stats.strongly_correlated)
-    out += "  note: " + a + " and " + b + " are correlated beyond 0.99 (only a combination is identified)\n";
+    out += "  note: " + a + " and " + b +
+           " are correlated beyond 0.99 (only a combination is identified)\n";
   line("fit", r.fit_before, r.fit_after);
   line("validation", r.validation_before, r.validation_after);
   return out;

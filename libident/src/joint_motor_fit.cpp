@@ -98,8 +98,8 @@ void add_simulation_residuals(ceres::Problem& problem, const std::vector<JointFi
   for (const auto& rec : records) {
     SimulationResidual f = proto;
     f.rec = &rec;
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<SimulationResidual, 4>(
-        new SimulationResidual(f));
+    auto* cost =
+        new ceres::DynamicAutoDiffCostFunction<SimulationResidual, 4>(new SimulationResidual(f));
     for (std::size_t b = 0; b < blocks.size(); ++b) cost->AddParameterBlock(1);
     cost->SetNumResiduals(static_cast<int>(rec.time_s.size()));
     problem.AddResidualBlock(cost, nullptr, blocks);
@@ -165,8 +165,10 @@ JointFitRecord prepare_joint_record(const MotorLog& log, const MotorFitConfig& c
   }
   if (r.time_s.size() < kMinRows)
     throw InputError(log.path, 0,
-                     "only " + std::to_string(r.time_s.size()) + " rows in the selected window: too "
-                     "short to fit (need " + std::to_string(kMinRows) + ")");
+                     "only " + std::to_string(r.time_s.size()) +
+                         " rows in the selected window: too "
+                         "short to fit (need " +
+                         std::to_string(kMinRows) + ")");
   return r;
 }
 
@@ -201,7 +203,8 @@ SteadyStateFit fit_steady_state_friction(const std::vector<JointFitRecord>& reco
     for (long k = 1; k + 1 < static_cast<long>(n); ++k) {
       ++out.total_samples;
       bool steady = true;
-      for (long j = std::max(1L, k - half_window); j <= std::min<long>(n - 2, k + half_window) && steady; ++j)
+      for (long j = std::max(1L, k - half_window);
+           j <= std::min<long>(n - 2, k + half_window) && steady; ++j)
         steady = quiet[j];
       if (steady) {
         omega.push_back(w[k]);
@@ -220,13 +223,13 @@ SteadyStateFit fit_steady_state_friction(const std::vector<JointFitRecord>& reco
   double beta = config.beta.initial, gamma = config.gamma.initial, sigma = config.sigma.initial;
   ceres::Problem problem;
   for (std::size_t k = 0; k < omega.size(); ++k)
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<SteadyStateResidual, 1, 1, 1, 1>(
-            new SteadyStateResidual{omega[k], current[k]}),
-        nullptr, &beta, &gamma, &sigma);
-  const std::vector<ScalarParameter> params{{"beta", &beta, config.beta.lower, config.beta.upper},
-                                            {"gamma", &gamma, config.gamma.lower, config.gamma.upper},
-                                            {"sigma", &sigma, config.sigma.lower, config.sigma.upper}};
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SteadyStateResidual, 1, 1, 1, 1>(
+                                 new SteadyStateResidual{omega[k], current[k]}),
+                             nullptr, &beta, &gamma, &sigma);
+  const std::vector<ScalarParameter> params{
+      {"beta", &beta, config.beta.lower, config.beta.upper},
+      {"gamma", &gamma, config.gamma.lower, config.gamma.upper},
+      {"sigma", &sigma, config.sigma.lower, config.sigma.upper}};
   apply_bounds(problem, params);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options(), &problem, &summary);
@@ -236,8 +239,8 @@ SteadyStateFit fit_steady_state_friction(const std::vector<JointFitRecord>& reco
   return out;
 }
 
-Scores score_joint(const models::JointMotor<double>& motor, const std::vector<JointFitRecord>& records,
-                   const JointVelocitySimulation& sim) {
+Scores score_joint(const models::JointMotor<double>& motor,
+                   const std::vector<JointFitRecord>& records, const JointVelocitySimulation& sim) {
   Scores s;
   std::vector<std::vector<double>> modelled;
   std::vector<std::span<const double>> meas_spans, model_spans;
@@ -281,8 +284,9 @@ JointFitResult fit_joint_two_stage(models::JointId joint, const std::vector<Join
 
   double k_t = config.k_t.initial, k_f = config.k_f.initial;
   ceres::Problem problem;
-  SimulationResidual proto{nullptr, config.simulation, config.inertia_motor_side[j],
-                           config.gear_ratio[j], false, out.steady.friction};
+  SimulationResidual proto{
+      nullptr, config.simulation,  config.inertia_motor_side[j], config.gear_ratio[j],
+      false,   out.steady.friction};
   add_simulation_residuals(problem, fit, proto, {&k_t, &k_f});
   const std::vector<ScalarParameter> params{{"k_t", &k_t, config.k_t.lower, config.k_t.upper},
                                             {"k_f", &k_f, config.k_f.lower, config.k_f.upper}};
@@ -315,8 +319,8 @@ FitStatistics solve_one_stage(const std::vector<JointFitRecord>& records, int j,
   double& tau_c = v[2];
   double& sigma = v[3];
   ceres::Problem problem;
-  SimulationResidual proto{nullptr, config.simulation, config.inertia_motor_side[j],
-                           config.gear_ratio[j], true, {}};
+  SimulationResidual proto{
+      nullptr, config.simulation, config.inertia_motor_side[j], config.gear_ratio[j], true, {}};
   add_simulation_residuals(problem, records, proto, {&k_t, &b, &tau_c, &sigma});
   const std::vector<ScalarParameter> params{
       {"k_t", &k_t, config.os_k_t.lower, config.os_k_t.upper},

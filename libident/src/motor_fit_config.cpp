@@ -72,8 +72,10 @@ Bounded3 bounded(const nlohmann::json& block, const char* key, const std::string
              block["upper"][key].get<double>()};
   if (!(b.lower < b.upper) || b.initial < b.lower || b.initial > b.upper)
     throw InputError(path, 0,
-                     "field '" + where + "': need lower < upper and the initial value between them "
-                     "for '" + key + "'");
+                     "field '" + where +
+                         "': need lower < upper and the initial value between them "
+                         "for '" +
+                         key + "'");
   return b;
 }
 
@@ -100,7 +102,8 @@ MotorFitConfig load_motor_fit_config(const std::string& user_path) {
   const auto& ss = j["steady_state"];
   c.smoothing_points = ss["smoothing_points"];
   if (c.smoothing_points % 2 == 0)
-    throw InputError(name, 0, "field 'steady_state.smoothing_points': must be odd (a centred average)");
+    throw InputError(name, 0,
+                     "field 'steady_state.smoothing_points': must be odd (a centred average)");
   c.zero_acceleration_threshold_rad_s2 = ss["zero_acceleration_threshold_rad_s2"];
   c.steady_window_points = ss["window_points"];
   if (c.steady_window_points % 2 == 0)

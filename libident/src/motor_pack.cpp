@@ -26,15 +26,16 @@ const ParameterEstimate* find(const FitStatistics& st, const std::string& name) 
 std::string pm(const ParameterEstimate& p) {
   char buf[240];
   if (p.std_error && p.between_logs_std_error)
-    std::snprintf(buf, sizeof buf, "  %-20s %12.6g +- %.3g (%.2f %%), between logs +- %.3g (%.2f %%)",
+    std::snprintf(buf, sizeof buf,
+                  "  %-20s %12.6g +- %.3g (%.2f %%), between logs +- %.3g (%.2f %%)",
                   p.name.c_str(), p.value, *p.std_error, 100.0 * *p.std_error / std::abs(p.value),
                   *p.between_logs_std_error, 100.0 * *p.between_logs_std_error / std::abs(p.value));
   else if (p.std_error)
     std::snprintf(buf, sizeof buf, "  %-20s %12.6g +- %.3g (%.2f %%)", p.name.c_str(), p.value,
                   *p.std_error, 100.0 * *p.std_error / std::abs(p.value));
   else if (!p.at_bound.empty())
-    std::snprintf(buf, sizeof buf, "  %-20s %12.6g   AT %s BOUND (%g): no error bar", p.name.c_str(),
-                  p.value, p.at_bound == "lower" ? "LOWER" : "UPPER",
+    std::snprintf(buf, sizeof buf, "  %-20s %12.6g   AT %s BOUND (%g): no error bar",
+                  p.name.c_str(), p.value, p.at_bound == "lower" ? "LOWER" : "UPPER",
                   p.at_bound == "lower" ? p.lower : p.upper);
   else
     std::snprintf(buf, sizeof buf, "  %-20s %12.6g   not identifiable (singular covariance)",
@@ -60,7 +61,8 @@ std::string score_table(const char* title, const Scores& s) {
 nlohmann::json scores_json(const Scores& s) {
   nlohmann::json recs = nlohmann::json::array();
   for (const auto& r : s.records)
-    recs.push_back({{"name", r.name}, {"nmse", r.nmse}, {"rms_rad_s", r.rms_rad_s}, {"samples", r.samples}});
+    recs.push_back(
+        {{"name", r.name}, {"nmse", r.nmse}, {"rms_rad_s", r.rms_rad_s}, {"samples", r.samples}});
   return {{"nmse", s.records.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.pooled_nmse)},
           {"records", recs}};
 }
@@ -68,8 +70,10 @@ nlohmann::json scores_json(const Scores& s) {
 void estimates_json(const FitStatistics& st, nlohmann::json& std_error, nlohmann::json& at_bound) {
   for (const auto& p : st.parameters) {
     std_error[p.name] = p.std_error ? nlohmann::json(*p.std_error) : nlohmann::json(nullptr);
-    if (!p.at_bound.empty()) at_bound.push_back({{"name", p.name}, {"bound", p.at_bound},
-                                                 {"value", p.at_bound == "lower" ? p.lower : p.upper}});
+    if (!p.at_bound.empty())
+      at_bound.push_back({{"name", p.name},
+                          {"bound", p.at_bound},
+                          {"value", p.at_bound == "lower" ? p.lower : p.upper}});
   }
 }
 
@@ -141,9 +145,13 @@ nlohmann::json joint_motor_pack(const JointFitResult& r, const std::optional<One
   const nlohmann::json& se = c["std_error"];
   nlohmann::json identifiable = {
       {"k_t_over_J", ratio(m.torque_constant_Nm_per_A, se.value("k_t", nlohmann::json()))},
-      {"b_over_J", ratio(m.friction.viscous_Nm_s_per_rad, se.value("viscous_motor_side", nlohmann::json()))},
-      {"tau_c_over_J", ratio(m.friction.coulomb_Nm, se.value("coulomb_motor_side", nlohmann::json()))},
-      {"sigma", {{"value", m.friction.sigma_s_per_rad}, {"std_error", se.value("sigma", nlohmann::json())}}}};
+      {"b_over_J",
+       ratio(m.friction.viscous_Nm_s_per_rad, se.value("viscous_motor_side", nlohmann::json()))},
+      {"tau_c_over_J",
+       ratio(m.friction.coulomb_Nm, se.value("coulomb_motor_side", nlohmann::json()))},
+      {"sigma",
+       {{"value", m.friction.sigma_s_per_rad},
+        {"std_error", se.value("sigma", nlohmann::json())}}}};
 
   const double datasheet = models::reference::datasheet_torque_constant(r.joint);
   nlohmann::json notes = {
@@ -160,10 +168,12 @@ nlohmann::json joint_motor_pack(const JointFitResult& r, const std::optional<One
       "also carries what differs between logs; the larger is the honest figure",
   };
   if (!c["at_bound"].empty())
-    notes.push_back("some parameters sit on a bound (see at_bound): their values are limits, not estimates");
+    notes.push_back(
+        "some parameters sit on a bound (see at_bound): their values are limits, not estimates");
   const FitStatistics& chosen_stats = chose_one ? os->stats : r.dynamic;
   for (const auto& [a, b] : chosen_stats.strongly_correlated)
-    notes.push_back(a + " and " + b + " are correlated beyond 0.99: the data determine only a combination of them");
+    notes.push_back(a + " and " + b +
+                    " are correlated beyond 0.99: the data determine only a combination of them");
 
   nlohmann::json pack = {
       {"format", models::kPackFormat},
@@ -188,13 +198,15 @@ nlohmann::json joint_motor_pack(const JointFitResult& r, const std::optional<One
         {"velocity_zero_offset_rad_s", config.velocity_zero_offset_rad_s}}},
       {"config", config.source},
       {"notes", notes}};
-  if (c.contains("std_error_between_logs")) pack["std_error_between_logs"] = c["std_error_between_logs"];
+  if (c.contains("std_error_between_logs"))
+    pack["std_error_between_logs"] = c["std_error_between_logs"];
   if (os) {
     pack["one_stage"] = one;
     if (!r.validation.records.empty())
-      pack["comparison"] = {{"two_stage_validation_nmse", r.validation.pooled_nmse},
-                            {"one_stage_validation_nmse", os->validation.pooled_nmse},
-                            {"one_stage_beats_two_stage", os->validation.pooled_nmse > r.validation.pooled_nmse}};
+      pack["comparison"] = {
+          {"two_stage_validation_nmse", r.validation.pooled_nmse},
+          {"one_stage_validation_nmse", os->validation.pooled_nmse},
+          {"one_stage_beats_two_stage", os->validation.pooled_nmse > r.validation.pooled_nmse}};
   }
   return models::seal_pack(pack);
 }

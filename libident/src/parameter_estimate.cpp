@@ -39,7 +39,8 @@ FitStatistics parameter_statistics(ceres::Problem& problem,
     offset += n;
   }
   st.lag1_autocorrelation = den > 0 ? std::clamp(num / den, -0.999, 0.999) : 0.0;
-  st.variance_inflation = std::max(1.0, (1 + st.lag1_autocorrelation) / (1 - st.lag1_autocorrelation));
+  st.variance_inflation =
+      std::max(1.0, (1 + st.lag1_autocorrelation) / (1 - st.lag1_autocorrelation));
 
   std::vector<const double*> free_blocks;
   std::vector<double*> held;

@@ -35,13 +35,15 @@ std::vector<ArmFitRecord> load_arm_records(const std::vector<std::string>& pairs
                                            AngleUnitChoice unit, const MotorFitConfig& config);
 
 /// The arm before the refit: joint packs for the motors, the configuration for the links.
-models::ArmParameters arm_from_joint_packs(const nlohmann::json& shoulder, const std::string& shoulder_path,
-                                           const nlohmann::json& elbow, const std::string& elbow_path,
+models::ArmParameters arm_from_joint_packs(const nlohmann::json& shoulder,
+                                           const std::string& shoulder_path,
+                                           const nlohmann::json& elbow,
+                                           const std::string& elbow_path,
                                            const MotorFitConfig& config);
 
 struct ArmScores {
-  double pooled_nmse{};                 ///< both joints, all records concatenated
-  std::array<double, 2> joint_nmse{};   ///< per joint, records concatenated
+  double pooled_nmse{};                ///< both joints, all records concatenated
+  std::array<double, 2> joint_nmse{};  ///< per joint, records concatenated
   std::vector<std::pair<std::string, std::array<double, 2>>> records;  ///< per record and joint
 };
 

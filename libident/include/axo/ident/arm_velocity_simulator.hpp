@@ -20,8 +20,9 @@ namespace axo::ident {
 template <class T>
 void simulate_arm_velocity(const models::ArmModel<T>& arm, const double* time_s,
                            const std::array<double, 2>* current_A, std::size_t n,
-                           const std::array<double, 2>& theta0, const std::array<double, 2>& dtheta0,
-                           const JointVelocitySimulation& sim, std::array<T, 2>* out) {
+                           const std::array<double, 2>& theta0,
+                           const std::array<double, 2>& dtheta0, const JointVelocitySimulation& sim,
+                           std::array<T, 2>* out) {
   using V = models::Vec2<T>;
   if (n == 0) return;
   const double tau_f = models::driver_velocity_filter_time_constant_s();

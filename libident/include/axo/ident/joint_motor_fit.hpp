@@ -70,20 +70,20 @@ struct Scores {
 
 /// CVODES re-simulation of each record from its first velocity, scored on the velocity (after the
 /// driver filter when `sim.driver_filter`).
-Scores score_joint(const models::JointMotor<double>& motor, const std::vector<JointFitRecord>& records,
-                   const JointVelocitySimulation& sim);
+Scores score_joint(const models::JointMotor<double>& motor,
+                   const std::vector<JointFitRecord>& records, const JointVelocitySimulation& sim);
 
 struct JointFitResult {
   models::JointId joint{};
   SteadyStateFit steady;
-  FitStatistics dynamic;               ///< k_t, k_f
+  FitStatistics dynamic;                ///< k_t, k_f
   models::JointMotorParameters params;  ///< the two-stage result
   Scores fit, validation;
   std::string solver_report;
 };
 
 struct OneStageResult {
-  FitStatistics stats;                  ///< k_t, viscous, coulomb, sigma (with between-log errors)
+  FitStatistics stats;  ///< k_t, viscous, coulomb, sigma (with between-log errors)
   std::string solver_report;
   models::JointMotorParameters params;  ///< k_f pinned to k_t
   Scores fit, validation;

@@ -21,7 +21,7 @@ enum class FitIntegrator { rk4, euler };
 struct JointVelocitySimulation {
   InputHold hold{InputHold::first_order};
   FitIntegrator integrator{FitIntegrator::rk4};
-  int substeps{4};             ///< RK4 steps per sample interval
+  int substeps{4};            ///< RK4 steps per sample interval
   bool driver_filter{false};  ///< output the velocity after the driver's 5 Hz filter
 };
 

@@ -27,8 +27,9 @@ enum class JointFitMethod { two_stage, one_stage };
 
 /// The pack's `parameters` come from `method`; both methods' results are recorded.
 nlohmann::json joint_motor_pack(const JointFitResult& two_stage,
-                                const std::optional<OneStageResult>& one_stage, JointFitMethod method,
-                                const MotorFitConfig& config, const Provenance& provenance);
+                                const std::optional<OneStageResult>& one_stage,
+                                JointFitMethod method, const MotorFitConfig& config,
+                                const Provenance& provenance);
 
 /// Parameters +- standard error, bound flags and the NMSE table.
 std::string joint_fit_summary(const JointFitResult& two_stage,

@@ -26,8 +26,8 @@ struct ParameterEstimate {
   /// Standard error of the mean of per-log refits, when computed: what differs between logs
   /// (measurement effects the model leaves out) rather than noise alone.
   std::optional<double> between_logs_std_error;
-  std::string at_bound;             ///< "", "lower" or "upper"
-  bool identifiable{true};          ///< false when the covariance is rank deficient
+  std::string at_bound;     ///< "", "lower" or "upper"
+  bool identifiable{true};  ///< false when the covariance is rank deficient
 };
 
 struct FitStatistics {
