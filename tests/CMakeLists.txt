@@ -18,3 +18,15 @@ axo_test(motor_fit_test motor_fit_test.cpp)
 axo_test(motor_fit_real_logs_test motor_fit_real_logs_test.cpp)
 axo_test(cli_test cli_test.cpp)
 add_dependencies(cli_test axo-fit-motor axo-inspect axo-simulate)
+
+# clang-format on everything: a test fails when any source file is not formatted.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  file(GLOB_RECURSE AXO_FORMATTED_SOURCES CONFIGURE_DEPENDS
+       ${AXO_SOURCE_DIR}/apps/*.cpp ${AXO_SOURCE_DIR}/bench/*.cpp ${AXO_SOURCE_DIR}/tests/*.cpp
+       ${AXO_SOURCE_DIR}/tests/*.hpp ${AXO_SOURCE_DIR}/libident/*.cpp ${AXO_SOURCE_DIR}/libident/*.hpp
+       ${AXO_SOURCE_DIR}/libmodels/*.cpp ${AXO_SOURCE_DIR}/libmodels/*.hpp)
+  add_test(NAME clang_format
+           COMMAND ${CLANG_FORMAT} --dry-run -Werror --style=file ${AXO_FORMATTED_SOURCES}
+           WORKING_DIRECTORY ${AXO_SOURCE_DIR})
+endif()
