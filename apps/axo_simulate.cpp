@@ -43,8 +43,8 @@ Truth load_truth(const std::string& pack_path) {
           pack_path, 0,
           "field 'kind': axo-simulate needs an arm or joint-motor pack, not '" + kind + "'");
     }
-  } catch (const std::invalid_argument& e) {
-    throw ident::InputError(pack_path, 0, std::string("field '") + e.what());
+  } catch (const models::FieldError& e) {
+    throw ident::InputError(pack_path, 0, "field '" + e.field() + "': " + e.problem());
   }
   t.source = pack_path;
   t.sha256 = ident::file_sha256(pack_path);

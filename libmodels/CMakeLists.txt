@@ -3,6 +3,9 @@ add_library(axo_models
   src/nmse.cpp
   src/pack.cpp
   src/pack_parameters.cpp
+  src/runtime/arm_runtime_config.cpp
+  src/runtime/computed_torque_controller.cpp
+  src/runtime/reference_generators.cpp
 )
 add_library(axo::models ALIAS axo_models)
 target_include_directories(axo_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -30,3 +30,4 @@ if(CLANG_FORMAT)
            COMMAND ${CLANG_FORMAT} --dry-run -Werror --style=file ${AXO_FORMATTED_SOURCES}
            WORKING_DIRECTORY ${AXO_SOURCE_DIR})
 endif()
+axo_test(runtime_test runtime_test.cpp allocation_counter.cpp)

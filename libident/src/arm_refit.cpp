@@ -78,8 +78,8 @@ models::ArmParameters arm_from_joint_packs(const nlohmann::json& shoulder,
           "field 'kind': expected a joint-motor pack, found '" + pack.value("kind", "") + "'");
     try {
       p.joint[j] = models::joint_parameters_from_json(pack.at("parameters"));
-    } catch (const std::exception& e) {
-      throw InputError(path, 0, std::string("field '") + e.what() + "'");
+    } catch (const models::FieldError& e) {
+      throw InputError(path, 0, "field '" + e.field() + "': " + e.problem());
     }
     if (p.joint[j].joint != static_cast<models::JointId>(j))
       throw InputError(path, 0,

@@ -55,17 +55,17 @@ nlohmann::json to_json(const ArmParameters& p) {
 namespace {
 
 const nlohmann::json& field(const nlohmann::json& j, const std::string& where, const char* key) {
-  if (!j.is_object()) throw std::invalid_argument(where + ": expected an object");
+  if (!j.is_object()) throw FieldError(where, "expected an object");
   const auto it = j.find(key);
-  if (it == j.end()) throw std::invalid_argument(where + "." + key + ": missing");
+  if (it == j.end()) throw FieldError(where + "." + key, "missing");
   return *it;
 }
 
 double number(const nlohmann::json& j, const std::string& where, const char* key) {
   const nlohmann::json& v = field(j, where, key);
-  if (!v.is_number()) throw std::invalid_argument(where + "." + key + ": expected a number");
+  if (!v.is_number()) throw FieldError(where + "." + key, "expected a number");
   const double x = v.get<double>();
-  if (!std::isfinite(x)) throw std::invalid_argument(where + "." + key + ": not finite");
+  if (!std::isfinite(x)) throw FieldError(where + "." + key, "not finite");
   return x;
 }
 
@@ -74,11 +74,11 @@ double number(const nlohmann::json& j, const std::string& where, const char* key
 JointMotorParameters joint_parameters_from_json(const nlohmann::json& j, const std::string& where) {
   JointMotorParameters p;
   const nlohmann::json& joint = field(j, where, "joint");
-  if (!joint.is_string()) throw std::invalid_argument(where + ".joint: expected a string");
+  if (!joint.is_string()) throw FieldError(where + ".joint", "expected a string");
   try {
     p.joint = parse_joint_id(joint.get<std::string>());
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(where + ".joint: " + e.what());
+    throw FieldError(where + ".joint", e.what());
   }
   p.motor.gear_ratio = number(j, where, "gear_ratio");
   p.motor.inertia_motor_side_kg_m2 = number(j, where, "inertia_motor_side");
@@ -100,12 +100,12 @@ ArmParameters arm_parameters_from_json(const nlohmann::json& j, const std::strin
     p.joint[k] = joint_parameters_from_json(field(joints, where + ".joints", names[k]),
                                             where + ".joints." + names[k]);
     if (p.joint[k].joint != static_cast<JointId>(k))
-      throw std::invalid_argument(where + ".joints." + names[k] + ".joint: says " +
-                                  to_string(p.joint[k].joint));
+      throw FieldError(where + ".joints." + names[k] + ".joint",
+                       std::string("says ") + to_string(p.joint[k].joint));
   }
   const nlohmann::json& links = field(j, where, "links");
   if (!links.is_array() || links.size() != 2)
-    throw std::invalid_argument(where + ".links: expected an array of two links");
+    throw FieldError(where + ".links", "expected an array of two links");
   for (int k = 0; k < 2; ++k) {
     const std::string w = where + ".links[" + std::to_string(k) + "]";
     p.links.link[k] = {number(links[k], w, "a"), number(links[k], w, "m"), number(links[k], w, "c"),

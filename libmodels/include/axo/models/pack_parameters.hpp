@@ -1,13 +1,13 @@
 // The `parameters` object of joint-motor and arm packs (FORMATS.md section 5), to and from the
 // model types. Field names follow FORMATS.md; values are SI, motor side unless named otherwise.
 //
-// Reading checks presence, type and finiteness of every field and throws std::invalid_argument
-// naming the field ("parameters.joints.elbow.k_t: ..."); physical range checks against MODEL.md
-// belong to the runtime's pack loader.
+// Reading checks presence, type and finiteness of every field and throws FieldError naming the
+// field; physical range checks against MODEL.md belong to the runtime's pack loader.
 #pragma once
 
 #include <array>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "axo/models/arm_dynamics.hpp"
@@ -15,6 +15,20 @@
 #include "axo/models/joint_motor.hpp"
 
 namespace axo::models {
+
+/// A missing, mistyped or non-finite field: field() is its path ("parameters.joints.elbow.k_t").
+class FieldError : public std::invalid_argument {
+ public:
+  FieldError(std::string field, std::string problem)
+      : std::invalid_argument(field + ": " + problem),
+        field_(std::move(field)),
+        problem_(std::move(problem)) {}
+  const std::string& field() const { return field_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string field_, problem_;
+};
 
 /// Everything a joint-motor pack states about one joint: the dynamics (JointMotor) plus the
 /// thesis's non-identifiable split of the friction into k_f x (beta, gamma).

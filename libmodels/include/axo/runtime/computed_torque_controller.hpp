@@ -1,0 +1,75 @@
+// The low-level controller of the AXO-arm (MODEL.md section 7, thesis ch. 12): computed-torque PID
+// with feedback linearisation from the pack's model, run at 200 Hz, behind the safety layer.
+//
+//   e = theta_d - theta,  y = K_i int(e) + K_p e + K_v de/dt + theta_d''
+//   tau = B^(theta) y + n^(theta, theta'),  i = tau / (N k_t)
+//
+// B^ and n^ are libmodels' arm_inertia_matrix and arm_bias_Nm: the same equations the fitter
+// identified. The integrator resets on enable and is held (conditional integration, plus a bound)
+// while the output saturates, so it cannot wind up (the thesis saw it stick, 15.1).
+//
+// Safety (independent of the pack, safety_limits.hpp): every current command is clamped to the
+// joint's current and torque limits; a command pushing a joint further out of its range of motion
+// is zeroed; an emergency stop disables both drivers on the same tick; a non-finite or
+// out-of-range sensor reading latches a fault (drivers disabled) until an explicit reset with good
+// readings. tick() allocates nothing and throws nothing.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <mutex>
+
+#include "axo/runtime/arm_runtime_config.hpp"
+
+namespace axo::runtime {
+
+struct PidGains {
+  double k_p{108.0}, k_v{18.0}, k_i{216.0};  ///< thesis Table 12.2 (omega_n = 6, Gamma = 1)
+  double integral_limit_rad_s{0.5};          ///< bound on int(e)
+};
+
+struct ControllerInput {
+  std::array<double, 2> theta_rad{}, dtheta_rad_s{};  ///< measured, joint side
+  std::array<double, 2> theta_ref_rad{}, dtheta_ref_rad_s{}, ddtheta_ref_rad_s2{};
+  bool enable{false};
+  bool emergency_stop{false};
+  bool reset_fault{false};
+};
+
+enum class Fault : std::uint8_t { none, non_finite_sensor, sensor_out_of_range };
+
+struct ControllerOutput {
+  std::array<double, 2> current_A{};
+  std::array<bool, 2> driver_enabled{};
+  std::array<bool, 2> saturated{};
+  bool emergency_stopped{false};
+  Fault fault{Fault::none};
+};
+
+class ComputedTorqueController {
+ public:
+  /// Throws std::invalid_argument on a null config, a non-positive tick or negative gains.
+  ComputedTorqueController(ConfigPtr config, double tick_s = 0.005, PidGains gains = {});
+
+  /// Hands over a new configuration; it takes effect at the start of a later tick, never during
+  /// one. May be called from another thread; the previous configuration is released here, not in
+  /// tick().
+  void request_config(ConfigPtr next);
+
+  ControllerOutput tick(const ControllerInput& in) noexcept;
+
+  const ArmRuntimeConfig& config() const noexcept { return *active_; }
+  Fault latched_fault() const noexcept { return fault_; }
+
+ private:
+  ConfigPtr active_;
+  std::mutex pending_mutex_;
+  ConfigPtr pending_, retired_;
+  double tick_s_;
+  PidGains gains_;
+  std::array<double, 2> integral_{};
+  bool was_enabled_{false};
+  Fault fault_{Fault::none};
+};
+
+}  // namespace axo::runtime

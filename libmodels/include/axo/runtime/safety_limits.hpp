@@ -1,0 +1,35 @@
+// The safety limits of the AXO-arm (MODEL.md section 7, thesis 3.2.5 and 15.2), compiled in.
+//
+// They do not come from a pack and no pack can raise them: joint ranges of motion, the output
+// torque limits (the lower of the ISO/TS 15066 contact limit and the motor's continuous torque
+// through the gear at efficiency 0.8), and the drivers' current limits.
+#pragma once
+
+#include <array>
+#include <numbers>
+
+namespace axo::runtime {
+
+struct JointSafetyLimits {
+  double min_angle_rad, max_angle_rad;
+  double max_output_torque_Nm;  ///< min(ISO/TS 15066, motor continuous x efficiency x N)
+  double max_current_A;         ///< the driver's limit (ESCON configuration, appendix A)
+};
+
+inline constexpr double kDeg = std::numbers::pi / 180.0;
+
+/// Index 0 shoulder, 1 elbow.
+inline constexpr std::array<JointSafetyLimits, 2> kSafetyLimits{{
+    {-60.0 * kDeg, 180.0 * kDeg, 12.76, 2.0},  // shoulder: min(49.5, 0.319 x 0.8 x 50)
+    {0.0 * kDeg, 150.0 * kDeg, 5.36, 0.95},    // elbow: min(36.32, 0.134 x 0.8 x 50)
+}};
+
+/// The largest current command allowed for a joint with torque constant k_t and gear ratio N:
+/// the driver's limit, or the current that would exceed the output torque limit, if lower.
+inline double max_current_command_A(int joint, double k_t_Nm_per_A, double gear_ratio) {
+  const JointSafetyLimits& l = kSafetyLimits[joint];
+  const double torque_bound = l.max_output_torque_Nm / (gear_ratio * k_t_Nm_per_A);
+  return torque_bound < l.max_current_A ? torque_bound : l.max_current_A;
+}
+
+}  // namespace axo::runtime

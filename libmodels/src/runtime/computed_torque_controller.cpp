@@ -1,0 +1,117 @@
+#include "axo/runtime/computed_torque_controller.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "axo/models/arm_dynamics.hpp"
+#include "axo/runtime/safety_limits.hpp"
+
+namespace axo::runtime {
+
+namespace {
+/// Beyond the range of motion by more than this, a reading is a sensor fault, not a pose.
+constexpr double kSensorMargin_rad = 15.0 * kDeg;
+constexpr double kMaxJointSpeed_rad_s = 20.0;
+}  // namespace
+
+ComputedTorqueController::ComputedTorqueController(ConfigPtr config, double tick_s, PidGains gains)
+    : active_(std::move(config)), tick_s_(tick_s), gains_(gains) {
+  if (!active_) throw std::invalid_argument("ComputedTorqueController: config is null");
+  if (!(tick_s > 0) || !std::isfinite(tick_s))
+    throw std::invalid_argument("ComputedTorqueController: tick_s must be positive and finite");
+  if (gains.k_p < 0 || gains.k_v < 0 || gains.k_i < 0 || !(gains.integral_limit_rad_s >= 0))
+    throw std::invalid_argument("ComputedTorqueController: gains must be non-negative");
+}
+
+void ComputedTorqueController::request_config(ConfigPtr next) {
+  if (!next) throw std::invalid_argument("ComputedTorqueController::request_config: null config");
+  ConfigPtr old;
+  {
+    std::lock_guard<std::mutex> lock(pending_mutex_);
+    old = std::move(retired_);  // freed here, outside the real-time path
+    pending_ = std::move(next);
+  }
+}
+
+ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexcept {
+  // Swap in a pending configuration between ticks; never wait for the lock.
+  if (pending_mutex_.try_lock()) {
+    if (pending_) {
+      retired_ = std::move(active_);
+      active_ = std::move(pending_);
+      pending_.reset();
+    }
+    pending_mutex_.unlock();
+  }
+  ControllerOutput out;
+
+  // Sensor checks: a bad reading latches a fault until an explicit reset with good readings.
+  Fault now = Fault::none;
+  for (int j = 0; j < 2; ++j) {
+    const double th = in.theta_rad[j], w = in.dtheta_rad_s[j];
+    if (!std::isfinite(th) || !std::isfinite(w) || !std::isfinite(in.theta_ref_rad[j]) ||
+        !std::isfinite(in.dtheta_ref_rad_s[j]) || !std::isfinite(in.ddtheta_ref_rad_s2[j])) {
+      now = Fault::non_finite_sensor;
+    } else if (th < kSafetyLimits[j].min_angle_rad - kSensorMargin_rad ||
+               th > kSafetyLimits[j].max_angle_rad + kSensorMargin_rad ||
+               std::abs(w) > kMaxJointSpeed_rad_s) {
+      if (now == Fault::none) now = Fault::sensor_out_of_range;
+    }
+  }
+  if (now != Fault::none)
+    fault_ = now;
+  else if (in.reset_fault)
+    fault_ = Fault::none;
+  out.fault = fault_;
+
+  const bool run = in.enable && !in.emergency_stop && fault_ == Fault::none;
+  out.emergency_stopped = in.emergency_stop;
+  if (!run) {
+    integral_ = {0.0, 0.0};
+    was_enabled_ = false;
+    return out;  // drivers disabled, zero current
+  }
+  if (!was_enabled_) integral_ = {0.0, 0.0};  // reset on enable
+  was_enabled_ = true;
+
+  const models::ArmModel<double> model = active_->arm.model();
+  using V = models::Vec2<double>;
+  const V q(in.theta_rad[0], in.theta_rad[1]), dq(in.dtheta_rad_s[0], in.dtheta_rad_s[1]);
+  V y;
+  std::array<double, 2> e{}, de{};
+  for (int j = 0; j < 2; ++j) {
+    e[j] = in.theta_ref_rad[j] - in.theta_rad[j];
+    de[j] = in.dtheta_ref_rad_s[j] - in.dtheta_rad_s[j];
+    y(j) = gains_.k_i * integral_[j] + gains_.k_p * e[j] + gains_.k_v * de[j] +
+           in.ddtheta_ref_rad_s2[j];
+  }
+  const V tau = models::arm_inertia_matrix(model, q) * y + models::arm_bias_Nm(model, q, dq);
+  for (int j = 0; j < 2; ++j) {
+    const auto& m = model.joints[j];
+    double i = tau(j) / (m.gear_ratio * m.torque_constant_Nm_per_A);
+    const double limit = max_current_command_A(j, m.torque_constant_Nm_per_A, m.gear_ratio);
+    bool saturated = false;
+    if (std::abs(i) > limit) {
+      i = std::copysign(limit, i);
+      saturated = true;
+    }
+    // Range of motion: never push further out of it.
+    if ((in.theta_rad[j] >= kSafetyLimits[j].max_angle_rad && i > 0) ||
+        (in.theta_rad[j] <= kSafetyLimits[j].min_angle_rad && i < 0)) {
+      i = 0.0;
+      saturated = true;
+    }
+    // Anti-windup: integrate only while the output is not saturated, within a bound.
+    if (!saturated) {
+      integral_[j] += e[j] * tick_s_;
+      const double L = gains_.integral_limit_rad_s;
+      integral_[j] = integral_[j] > L ? L : (integral_[j] < -L ? -L : integral_[j]);
+    }
+    out.current_A[j] = i;
+    out.saturated[j] = saturated;
+    out.driver_enabled[j] = true;
+  }
+  return out;
+}
+
+}  // namespace axo::runtime
