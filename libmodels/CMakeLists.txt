@@ -1,5 +1,9 @@
 # libmodels: the physics and the on-arm runtime. Deployable: Eigen, nlohmann-json and libsodium only.
 add_library(axo_models
+  src/butterworth.cpp
+  src/emg_chain.cpp
+  src/hill_muscle.cpp
+  src/muscle_geometry.cpp
   src/nmse.cpp
   src/pack.cpp
   src/pack_parameters.cpp

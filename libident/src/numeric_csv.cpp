@@ -182,8 +182,9 @@ NumericTable parse_numeric_csv(const std::string& path, const std::string& text,
                                const std::vector<std::string>& columns,
                                const NumericCsvOptions& options) {
   const unsigned n = static_cast<unsigned>(columns.size() + (options.row_tag.empty() ? 0 : 1));
-  return dispatch(std::integer_sequence<unsigned, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 20>{}, n,
-                  path, text, columns, options);
+  return dispatch(
+      std::integer_sequence<unsigned, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 20>{},
+      n, path, text, columns, options);
 }
 
 NumericTable read_numeric_csv(const std::string& path, const std::vector<std::string>& columns,
