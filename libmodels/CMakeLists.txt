@@ -4,11 +4,14 @@ add_library(axo_models
   src/emg_chain.cpp
   src/hill_muscle.cpp
   src/muscle_geometry.cpp
+  src/muscle_torque_model.cpp
   src/nmse.cpp
   src/pack.cpp
   src/pack_parameters.cpp
   src/runtime/arm_runtime_config.cpp
   src/runtime/computed_torque_controller.cpp
+  src/runtime/muscle_runtime_config.cpp
+  src/runtime/torque_estimator.cpp
   src/runtime/reference_generators.cpp
 )
 add_library(axo::models ALIAS axo_models)

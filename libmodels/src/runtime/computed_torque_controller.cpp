@@ -19,8 +19,14 @@ ComputedTorqueController::ComputedTorqueController(ConfigPtr config, double tick
   if (!active_) throw std::invalid_argument("ComputedTorqueController: config is null");
   if (!(tick_s > 0) || !std::isfinite(tick_s))
     throw std::invalid_argument("ComputedTorqueController: tick_s must be positive and finite");
-  if (gains.k_p < 0 || gains.k_v < 0 || gains.k_i < 0 || !(gains.integral_limit_rad_s >= 0))
+  if (gains.k_p < 0 || gains.k_v < 0 || gains.k_i < 0 || !(gains.integral_limit_rad_s >= 0) ||
+      !(gains.torque_gain >= 0))
     throw std::invalid_argument("ComputedTorqueController: gains must be non-negative");
+  if (!(gains.admittance_gain > 0) || !(gains.admittance_pole_rad_s > 0))
+    throw std::invalid_argument(
+        "ComputedTorqueController: admittance gain and pole must be positive");
+  admittance_a_ = std::exp(-gains.admittance_pole_rad_s * tick_s);
+  admittance_b_ = gains.admittance_gain / gains.admittance_pole_rad_s * (1.0 - admittance_a_);
 }
 
 void ComputedTorqueController::request_config(ConfigPtr next) {
@@ -50,7 +56,8 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
   for (int j = 0; j < 2; ++j) {
     const double th = in.theta_rad[j], w = in.dtheta_rad_s[j];
     if (!std::isfinite(th) || !std::isfinite(w) || !std::isfinite(in.theta_ref_rad[j]) ||
-        !std::isfinite(in.dtheta_ref_rad_s[j]) || !std::isfinite(in.ddtheta_ref_rad_s2[j])) {
+        !std::isfinite(in.dtheta_ref_rad_s[j]) || !std::isfinite(in.ddtheta_ref_rad_s2[j]) ||
+        !std::isfinite(in.human_torque_Nm)) {
       now = Fault::non_finite_sensor;
     } else if (th < kSafetyLimits[j].min_angle_rad - kSensorMargin_rad ||
                th > kSafetyLimits[j].max_angle_rad + kSensorMargin_rad ||
@@ -68,11 +75,29 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
   out.emergency_stopped = in.emergency_stop;
   if (!run) {
     integral_ = {0.0, 0.0};
+    admittance_velocity_ = 0.0;
     was_enabled_ = false;
     return out;  // drivers disabled, zero current
   }
-  if (!was_enabled_) integral_ = {0.0, 0.0};  // reset on enable
+  if (!was_enabled_) {  // reset on enable
+    integral_ = {0.0, 0.0};
+    admittance_velocity_ = 0.0;
+  }
   was_enabled_ = true;
+
+  // References: the elbow's from the admittance in that mode.
+  std::array<double, 2> ref = in.theta_ref_rad, dref = in.dtheta_ref_rad_s,
+                        ddref = in.ddtheta_ref_rad_s2;
+  if (in.mode == ControlMode::admittance) {
+    admittance_velocity_ =
+        admittance_a_ * admittance_velocity_ + admittance_b_ * in.human_torque_Nm;
+    dref[1] = admittance_velocity_;
+    ref[1] = in.theta_rad[1] + tick_s_ * admittance_velocity_;
+    ddref[1] = gains_.admittance_pole_rad_s *
+               (gains_.admittance_gain / gains_.admittance_pole_rad_s * in.human_torque_Nm -
+                admittance_velocity_);
+  }
+  const bool torque_mode = in.mode == ControlMode::torque;
 
   const models::ArmModel<double> model = active_->arm.model();
   using V = models::Vec2<double>;
@@ -80,12 +105,16 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
   V y;
   std::array<double, 2> e{}, de{};
   for (int j = 0; j < 2; ++j) {
-    e[j] = in.theta_ref_rad[j] - in.theta_rad[j];
-    de[j] = in.dtheta_ref_rad_s[j] - in.dtheta_rad_s[j];
-    y(j) = gains_.k_i * integral_[j] + gains_.k_p * e[j] + gains_.k_v * de[j] +
-           in.ddtheta_ref_rad_s2[j];
+    e[j] = ref[j] - in.theta_rad[j];
+    de[j] = dref[j] - in.dtheta_rad_s[j];
+    y(j) = gains_.k_i * integral_[j] + gains_.k_p * e[j] + gains_.k_v * de[j] + ddref[j];
   }
-  const V tau = models::arm_inertia_matrix(model, q) * y + models::arm_bias_Nm(model, q, dq);
+  if (torque_mode) {
+    y(1) = 0.0;  // no elbow position loop
+    e[1] = 0.0;
+  }
+  V tau = models::arm_inertia_matrix(model, q) * y + models::arm_bias_Nm(model, q, dq);
+  if (torque_mode) tau(1) += gains_.torque_gain * in.human_torque_Nm;
   for (int j = 0; j < 2; ++j) {
     const auto& m = model.joints[j];
     double i = tau(j) / (m.gear_ratio * m.torque_constant_Nm_per_A);
@@ -101,8 +130,12 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
       i = 0.0;
       saturated = true;
     }
-    // Anti-windup: integrate only while the output is not saturated, within a bound.
-    if (!saturated) {
+    // Anti-windup: integrate only while the output is not saturated, within a bound. In the
+    // admittance and torque modes the elbow integrator is off: the admittance re-anchors its
+    // reference to the measurement every tick, so int(e) would only accumulate the lead
+    // T_c dtheta_d and wind up (with it on: 14 % velocity overshoot after 2 s in the test).
+    const bool integrate = !(j == 1 && in.mode != ControlMode::position);
+    if (!saturated && integrate) {
       integral_[j] += e[j] * tick_s_;
       const double L = gains_.integral_limit_rad_s;
       integral_[j] = integral_[j] > L ? L : (integral_[j] < -L ? -L : integral_[j]);

@@ -26,9 +26,25 @@ namespace axo::runtime {
 struct PidGains {
   double k_p{108.0}, k_v{18.0}, k_i{216.0};  ///< thesis Table 12.2 (omega_n = 6, Gamma = 1)
   double integral_limit_rad_s{0.5};          ///< bound on int(e)
+  double torque_gain{2.0};                   ///< K_tau of the torque mode (thesis ch. 13)
+  double admittance_gain{10.0}, admittance_pole_rad_s{10.0};  ///< A(s) = gain / (s + pole)
 };
 
+/// position: both joints follow theta_ref (e.g. the bang-bang test trajectory).
+/// admittance: the elbow reference comes from the human torque through A(s) = 10 / (s + 10)
+///   (elbow integrator off: the reference is re-anchored to the measurement every tick)
+///   (thesis 14.4-14.5): dtheta_d = A(s) tau_h, theta_d = theta_meas + T_c dtheta_d,
+///   theta_d'' = pole (gain/pole tau_h - dtheta_d); the shoulder follows theta_ref.
+/// torque (thesis ch. 13): no elbow position loop; K_tau tau_h is ADDED TO THE TORQUE, tau_elbow =
+///   n^ + K_tau tau_h (gravity, friction and coupling compensated, the arm's own inertia kept), not
+///   fed in as an acceleration reference y: as y it would be an acceleration per N m, making the
+///   elbow feel like an inertia of 1/K_tau = 0.5 kg m^2 instead of its real 0.13 kg m^2, and its
+///   units would not be a torque.
+enum class ControlMode : std::uint8_t { position, admittance, torque };
+
 struct ControllerInput {
+  ControlMode mode{ControlMode::position};
+  double human_torque_Nm{0.0};  ///< the estimator's elbow torque (admittance and torque modes)
   std::array<double, 2> theta_rad{}, dtheta_rad_s{};  ///< measured, joint side
   std::array<double, 2> theta_ref_rad{}, dtheta_ref_rad_s{}, ddtheta_ref_rad_s2{};
   bool enable{false};
@@ -59,6 +75,8 @@ class ComputedTorqueController {
   ControllerOutput tick(const ControllerInput& in) noexcept;
 
   const ArmRuntimeConfig& config() const noexcept { return *active_; }
+  /// The elbow velocity reference the admittance produced on the last tick [rad/s].
+  double admittance_velocity_rad_s() const noexcept { return admittance_velocity_; }
   Fault latched_fault() const noexcept { return fault_; }
 
  private:
@@ -68,6 +86,7 @@ class ComputedTorqueController {
   double tick_s_;
   PidGains gains_;
   std::array<double, 2> integral_{};
+  double admittance_velocity_{0.0}, admittance_a_{0.0}, admittance_b_{0.0};
   bool was_enabled_{false};
   Fault fault_{Fault::none};
 };

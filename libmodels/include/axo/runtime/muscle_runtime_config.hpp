@@ -1,0 +1,37 @@
+// Loading `muscle` packs into the runtime (FORMATS.md section 5). Refused, naming the field: an
+// unknown format, version or kind, a bad checksum, an `emg_mode` other than `causal` (the thesis
+// mode resamples whole records and cannot run online), a rate the EMG filters cannot run at, a
+// parameter outside the search bounds of MODEL.md section 6, L_max <= L_CE0 + L_ts, or excitation
+// poles outside the admissible set of thesis 9.2.1.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "axo/models/muscle_torque_model.hpp"
+#include "axo/runtime/arm_runtime_config.hpp"
+
+namespace axo::runtime {
+
+struct MuscleChannel {
+  models::MuscleSpec spec;
+  int band{0};
+  int pod{1};  ///< 1..8, the Myo's own numbering
+};
+
+struct MuscleRuntimeConfig {
+  std::string model;
+  double emg_rate_Hz{};
+  double torque_rate_Hz{100.0};
+  models::MuscleGeometry geometry{models::MuscleGeometry::excursion};
+  std::vector<MuscleChannel> muscles;
+  std::string source, checksum;
+};
+
+using MuscleConfigPtr = std::shared_ptr<const MuscleRuntimeConfig>;
+
+MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& source);
+
+}  // namespace axo::runtime
