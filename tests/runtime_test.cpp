@@ -185,3 +185,97 @@ TEST(RealTime, TickAllocatesNothingAndConfigSwapsBetweenTicks) {
   ctl.tick(in);
   EXPECT_EQ(ctl.config().source, "b");
 }
+
+TEST(ComputedTorque, ClosedLoopHasTheDesignedTriplePoleAtMinusSix) {
+  // With a perfect model the linearised error obeys e''' + K_v e'' + K_p e' + K_i e = 0 for the
+  // integral of e, poles (s + 6)^3 for the thesis gains. For a reference step D from rest:
+  // e(t) = D e^(-6t) (1 + 6t - 36t^2). Tolerance: 2 % of the step, the effect of the 5 ms hold
+  // of the current between ticks (a first-order delay of 2.5 ms against a 170 ms time constant).
+  const ConfigPtr cfg = load_arm_pack(truth_arm_pack(), "truth");
+  ComputedTorqueController ctl(cfg);
+  const double D = 0.05, theta0 = 0.6;
+  double worst = 0;
+  ident::simulate_arm_closed_loop(
+      cfg->arm.model(), 0.0, 0.005, 400, ident::ArmState{{0.5, theta0}, {0.0, 0.0}},
+      [&](double t, const ident::ArmState& s) -> std::array<double, 2> {
+        const double expected = D * std::exp(-6 * t) * (1 + 6 * t - 36 * t * t);
+        worst = std::max(worst, std::abs((theta0 + D - s.theta_rad[1]) - expected));
+        ControllerInput in;
+        in.theta_rad = s.theta_rad;
+        in.dtheta_rad_s = s.dtheta_rad_s;
+        in.theta_ref_rad = {0.5, theta0 + D};
+        in.enable = true;
+        return ctl.tick(in).current_A;
+      });
+  EXPECT_LT(worst, 0.02 * D);
+}
+
+struct MismatchCase {
+  double dynamics;  ///< inertias, friction, link masses of the controller's model
+  double k_t;       ///< its torque constants (a uniform scale of everything would cancel)
+  /// Whether thesis 3.2.1's "no overshoot" holds. It does not when the model under-estimates the
+  /// torque the arm needs (lighter dynamics, or a larger k_t): the integrator charges during the
+  /// move and overshoots when the trajectory stops (1.2-1.4 % of the travel; README, "Runtime").
+  bool no_overshoot;
+};
+
+class Mismatch : public ::testing::TestWithParam<MismatchCase> {};
+
+TEST_P(Mismatch, TrajectoryTestHasNoOvershootAndNoSteadyStateError) {
+  // The plant is the truth; the controller's model is off by +-20 % in its dynamics or in its
+  // torque constants (thesis 3.2.1: no overshoot, zero steady-state error). Trajectory: the
+  // thesis's 0 -> 1.57 rad in 2 s on the elbow (from 0.2 rad, inside the range), shoulder held,
+  // then a 3 s hold.
+  const double f = GetParam().dynamics;
+  auto p = ident::reference_truth();
+  for (auto& j : p.joint) {
+    j.motor.inertia_motor_side_kg_m2 *= f;
+    j.motor.torque_constant_Nm_per_A *= GetParam().k_t;
+    j.motor.friction.viscous_Nm_s_per_rad *= f;
+    j.motor.friction.coulomb_Nm *= f;
+  }
+  for (auto& l : p.links.link) {
+    l.mass_kg *= f;
+    l.inertia_com_kg_m2 *= f;
+  }
+  const ConfigPtr cfg = load_arm_pack(models::seal_pack({{"format", "axo-pack"},
+                                                         {"version", 1},
+                                                         {"kind", "arm"},
+                                                         {"parameters", models::to_json(p)}}),
+                                      "mismatch");
+  ComputedTorqueController ctl(cfg);
+  const BangBangJerkTrajectory elbow(0.2, 1.77, 2.0);
+  double peak = -1e9;
+  const auto traj = ident::simulate_arm_closed_loop(
+      ident::reference_truth().model(), 0.0, 0.005, 1000, ident::ArmState{{0.5, 0.2}, {0.0, 0.0}},
+      [&](double t, const ident::ArmState& s) -> std::array<double, 2> {
+        peak = std::max(peak, s.theta_rad[1]);
+        const ReferenceSample r = elbow.at(t);
+        ControllerInput in;
+        in.theta_rad = s.theta_rad;
+        in.dtheta_rad_s = s.dtheta_rad_s;
+        in.theta_ref_rad = {0.5, r.theta_rad};
+        in.dtheta_ref_rad_s = {0.0, r.dtheta_rad_s};
+        in.ddtheta_ref_rad_s2 = {0.0, r.ddtheta_rad_s2};
+        in.enable = true;
+        return ctl.tick(in).current_A;
+      });
+  std::printf(
+      "model dynamics x%.1f, k_t x%.1f: peak %.5f rad (target 1.77), final error %.2e rad\n", f,
+      GetParam().k_t, peak, 1.77 - traj.state.back().theta_rad[1]);
+  if (GetParam().no_overshoot) EXPECT_LT(peak - 1.77, 0.005 * 1.57);  // below 0.5 % of the travel
+  EXPECT_NEAR(traj.state.back().theta_rad[1], 1.77, 1e-3);  // integral action: no steady error
+  EXPECT_NEAR(traj.state.back().theta_rad[0], 0.5, 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(PlusMinusTwentyPercent, Mismatch,
+                         ::testing::Values(MismatchCase{1.0, 1.0, true},
+                                           MismatchCase{0.8, 1.0, false},
+                                           MismatchCase{1.2, 1.0, true},
+                                           MismatchCase{1.0, 0.8, true},
+                                           MismatchCase{1.0, 1.2, false}),
+                         [](const auto& info) {
+                           return "dynamics" +
+                                  std::to_string(static_cast<int>(info.param.dynamics * 10)) +
+                                  "_kt" + std::to_string(static_cast<int>(info.param.k_t * 10));
+                         });
