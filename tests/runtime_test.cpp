@@ -263,7 +263,9 @@ TEST_P(Mismatch, TrajectoryTestHasNoOvershootAndNoSteadyStateError) {
   std::printf(
       "model dynamics x%.1f, k_t x%.1f: peak %.5f rad (target 1.77), final error %.2e rad\n", f,
       GetParam().k_t, peak, 1.77 - traj.state.back().theta_rad[1]);
-  if (GetParam().no_overshoot) EXPECT_LT(peak - 1.77, 0.005 * 1.57);  // below 0.5 % of the travel
+  if (GetParam().no_overshoot) {
+    EXPECT_LT(peak - 1.77, 0.005 * 1.57);  // below 0.5 % of the travel
+  }
   EXPECT_NEAR(traj.state.back().theta_rad[1], 1.77, 1e-3);  // integral action: no steady error
   EXPECT_NEAR(traj.state.back().theta_rad[0], 0.5, 1e-3);
 }
