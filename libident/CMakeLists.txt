@@ -17,6 +17,7 @@ add_library(axo_ident
   src/log_writers.cpp
   src/measurement_model.cpp
   src/motor_pack.cpp
+  src/muscle_exercise_model.cpp
   src/motor_fit_config.cpp
   src/motor_log.cpp
   src/myo_log.cpp
@@ -25,6 +26,7 @@ add_library(axo_ident
   src/parameter_estimate.cpp
   src/session_manifest.cpp
   src/synthetic_lab.cpp
+  src/synthetic_session.cpp
   src/value_checks.cpp
 )
 add_library(axo::ident ALIAS axo_ident)

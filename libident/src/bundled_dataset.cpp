@@ -6,6 +6,7 @@
 
 #include "axo/ident/atomic_file.hpp"
 #include "axo/ident/random_stream.hpp"
+#include "axo/ident/synthetic_session.hpp"
 #include "axo/models/pack.hpp"
 #include "axo/models/reference_values.hpp"
 
@@ -157,6 +158,21 @@ std::vector<std::string> write_bundled_dataset(const std::string& folder,
     table += row;
   }
 
+  // The wearer: a muscle-calibration session (Kin-Com, two Myo bands) with known muscles.
+  {
+    const SyntheticSession session = simulate_session(
+        bundled_wearer_truth(), bundled_wearer_exercises(), derive_seed(options.seed, "wearer"));
+    fs::create_directories(fs::path(folder) / "wearer");
+    for (const auto& [name, text] : session.files) {
+      write_file_atomically((fs::path(folder) / "wearer" / name).string(), text);
+      written.push_back("wearer/" + name);
+      if (options.progress) options.progress("wearer/" + name);
+    }
+    write_file_atomically((fs::path(folder) / "wearer/truth.pack.json").string(),
+                          session.truth_pack.dump(2) + "\n");
+    written.push_back("wearer/truth.pack.json");
+  }
+
   nlohmann::json pack = {
       {"format", models::kPackFormat},
       {"version", models::kPackVersion},
@@ -192,7 +208,17 @@ std::vector<std::string> write_bundled_dataset(const std::string& folder,
       "Current mapping (PWM 25..230): elbow G = 1 A, offset 0.4 A; shoulder G = 1 A, offset 1.0 A; "
       "in `both/` motor1 (elbow) G = 1 A and motor2 (shoulder) G = 3 A, no offset.\n\n"
       "| test | role | command | true angle range |\n|---|---|---|---|\n" +
-      table;
+      table +
+      "\n`wearer/`: a muscle-calibration session (FORMATS.md sections 3, 4, 6): `session.json`, "
+      "per "
+      "exercise a Kin-Com export and the EMG and IMU logs of both Myo bands, and "
+      "`truth.pack.json`, "
+      "the muscle pack behind them (the thesis's 4-muscle values, MODEL.md section 9; its "
+      "`alignment_truth` gives each Kin-Com start on the Myo clock). The manifest leaves "
+      "`offset_s` "
+      "null: finding it is the alignment's job. Exercises: flexion-1, extension-1 (fit), "
+      "flexion-2, "
+      "extension-2 (validate), isokinetic at 60 deg/s.\n";
   write_file_atomically((fs::path(folder) / "README.md").string(), readme);
   written.push_back("README.md");
   return written;

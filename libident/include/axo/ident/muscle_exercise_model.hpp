@@ -1,0 +1,39 @@
+// The offline muscle model of one exercise (MODEL.md sections 4-6, `causal` mode): the EMG chain
+// over the whole Myo record from zero state, then the 100 Hz grid of the Kin-Com samples extended
+// back over the Myo lead-in, each grid instant taking the latest envelope at or before it
+// (zero-order hold) into libmodels' MuscleTorqueModel. Before the Kin-Com's first sample the elbow
+// angle is held at that sample's. Only the Kin-Com window is returned (and scored).
+//
+// The on-arm TorqueEstimator runs the same steps in the same order on the stream; a test checks
+// the two agree to 1e-12.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "axo/models/muscle_torque_model.hpp"
+#include "axo/runtime/muscle_runtime_config.hpp"
+
+namespace axo::ident {
+
+/// One Myo band's EMG: arrival times [s] and the 8 pods (raw int8 counts).
+struct EmgStream {
+  std::vector<double> time_s;
+  std::vector<std::array<int, 8>> pod;
+};
+
+struct ExerciseModelOutput {
+  std::vector<double> torque_Nm;                             ///< one per Kin-Com sample
+  std::vector<std::array<double, models::kMaxMuscles>> psi;  ///< per Kin-Com sample and muscle
+  std::vector<std::array<double, models::kMaxMuscles>> activation;
+};
+
+/// bands[b] is band b's stream (may be empty when no muscle uses it); kincom_start_s is the
+/// Kin-Com's first sample on the Myo clock; elbow angles [deg] at 100 Hz from there.
+ExerciseModelOutput simulate_exercise_torque(const runtime::MuscleRuntimeConfig& config,
+                                             const std::array<EmgStream, 2>& bands,
+                                             double kincom_start_s,
+                                             const std::vector<double>& elbow_deg,
+                                             double shoulder_deg = 0.0);
+
+}  // namespace axo::ident

@@ -1,0 +1,52 @@
+// The simulated muscle-calibration session: a wearer with known muscle parameters does isokinetic
+// Kin-Com exercises while two Myo bands record; the files are written in the FORMATS.md sections
+// 3, 4 and 6 formats (Kin-Com export, Myo EMG and IMU logs, session manifest).
+//
+// EMG: per pod, zero-mean noise whose amplitude follows each muscle's drive (agonists active in
+// the exercise's effort, a little co-contraction), int8 with saturation, delivered two samples per
+// Bluetooth packet at irregular arrival times (75-85 Hz effective). The Kin-Com torque is what the
+// offline muscle model (muscle_exercise_model.hpp) computes from that EMG with the true parameters,
+// plus measurement noise, so a calibration can recover the truth. IMU: the forearm band's
+// accelerometer reads gravity in the forearm's frame (elbow angle, an unknown roll about the
+// forearm), the upper-arm band's stays still; both at 50 Hz with noise.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "axo/runtime/muscle_runtime_config.hpp"
+
+namespace axo::ident {
+
+struct SessionExerciseSpec {
+  std::string name;
+  bool flexion{true};
+  std::string role{"fit"};
+  double speed_deg_s{60.0};
+  double angle_lo_deg{10.0}, angle_hi_deg{130.0};
+  int repetitions{10};
+  double lead_in_s{3.0};  ///< Myo recording before the Kin-Com starts
+  double effort{0.5};     ///< agonist drive, 0..1
+};
+
+struct SyntheticSession {
+  std::map<std::string, std::string> files;  ///< file name -> content (manifest included)
+  nlohmann::json truth_pack;                 ///< the muscle pack behind the data (sealed)
+  std::map<std::string, double> offset_s;    ///< true Kin-Com start after band 0's first sample
+};
+
+/// `truth` gives the muscles, channels, geometry; its emg_rate_Hz is replaced by the effective
+/// rate of the generated fit records (MODEL.md section 4).
+SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth,
+                                  const std::vector<SessionExerciseSpec>& exercises,
+                                  std::uint64_t seed, const std::string& subject = "S-SYN");
+
+/// The bundled wearer: the thesis's 4-muscle values (MODEL.md section 9, all admissible) on the
+/// thesis channel map; 2 flexion and 2 extension exercises, one of each for validation.
+runtime::MuscleRuntimeConfig bundled_wearer_truth();
+std::vector<SessionExerciseSpec> bundled_wearer_exercises();
+
+}  // namespace axo::ident
