@@ -281,3 +281,53 @@ INSTANTIATE_TEST_SUITE_P(PlusMinusTwentyPercent, Mismatch,
                                   std::to_string(static_cast<int>(info.param.dynamics * 10)) +
                                   "_kt" + std::to_string(static_cast<int>(info.param.k_t * 10));
                          });
+
+TEST(TorqueMode, CarriesMoreThanHalfOfAHeldLoad) {
+  // Thesis 3.2 / 15.2: the arm must carry 50 % of a load the wearer holds. A 560 g disc in the
+  // hand (thesis 15.2) is added to the simulated plant, not to the controller's model. The wearer
+  // holds the elbow at 1.2 rad with a stiff PD (their torque tau_h, known to the controller here:
+  // the estimator's accuracy is tested elsewhere). In torque mode with K_tau = 2, statics give
+  // tau_h (1 + K_tau) = tau_load, so the arm carries K_tau / (1 + K_tau) = 2/3 of the load.
+  const double load_kg = 0.56;
+  auto plant_p = ident::reference_truth();
+  auto& fore = plant_p.links.link[1];
+  const double m = fore.mass_kg + load_kg;
+  const double c = (fore.mass_kg * fore.com_distance_m + load_kg * fore.length_m) / m;
+  fore.inertia_com_kg_m2 += fore.mass_kg * std::pow(fore.com_distance_m - c, 2) +
+                            load_kg * std::pow(fore.length_m - c, 2);
+  fore.mass_kg = m;
+  fore.com_distance_m = c;
+  const auto plant = plant_p.model();
+  const ConfigPtr cfg = load_arm_pack(truth_arm_pack(), "truth");  // knows nothing of the load
+  ComputedTorqueController ctl(cfg);
+  const double target = 1.2, kt_e = cfg->arm.joint[1].motor.torque_constant_Nm_per_A;
+  double tau_h = 0;
+  const auto traj = ident::simulate_arm_closed_loop(
+      plant, 0.0, 0.005, 2000, ident::ArmState{{0.4, target}, {0.0, 0.0}},
+      [&](double, const ident::ArmState& s) -> std::array<double, 2> {
+        tau_h = 20.0 * (target - s.theta_rad[1]) - 2.0 * s.dtheta_rad_s[1];  // the wearer
+        ControllerInput in;
+        in.mode = ControlMode::torque;
+        in.human_torque_Nm = tau_h;
+        in.theta_rad = s.theta_rad;
+        in.dtheta_rad_s = s.dtheta_rad_s;
+        in.theta_ref_rad = {0.4, 0.0};
+        in.enable = true;
+        std::array<double, 2> i = ctl.tick(in).current_A;
+        i[1] += tau_h / (50.0 * kt_e);  // the wearer's torque acts at the joint like motor torque
+        return i;
+      });
+  const auto& end = traj.state.back();
+  const double tau_load =
+      load_kg * 9.816 * fore.length_m * std::sin(end.theta_rad[0] + end.theta_rad[1]);
+  const double share = 1.0 - tau_h / tau_load;
+  std::printf(
+      "load share carried by the arm: %.1f %% (requirement 50 %%, K_tau / (1 + K_tau) = 66.7 %%)\n",
+      100 * share);
+  EXPECT_NEAR(end.dtheta_rad_s[1], 0.0, 1e-3);  // settled
+  EXPECT_GE(share, 0.5);
+  // 2/3 up to the shoulder's integral action leaking into the elbow through B^'s off-diagonal
+  // (the shoulder integrator holds the load's share of the shoulder torque as an acceleration
+  // demand y_0, and B^_10 y_0 adds to the elbow): measured 68.9 %.
+  EXPECT_NEAR(share, 2.0 / 3.0, 0.05);
+}
