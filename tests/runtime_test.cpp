@@ -326,8 +326,8 @@ TEST(TorqueMode, CarriesMoreThanHalfOfAHeldLoad) {
       100 * share);
   EXPECT_NEAR(end.dtheta_rad_s[1], 0.0, 1e-3);  // settled
   EXPECT_GE(share, 0.5);
-  // 2/3 up to the shoulder's integral action leaking into the elbow through B^'s off-diagonal
-  // (the shoulder integrator holds the load's share of the shoulder torque as an acceleration
-  // demand y_0, and B^_10 y_0 adds to the elbow): measured 68.9 %.
+  // 2/3 up to the coupling of the shoulder loop: the shoulder's extra torque for the load comes
+  // from its acceleration demand y_0 (n^ knows no load), which B^ also passes to the elbow as
+  // B^_10 y_0 (68.9 %; 68.8 % with the shoulder's integrator off, so it is not windup).
   EXPECT_NEAR(share, 2.0 / 3.0, 0.05);
 }
