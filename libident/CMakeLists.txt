@@ -12,6 +12,7 @@ add_library(axo_ident
   src/joint_simulation.cpp
   src/joint_motor_fit.cpp
   src/json_schema_check.cpp
+  src/kincom_alignment.cpp
   src/kincom_export.cpp
   src/log_summary.cpp
   src/log_writers.cpp

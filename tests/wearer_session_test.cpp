@@ -125,3 +125,38 @@ TEST(WearerSession, TheTruePackExplainsTheKinComTorque) {
     EXPECT_GT(e, floor) << l.ex.name;
   }
 }
+
+#include "axo/ident/kincom_alignment.hpp"
+
+TEST(Alignment, FindsEveryKinComStartOnTheMyoClock) {
+  const SessionManifest m = read_session_manifest(kWearer + "/session.json");
+  const auto truth = read_pack_file(kWearer + "/truth.pack.json");
+  for (const auto& ex : m.exercises) {
+    const KinComExport kc = read_kincom_export(ex.kincom_path);
+    const MyoEmgLog emg0 = read_myo_emg(ex.emg_path.at(0));
+    const MyoImuLog imu1 = read_myo_imu(ex.imu_path.at(1));
+    const Alignment a = align_kincom_to_imu(kc, imu1, emg0.time_s.front(), ex.name);
+    const double expected = truth["alignment_truth"][ex.name];
+    std::printf("%s: offset %.4f s (truth %.4f), peak %.4f, margin %.4f\n", ex.name.c_str(),
+                a.offset_s, expected, a.peak, a.margin);
+    EXPECT_NEAR(a.offset_s, expected, 0.01) << ex.name;  // within one Kin-Com sample
+    EXPECT_GT(a.margin, 0.01);
+  }
+}
+
+TEST(Alignment, RefusesAMotionlessRecord) {
+  const SessionManifest m = read_session_manifest(kWearer + "/session.json");
+  const auto& ex = m.exercises.front();
+  KinComExport kc = read_kincom_export(ex.kincom_path);
+  for (double& a : kc.angle_rad) a = 1.0;  // the machine never moved
+  const MyoImuLog imu1 = read_myo_imu(ex.imu_path.at(1));
+  try {
+    align_kincom_to_imu(kc, imu1, imu1.time_s.front(), "still");
+    FAIL() << "accepted";
+  } catch (const AlignmentError& e) {
+    EXPECT_NE(std::string(e.what()).find("exercise 'still': cannot align"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("set its offset_s in the session manifest"),
+              std::string::npos);
+  }
+}
