@@ -24,10 +24,12 @@ add_library(axo_ident
   src/myo_log.cpp
   src/provenance.cpp
   src/numeric_csv.cpp
+  src/pack_validation.cpp
   src/parameter_estimate.cpp
   src/session_manifest.cpp
   src/synthetic_lab.cpp
   src/synthetic_session.cpp
+  src/validation_report.cpp
   src/value_checks.cpp
 )
 add_library(axo::ident ALIAS axo_ident)

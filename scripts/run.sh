@@ -30,13 +30,23 @@ echo "== axo-fit-motor arm: full-arm refit on the two-joint logs (motor2 = shoul
              $d/both/motor2_both_sine_2.log:$d/both/motor1_both_sine_2.log \
   --out "$out/arm.pack.json"
 echo "packs written to $out/ (elbow, shoulder, arm)"
+echo "== axo-validate: the packs on held-out data (elbow logs, two-joint logs, the wearer's validation exercises)"
+./build/apps/axo-validate --pack "$out/elbow.pack.json" "$out/arm.pack.json" $d/wearer/truth.pack.json \
+  --motor-log $d/elbow/motor1_rs_60_0.15.log $d/elbow/motor1_sw_60_0.25.log \
+  --arm-log $d/both/motor2_both_square_2.log:$d/both/motor1_both_square_2.log \
+            $d/both/motor2_both_sine_2.log:$d/both/motor1_both_sine_2.log \
+  --session $d/wearer/session.json \
+  --out "$out/report"
 echo "== Regenerating the dataset from its ground truth (must match the committed files)"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ./build/apps/axo-simulate dataset --out "$tmp/synthetic" 2>/dev/null
-if diff -r -q -x truth.pack.json datasets/synthetic "$tmp/synthetic"; then
+if diff -r -q -x truth.pack.json datasets/synthetic "$tmp/synthetic" &&
+   cmp -s datasets/synthetic/wearer/truth.pack.json "$tmp/synthetic/wearer/truth.pack.json"; then
   echo "regenerated dataset matches datasets/synthetic"
 else
   echo "regenerated dataset differs from datasets/synthetic" >&2
   exit 1
 fi
+echo
+echo "Open the report: $(pwd)/$out/report/report.html"

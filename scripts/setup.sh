@@ -10,6 +10,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libsodium-dev libfccp-dev libvalijson-dev
   clang-format
+  gnuplot-nox                       # axo-validate's plots (SVG)
+  chromium fonts-dejavu-core        # the report test opens report.html headless
 )
 
 if [ "$(id -u)" -ne 0 ]; then

@@ -91,11 +91,11 @@ models::ArmParameters arm_from_joint_packs(const nlohmann::json& shoulder,
   return p;
 }
 
-namespace {
+namespace {}  // namespace
 
-std::vector<std::array<double, 2>> simulate_cvodes(const models::ArmModel<double>& arm,
-                                                   const ArmFitRecord& r,
-                                                   const JointVelocitySimulation& sim) {
+std::vector<std::array<double, 2>> simulate_arm_velocities(const models::ArmModel<double>& arm,
+                                                           const ArmFitRecord& r,
+                                                           const JointVelocitySimulation& sim) {
   ArmSimulationOptions opt;
   opt.hold = sim.hold;
   const ArmState x0{r.theta0_rad,
@@ -117,6 +117,8 @@ std::vector<std::array<double, 2>> simulate_cvodes(const models::ArmModel<double
     }
   return w;
 }
+
+namespace {
 
 struct ArmResidual {
   const ArmFitRecord* rec;
@@ -154,7 +156,7 @@ ArmScores score_arm(const models::ArmModel<double>& arm, const std::vector<ArmFi
   if (records.empty()) return s;
   std::vector<std::vector<double>> meas[2], model[2];
   for (const auto& r : records) {
-    const auto w = simulate_cvodes(arm, r, sim);
+    const auto w = simulate_arm_velocities(arm, r, sim);
     std::array<double, 2> e{};
     for (int j = 0; j < 2; ++j) {
       std::vector<double> m, h;

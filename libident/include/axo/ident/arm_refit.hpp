@@ -41,6 +41,12 @@ models::ArmParameters arm_from_joint_packs(const nlohmann::json& shoulder,
                                            const std::string& elbow_path,
                                            const MotorFitConfig& config);
 
+/// CVODES re-simulation of one record: motor-side velocities [k][0 shoulder, 1 elbow], after the
+/// driver filter when sim.driver_filter.
+std::vector<std::array<double, 2>> simulate_arm_velocities(const models::ArmModel<double>& arm,
+                                                           const ArmFitRecord& record,
+                                                           const JointVelocitySimulation& sim);
+
 struct ArmScores {
   double pooled_nmse{};                ///< both joints, all records concatenated
   std::array<double, 2> joint_nmse{};  ///< per joint, records concatenated

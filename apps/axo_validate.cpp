@@ -1,0 +1,81 @@
+// axo-validate: score parameter packs on held-out recordings and write a report.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "axo/ident/input_error.hpp"
+#include "axo/ident/pack_validation.hpp"
+#include "axo/ident/parameter_estimate.hpp"
+#include "axo/ident/provenance.hpp"
+#include "axo/ident/validation_report.hpp"
+
+using namespace axo;
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "axo-validate: re-simulates held-out recordings with parameter packs (the same model "
+      "code the fitters use), scores them by NMSE and RMS error against the thesis's "
+      "requirements (mechanical model E >= 0.8, joint-torque estimate E >= 0.75), and "
+      "writes DIR/report.json and a self-contained DIR/report.html."};
+  std::vector<std::string> packs, motor_logs, arm_logs, sessions, compare;
+  std::string out;
+  bool all = false;
+  app.add_option("--pack", packs, "Packs to score (joint-motor, arm or muscle)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--compare", compare, "Two packs to score side by side on the same data")
+      ->expected(2)
+      ->check(CLI::ExistingFile);
+  // Each pack is scored on the data that fits its kind: joint-motor packs on every --motor-log,
+  // arm packs on every --arm-log, muscle packs on every --session.
+  auto* m = app.add_option("--motor-log", motor_logs,
+                           "Motor logs for the joint-motor packs (PATH@START:END allowed)");
+  auto* a = app.add_option("--arm-log", arm_logs, "SHOULDER_LOG:ELBOW_LOG pairs for the arm packs");
+  auto* s = app.add_option("--session", sessions, "Session manifests for the muscle packs")
+                ->check(CLI::ExistingFile);
+  (void)m;
+  (void)a;
+  (void)s;
+  app.add_flag("--all-exercises", all, "Score every exercise, not only those with role 'validate'");
+  app.add_option("--out", out, "Folder for report.json and report.html")->required();
+  CLI11_PARSE(app, argc, argv);
+  ident::quiet_solver_logging();
+  try {
+    std::vector<std::string> list = packs;
+    list.insert(list.end(), compare.begin(), compare.end());
+    if (list.empty()) throw std::invalid_argument("give --pack PACK... or --compare PACK_A PACK_B");
+    if (motor_logs.empty() && arm_logs.empty() && sessions.empty())
+      throw std::invalid_argument("give the data: --motor-log, --arm-log or --session");
+    std::vector<ident::PackValidation> results;
+    for (const auto& p : list) {
+      const std::string kind = ident::read_pack_file(p).value("kind", "");
+      const bool motor = kind == "joint-motor" || (kind != "arm" && kind != "muscle");
+      if (motor && !motor_logs.empty())
+        results.push_back(ident::validate_joint_motor_pack(p, motor_logs));
+      else if (kind == "arm" && !arm_logs.empty())
+        results.push_back(ident::validate_arm_pack(p, arm_logs));
+      else if (kind == "muscle" && !sessions.empty())
+        results.push_back(ident::validate_muscle_pack(p, sessions, all));
+      else if (!motor_logs.empty())
+        results.push_back(ident::validate_joint_motor_pack(p, motor_logs));  // refuses the kind
+      else if (!arm_logs.empty())
+        results.push_back(ident::validate_arm_pack(p, arm_logs));
+      else
+        results.push_back(ident::validate_muscle_pack(p, sessions, all));
+      const auto& r = results.back();
+      std::printf(
+          "%s (%s): pooled NMSE %.4f over %zu records, requirement %.2f: %s (margin %+.3f)\n",
+          p.c_str(), r.kind.c_str(), r.pooled_nmse, r.records.size(), r.requirement,
+          r.pass() ? "PASS" : "FAIL", r.margin());
+      for (const auto& rec : r.records)
+        std::printf("    %-48s NMSE %7.4f  RMS %.3f %s\n", rec.name.c_str(), rec.nmse, rec.rms,
+                    rec.unit.c_str());
+    }
+    ident::ReportContext ctx{ident::iso_time_now(), ident::command_line(argc, argv),
+                             compare.size() == 2};
+    ident::write_report(out, results, ctx);
+    std::cout << "report: " << out << "/report.html (open it in a browser; no network needed)\n";
+  } catch (const std::exception& e) {
+    std::cerr << "axo-validate: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

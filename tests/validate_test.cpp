@@ -1,0 +1,217 @@
+// axo-validate: the bundled packs on the bundled held-out data, the report's figures against an
+// independent computation, refusals of packs that do not fit, and report.html in headless
+// Chromium (every plot present and drawn, no console errors; a PNG screenshot is kept in
+// build/test-artifacts/).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "axo/ident/bundled_dataset.hpp"
+#include "axo/ident/joint_motor_fit.hpp"
+#include "axo/ident/joint_velocity_simulator.hpp"
+#include "axo/ident/provenance.hpp"
+#include "axo/models/pack.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace axo::ident;
+
+namespace {
+
+const std::string kData = (axo::test::source_dir() / "datasets/synthetic").string();
+const std::string kBin = std::string(AXO_TEST_BINARY_DIR) + "/apps/";
+
+int run(const std::string& cmd, std::string* output = nullptr) {
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  if (output) *output = out;
+  return ::pclose(p);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The elbow pack written by a fit on the bundled fit logs (into a temp folder).
+std::string elbow_pack(const fs::path& dir) {
+  const std::string e = kData + "/elbow/motor1_";
+  const std::string out = (dir / "elbow.pack.json").string();
+  std::string log;
+  if (run(kBin + "axo-fit-motor joint --joint elbow --fit " + e + "rs_60_0.1.log " + e +
+              "rs_60_0.2.log " + e + "sw_60_0.2.log --out " + out,
+          &log) != 0)
+    ADD_FAILURE() << log;
+  return out;
+}
+
+struct TempDir {
+  fs::path p = fs::temp_directory_path() / ("axo-validate-" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(p); }
+  ~TempDir() { fs::remove_all(p); }
+};
+
+}  // namespace
+
+TEST(Validate, MotorReportFiguresMatchAnIndependentComputation) {
+  TempDir t;
+  const std::string pack = elbow_pack(t.p);
+  const std::string v1 = kData + "/elbow/motor1_rs_60_0.15.log",
+                    v2 = kData + "/elbow/motor1_sw_60_0.25.log";
+  std::string log;
+  ASSERT_EQ(run(kBin + "axo-validate --pack " + pack + " --motor-log " + v1 + " " + v2 + " --out " +
+                    (t.p / "rep").string(),
+                &log),
+            0)
+      << log;
+  const auto report = nlohmann::json::parse(slurp(t.p / "rep/report.json"));
+  ASSERT_EQ(report["packs"].size(), 1u);
+  const auto& pr = report["packs"][0];
+  EXPECT_EQ(pr["kind"], "joint-motor");
+  EXPECT_EQ(pr["pass"], true);
+  // Independent: RK4 with 8 sub-steps (not CVODES) and NMSE written out here.
+  const auto p = axo::models::joint_parameters_from_json(read_pack_file(pack)["parameters"]);
+  const MotorFitConfig c = load_motor_fit_config();
+  JointVelocitySimulation sim = c.simulation;
+  sim.substeps = 8;
+  double pooled_err = 0, pooled_sum = 0, pooled_sq = 0, n_all = 0;
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> series;
+  for (std::size_t r = 0; r < 2; ++r) {
+    const auto rec = prepare_joint_record(read_motor_log(r == 0 ? v1 : v2), c);
+    std::vector<double> w(rec.time_s.size());
+    simulate_joint_velocity(p.motor, rec.time_s.data(), rec.current_A.data(), w.size(),
+                            rec.velocity_rad_s[0], sim, w.data());
+    double mean = 0;
+    for (double x : rec.velocity_rad_s) mean += x / static_cast<double>(w.size());
+    double err = 0, var = 0;
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      err += (rec.velocity_rad_s[k] - w[k]) * (rec.velocity_rad_s[k] - w[k]);
+      var += (rec.velocity_rad_s[k] - mean) * (rec.velocity_rad_s[k] - mean);
+      pooled_sum += rec.velocity_rad_s[k];
+      pooled_sq += rec.velocity_rad_s[k] * rec.velocity_rad_s[k];
+    }
+    pooled_err += err;
+    n_all += static_cast<double>(w.size());
+    EXPECT_NEAR(pr["records"][r]["nmse"].get<double>(), 1 - err / var, 1e-4) << r;
+    EXPECT_NEAR(pr["records"][r]["rms"].get<double>(),
+                std::sqrt(err / static_cast<double>(w.size())), 1e-3)
+        << r;
+  }
+  const double pooled_var = pooled_sq - pooled_sum * pooled_sum / n_all;
+  EXPECT_NEAR(pr["pooled_nmse"].get<double>(), 1 - pooled_err / pooled_var, 1e-4);
+}
+
+TEST(Validate, MusclePackOnTheWearersHeldOutExercises) {
+  TempDir t;
+  std::string log;
+  ASSERT_EQ(run(kBin + "axo-validate --pack " + kData + "/wearer/truth.pack.json --session " +
+                    kData + "/wearer/session.json --out " + (t.p / "rep").string(),
+                &log),
+            0)
+      << log;
+  const auto report = nlohmann::json::parse(slurp(t.p / "rep/report.json"));
+  const auto& pr = report["packs"][0];
+  ASSERT_EQ(pr["records"].size(), 2u);  // only the exercises with role validate
+  const auto truth = read_pack_file(kData + "/wearer/truth.pack.json");
+  for (const auto& r : pr["records"]) {
+    EXPECT_EQ(r["alignment"]["source"], "cross-correlation");
+    const std::string name = r["name"].get<std::string>().substr(7);  // "wearer/..."
+    EXPECT_NEAR(r["alignment"]["offset_s"].get<double>(),
+                truth["alignment_truth"][name].get<double>(), 0.01);
+    EXPECT_GT(r["nmse"].get<double>(), 0.75);
+  }
+  EXPECT_EQ(pr["pass"], true);
+}
+
+TEST(Validate, RefusesPacksThatDoNotFit) {
+  TempDir t;
+  std::string log;
+  // A muscle pack on motor logs.
+  EXPECT_NE(run(kBin + "axo-validate --pack " + kData + "/wearer/truth.pack.json --motor-log " +
+                    kData + "/elbow/motor1_rs_60_0.15.log --out " + (t.p / "a").string(),
+                &log),
+            0);
+  EXPECT_NE(log.find("field 'kind': a 'muscle' pack does not fit motor logs"), std::string::npos)
+      << log;
+  // A tampered pack.
+  auto pack = read_pack_file(kData + "/truth.pack.json");
+  pack["parameters"]["gravity"] = 9.7;
+  std::ofstream(t.p / "bad.json") << pack.dump();
+  EXPECT_NE(run(kBin + "axo-validate --pack " + (t.p / "bad.json").string() + " --arm-log " +
+                    kData + "/both/motor2_both_sine_2.log:" + kData +
+                    "/both/motor1_both_sine_2.log --out " + (t.p / "b").string(),
+                &log),
+            0);
+  EXPECT_NE(log.find("field 'checksum': does not match"), std::string::npos) << log;
+  pack["version"] = 7;
+  std::ofstream(t.p / "v7.json") << axo::models::seal_pack(pack).dump();
+  EXPECT_NE(run(kBin + "axo-validate --pack " + (t.p / "v7.json").string() + " --arm-log " + kData +
+                    "/both/motor2_both_sine_2.log:" + kData +
+                    "/both/motor1_both_sine_2.log --out " + (t.p / "c").string(),
+                &log),
+            0);
+  EXPECT_NE(log.find("field 'version'"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(t.p / "a") || fs::exists(t.p / "b") || fs::exists(t.p / "c"));
+}
+
+TEST(Validate, ReportOpensInHeadlessChromiumWithEveryPlotDrawn) {
+  if (run("command -v chromium >/dev/null") != 0)
+    GTEST_SKIP() << "chromium not installed (scripts/setup.sh installs it)";
+  TempDir t;
+  const std::string pack = elbow_pack(t.p);
+  std::string log;
+  // Two calibrations side by side: the one-stage pack against a two-stage one on the same log.
+  const std::string e = kData + "/elbow/motor1_";
+  const std::string two = (t.p / "elbow-two-stage.pack.json").string();
+  ASSERT_EQ(run(kBin + "axo-fit-motor joint --joint elbow --method two-stage --fit " + e +
+                    "rs_60_0.1.log " + e + "sw_60_0.2.log --out " + two,
+                &log),
+            0)
+      << log;
+  ASSERT_EQ(run(kBin + "axo-validate --compare " + pack + " " + two + " --motor-log " + e +
+                    "rs_60_0.15.log --out " + (t.p / "cmp").string(),
+                &log),
+            0)
+      << log;
+  const auto cmp = nlohmann::json::parse(slurp(t.p / "cmp/report.json"));
+  ASSERT_TRUE(cmp.contains("comparison"));
+  EXPECT_EQ(cmp["comparison"]["records"].size(), 1u);
+  ASSERT_EQ(run(kBin + "axo-validate --pack " + kData + "/wearer/truth.pack.json --session " +
+                    kData + "/wearer/session.json --out " + (t.p / "rep").string(),
+                &log),
+            0)
+      << log;
+  const fs::path artifacts = fs::path(AXO_TEST_BINARY_DIR) / "test-artifacts";
+  fs::create_directories(artifacts);
+  const std::string flags =
+      "chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync "
+      "--enable-logging=stderr "
+      "--user-data-dir=" +
+      (t.p / "profile").string() + " --virtual-time-budget=5000 ";
+  for (const auto& [report, plots] : {std::pair{"rep", "2/2"}, std::pair{"cmp", "2/2"}}) {
+    const std::string url = "file://" + (t.p / report / "report.html").string();
+    std::string dom;
+    ASSERT_EQ(run("timeout 120 " + flags + "--dump-dom " + url, &dom), 0) << dom;
+    EXPECT_NE(dom.find(std::string("data-plots=\"") + plots + "\""), std::string::npos)
+        << report << ": not every plot was drawn";
+    EXPECT_EQ(dom.find("CONSOLE"), std::string::npos) << report << ": console messages";
+    EXPECT_EQ(dom.find("Uncaught"), std::string::npos) << report;
+  }
+  const std::string url = "file://" + (t.p / "rep/report.html").string();
+  std::string shot;
+  ASSERT_EQ(run("timeout 120 " + flags + "--window-size=1100,2400 --screenshot=" +
+                    (artifacts / "report.png").string() + " " + url,
+                &shot),
+            0)
+      << shot;
+  EXPECT_GT(fs::file_size(artifacts / "report.png"), 10000u);
+}
