@@ -215,3 +215,23 @@ TEST(Validate, ReportOpensInHeadlessChromiumWithEveryPlotDrawn) {
       << shot;
   EXPECT_GT(fs::file_size(artifacts / "report.png"), 10000u);
 }
+
+TEST(Validate, DrawsTheConvergenceHistoryWhenThePackCarriesOne) {
+  TempDir t;
+  auto pack = read_pack_file(kData + "/wearer/truth.pack.json");
+  pack["convergence"] = nlohmann::json::array();
+  for (int g = 0; g < 50; ++g)
+    pack["convergence"].push_back(
+        {{"evaluations", 25 * (g + 1)}, {"best_objective", 10.0 / (1 + g)}});
+  std::ofstream(t.p / "conv.json") << axo::models::seal_pack(pack).dump();
+  std::string log;
+  ASSERT_EQ(run(kBin + "axo-validate --pack " + (t.p / "conv.json").string() + " --session " +
+                    kData + "/wearer/session.json --out " + (t.p / "rep").string(),
+                &log),
+            0)
+      << log;
+  const std::string html = slurp(t.p / "rep/report.html");
+  const auto at = html.find("data-record=\"convergence\"><svg");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_NE(html.find("<path", at), std::string::npos);
+}

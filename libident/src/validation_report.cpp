@@ -105,6 +105,40 @@ std::string plot_svg(const ValidatedRecord& r, const fs::path& work, int index) 
   return text.substr(start);
 }
 
+/// The optimizer's convergence history when the pack carries one: `convergence` as a list of
+/// numbers (best objective per generation) or of {"evaluations", "best_objective"} objects.
+std::string convergence_svg(const nlohmann::json& conv, const fs::path& work, int index) {
+  const fs::path data = work / ("c" + std::to_string(index) + ".dat");
+  const fs::path script = work / ("c" + std::to_string(index) + ".gp");
+  const fs::path svg = work / ("c" + std::to_string(index) + ".svg");
+  {
+    std::ofstream d(data);
+    std::size_t k = 0;
+    for (const auto& e : conv) {
+      if (e.is_number())
+        d << k << ' ' << e.get<double>() << '\n';
+      else if (e.is_object())
+        d << e.value("evaluations", static_cast<double>(k)) << ' ' << e.value("best_objective", NAN)
+          << '\n';
+      ++k;
+    }
+  }
+  std::ofstream(script)
+      << "set terminal svg size 960,360 font 'DejaVu Sans,11' background rgb 'white'\n"
+      << "set output " << shell_quote(svg.string()) << "\nset grid\nset logscale y\n"
+      << "set xlabel 'evaluations'\nset ylabel 'best objective'\n"
+      << "plot " << shell_quote(data.string())
+      << " using 1:2 with lines lw 2 title 'best so far'\n";
+  if (std::system(("gnuplot " + shell_quote(script.string()) + " 2>/dev/null").c_str()) != 0)
+    throw std::runtime_error("gnuplot failed on the convergence plot");
+  std::ifstream in(svg);
+  std::stringstream s;
+  s << in.rdbuf();
+  const std::string text = s.str();
+  const auto start = text.find("<svg");
+  return start == std::string::npos ? "" : text.substr(start);
+}
+
 }  // namespace
 
 nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportContext& ctx) {
@@ -274,6 +308,12 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
       walk(params, "");
     }
     h << "</table>\n";
+    if (p.pack.contains("convergence") && p.pack["convergence"].is_array() &&
+        !p.pack["convergence"].empty())
+      h << "<figure class=plot data-record=\"convergence\">"
+        << convergence_svg(p.pack["convergence"], work, fig++)
+        << "<figcaption>The optimizer's convergence history, as the pack records "
+           "it.</figcaption></figure>\n";
     for (const auto& note : p.pack.value("notes", nlohmann::json::array()))
       if (note.is_string())
         h << "<p class=note>" << html_escape(note.get<std::string>()) << "</p>\n";
