@@ -33,9 +33,15 @@ ceres::Solver::Options solver_options() {
   return o;
 }
 
-void check_converged(const ceres::Solver::Summary& s, const std::string& what) {
+/// Applies the bounds, solves, refuses an unusable solution; returns Ceres' one-line report.
+std::string solve_bounded(ceres::Problem& problem, const std::vector<ScalarParameter>& params,
+                          const std::string& what) {
+  apply_bounds(problem, params);
+  ceres::Solver::Summary s;
+  ceres::Solve(solver_options(), &problem, &s);
   if (!s.IsSolutionUsable() || s.termination_type == ceres::FAILURE)
     throw std::runtime_error(what + " failed: " + s.message);
+  return s.BriefReport();
 }
 
 /// Centred moving average of odd width, shrinking at the ends.
@@ -230,10 +236,7 @@ SteadyStateFit fit_steady_state_friction(const std::vector<JointFitRecord>& reco
       {"beta", &beta, config.beta.lower, config.beta.upper},
       {"gamma", &gamma, config.gamma.lower, config.gamma.upper},
       {"sigma", &sigma, config.sigma.lower, config.sigma.upper}};
-  apply_bounds(problem, params);
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(), &problem, &summary);
-  check_converged(summary, "steady-state friction fit");
+  solve_bounded(problem, params, "steady-state friction fit");
   out.friction = {beta, gamma, sigma};
   out.stats = parameter_statistics(problem, params, record_sizes);
   return out;
@@ -290,11 +293,7 @@ JointFitResult fit_joint_two_stage(models::JointId joint, const std::vector<Join
   add_simulation_residuals(problem, fit, proto, {&k_t, &k_f});
   const std::vector<ScalarParameter> params{{"k_t", &k_t, config.k_t.lower, config.k_t.upper},
                                             {"k_f", &k_f, config.k_f.lower, config.k_f.upper}};
-  apply_bounds(problem, params);
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(), &problem, &summary);
-  check_converged(summary, "dynamic fit (k_t, k_f)");
-  out.solver_report = summary.BriefReport();
+  out.solver_report = solve_bounded(problem, params, "dynamic fit (k_t, k_f)");
   out.dynamic = parameter_statistics(problem, params, sizes(fit));
 
   out.params.joint = joint;
@@ -327,11 +326,8 @@ FitStatistics solve_one_stage(const std::vector<JointFitRecord>& records, int j,
       {"viscous_motor_side", &b, config.os_viscous.lower, config.os_viscous.upper},
       {"coulomb_motor_side", &tau_c, config.os_coulomb.lower, config.os_coulomb.upper},
       {"sigma", &sigma, config.os_sigma.lower, config.os_sigma.upper}};
-  apply_bounds(problem, params);
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(), &problem, &summary);
-  check_converged(summary, "one-stage fit (k_t, b, tau_c, sigma)");
-  if (report) *report = summary.BriefReport();
+  const std::string brief = solve_bounded(problem, params, "one-stage fit (k_t, b, tau_c, sigma)");
+  if (report) *report = brief;
   return parameter_statistics(problem, params, sizes(records));
 }
 

@@ -31,6 +31,16 @@ nlohmann::json read_pack_of_kind(const std::string& path, const std::string& kin
   return pack;
 }
 
+/// Reads the pack's `parameters` with `parse`, naming the field on failure.
+template <class Parse>
+auto parameters_of(const nlohmann::json& pack, const std::string& path, Parse parse) {
+  try {
+    return parse(pack.at("parameters"));
+  } catch (const models::FieldError& e) {
+    throw InputError(path, 0, "field '" + e.field() + "': " + e.problem());
+  }
+}
+
 JointVelocitySimulation simulation_of(const nlohmann::json& pack) {
   // The pack records how it was fitted; re-simulate the same way.
   JointVelocitySimulation sim;
@@ -69,12 +79,9 @@ PackValidation validate_joint_motor_pack(const std::string& pack_path,
   v.kind = "joint-motor";
   v.pack = read_pack_of_kind(pack_path, "joint-motor", "motor logs");
   v.requirement = kMechanicalRequirement;
-  models::JointMotorParameters p;
-  try {
-    p = models::joint_parameters_from_json(v.pack.at("parameters"));
-  } catch (const models::FieldError& e) {
-    throw InputError(pack_path, 0, "field '" + e.field() + "': " + e.problem());
-  }
+  const models::JointMotorParameters p =
+      parameters_of(v.pack, pack_path,
+                    [](const nlohmann::json& j) { return models::joint_parameters_from_json(j); });
   const JointVelocitySimulation sim = simulation_of(v.pack);
   MotorFitConfig config = load_motor_fit_config();
   if (v.pack.contains("procedure") && v.pack["procedure"].contains("velocity_zero_offset_rad_s"))
@@ -107,12 +114,9 @@ PackValidation validate_arm_pack(const std::string& pack_path,
   v.kind = "arm";
   v.pack = read_pack_of_kind(pack_path, "arm", "two-joint logs");
   v.requirement = kMechanicalRequirement;
-  models::ArmParameters p;
-  try {
-    p = models::arm_parameters_from_json(v.pack.at("parameters"));
-  } catch (const models::FieldError& e) {
-    throw InputError(pack_path, 0, "field '" + e.field() + "': " + e.problem());
-  }
+  const models::ArmParameters p = parameters_of(v.pack, pack_path, [](const nlohmann::json& j) {
+    return models::arm_parameters_from_json(j);
+  });
   const JointVelocitySimulation sim = simulation_of(v.pack);
   const MotorFitConfig config = load_motor_fit_config();
   for (const auto& rec : load_arm_records(pairs, AngleUnitChoice::detect, config)) {
