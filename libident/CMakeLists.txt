@@ -26,6 +26,7 @@ add_library(axo_ident
   src/numeric_csv.cpp
   src/pack_validation.cpp
   src/parameter_estimate.cpp
+  src/particle_swarm.cpp
   src/session_manifest.cpp
   src/synthetic_lab.cpp
   src/synthetic_session.cpp
