@@ -18,6 +18,7 @@ add_library(axo_ident
   src/log_writers.cpp
   src/measurement_model.cpp
   src/motor_pack.cpp
+  src/muscle_calibration.cpp
   src/muscle_exercise_model.cpp
   src/motor_fit_config.cpp
   src/motor_log.cpp

@@ -22,6 +22,19 @@ struct EmgStream {
   std::vector<std::array<int, 8>> pod;
 };
 
+/// The parameter-free half of the model: each muscle's envelope held onto the 100 Hz grid, which
+/// starts over the lead-in (window_start grid steps before the Kin-Com's first sample).
+struct ExerciseGrid {
+  std::vector<std::array<double, models::kMaxMuscles>> psi;
+  std::vector<double> elbow_deg;
+  std::size_t window_start{};
+};
+
+/// channels: (band, pod) per muscle, in model order.
+ExerciseGrid exercise_grid(const std::vector<std::pair<int, int>>& channels, double emg_rate_Hz,
+                           const std::array<EmgStream, 2>& bands, double kincom_start_s,
+                           const std::vector<double>& elbow_deg, double sample_period_s = 0.01);
+
 struct ExerciseModelOutput {
   std::vector<double> torque_Nm;                             ///< one per Kin-Com sample
   std::vector<std::array<double, models::kMaxMuscles>> psi;  ///< per Kin-Com sample and muscle

@@ -1,0 +1,69 @@
+// The muscle calibration problem on the bundled wearer: the truth sits at the noise floor and is
+// feasible, the constraints of MODEL.md section 6 are measured right, and the PSO improves on a
+// random swarm deterministically.
+#include "axo/ident/muscle_calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include "axo/ident/provenance.hpp"
+#include "axo/models/nmse.hpp"
+#include "test_support.hpp"
+
+using namespace axo;
+using namespace axo::ident;
+
+namespace {
+const std::string kWearer = (test::source_dir() / "datasets/synthetic/wearer").string();
+}
+
+TEST(MuscleCalibration, TheTruthIsFeasibleAndExplainsTheFitExercises) {
+  const MuscleModelSetup setup = thesis_muscle_model("4-muscle");
+  const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
+  const auto truth =
+      runtime::load_muscle_pack(read_pack_file(kWearer + "/truth.pack.json"), "truth");
+  // The same pooled definition; the files round arrival times to 1 us, which moves a rate over
+  // ~87 s of pooled span by at most 80 Hz x 1e-6 s / 87 s = 1e-6 Hz.
+  EXPECT_NEAR(data.emg_rate_Hz, truth->emg_rate_Hz, 1e-6);
+  const MuscleCalibrationProblem problem(data);
+  ASSERT_EQ(problem.dimension(), 52u);
+  const std::vector<double> x = encode(*truth, setup);
+  const Evaluation e = problem(x);
+  EXPECT_EQ(e.violation, 0.0);
+  for (const auto& ex : data.exercises) {
+    const double nmse = models::nmse_fitness(ex.torque_Nm, problem.torque(x, ex));
+    std::printf("%s (%s): NMSE of the truth %.4f\n", ex.name.c_str(), ex.fit ? "fit" : "validate",
+                nmse);
+    EXPECT_GT(nmse, 0.97);  // the alignment found is within a sample of the truth
+  }
+  // Mean squared error of the fit exercises: at most a few times the 0.11 N m force noise squared
+  // plus what the 9 ms alignment error leaves.
+  EXPECT_LT(e.objective, 1.0);
+}
+
+TEST(MuscleCalibration, ConstraintViolationsFollowModelSectionSix) {
+  EXPECT_EQ(muscle_constraint_violation(-0.62, -0.55, 581, 191, 323), 0.0);
+  EXPECT_EQ(muscle_constraint_violation(-0.87, 0.24, 630, 220, 226), 0.0);  // opposite, |C1| > |C2|
+  EXPECT_GT(muscle_constraint_violation(0.42, -0.87, 812, 199, 156), 0.0);  // the thesis's biceps
+  EXPECT_GT(muscle_constraint_violation(0.3, 0.2, 812, 199, 156), 0.0);     // both positive
+  EXPECT_GT(muscle_constraint_violation(-0.5, -0.5, 400, 199, 256), 0.0);   // L_max <= L_CE0 + L_ts
+}
+
+TEST(MuscleCalibration, PsoImprovesOnItsFirstSwarmTheSameWayForAnyThreadCount) {
+  const MuscleModelSetup setup = thesis_muscle_model("2-muscle");
+  const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
+  const MuscleCalibrationProblem problem(data);
+  PsoSettings s;
+  s.particles = 8;
+  s.neighbours = 2;
+  s.generations = 4;
+  s.seed = 7;
+  s.threads = 1;
+  const BlackBox f = [&](const std::vector<double>& x) { return problem(x); };
+  const PsoResult a = ParticleSwarm(s).minimize(f, problem.lower(), problem.upper());
+  s.threads = 2;
+  const PsoResult b = ParticleSwarm(s).minimize(f, problem.lower(), problem.upper());
+  EXPECT_EQ(a.x, b.x);
+  ASSERT_EQ(a.best_per_generation.size(), 4u);
+  EXPECT_LE(a.best_per_generation.back(), a.best_per_generation.front());
+  EXPECT_TRUE(std::isfinite(a.best.objective));
+}
