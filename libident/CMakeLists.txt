@@ -19,7 +19,9 @@ add_library(axo_ident
   src/measurement_model.cpp
   src/motor_pack.cpp
   src/muscle_calibration.cpp
+  src/muscle_calibration_run.cpp
   src/muscle_exercise_model.cpp
+  src/muscle_pack.cpp
   src/motor_fit_config.cpp
   src/motor_log.cpp
   src/myo_log.cpp
@@ -43,5 +45,5 @@ target_sources(axo_ident PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_configs.cpp
 target_compile_definitions(axo_ident PUBLIC AXO_VERSION="${PROJECT_VERSION}")
 target_include_directories(axo_ident PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(axo_ident SYSTEM PRIVATE ${FCCP_INCLUDE_DIR} ${VALIJSON_INCLUDE_DIR})
-target_link_libraries(axo_ident PUBLIC axo::models Ceres::ceres
+target_link_libraries(axo_ident PUBLIC axo::models Ceres::ceres NLopt::nlopt_cxx
                                 PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared)

@@ -1,0 +1,106 @@
+// axo-fit-muscle: calibrate Hill muscle models from a Kin-Com + Myo session.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+#include "axo/ident/atomic_file.hpp"
+#include "axo/ident/muscle_pack.hpp"
+#include "axo/ident/provenance.hpp"
+
+using namespace axo;
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_sigint(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "axo-fit-muscle: aligns each Kin-Com exercise to the Myo clock, runs the EMG chain "
+      "(causal mode) and calibrates the Hill muscle parameters (MODEL.md sections 4-6) with "
+      "our PSO or NLopt multistart, writing a muscle pack. Interrupted runs resume from the "
+      "checkpoint with the same command."};
+  std::string session, model = "2-muscle", optimizer = "pso", out, checkpoint;
+  ident::CalibrationRunSettings s;
+  s.starts = 200;
+  app.add_option("--session", session, "Session manifest (FORMATS.md section 6)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--model", model, "2-muscle or 4-muscle (thesis channel map)")
+      ->check(CLI::IsMember({"2-muscle", "4-muscle"}))
+      ->capture_default_str();
+  app.add_option("--optimizer", optimizer,
+                 "pso (ours, PaGMO's defaults) or nlopt (COBYLA from seeded random starts)")
+      ->check(CLI::IsMember({"pso", "nlopt"}))
+      ->capture_default_str();
+  app.add_option("--starts", s.starts, "Multistart count (the thesis used 200)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--seed", s.seed, "Seed of the whole run")->capture_default_str();
+  app.add_option("--threads", s.threads,
+                 "Threads evaluating the swarm (results do not depend on it)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--particles", s.pso.particles, "PSO particles")
+      ->check(CLI::Range(2, 10000))
+      ->capture_default_str();
+  app.add_option("--generations", s.pso.generations, "PSO generations")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--evaluations", s.nlopt_evaluations, "NLopt evaluations per start")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--checkpoint", checkpoint, "Checkpoint file (default: OUT.checkpoint.json)");
+  app.add_option("--out", out, "Muscle pack to write (atomically)")->required();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const std::filesystem::path parent = std::filesystem::path(out).parent_path();
+    ident::check_folder_writable(parent.empty() ? "." : parent.string());  // before hours of work
+    s.optimizer = optimizer == "pso" ? ident::MuscleOptimizer::pso : ident::MuscleOptimizer::nlopt;
+    s.pso.neighbours = std::min(s.pso.neighbours, s.pso.particles - 1);
+    s.checkpoint = checkpoint.empty() ? out + ".checkpoint.json" : checkpoint;
+    const ident::CalibrationData data =
+        ident::load_calibration_data(session, ident::thesis_muscle_model(model));
+    for (const auto& e : data.exercises)
+      std::printf("%s (%s): Kin-Com start %.4f s after the first EMG sample (%s)\n", e.name.c_str(),
+                  e.fit ? "fit" : "validate", e.alignment.offset_s,
+                  e.offset_from_manifest ? "manifest"
+                                         : ("found, peak " + std::to_string(e.alignment.peak) +
+                                            ", margin " + std::to_string(e.alignment.margin))
+                                               .c_str());
+    const ident::MuscleCalibrationProblem problem(data);
+    std::signal(SIGINT, on_sigint);
+    const bool tty = ::isatty(2);
+    const ident::CalibrationRun run =
+        ident::run_calibration(problem, s, g_stop, [&](const std::string& line) {
+          if (tty) std::cerr << "\r\033[K" << line << std::flush;
+        });
+    if (tty) std::cerr << "\n";
+    if (run.resumed_from > 0)
+      std::printf("resumed: %d starts read from %s\n", run.resumed_from, s.checkpoint.c_str());
+    if (run.interrupted) {
+      std::fprintf(
+          stderr,
+          "axo-fit-muscle: interrupted after %zu of %d starts; the checkpoint %s keeps them: "
+          "run the same command to resume\n",
+          run.starts.size(), s.starts, s.checkpoint.c_str());
+      return 130;
+    }
+    std::vector<std::string> inputs{session};
+    ident::Provenance prov{"axo-fit-muscle", ident::command_line(argc, argv), ident::iso_time_now(),
+                           inputs};
+    const nlohmann::json pack = ident::muscle_pack(problem, run, s, prov);
+    ident::write_file_atomically(out, pack.dump(2) + "\n");
+    std::printf(
+        "best objective %.5g N^2 m^2 (start %d); fit NMSE %s, validation NMSE %s\nwrote %s\n",
+        run.starts[run.best].best.objective, run.starts[run.best].start,
+        pack["fit"]["nmse"].dump().c_str(), pack["validation"]["nmse"].dump().c_str(), out.c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "axo-fit-muscle: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,131 @@
+#include "axo/ident/muscle_pack.hpp"
+
+#include <cmath>
+
+#include "axo/ident/provenance.hpp"
+#include "axo/models/nmse.hpp"
+#include "axo/models/pack.hpp"
+
+namespace axo::ident {
+
+namespace {
+const char* kNames[13] = {"C1",      "C2", "A",    "d",    "L_max_mm", "L_CE0_mm", "L_ts_mm",
+                          "F_CEmax", "xi", "S_PE", "S_SE", "phi_m",    "phi_v"};
+}
+
+nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const CalibrationRun& run,
+                           const CalibrationRunSettings& s, const Provenance& prov) {
+  const StartResult& best = run.starts.at(run.best);
+  const auto& setup = problem.data().setup;
+  const auto lo = problem.lower(), hi = problem.upper();
+  nlohmann::json muscles = nlohmann::json::array(), at_bound = nlohmann::json::array(),
+                 spread = nlohmann::json::object();
+  for (std::size_t m = 0; m < setup.muscles.size(); ++m) {
+    const std::string name = models::to_string(setup.muscles[m]);
+    nlohmann::json mj = {
+        {"name", name},
+        {"channel", {{"band", setup.channel[m].first}, {"pod", setup.channel[m].second}}}};
+    for (int k = 0; k < 13; ++k) {
+      const std::size_t i = 13 * m + static_cast<std::size_t>(k);
+      mj[kNames[k]] = best.x[i];
+      const double tol = 1e-6 * (hi[i] - lo[i]);
+      if (best.x[i] - lo[i] <= tol || hi[i] - best.x[i] <= tol)
+        at_bound.push_back({{"name", name + "." + kNames[k]},
+                            {"bound", best.x[i] - lo[i] <= tol ? "lower" : "upper"},
+                            {"value", best.x[i] - lo[i] <= tol ? lo[i] : hi[i]}});
+      // Spread over the feasible starts: how well the data pin each parameter down.
+      double mean = 0, var = 0;
+      int n = 0;
+      for (const auto& r : run.starts)
+        if (r.best.violation <= 0) {
+          mean += r.x[i];
+          ++n;
+        }
+      if (n >= 2) {
+        mean /= n;
+        for (const auto& r : run.starts)
+          if (r.best.violation <= 0) var += (r.x[i] - mean) * (r.x[i] - mean);
+        spread[name + "." + kNames[k]] = std::sqrt(var / (n - 1));
+      }
+    }
+    muscles.push_back(mj);
+  }
+  auto scores = [&](bool fit) {
+    nlohmann::json recs = nlohmann::json::array();
+    std::vector<std::vector<double>> model;
+    std::vector<std::span<const double>> ms, hs;
+    for (const auto& e : problem.data().exercises)
+      if (e.fit == fit) model.push_back(problem.torque(best.x, e));
+    std::size_t k = 0;
+    for (const auto& e : problem.data().exercises) {
+      if (e.fit != fit) continue;
+      recs.push_back({{"name", e.name}, {"nmse", models::nmse_fitness(e.torque_Nm, model[k])}});
+      ms.emplace_back(e.torque_Nm);
+      hs.emplace_back(model[k]);
+      ++k;
+    }
+    return nlohmann::json{
+        {"nmse", recs.empty() ? nlohmann::json(nullptr)
+                              : nlohmann::json(models::nmse_fitness_pooled(ms, hs))},
+        {"records", recs}};
+  };
+  nlohmann::json alignment = nlohmann::json::object();
+  for (const auto& e : problem.data().exercises) {
+    alignment[e.name] = {{"offset_s", e.alignment.offset_s},
+                         {"source", e.offset_from_manifest ? "manifest" : "cross-correlation"}};
+    if (!e.offset_from_manifest) {
+      alignment[e.name]["peak"] = e.alignment.peak;
+      alignment[e.name]["margin"] = e.alignment.margin;
+    }
+  }
+  nlohmann::json convergence = nlohmann::json::array();
+  const double per_point = s.optimizer == MuscleOptimizer::pso ? s.pso.particles : 50.0;
+  for (std::size_t g = 0; g < best.convergence.size(); ++g)
+    convergence.push_back({{"evaluations", per_point * static_cast<double>(g + 1)},
+                           {"best_objective", best.convergence[g]}});
+  nlohmann::json notes = {
+      std::string("calibrated with ") +
+          (s.optimizer == MuscleOptimizer::pso ? "our PSO (PaGMO's default variant)"
+                                               : "NLopt COBYLA") +
+          ", " + std::to_string(run.starts.size()) + " starts; the best start by Deb's rules",
+      "no standard errors: the optimizer gives none; spread_over_starts is the standard deviation "
+      "of each parameter over the feasible starts",
+      "bounds and constraints of MODEL.md section 6 (the authors' search bounds, not physiology)"};
+  if (!at_bound.empty())
+    notes.push_back(
+        "some parameters sit on a bound (see at_bound): their values are limits, not estimates");
+  if (best.best.violation > 0)
+    notes.push_back("NO FEASIBLE START: the best point violates the constraints");
+  return models::seal_pack(
+      {{"format", models::kPackFormat},
+       {"version", models::kPackVersion},
+       {"kind", "muscle"},
+       {"created", prov.created},
+       {"tool", {{"name", prov.tool}, {"version", AXO_VERSION}, {"command", prov.command}}},
+       {"inputs", input_records(prov.inputs)},
+       {"parameters",
+        {{"model", setup.model},
+         {"emg_mode", "causal"},
+         {"emg_rate_hz", problem.data().emg_rate_Hz},
+         {"geometry",
+          setup.geometry == models::MuscleGeometry::excursion ? "excursion" : "pigeon-table"},
+         {"torque_rate_hz", 100},
+         {"muscles", muscles}}},
+       {"std_error", nlohmann::json::object()},
+       {"spread_over_starts", spread},
+       {"at_bound", at_bound},
+       {"objective_mse_Nm2", best.best.objective},
+       {"fit", scores(true)},
+       {"validation", scores(false)},
+       {"alignment", alignment},
+       {"convergence", convergence},
+       {"optimizer",
+        {{"name", s.optimizer == MuscleOptimizer::pso ? "pso" : "nlopt-cobyla"},
+         {"starts", run.starts.size()},
+         {"seed", s.seed},
+         {"particles", s.pso.particles},
+         {"generations", s.pso.generations}}},
+       {"notes", notes}});
+}
+
+}  // namespace axo::ident

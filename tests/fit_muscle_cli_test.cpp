@@ -1,0 +1,76 @@
+// axo-fit-muscle as a user runs it: a short calibration writes a sealed muscle pack with the
+// alignment, NMSE and convergence; an interrupted run (SIGINT) resumes from its checkpoint and ends
+// with the same parameters as an uninterrupted one.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "axo/ident/provenance.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kWearer = (axo::test::source_dir() / "datasets/synthetic/wearer").string();
+const std::string kTool = std::string(AXO_TEST_BINARY_DIR) + "/apps/axo-fit-muscle";
+
+struct TempDir {
+  fs::path p = fs::temp_directory_path() / ("axo-fit-muscle-" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(p); }
+  ~TempDir() { fs::remove_all(p); }
+};
+
+std::string command(const std::string& out, int starts) {
+  return kTool + " --session " + kWearer + "/session.json --starts " + std::to_string(starts) +
+         " --particles 8 --generations 6 --seed 5 --out " + out + " >/dev/null 2>&1";
+}
+}  // namespace
+
+TEST(FitMuscleCli, WritesASealedPackAndResumesToTheSameResult) {
+  TempDir t;
+  const std::string a = (t.p / "a.json").string(), b = (t.p / "b.json").string();
+  ASSERT_EQ(std::system(command(a, 3).c_str()), 0);
+  const auto pa = axo::ident::read_pack_file(a);
+  EXPECT_EQ(pa["kind"], "muscle");
+  EXPECT_EQ(pa["parameters"]["emg_mode"], "causal");
+  EXPECT_EQ(pa["parameters"]["muscles"].size(), 2u);
+  EXPECT_EQ(pa["alignment"].size(), 4u);
+  EXPECT_FALSE(pa["convergence"].empty());
+  EXPECT_TRUE(pa["validation"]["nmse"].is_number());
+  // A run that did one start, then was rerun for three: the checkpoint carries the first start.
+  ASSERT_EQ(std::system(command(b, 1).c_str()), 0);
+  ASSERT_TRUE(fs::exists(b + ".checkpoint.json"));
+  ASSERT_EQ(std::system(command(b, 3).c_str()), 0);
+  EXPECT_EQ(axo::ident::read_pack_file(b)["parameters"], pa["parameters"]);
+}
+
+TEST(FitMuscleCli, SigintStopsAfterSavingAndTheSameCommandResumes) {
+  TempDir t;
+  const std::string out = (t.p / "c.json").string();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command(out, 6)).c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait for the first finished start (its checkpoint), then interrupt.
+  for (int i = 0; i < 600 && !fs::exists(out + ".checkpoint.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the run finished before the interrupt arrived";
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(fs::exists(out));  // no pack from an unfinished run
+  ASSERT_EQ(std::system(command(out, 6).c_str()), 0);
+  const std::string ref = (t.p / "ref.json").string();
+  ASSERT_EQ(std::system(command(ref, 6).c_str()), 0);
+  EXPECT_EQ(axo::ident::read_pack_file(out)["parameters"],
+            axo::ident::read_pack_file(ref)["parameters"]);
+}
