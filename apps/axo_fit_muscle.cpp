@@ -54,6 +54,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--checkpoint", checkpoint, "Checkpoint file (default: OUT.checkpoint.json)");
+  std::string config_path;
+  app.add_option("--config", config_path,
+                 "JSON merged over configs/fit-muscle.json (channel map, bounds, alignment)")
+      ->check(CLI::ExistingFile);
   app.add_option("--out", out, "Muscle pack to write (atomically)")->required();
   CLI11_PARSE(app, argc, argv);
   try {
@@ -62,8 +66,9 @@ int main(int argc, char** argv) {
     s.optimizer = optimizer == "pso" ? ident::MuscleOptimizer::pso : ident::MuscleOptimizer::nlopt;
     s.pso.neighbours = std::min(s.pso.neighbours, s.pso.particles - 1);
     s.checkpoint = checkpoint.empty() ? out + ".checkpoint.json" : checkpoint;
+    const ident::MuscleFitConfig config = ident::load_muscle_fit_config(model, config_path);
     const ident::CalibrationData data =
-        ident::load_calibration_data(session, ident::thesis_muscle_model(model));
+        ident::load_calibration_data(session, config.setup, config.alignment);
     for (const auto& e : data.exercises)
       std::printf("%s (%s): Kin-Com start %.4f s after the first EMG sample (%s)\n", e.name.c_str(),
                   e.fit ? "fit" : "validate", e.alignment.offset_s,
@@ -90,8 +95,22 @@ int main(int argc, char** argv) {
       return 130;
     }
     std::vector<std::string> inputs{session};
-    ident::Provenance prov{"axo-fit-muscle", ident::command_line(argc, argv), ident::iso_time_now(),
-                           inputs};
+    if (!config_path.empty()) inputs.push_back(config_path);
+    // The recorded command leaves out --threads: the result does not depend on it, and two runs
+    // that differ only there must give the same pack, checksum included.
+    std::vector<const char*> args;
+    for (int k = 0; k < argc; ++k) {
+      const std::string a = argv[k];
+      if (a == "--threads") {
+        ++k;
+        continue;
+      }
+      if (a.rfind("--threads=", 0) == 0) continue;
+      args.push_back(argv[k]);
+    }
+    ident::Provenance prov{"axo-fit-muscle",
+                           ident::command_line(static_cast<int>(args.size()), args.data()),
+                           ident::iso_time_now(), inputs};
     const nlohmann::json pack = ident::muscle_pack(problem, run, s, prov);
     ident::write_file_atomically(out, pack.dump(2) + "\n");
     std::printf(

@@ -40,6 +40,8 @@ add_library(axo::ident ALIAS axo_ident)
 # The tools' defaults are the JSON files in configs/, compiled in (one place per fact).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AXO_SOURCE_DIR}/configs/fit-motor.json)
 file(READ ${AXO_SOURCE_DIR}/configs/fit-motor.json AXO_FIT_MOTOR_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AXO_SOURCE_DIR}/configs/fit-muscle.json)
+file(READ ${AXO_SOURCE_DIR}/configs/fit-muscle.json AXO_FIT_MUSCLE_JSON)
 configure_file(src/default_configs.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_configs.cpp @ONLY)
 target_sources(axo_ident PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_configs.cpp)
 target_compile_definitions(axo_ident PUBLIC AXO_VERSION="${PROJECT_VERSION}")

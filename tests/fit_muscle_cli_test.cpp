@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "axo/ident/provenance.hpp"
@@ -73,4 +74,36 @@ TEST(FitMuscleCli, SigintStopsAfterSavingAndTheSameCommandResumes) {
   ASSERT_EQ(std::system(command(ref, 6).c_str()), 0);
   EXPECT_EQ(axo::ident::read_pack_file(out)["parameters"],
             axo::ident::read_pack_file(ref)["parameters"]);
+}
+
+TEST(FitMuscleCli, SameSeedDifferentThreadsGiveTheSamePack) {
+  TempDir t;
+  const std::string out = (t.p / "same.json").string();  // same path: it is part of the command
+  const std::string base =
+      "SOURCE_DATE_EPOCH=1700000000 " + kTool + " --session " + kWearer +
+      "/session.json --starts 2 --particles 8 --generations 4 --seed 9 --out " + out;
+  ASSERT_EQ(std::system((base + " --threads 1 >/dev/null 2>&1").c_str()), 0);
+  const auto first = axo::ident::read_pack_file(out)["checksum"];
+  fs::remove(out + ".checkpoint.json");  // compute again, do not resume
+  ASSERT_EQ(std::system((base + " --threads 2 >/dev/null 2>&1").c_str()), 0);
+  EXPECT_EQ(axo::ident::read_pack_file(out)["checksum"], first);
+}
+
+TEST(FitMuscleCli, BadConfigurationNamesTheField) {
+  TempDir t;
+  const std::string cfg = (t.p / "c.json").string();
+  std::ofstream(cfg) << R"({"models": {"2-muscle": [{"name": "deltoid", "band": 0, "pod": 4}]}})";
+  const std::string out = (t.p / "x.json").string();
+  FILE* p = ::popen((kTool + " --session " + kWearer +
+                     "/session.json --starts 1 --particles 4 --generations 1 --config " + cfg +
+                     " --out " + out + " 2>&1")
+                        .c_str(),
+                    "r");
+  std::string log;
+  char buf[512];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) log.append(buf, n);
+  EXPECT_NE(::pclose(p), 0);
+  EXPECT_NE(log.find("field 'models.2-muscle[0].name'"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(out));
 }

@@ -194,3 +194,14 @@ TEST(MuscleGeometry, ExcursionIsTheIntegralOfTheMomentArm) {
           << to_string(m) << " " << th;
     }
 }
+
+TEST(EmgChain, ExcitationFilterHasUnitDcGain) {
+  // A constant psi settles to the same constant v for admissible poles (alpha = 1 + beta1 + beta2).
+  for (const auto& [c1, c2] :
+       {std::pair{-0.62, -0.55}, std::pair{-0.87, 0.24}, std::pair{-0.06, -0.59}}) {
+    ExcitationFilter f(c1, c2, 0.03);
+    double v = 0;
+    for (int k = 0; k < 2000; ++k) v = f.step(0.4);
+    EXPECT_NEAR(v, 0.4, 1e-12) << c1 << " " << c2;
+  }
+}

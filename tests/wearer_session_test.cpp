@@ -160,3 +160,20 @@ TEST(Alignment, RefusesAMotionlessRecord) {
               std::string::npos);
   }
 }
+
+TEST(Alignment, RejectsAMismatchedPair) {
+  // flexion-2's Kin-Com record (5 repetitions, 15-120 deg) against flexion-1's forearm IMU
+  // (10 repetitions, 10-130 deg, another 3 s lead-in): no lag explains it.
+  const SessionManifest m = read_session_manifest(kWearer + "/session.json");
+  const KinComExport kc = read_kincom_export(m.exercises[2].kincom_path);
+  const MyoImuLog imu = read_myo_imu(m.exercises[0].imu_path.at(1));
+  const MyoEmgLog emg = read_myo_emg(m.exercises[0].emg_path.at(0));
+  try {
+    const Alignment a = align_kincom_to_imu(kc, imu, emg.time_s.front(), "mismatched");
+    ADD_FAILURE() << "accepted: offset " << a.offset_s << ", peak " << a.peak << ", margin "
+                  << a.margin;
+  } catch (const AlignmentError& e) {
+    EXPECT_NE(std::string(e.what()).find("exercise 'mismatched': cannot align"), std::string::npos)
+        << e.what();
+  }
+}

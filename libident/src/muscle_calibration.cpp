@@ -5,29 +5,73 @@
 #include <stdexcept>
 
 #include "axo/ident/input_error.hpp"
+#include "axo/ident/json_schema_check.hpp"
 #include "axo/ident/kincom_export.hpp"
 #include "axo/ident/muscle_exercise_model.hpp"
 #include "axo/ident/myo_log.hpp"
+#include "axo/ident/numeric_csv.hpp"
 #include "axo/ident/session_manifest.hpp"
 #include "axo/models/emg_chain.hpp"
 
 namespace axo::ident {
 
-MuscleModelSetup thesis_muscle_model(const std::string& model) {
-  using models::Muscle;
-  MuscleModelSetup s;
-  s.model = model;
-  // Thesis 9.4 and appendix B: biceps <- upper-arm pod 4, triceps <- upper-arm pod 8; the
-  // 4-muscle model adds brachialis <- upper-arm pod 4, brachioradialis <- forearm pod 4.
-  s.muscles = {Muscle::biceps, Muscle::triceps};
-  s.channel = {{0, 4}, {0, 8}};
-  if (model == "4-muscle") {
-    s.muscles.insert(s.muscles.end(), {Muscle::brachialis, Muscle::brachioradialis});
-    s.channel.insert(s.channel.end(), {{0, 4}, {1, 4}});
-  } else if (model != "2-muscle") {
-    throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
+MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::string& user_path) {
+  nlohmann::json j = nlohmann::json::parse(default_muscle_fit_config_text());
+  const std::string name = user_path.empty() ? "configs/fit-muscle.json (built in)" : user_path;
+  if (!user_path.empty()) {
+    const nlohmann::json patch = parse_json_text(user_path, read_text_file(user_path));
+    if (!patch.is_object()) throw InputError(user_path, 0, "a configuration must be a JSON object");
+    j.merge_patch(patch);
   }
-  return s;
+  auto bad = [&](const std::string& field, const std::string& why) -> void {
+    throw InputError(name, 0, "field '" + field + "': " + why);
+  };
+  MuscleFitConfig c;
+  c.source = j;
+  c.setup.model = model;
+  if (!j.contains("models") || !j["models"].contains(model) || !j["models"][model].is_array() ||
+      j["models"][model].empty() || j["models"][model].size() > models::kMaxMuscles)
+    bad("models." + model, "expected a list of 1 to 4 muscles");
+  for (std::size_t k = 0; k < j["models"][model].size(); ++k) {
+    const auto& m = j["models"][model][k];
+    const std::string w = "models." + model + "[" + std::to_string(k) + "]";
+    try {
+      c.setup.muscles.push_back(models::parse_muscle(m.value("name", "")));
+    } catch (const std::invalid_argument& e) {
+      bad(w + ".name", e.what());
+    }
+    const int band = m.value("band", -1), pod = m.value("pod", -1);
+    if (band < 0 || band > 1) bad(w + ".band", "must be 0 or 1");
+    if (pod < 1 || pod > 8) bad(w + ".pod", "must be 1..8");
+    c.setup.channel.emplace_back(band, pod);
+  }
+  try {
+    c.setup.geometry = models::parse_muscle_geometry(j.value("geometry", ""));
+  } catch (const std::invalid_argument& e) {
+    bad("geometry", e.what());
+  }
+  const char* names[13] = {"C1",      "C2", "A",    "d",    "L_max_mm", "L_CE0_mm", "L_ts_mm",
+                           "F_CEmax", "xi", "S_PE", "S_SE", "phi_m",    "phi_v"};
+  for (int k = 0; k < 13; ++k) {
+    for (const char* side : {"lower", "upper"})
+      if (!j.contains(side) || !j[side].contains(names[k]) || !j[side][names[k]].is_number())
+        bad(std::string(side) + "." + names[k], "expected a number");
+    c.setup.lower[k] = j["lower"][names[k]];
+    c.setup.upper[k] = j["upper"][names[k]];
+    if (!(c.setup.lower[k] < c.setup.upper[k]))
+      bad(std::string("lower.") + names[k], "must be below upper");
+  }
+  const auto& al = j.value("alignment", nlohmann::json::object());
+  c.alignment.min_peak = al.value("min_peak", c.alignment.min_peak);
+  c.alignment.min_margin = al.value("min_margin", c.alignment.min_margin);
+  c.alignment.exclusion_s = al.value("exclusion_s", c.alignment.exclusion_s);
+  return c;
+}
+
+MuscleModelSetup thesis_muscle_model(const std::string& model) {
+  if (model != "2-muscle" && model != "4-muscle")
+    throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
+  return load_muscle_fit_config(model).setup;
 }
 
 double muscle_constraint_violation(double C1, double C2, double L_max, double L_CE0,

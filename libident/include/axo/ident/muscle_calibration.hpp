@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,21 @@ struct MuscleModelSetup {
   std::array<double, 13> upper{1, 1, 1, 0.1, 900, 400, 400, 10000, 1, 20, 20, 1, 1};
 };
 
-/// The thesis's 2- and 4-muscle models on its channel map, MODEL.md section 6 default bounds.
+/// The compiled-in defaults (configs/fit-muscle.json).
+const char* default_muscle_fit_config_text();
+
+struct MuscleFitConfig {
+  MuscleModelSetup setup;
+  AlignmentOptions alignment;
+  nlohmann::json source;
+};
+
+/// configs/fit-muscle.json merged with the user's file (JSON merge patch), for `model`; throws
+/// InputError naming the field on a bad value.
+MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::string& user_path = "");
+
+/// The thesis's 2- and 4-muscle models on its channel map, MODEL.md section 6 default bounds
+/// (the compiled-in configuration).
 MuscleModelSetup thesis_muscle_model(const std::string& model);
 
 struct CalibrationExercise {
