@@ -30,8 +30,13 @@ echo "== axo-fit-motor arm: full-arm refit on the two-joint logs (motor2 = shoul
              $d/both/motor2_both_sine_2.log:$d/both/motor1_both_sine_2.log \
   --out "$out/arm.pack.json"
 echo "packs written to $out/ (elbow, shoulder, arm)"
+echo "== axo-fit-muscle: 2-muscle calibration of the bundled wearer (2 starts x 25 particles x 60 generations)"
+./build/apps/axo-fit-muscle --session $d/wearer/session.json --model 2-muscle \
+  --starts 2 --particles 25 --generations 60 --seed 1 --threads "$(nproc)" \
+  --out "$out/wearer-2muscle.pack.json"
 echo "== axo-validate: the packs on held-out data (elbow logs, two-joint logs, the wearer's validation exercises)"
-./build/apps/axo-validate --pack "$out/elbow.pack.json" "$out/arm.pack.json" $d/wearer/truth.pack.json \
+./build/apps/axo-validate --pack "$out/elbow.pack.json" "$out/arm.pack.json" \
+  "$out/wearer-2muscle.pack.json" $d/wearer/truth.pack.json \
   --motor-log $d/elbow/motor1_rs_60_0.15.log $d/elbow/motor1_sw_60_0.25.log \
   --arm-log $d/both/motor2_both_square_2.log:$d/both/motor1_both_square_2.log \
             $d/both/motor2_both_sine_2.log:$d/both/motor1_both_sine_2.log \
