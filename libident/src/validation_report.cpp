@@ -173,6 +173,10 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
                      {"unit", p.records.front().unit},
                      {"pass", p.pass()},
                      {"margin", p.margin()},
+                     {"records_failing", std::count_if(p.records.begin(), p.records.end(),
+                                                       [&](const ValidatedRecord& r) {
+                                                         return r.nmse < p.requirement;
+                                                       })},
                      {"records", recs},
                      {"parameters", p.pack.value("parameters", nlohmann::json::object())},
                      {"std_error", p.pack.value("std_error", nlohmann::json::object())},
@@ -230,14 +234,30 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
        "joint-torque "
        "estimate E &ge; 0.75 (3.2.3).</p>\n<h2>Verdict</h2>\n<table><tr><th class=l>pack</th><th "
        "class=l>kind</th>"
-       "<th>records</th><th>pooled NMSE</th><th>requirement</th><th>margin</th><th>RMS "
-       "error</th><th>verdict</th></tr>\n";
-  for (const auto& p : v)
+       "<th>records</th><th>pooled NMSE</th><th>requirement</th><th>margin</th><th>worst "
+       "record</th>"
+       "<th>RMS error</th><th>verdict</th></tr>\n";
+  for (const auto& p : v) {
+    // Pooled figures can hide a record that fails (a flexion/extension pair pools the sign of the
+    // exercise): the verdict says so.
+    const ValidatedRecord* worst = &p.records.front();
+    int failing = 0;
+    for (const auto& r : p.records) {
+      if (r.nmse < worst->nmse) worst = &r;
+      failing += r.nmse < p.requirement;
+    }
+    const std::string verdict = !p.pass() ? "fail>FAIL"
+                                : failing
+                                    ? "fail>PASS pooled, " + std::to_string(failing) + " of " +
+                                          std::to_string(p.records.size()) + " records fail"
+                                    : "pass>PASS";
     h << "<tr><td class=l>" << html_escape(p.pack_path) << "</td><td class=l>" << p.kind
       << "</td><td>" << p.records.size() << "</td><td>" << num(p.pooled_nmse) << "</td><td>"
       << num(p.requirement, 3) << "</td><td>" << (p.margin() >= 0 ? "+" : "") << num(p.margin(), 3)
-      << "</td><td>" << num(p.pooled_rms, 3) << " " << p.records.front().unit
-      << "</td><td class=" << (p.pass() ? "pass>PASS" : "fail>FAIL") << "</td></tr>\n";
+      << "</td><td>" << html_escape(worst->name) << " " << num(worst->nmse) << "</td><td>"
+      << num(p.pooled_rms, 3) << " " << p.records.front().unit << "</td><td class=" << verdict
+      << "</td></tr>\n";
+  }
   h << "</table>\n";
   if (j.contains("comparison")) {
     h << "<h2>Comparison</h2><table><tr><th class=l>record</th><th>NMSE A</th><th>NMSE "
