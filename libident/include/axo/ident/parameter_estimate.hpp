@@ -49,7 +49,7 @@ struct ScalarParameter {
 };
 
 /// `record_sizes` splits the residual vector into records (autocorrelation is not taken across
-/// record boundaries). The problem is left with every block variable again.
+/// record boundaries). Blocks held fixed for the covariance are released again afterwards.
 FitStatistics parameter_statistics(ceres::Problem& problem,
                                    const std::vector<ScalarParameter>& parameters,
                                    const std::vector<std::size_t>& record_sizes);
