@@ -7,6 +7,7 @@ add_library(axo_ident
   src/controller_log.cpp
   src/cvodes_integrator.cpp
   src/excitation_signals.cpp
+  src/fourier_resample.cpp
   src/input_error.cpp
   src/input_log.cpp
   src/joint_simulation.cpp
