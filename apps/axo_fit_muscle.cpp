@@ -54,7 +54,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--checkpoint", checkpoint, "Checkpoint file (default: OUT.checkpoint.json)");
-  std::string config_path;
+  std::string config_path, emg_mode = "causal";
+  app.add_option(
+         "--emg-mode", emg_mode,
+         "causal (the runtime's chain) or thesis (Fourier resampling to the Kin-Com grid, to "
+         "reproduce the thesis; the runtime refuses such packs)")
+      ->check(CLI::IsMember({"causal", "thesis"}))
+      ->capture_default_str();
   app.add_option("--config", config_path,
                  "JSON merged over configs/fit-muscle.json (channel map, bounds, alignment)")
       ->check(CLI::ExistingFile);
@@ -66,7 +72,8 @@ int main(int argc, char** argv) {
     s.optimizer = optimizer == "pso" ? ident::MuscleOptimizer::pso : ident::MuscleOptimizer::nlopt;
     s.pso.neighbours = std::min(s.pso.neighbours, s.pso.particles - 1);
     s.checkpoint = checkpoint.empty() ? out + ".checkpoint.json" : checkpoint;
-    const ident::MuscleFitConfig config = ident::load_muscle_fit_config(model, config_path);
+    ident::MuscleFitConfig config = ident::load_muscle_fit_config(model, config_path);
+    config.setup.thesis_emg_mode = emg_mode == "thesis";
     const ident::CalibrationData data =
         ident::load_calibration_data(session, config.setup, config.alignment);
     for (const auto& e : data.exercises)

@@ -67,3 +67,24 @@ TEST(MuscleCalibration, PsoImprovesOnItsFirstSwarmTheSameWayForAnyThreadCount) {
   EXPECT_LE(a.best_per_generation.back(), a.best_per_generation.front());
   EXPECT_TRUE(std::isfinite(a.best.objective));
 }
+
+TEST(MuscleCalibration, ThesisModeResamplesOntoTheKinComGrid) {
+  MuscleModelSetup setup = thesis_muscle_model("2-muscle");
+  setup.thesis_emg_mode = true;
+  const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
+  for (const auto& e : data.exercises) {
+    EXPECT_EQ(e.window_start, 0u);  // no lead-in: the record is cut to the Kin-Com window
+    EXPECT_EQ(e.psi.size(), e.torque_Nm.size());
+  }
+  // The truth, evaluated through the thesis chain, explains less than through the causal one it
+  // was generated with: the modes differ.
+  const auto truth =
+      runtime::load_muscle_pack(read_pack_file(kWearer + "/truth.pack.json"), "truth");
+  MuscleModelSetup four = thesis_muscle_model("4-muscle");
+  const CalibrationData causal = load_calibration_data(kWearer + "/session.json", four);
+  four.thesis_emg_mode = true;
+  const CalibrationData thesis = load_calibration_data(kWearer + "/session.json", four);
+  const auto x = encode(*truth, four);
+  EXPECT_GT(MuscleCalibrationProblem(thesis)(x).objective,
+            MuscleCalibrationProblem(causal)(x).objective);
+}

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "axo/ident/fourier_resample.hpp"
 #include "axo/ident/input_error.hpp"
 #include "axo/ident/json_schema_check.hpp"
 #include "axo/ident/kincom_export.hpp"
@@ -141,11 +142,34 @@ CalibrationData load_calibration_data(const std::string& manifest, const MuscleM
     }
     std::vector<double> elbow;
     for (double a : r.kc.angle_rad) elbow.push_back(a * 180.0 / std::numbers::pi);
-    ExerciseGrid g = exercise_grid(setup.channel, d.emg_rate_Hz, bands,
-                                   r.t[0].front() + e.alignment.offset_s, elbow);
-    e.psi = std::move(g.psi);
-    e.elbow_deg = std::move(g.elbow_deg);
-    e.window_start = g.window_start;
+    const double start = r.t[0].front() + e.alignment.offset_s;
+    if (setup.thesis_emg_mode) {
+      // The thesis: resample the raw EMG between the Kin-Com's start and end to its sample count
+      // (as if equally spaced), then the chain at 100 Hz; no lead-in.
+      const double end = start + static_cast<double>(r.kc.size()) / r.kc.sample_rate_Hz;
+      e.psi.assign(r.kc.size(), {});
+      for (std::size_t k = 0; k < setup.channel.size(); ++k) {
+        const auto [band, pod] = setup.channel[k];
+        std::vector<double> raw;
+        for (std::size_t s2 = 0; s2 < r.t[band].size(); ++s2)
+          if (r.t[band][s2] >= start && r.t[band][s2] < end)
+            raw.push_back(r.pod[band][s2][pod - 1]);
+        if (raw.size() < 10)
+          throw InputError(
+              manifest, 0,
+              "exercise '" + e.name + "': too few EMG samples inside the Kin-Com window");
+        const std::vector<double> res = fourier_resample(raw, r.kc.size());
+        models::EmgEnvelope env(r.kc.sample_rate_Hz);
+        for (std::size_t j2 = 0; j2 < res.size(); ++j2) e.psi[j2][k] = env.step(res[j2]);
+      }
+      e.elbow_deg = elbow;
+      e.window_start = 0;
+    } else {
+      ExerciseGrid g = exercise_grid(setup.channel, d.emg_rate_Hz, bands, start, elbow);
+      e.psi = std::move(g.psi);
+      e.elbow_deg = std::move(g.elbow_deg);
+      e.window_start = g.window_start;
+    }
     e.torque_Nm = r.kc.torque_Nm;
     d.exercises.push_back(std::move(e));
   }

@@ -105,7 +105,7 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
        {"inputs", input_records(prov.inputs)},
        {"parameters",
         {{"model", setup.model},
-         {"emg_mode", "causal"},
+         {"emg_mode", setup.thesis_emg_mode ? "thesis" : "causal"},
          {"emg_rate_hz", problem.data().emg_rate_Hz},
          {"geometry",
           setup.geometry == models::MuscleGeometry::excursion ? "excursion" : "pigeon-table"},

@@ -23,6 +23,9 @@ namespace axo::ident {
 /// Which muscles, on which channels (MODEL.md section 5: the map is configuration).
 struct MuscleModelSetup {
   std::string model;  ///< "2-muscle" or "4-muscle"
+  /// `causal` (default, what the runtime runs) or `thesis`: the raw EMG between the Kin-Com's start
+  /// and end Fourier-resampled to the Kin-Com's sample count, then filtered at 100 Hz (MODEL.md 4).
+  bool thesis_emg_mode{false};
   std::vector<models::Muscle> muscles;
   std::vector<std::pair<int, int>> channel;  ///< (band, pod) per muscle
   models::MuscleGeometry geometry{models::MuscleGeometry::excursion};
