@@ -9,7 +9,9 @@
 #include "axo/ident/provenance.hpp"
 #include "axo/ident/random_stream.hpp"
 #include "axo/ident/synthetic_lab.hpp"
+#include "axo/ident/synthetic_session.hpp"
 #include "axo/models/pack_parameters.hpp"
+#include "axo/runtime/muscle_runtime_config.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo;
@@ -180,8 +182,35 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   common(arm);
 
+  std::string session_out, session_pack;
+  auto* session = app.add_subcommand("session",
+                                     "A muscle-calibration session: Kin-Com exports, both Myo "
+                                     "bands' EMG and IMU, the manifest and "
+                                     "the truth pack (the bundled wearer's exercises)");
+  session->add_option("--out", session_out, "Output folder (created)")->required();
+  session
+      ->add_option("--muscle-pack", session_pack,
+                   "Muscle pack to simulate (default: the bundled wearer's 4-muscle truth)")
+      ->check(CLI::ExistingFile);
+  session->add_option("--seed", seed, "Random seed")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (session->parsed()) {
+      runtime::MuscleRuntimeConfig truth = ident::bundled_wearer_truth();
+      if (!session_pack.empty())
+        truth = *runtime::load_muscle_pack(ident::read_pack_file(session_pack), session_pack);
+      fs::create_directories(session_out);
+      ident::check_folder_writable(session_out);
+      const ident::SyntheticSession s =
+          ident::simulate_session(truth, ident::bundled_wearer_exercises(), seed);
+      for (const auto& [name, text] : s.files)
+        ident::write_file_atomically((fs::path(session_out) / name).string(), text);
+      ident::write_file_atomically((fs::path(session_out) / "truth.pack.json").string(),
+                                   s.truth_pack.dump(2) + "\n");
+      std::cout << "wrote " << s.files.size() + 1 << " files into " << session_out << "\n";
+      return 0;
+    }
     const Truth truth = load_truth(pack_path);
     if (dataset->parsed()) {
       fs::create_directories(dataset_out);

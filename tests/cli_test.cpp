@@ -128,3 +128,17 @@ TEST(InspectCli, SummarisesGoodFilesAndFailsOnBadOnes) {
   EXPECT_NE(ko.output.find(bad + ":2: row has fewer than the 4 fields"), std::string::npos)
       << ko.output;
 }
+
+TEST(SimulateCli, SessionSubcommandWritesALoadableSessionFromAPack) {
+  Dir d;
+  const std::string out = d.path("session");
+  const RunResult r = run("axo-simulate session --out " + out + " --seed 3 --muscle-pack " + kData +
+                          "/wearer/truth.pack.json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const RunResult i = run("axo-inspect " + out + "/session.json " + out + "/flexion-1_kincom.txt");
+  EXPECT_EQ(i.status, 0) << i.output;
+  EXPECT_NE(i.output.find("4 exercises, 2 band(s)"), std::string::npos) << i.output;
+  // A different seed gives other recordings of the same wearer.
+  EXPECT_NE(axo::ident::file_sha256(out + "/flexion-1_emg0.csv"),
+            axo::ident::file_sha256(kData + "/wearer/flexion-1_emg0.csv"));
+}
