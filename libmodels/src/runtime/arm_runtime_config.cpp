@@ -76,6 +76,7 @@ ConfigPtr load_arm_pack(const nlohmann::json& pack, const std::string& source) {
   check_joint(source, "parameters.joints.shoulder", cfg->arm.joint[0]);
   check_joint(source, "parameters.joints.elbow", cfg->arm.joint[1]);
   check_links(source, cfg->arm.links);
+  cfg->model = cfg->arm.model();
   cfg->source = source;
   cfg->checksum = pack["checksum"];
   return cfg;
@@ -95,6 +96,7 @@ ConfigPtr load_joint_motor_packs(const nlohmann::json& shoulder, const nlohmann:
   }
   cfg->arm.links = links;
   check_links(source, links);
+  cfg->model = cfg->arm.model();
   cfg->source = source;
   cfg->checksum =
       shoulder["checksum"].get<std::string>() + "+" + elbow["checksum"].get<std::string>();

@@ -99,7 +99,7 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
   }
   const bool torque_mode = in.mode == ControlMode::torque;
 
-  const models::ArmModel<double> model = active_->arm.model();
+  const models::ArmModel<double>& model = active_->model;
   using V = models::Vec2<double>;
   const V q(in.theta_rad[0], in.theta_rad[1]), dq(in.dtheta_rad_s[0], in.dtheta_rad_s[1]);
   V y;

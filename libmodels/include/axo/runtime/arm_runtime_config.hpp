@@ -22,8 +22,9 @@ class PackError : public std::runtime_error {
 
 struct ArmRuntimeConfig {
   models::ArmParameters arm;
-  std::string source;    ///< where it came from, for logs
-  std::string checksum;  ///< of the pack(s)
+  models::ArmModel<double> model;  ///< arm.model(), derived once at load, not on every tick
+  std::string source;              ///< where it came from, for logs
+  std::string checksum;            ///< of the pack(s)
 };
 
 using ConfigPtr = std::shared_ptr<const ArmRuntimeConfig>;
