@@ -22,6 +22,8 @@ add_library(axo_ident
   src/muscle_calibration.cpp
   src/muscle_calibration_run.cpp
   src/muscle_exercise_model.cpp
+  src/muscle_objective.cpp
+  src/muscle_objective_kernel.cpp
   src/muscle_pack.cpp
   src/motor_fit_config.cpp
   src/motor_log.cpp
@@ -38,6 +40,12 @@ add_library(axo_ident
   src/value_checks.cpp
 )
 add_library(axo::ident ALIAS axo_ident)
+# The calibration kernel is built for this machine's vector unit (AVX-512 here): binaries built
+# with it on are for the machine that built them. Off: portable, about 3x slower calibration.
+option(AXO_NATIVE_KERNEL "Build the muscle-objective kernel with -march=native" ON)
+if(AXO_NATIVE_KERNEL)
+  set_source_files_properties(src/muscle_objective_kernel.cpp PROPERTIES COMPILE_OPTIONS "-march=native")
+endif()
 # The tools' defaults are the JSON files in configs/, compiled in (one place per fact).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AXO_SOURCE_DIR}/configs/fit-motor.json)
 file(READ ${AXO_SOURCE_DIR}/configs/fit-motor.json AXO_FIT_MOTOR_JSON)

@@ -19,27 +19,34 @@ HillConstants hill_constants(const HillParameters& p) noexcept {
   const double F_PEmax = 0.05 * p.F_CEmax_N, dL_PEmax = p.L_max_mm - (p.L_CE0_mm + p.L_ts_mm);
   c.pe_gain = F_PEmax / std::expm1(p.S_PE);
   c.pe_rate = p.S_PE / dL_PEmax;
+  c.bracket = 1.0001 * std::log1p(p.F_CEmax_N * (0.1433 / 0.1074) / c.se_gain) / c.se_rate + 1e-9;
   return c;
 }
 
-double hill_equilibrium(const HillConstants& c, double a, double dl, double prev, double inv_Ts,
-                        double warm) noexcept {
-  double lo = dl - hill_bracket_width(c, a), hi = dl;
-  double x = std::clamp(warm, lo, hi);
+HillSolution hill_equilibrium(const HillConstants& c, double a, double dl, double prev,
+                              double inv_Ts, double warm) noexcept {
+  const HillSampleTerms<double> terms = hill_sample_terms(c, a, inv_Ts);
+  double lo = dl - c.bracket, hi = dl;
+  double x = std::clamp(warm, lo, hi), F_CE = 0.0;
   for (int it = 0; it < kHillMaxIterations; ++it) {
-    double r, dr, F_CE;
-    hill_residual(c, a, dl, prev, inv_Ts, x, r, dr, F_CE, ScalarMath::exp);
+    double r, dr;
+    hill_residual(c, terms, dl, prev, x, r, dr, F_CE, ScalarMath::exp);
     if (r > 0)
       lo = x;
     else
       hi = x;
-    double next = x - r / dr;
+    const double step = r / dr;
+    if (dr < 0 && std::abs(step) <= kHillStepTolerance) {  // converged: the last Newton step
+      x -= step;
+      break;
+    }
+    double next = x - step;
     if (!(dr < 0) || !(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const bool done = std::abs(next - x) <= kHillStepTolerance * (1.0 + std::abs(x));
+    const bool done = std::abs(next - x) <= kHillStepTolerance;
     x = next;
     if (done) break;
   }
-  return x;
+  return {x, F_CE};
 }
 
 HillMuscle::HillMuscle(const HillParameters& p, double Ts) : p_(p), Ts_(Ts) {
@@ -59,11 +66,10 @@ HillSample HillMuscle::step(double a, double dl_PE) noexcept {
   double x = dl_PE;  // no activation: the tendon is slack, F_CE = 0
   HillSample out;
   if (a > 0) {
-    const double warm =
-        first_ ? dl_PE - 0.5 * hill_bracket_width(c_, a) : dl_PE - (prev_dl_PE_ - prev_dl_CE_);
-    x = hill_equilibrium(c_, a, dl_PE, prev_dl_CE_, inv_Ts, warm);
-    double r, dr;
-    hill_residual(c_, a, dl_PE, prev_dl_CE_, inv_Ts, x, r, dr, out.F_CE_N, ScalarMath::exp);
+    const double warm = first_ ? dl_PE - 0.5 * c_.bracket : dl_PE - (prev_dl_PE_ - prev_dl_CE_);
+    const HillSolution sol = hill_equilibrium(c_, a, dl_PE, prev_dl_CE_, inv_Ts, warm);
+    x = sol.x;
+    out.F_CE_N = sol.F_CE;
   }
   out.dl_CE_mm = x;
   out.F_PE_N = c_.pe_gain * (ScalarMath::exp(c_.pe_rate * dl_PE) - 1.0);

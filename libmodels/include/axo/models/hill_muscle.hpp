@@ -11,11 +11,13 @@
 //
 // Each sample solves r(x) = F_SE(dl_PE - x) - F_CE(x) = 0 for x = dl_CE[n] on a bracket that
 // always holds a root: at x = dl_PE the tendon is at rest (F_SE = 0 <= F_CE), and at
-// x = dl_PE - s the tendon force exceeds the largest possible F_CE (a F_CEmax 0.1433/0.1074).
+// x = dl_PE - s the tendon force exceeds the largest possible F_CE (F_CEmax 0.1433/0.1074, at
+// full activation, so one bracket serves every activation).
 // The solver is a safeguarded Newton iteration (hill_equilibrium below): warm-started from the
 // previous sample's tendon stretch, each residual shrinks the bracket, and a Newton step that
 // leaves it (or a non-negative slope) is replaced by bisection, so it cannot diverge; it stops
-// when a step is below 1e-12 (1 + |x|) mm, at most 200 iterations. Every exponent is clamped to
+// after a Newton step below 1e-8 mm (quadratic convergence leaves ~1e-15 mm), at most 200
+// iterations. Every exponent is clamped to
 // [-700, 700], so no parameter inside the bounds and no finite angle yields NaN or inf.
 //
 // The equations and the iteration are written once, templated on the arithmetic (`Math`), so the
@@ -45,23 +47,25 @@ struct HillSample {
   double dl_CE_mm{}, F_PE_N{}, F_CE_N{}, F_N{};
 };
 
-inline constexpr double kHillStepTolerance = 1e-12;  ///< relative to 1 + |x| [mm]
+/// Newton stops after a step below this [mm]: its error is then about (r''/2r') 1e-16 mm^2, far
+/// below 1e-12 mm for the springs' stiffness inside the bounds. Bisection stops at this width.
+inline constexpr double kHillStepTolerance = 1e-8;
 inline constexpr int kHillMaxIterations = 200;
 
-/// The quantities of one muscle that the per-sample solve needs, derived once from the parameters.
-struct HillConstants {
-  double L_CE0, phi_m, inv_phi_v, F_CEmax;
-  double fast_factor;       ///< V_CE0 / (a + 1) = (2 L_CE0 + 8 L_CE0 xi) / 2 [mm/s]
-  double se_gain, se_rate;  ///< F_SE(u) = se_gain (e^(se_rate u) - 1)
-  double pe_gain, pe_rate;  ///< F_PE(dl) = pe_gain (e^(pe_rate dl) - 1)
+/// The quantities of one muscle that the per-sample solve needs, derived once from the parameters;
+/// templated so a batch of candidates can hold one value per lane.
+template <class T>
+struct BasicHillConstants {
+  T L_CE0, phi_m, inv_phi_v, F_CEmax;
+  T fast_factor;       ///< V_CE0 / (a + 1) = (2 L_CE0 + 8 L_CE0 xi) / 2 [mm/s]
+  T se_gain, se_rate;  ///< F_SE(u) = se_gain (e^(se_rate u) - 1)
+  T pe_gain, pe_rate;  ///< F_PE(dl) = pe_gain (e^(pe_rate dl) - 1)
+  T bracket;           ///< width below dl_PE that holds the root for any activation
 };
+using HillConstants = BasicHillConstants<double>;
 
-/// The bracket's width below dl_PE for activation a: F_SE(s) = a F_CEmax 0.1433 / 0.1074 (the
-/// largest F_CE), widened by 0.01 % + 1e-9 mm.
-inline double hill_bracket_width(const HillConstants& c, double a) noexcept {
-  const double bound = a * c.F_CEmax * (0.1433 / 0.1074);
-  return 1.0001 * std::log1p(bound / c.se_gain) / c.se_rate + 1e-9;
-}
+/// The bracket is [dl_PE - w, dl_PE] with F_SE(w) = F_CEmax 0.1433 / 0.1074 (the largest F_CE at
+/// full activation), widened by 0.01 % + 1e-9 mm.
 HillConstants hill_constants(const HillParameters& p) noexcept;
 
 /// Scalar arithmetic for hill_equilibrium (std::exp; the reference).
@@ -70,33 +74,48 @@ struct ScalarMath {
   static double exp(double x) noexcept { return std::exp(std::clamp(x, -700.0, 700.0)); }
 };
 
-/// r(x) and dr/dx at x for activation a (> 0), length change dl, previous dl_CE, and
-/// inv_Ts = 1/T_s (0 on the first sample: no velocity). Also returns F_CE(x) in `F_CE`.
+/// What the residual needs of the sample, computed once per sample: a F_CEmax, and k_v = 2.8 / (T_s
+/// V_CE0) with V_CE0 = (a + 1) fast_factor (0 on the first sample: no velocity).
+template <class T>
+struct HillSampleTerms {
+  T aF, k_v;
+};
+
+template <class T>
+inline HillSampleTerms<T> hill_sample_terms(const BasicHillConstants<T>& c, T a,
+                                            double inv_Ts) noexcept {
+  return {a * c.F_CEmax, (2.8 * inv_Ts) / ((a + 1.0) * c.fast_factor)};
+}
+
+/// r(x) = F_SE(dl - x) - F_CE(x) and dr/dx at x, for length change dl and previous dl_CE `prev`;
+/// also returns F_CE(x).
 template <class T, class Exp>
-inline void hill_residual(const HillConstants& c, T a, T dl, T prev, double inv_Ts, T x, T& r,
-                          T& dr, T& F_CE, Exp exp) noexcept {
+inline void hill_residual(const BasicHillConstants<T>& c, const HillSampleTerms<T>& s, T dl, T prev,
+                          T x, T& r, T& dr, T& F_CE, Exp exp) noexcept {
   const T z = (x / c.L_CE0 - c.phi_m) * c.inv_phi_v;
   const T f = exp(-0.5 * z * z);
   const T df = -f * z * (c.inv_phi_v / c.L_CE0);
-  const T inv_V0 = 1.0 / ((a + 1.0) * c.fast_factor);
-  const T y = 2.8 * (x - prev) * inv_Ts * inv_V0 + 1.64;
-  const T ey = exp(y), emy = 1.0 / ey;
+  const T y = s.k_v * (x - prev) + 1.64;
+  const T ey = exp(y), emy = exp(-y);
   const T sh = 0.5 * (ey - emy), ch = 0.5 * (ey + emy);
   const T E = exp(-1.3 * sh);
   const T den = 1.0 / (0.1074 + E);
   const T g = 0.1433 * den;
-  const T dg = g * den * E * 1.3 * ch * 2.8 * inv_V0 * inv_Ts;
-  const T aF = a * c.F_CEmax;
-  F_CE = aF * f * g;
+  const T dg = g * den * E * 1.3 * ch * s.k_v;
+  F_CE = s.aF * f * g;
   const T es = exp(c.se_rate * (dl - x));
   r = c.se_gain * (es - 1.0) - F_CE;
-  dr = -c.se_gain * c.se_rate * es - aF * (df * g + f * dg);
+  dr = -c.se_gain * c.se_rate * es - s.aF * (df * g + f * dg);
 }
 
+struct HillSolution {
+  double x, F_CE;  ///< dl_CE [mm] and F_CE at the last residual evaluated (within 1e-8 mm of x)
+};
+
 /// The safeguarded Newton solve of one sample (scalar). a in (0, 1]; warm is the starting guess
-/// (clamped into the bracket [dl - hill_bracket_width, dl]).
-double hill_equilibrium(const HillConstants& c, double a, double dl, double prev, double inv_Ts,
-                        double warm) noexcept;
+/// (clamped into the bracket [dl - c.bracket, dl]).
+HillSolution hill_equilibrium(const HillConstants& c, double a, double dl, double prev,
+                              double inv_Ts, double warm) noexcept;
 
 class HillMuscle {
  public:

@@ -1,0 +1,102 @@
+// The fast objective (issue 8) against the straightforward reference (MuscleCalibrationProblem,
+// which steps libmodels' MuscleTorqueModel): equal to a relative 1e-9 on random parameter sets
+// inside the bounds, for both models, whatever lane or batch a candidate runs in.
+#include "axo/ident/muscle_objective.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "axo/ident/random_stream.hpp"
+#include "test_support.hpp"
+
+using namespace axo;
+using namespace axo::ident;
+
+namespace {
+
+const std::string kWearer = (test::source_dir() / "datasets/synthetic/wearer").string();
+
+/// A random feasible point inside the bounds (rejection on the constraints).
+std::vector<double> random_feasible(const MuscleCalibrationProblem& p, RandomStream& rng) {
+  const auto lo = p.lower(), hi = p.upper();
+  for (;;) {
+    std::vector<double> x(lo.size());
+    for (std::size_t d = 0; d < x.size(); ++d) x[d] = rng.uniform(lo[d], hi[d]);
+    if (p(x).violation == 0) return x;
+  }
+}
+
+class ObjectiveAgainstReference : public ::testing::TestWithParam<std::string> {};
+
+}  // namespace
+
+TEST_P(ObjectiveAgainstReference, EqualToRelativeOneInABillion) {
+  const MuscleModelSetup setup = thesis_muscle_model(GetParam());
+  const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
+  const MuscleCalibrationProblem reference(data);
+  const MuscleObjective fast(data);
+  ASSERT_EQ(fast.dimension(), reference.dimension());
+  RandomStream rng(derive_seed(7, GetParam()));
+  std::vector<std::vector<double>> xs;
+  for (int k = 0; k < 11; ++k) xs.push_back(random_feasible(reference, rng));
+  // An infeasible one in the middle of a batch: refused the same way, neighbours unaffected.
+  std::vector<double> bad = xs[0];
+  bad[0] = 0.5;
+  bad[1] = 0.4;  // both poles positive
+  xs.insert(xs.begin() + 3, bad);
+  std::vector<Evaluation> batched(xs.size());
+  for (std::size_t start = 0; start < xs.size(); start += kObjectiveLanes) {
+    const std::size_t count = std::min(kObjectiveLanes, xs.size() - start);
+    std::vector<const double*> ptr;
+    for (std::size_t k = 0; k < count; ++k) ptr.push_back(xs[start + k].data());
+    fast.evaluate(ptr.data(), count, &batched[start]);
+  }
+  double worst = 0;
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    const Evaluation want = reference(xs[k]);
+    const Evaluation single = fast(xs[k]);
+    if (want.violation > 0) {
+      EXPECT_GT(batched[k].violation, 0.0);
+      EXPECT_TRUE(std::isinf(batched[k].objective));
+      continue;
+    }
+    ASSERT_TRUE(std::isfinite(want.objective));
+    const double rel = std::abs(batched[k].objective - want.objective) / want.objective;
+    worst = std::max(worst, rel);
+    EXPECT_LE(rel, 1e-9) << "candidate " << k;
+    // The lane a candidate runs in does not change its objective at all.
+    EXPECT_EQ(single.objective, batched[k].objective) << "candidate " << k;
+  }
+  std::printf("%s: worst relative difference %.2e over %zu candidates\n", GetParam().c_str(), worst,
+              xs.size());
+  // Per sample too, on a validation exercise.
+  for (std::size_t e = 0; e < data.exercises.size(); ++e) {
+    if (data.exercises[e].fit) continue;
+    const auto want = reference.torque(xs[1], data.exercises[e]);
+    const auto got = fast.torque(xs[1], e);
+    ASSERT_EQ(want.size(), got.size());
+    double scale = 0, diff = 0;
+    for (std::size_t n = 0; n < want.size(); ++n) {
+      scale = std::max(scale, std::abs(want[n]));
+      diff = std::max(diff, std::abs(want[n] - got[n]));
+    }
+    EXPECT_LE(diff, 1e-9 * scale) << data.exercises[e].name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, ObjectiveAgainstReference,
+                         ::testing::Values("2-muscle", "4-muscle"),
+                         [](const auto& info) { return info.param.substr(0, 1) + "muscle"; });
+
+TEST(MuscleObjective, RefusesBadArguments) {
+  const CalibrationData data =
+      load_calibration_data(kWearer + "/session.json", thesis_muscle_model("2-muscle"));
+  const MuscleObjective fast(data);
+  EXPECT_THROW(fast(std::vector<double>(25, 0.5)), std::invalid_argument);
+  std::vector<double> x(26, 0.5);
+  const double* p = x.data();
+  Evaluation e;
+  EXPECT_THROW(fast.evaluate(&p, 0, &e), std::invalid_argument);
+  EXPECT_THROW(fast.evaluate(&p, 9, &e), std::invalid_argument);
+}
