@@ -8,6 +8,7 @@
 
 #include "axo/ident/atomic_file.hpp"
 #include "axo/ident/muscle_pack.hpp"
+#include "axo/ident/parameter_estimate.hpp"
 #include "axo/ident/provenance.hpp"
 
 using namespace axo;
@@ -21,11 +22,14 @@ int main(int argc, char** argv) {
   CLI::App app{
       "axo-fit-muscle: aligns each Kin-Com exercise to the Myo clock, runs the EMG chain "
       "(causal mode) and calibrates the Hill muscle parameters (MODEL.md sections 4-6) with "
-      "our PSO or NLopt multistart, writing a muscle pack. Interrupted runs resume from the "
+      "a multistart of our PSO, each start polished by Ceres Levenberg-Marquardt (default), or "
+      "the thesis's PSO, or NLopt, writing a muscle pack. Interrupted runs resume from the "
       "checkpoint with the same command."};
-  std::string session, model = "2-muscle", optimizer = "pso", out, checkpoint;
+  std::string session, model = "2-muscle", optimizer = "pso-lm", out, checkpoint;
   ident::CalibrationRunSettings s;
-  s.starts = 200;
+  // Defaults per optimizer (configs/README.md): pso and nlopt as the thesis (200 starts, 500
+  // generations); pso-lm a few short swarms, each polished.
+  int starts = 0, generations = 0;
   app.add_option("--session", session, "Session manifest (FORMATS.md section 6)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -33,10 +37,15 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"2-muscle", "4-muscle"}))
       ->capture_default_str();
   app.add_option("--optimizer", optimizer,
-                 "pso (ours, PaGMO's defaults) or nlopt (COBYLA from seeded random starts)")
-      ->check(CLI::IsMember({"pso", "nlopt"}))
+                 "pso-lm (short PSO swarms, each polished by Ceres LM), pso (ours, PaGMO's "
+                 "defaults) or nlopt (COBYLA from seeded random starts)")
+      ->check(CLI::IsMember({"pso-lm", "pso", "nlopt"}))
       ->capture_default_str();
-  app.add_option("--starts", s.starts, "Multistart count (the thesis used 200)")
+  app.add_option("--starts", starts,
+                 "Multistart count (default: pso-lm 4; pso and nlopt 200, as the thesis)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--polish-iterations", s.polish_iterations,
+                 "pso-lm: Levenberg-Marquardt iterations per start")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--seed", s.seed, "Seed of the whole run")->capture_default_str();
@@ -47,9 +56,9 @@ int main(int argc, char** argv) {
   app.add_option("--particles", s.pso.particles, "PSO particles")
       ->check(CLI::Range(2, 10000))
       ->capture_default_str();
-  app.add_option("--generations", s.pso.generations, "PSO generations")
-      ->check(CLI::Range(1, 1000000))
-      ->capture_default_str();
+  app.add_option("--generations", generations,
+                 "PSO generations (default: pso-lm 60 for 2-muscle and 150 for 4-muscle; pso 500)")
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--evaluations", s.nlopt_evaluations, "NLopt evaluations per start")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -66,10 +75,14 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--out", out, "Muscle pack to write (atomically)")->required();
   CLI11_PARSE(app, argc, argv);
+  ident::quiet_solver_logging();
   try {
     const std::filesystem::path parent = std::filesystem::path(out).parent_path();
     ident::check_folder_writable(parent.empty() ? "." : parent.string());  // before hours of work
-    s.optimizer = optimizer == "pso" ? ident::MuscleOptimizer::pso : ident::MuscleOptimizer::nlopt;
+    s.optimizer = ident::parse_muscle_optimizer(optimizer);
+    const bool lm = s.optimizer == ident::MuscleOptimizer::pso_lm;
+    s.starts = starts > 0 ? starts : lm ? 4 : 200;
+    s.pso.generations = generations > 0 ? generations : !lm ? 500 : model == "2-muscle" ? 60 : 150;
     s.pso.neighbours = std::min(s.pso.neighbours, s.pso.particles - 1);
     s.checkpoint = checkpoint.empty() ? out + ".checkpoint.json" : checkpoint;
     ident::MuscleFitConfig config = ident::load_muscle_fit_config(model, config_path);

@@ -182,7 +182,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   common(arm);
 
-  std::string session_out, session_pack;
+  std::string session_out, session_pack, session_wearer = "bundled", session_model = "4-muscle",
+                                         session_protocol = "bundled";
   auto* session = app.add_subcommand("session",
                                      "A muscle-calibration session: Kin-Com exports, both Myo "
                                      "bands' EMG and IMU, the manifest and "
@@ -190,20 +191,43 @@ int main(int argc, char** argv) {
   session->add_option("--out", session_out, "Output folder (created)")->required();
   session
       ->add_option("--muscle-pack", session_pack,
-                   "Muscle pack to simulate (default: the bundled wearer's 4-muscle truth)")
+                   "Muscle pack to simulate (instead of --wearer and --model)")
       ->check(CLI::ExistingFile);
+  session
+      ->add_option("--wearer", session_wearer,
+                   "Built-in truth: the bundled wearer or a second one with other parameters")
+      ->check(CLI::IsMember({"bundled", "second"}))
+      ->capture_default_str();
+  session
+      ->add_option("--model", session_model,
+                   "Which model generates the torque: 4-muscle, or 2-muscle (biceps and triceps)")
+      ->check(CLI::IsMember({"2-muscle", "4-muscle"}))
+      ->capture_default_str();
+  session
+      ->add_option("--protocol", session_protocol,
+                   "bundled: 1+1 fit, 1+1 validation exercises; thesis: appendix B, 3+3 and 2+2")
+      ->check(CLI::IsMember({"bundled", "thesis"}))
+      ->capture_default_str();
+  bool session_true_offsets = false;
+  session->add_flag("--true-offsets", session_true_offsets,
+                    "Write the true Kin-Com offsets into the manifest (no alignment error)");
   session->add_option("--seed", seed, "Random seed")->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (session->parsed()) {
-      runtime::MuscleRuntimeConfig truth = ident::bundled_wearer_truth();
+      runtime::MuscleRuntimeConfig truth =
+          session_wearer == "second" ? ident::second_wearer_truth() : ident::bundled_wearer_truth();
+      if (session_model == "2-muscle") truth = ident::two_muscle_truth(truth);
       if (!session_pack.empty())
         truth = *runtime::load_muscle_pack(ident::read_pack_file(session_pack), session_pack);
       fs::create_directories(session_out);
       ident::check_folder_writable(session_out);
       const ident::SyntheticSession s =
-          ident::simulate_session(truth, ident::bundled_wearer_exercises(), seed);
+          ident::simulate_session(truth,
+                                  session_protocol == "thesis" ? ident::thesis_protocol_exercises()
+                                                               : ident::bundled_wearer_exercises(),
+                                  seed, "S-SYN", session_true_offsets);
       for (const auto& [name, text] : s.files)
         ident::write_file_atomically((fs::path(session_out) / name).string(), text);
       ident::write_file_atomically((fs::path(session_out) / "truth.pack.json").string(),

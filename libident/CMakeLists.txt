@@ -4,6 +4,7 @@ add_library(axo_ident
   src/arm_simulation.cpp
   src/atomic_file.cpp
   src/bundled_dataset.cpp
+  src/cma_es.cpp
   src/controller_log.cpp
   src/cvodes_integrator.cpp
   src/excitation_signals.cpp
@@ -25,6 +26,7 @@ add_library(axo_ident
   src/muscle_objective.cpp
   src/muscle_objective_kernel.cpp
   src/muscle_pack.cpp
+  src/muscle_polish.cpp
   src/motor_fit_config.cpp
   src/motor_log.cpp
   src/myo_log.cpp

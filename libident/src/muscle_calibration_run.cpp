@@ -7,15 +7,37 @@
 #include <fstream>
 #include <nlopt.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "axo/ident/atomic_file.hpp"
+#include "axo/ident/muscle_polish.hpp"
 #include "axo/ident/random_stream.hpp"
 #include "axo/models/pack.hpp"
 
 namespace axo::ident {
 
+const char* to_string(MuscleOptimizer o) {
+  switch (o) {
+    case MuscleOptimizer::pso:
+      return "pso";
+    case MuscleOptimizer::nlopt:
+      return "nlopt";
+    case MuscleOptimizer::pso_lm:
+      return "pso-lm";
+  }
+  return "?";
+}
+
+MuscleOptimizer parse_muscle_optimizer(const std::string& name) {
+  if (name == "pso") return MuscleOptimizer::pso;
+  if (name == "nlopt") return MuscleOptimizer::nlopt;
+  if (name == "pso-lm") return MuscleOptimizer::pso_lm;
+  throw std::invalid_argument("optimizer '" + name + "': expected pso, nlopt or pso-lm");
+}
+
 std::string calibration_fingerprint(const CalibrationRunSettings& s, const CalibrationData& d) {
-  nlohmann::json j = {{"optimizer", s.optimizer == MuscleOptimizer::pso ? "pso" : "nlopt"},
+  nlohmann::json j = {{"optimizer", to_string(s.optimizer)},
+                      {"polish_iterations", s.polish_iterations},
                       {"seed", s.seed},
                       {"particles", s.pso.particles},
                       {"generations", s.pso.generations},
@@ -36,13 +58,33 @@ std::string calibration_fingerprint(const CalibrationRunSettings& s, const Calib
 
 namespace {
 
-StartResult run_pso(const MuscleCalibrationProblem& p, const CalibrationRunSettings& s, int start) {
+StartResult run_pso(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
+                    const CalibrationRunSettings& s, int start) {
   PsoSettings ps = s.pso;
   ps.seed = derive_seed(s.seed, "start " + std::to_string(start));
   ps.threads = s.threads;
-  const PsoResult r = ParticleSwarm(ps).minimize([&](const std::vector<double>& x) { return p(x); },
-                                                 p.lower(), p.upper());
+  const PsoResult r =
+      ParticleSwarm(ps).minimize([&](const double* const* x, std::size_t count,
+                                     Evaluation* out) { fast.evaluate(x, count, out); },
+                                 kObjectiveLanes, p.lower(), p.upper());
   return {start, r.x, r.best, r.evaluations, r.best_per_generation};
+}
+
+StartResult run_pso_lm(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
+                       const CalibrationRunSettings& s, int start) {
+  StartResult r = run_pso(p, fast, s, start);
+  if (r.best.violation > 0) return r;  // nothing feasible to polish
+  PolishSettings ps;
+  ps.max_iterations = s.polish_iterations;
+  ps.threads = s.threads;
+  const PolishResult pr = polish_muscle_fit(fast, p.data().setup, r.x, ps);
+  if (better(pr.best, r.best)) {
+    r.x = pr.x;
+    r.best = pr.best;
+  }
+  r.evaluations += pr.evaluations;
+  r.convergence.insert(r.convergence.end(), pr.history.begin(), pr.history.end());
+  return r;
 }
 
 struct NloptData {
@@ -135,6 +177,7 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
                                const std::function<void(const std::string&)>& progress) {
   CalibrationRun run;
   const std::string fp = calibration_fingerprint(s, p.data());
+  const MuscleObjective fast(p.data());
   if (!s.checkpoint.empty() && std::filesystem::exists(s.checkpoint)) {
     std::ifstream in(s.checkpoint);
     nlohmann::json c;
@@ -158,8 +201,17 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
       run.interrupted = true;
       break;
     }
-    run.starts.push_back(s.optimizer == MuscleOptimizer::pso ? run_pso(p, s, k)
-                                                             : run_nlopt(p, s, k));
+    switch (s.optimizer) {
+      case MuscleOptimizer::pso:
+        run.starts.push_back(run_pso(p, fast, s, k));
+        break;
+      case MuscleOptimizer::pso_lm:
+        run.starts.push_back(run_pso_lm(p, fast, s, k));
+        break;
+      case MuscleOptimizer::nlopt:
+        run.starts.push_back(run_nlopt(p, s, k));
+        break;
+    }
     evals += run.starts.back().evaluations;
     if (!s.checkpoint.empty()) {
       nlohmann::json c = {{"format", "axo-calibration-checkpoint"},

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "axo/ident/muscle_polish.hpp"
 #include "axo/ident/provenance.hpp"
 #include "axo/models/nmse.hpp"
 #include "axo/models/pack.hpp"
@@ -79,18 +80,54 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
     }
   }
   nlohmann::json convergence = nlohmann::json::array();
-  const double per_point = s.optimizer == MuscleOptimizer::pso ? s.pso.particles : 50.0;
-  for (std::size_t g = 0; g < best.convergence.size(); ++g)
-    convergence.push_back({{"evaluations", per_point * static_cast<double>(g + 1)},
-                           {"best_objective", best.convergence[g]}});
+  // x axis: evaluations (PSO: a swarm per generation; LM: about one Jacobian per iteration).
+  const double jacobian = static_cast<double>(problem.dimension() - setup.muscles.size() + 1);
+  double evaluations = 0;
+  for (std::size_t g = 0; g < best.convergence.size(); ++g) {
+    const bool swarm =
+        s.optimizer != MuscleOptimizer::nlopt && static_cast<int>(g) < s.pso.generations;
+    evaluations += s.optimizer == MuscleOptimizer::nlopt ? 50.0
+                   : swarm                               ? s.pso.particles
+                                                         : jacobian;
+    convergence.push_back({{"evaluations", evaluations}, {"best_objective", best.convergence[g]}});
+  }
+  // Uncertainty at the best point (pso-lm): marginal and conditional standard errors from the
+  // range-scaled Jacobian, and which parameters the data do not pin down (muscle_polish.hpp).
+  nlohmann::json std_error = nlohmann::json::object(), conditional = nlohmann::json::object(),
+                 correlated = nlohmann::json::array(), poorly = nlohmann::json::array();
+  bool have_errors = false;
+  if (s.optimizer == MuscleOptimizer::pso_lm && best.best.violation <= 0) {
+    const MuscleObjective fast(problem.data());
+    const MuscleUncertainty u = muscle_uncertainty(fast, setup, best.x, s.threads);
+    for (std::size_t j = 0; j < u.names.size(); ++j) {
+      if (u.conditional_se[j]) conditional[u.names[j]] = *u.conditional_se[j];
+      if (u.marginal_se[j] && u.identifiable[j]) {
+        std_error[u.names[j]] = *u.marginal_se[j];
+        have_errors = true;
+      }
+      if (u.marginal_se[j] && !u.identifiable[j]) poorly.push_back(u.names[j]);
+    }
+    for (const auto& [a, b] : u.strongly_correlated) correlated.push_back({a, b});
+  }
+  const char* method = s.optimizer == MuscleOptimizer::pso     ? "our PSO (PaGMO's default variant)"
+                       : s.optimizer == MuscleOptimizer::nlopt ? "NLopt COBYLA"
+                                                               : "our PSO, then Ceres LM polish";
   nlohmann::json notes = {
-      std::string("calibrated with ") +
-          (s.optimizer == MuscleOptimizer::pso ? "our PSO (PaGMO's default variant)"
-                                               : "NLopt COBYLA") +
-          ", " + std::to_string(run.starts.size()) + " starts; the best start by Deb's rules",
-      "no standard errors: the optimizer gives none; spread_over_starts is the standard deviation "
-      "of each parameter over the feasible starts",
+      std::string("calibrated with ") + method + ", " + std::to_string(run.starts.size()) +
+          " starts; the best start by Deb's rules",
+      have_errors
+          ? "std_error: marginal standard errors at the best point from the Jacobian (residual "
+            "variance inflated for lag-1 autocorrelation); conditional_std_error holds the others "
+            "fixed; poorly_identifiable lists parameters whose marginal error exceeds half their "
+            "search range (no std_error for them); the delays d (integers of grid samples) and "
+            "parameters on a bound are held"
+          : "no standard errors: the optimizer gives none; spread_over_starts is the standard "
+            "deviation of each parameter over the feasible starts",
       "bounds and constraints of MODEL.md section 6 (the authors' search bounds, not physiology)"};
+  if (!correlated.empty())
+    notes.push_back(
+        "strongly_correlated lists parameter pairs correlated beyond +-0.99: only a "
+        "combination of each pair is determined by the data");
   if (!at_bound.empty())
     notes.push_back(
         "some parameters sit on a bound (see at_bound): their values are limits, not estimates");
@@ -111,7 +148,10 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
           setup.geometry == models::MuscleGeometry::excursion ? "excursion" : "pigeon-table"},
          {"torque_rate_hz", 100},
          {"muscles", muscles}}},
-       {"std_error", nlohmann::json::object()},
+       {"std_error", std_error},
+       {"conditional_std_error", conditional},
+       {"poorly_identifiable", poorly},
+       {"strongly_correlated", correlated},
        {"spread_over_starts", spread},
        {"at_bound", at_bound},
        {"objective_mse_Nm2", best.best.objective},
@@ -120,7 +160,10 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
        {"alignment", alignment},
        {"convergence", convergence},
        {"optimizer",
-        {{"name", s.optimizer == MuscleOptimizer::pso ? "pso" : "nlopt-cobyla"},
+        {{"name", s.optimizer == MuscleOptimizer::nlopt ? "nlopt-cobyla" : to_string(s.optimizer)},
+         {"polish_iterations", s.optimizer == MuscleOptimizer::pso_lm
+                                   ? nlohmann::json(s.polish_iterations)
+                                   : nlohmann::json(nullptr)},
          {"starts", run.starts.size()},
          {"seed", s.seed},
          {"particles", s.pso.particles},

@@ -36,6 +36,17 @@ ParticleSwarm::ParticleSwarm(const PsoSettings& s) : s_(s) {
 PsoResult ParticleSwarm::minimize(
     const BlackBox& f, const std::vector<double>& lo, const std::vector<double>& hi,
     const std::function<void(int, const Evaluation&)>& on_generation) const {
+  const BatchBlackBox one = [&](const double* const* x, std::size_t count, Evaluation* out) {
+    for (std::size_t k = 0; k < count; ++k) out[k] = f(std::vector<double>(x[k], x[k] + lo.size()));
+  };
+  return minimize(one, 1, lo, hi, on_generation);
+}
+
+PsoResult ParticleSwarm::minimize(
+    const BatchBlackBox& f, std::size_t batch, const std::vector<double>& lo,
+    const std::vector<double>& hi,
+    const std::function<void(int, const Evaluation&)>& on_generation) const {
+  if (batch < 1) throw std::invalid_argument("ParticleSwarm::minimize: batch must be at least 1");
   if (lo.empty() || lo.size() != hi.size())
     throw std::invalid_argument("ParticleSwarm::minimize: bounds empty or of different sizes");
   for (std::size_t d = 0; d < lo.size(); ++d)
@@ -55,14 +66,24 @@ PsoResult ParticleSwarm::minimize(
     }
   std::vector<Evaluation> fx(n), fp(n);
   PsoResult out;
+  const std::size_t batches = (n + batch - 1) / batch;
   auto evaluate_all = [&]() {
-    const std::size_t T = std::min<std::size_t>(static_cast<std::size_t>(s_.threads), n);
-    std::vector<std::thread> pool;
-    for (std::size_t t = 0; t < T; ++t)
-      pool.emplace_back([&, t] {
-        for (std::size_t p = t; p < n; p += T) fx[p] = f(x[p]);
-      });
-    for (auto& th : pool) th.join();
+    const std::size_t T = std::min<std::size_t>(static_cast<std::size_t>(s_.threads), batches);
+    auto work = [&](std::size_t t) {
+      std::vector<const double*> ptr(batch);
+      for (std::size_t b = t; b < batches; b += T) {
+        const std::size_t first = b * batch, count = std::min(batch, n - first);
+        for (std::size_t k = 0; k < count; ++k) ptr[k] = x[first + k].data();
+        f(ptr.data(), count, &fx[first]);
+      }
+    };
+    if (T == 1) {
+      work(0);
+    } else {
+      std::vector<std::thread> pool;
+      for (std::size_t t = 0; t < T; ++t) pool.emplace_back(work, t);
+      for (auto& th : pool) th.join();
+    }
     out.evaluations += static_cast<long>(n);
   };
   evaluate_all();

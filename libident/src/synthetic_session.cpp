@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <stdexcept>
 
 #include "axo/ident/muscle_exercise_model.hpp"
 #include "axo/ident/random_stream.hpp"
@@ -95,13 +96,60 @@ std::vector<SessionExerciseSpec> bundled_wearer_exercises() {
           {"extension-2", false, "validate", 60, 15, 120, 5, 2.0, 0.6}};
 }
 
+runtime::MuscleRuntimeConfig second_wearer_truth() {
+  using models::Muscle;
+  runtime::MuscleRuntimeConfig c = bundled_wearer_truth();
+  c.muscles[0].spec.hill = {-0.35, -0.45, 0.30, 0.05, 780,  170, 240,
+                            2400,  0.80,  8.0,  6.0,  0.45, 0.35};
+  c.muscles[1].spec.hill = {-0.75, 0.40, 0.45, 0.05, 650,  210, 300,
+                            5200,  0.85, 5.0,  4.0,  0.40, 0.55};
+  c.muscles[2].spec.hill = {-0.50, -0.70, 0.60, 0.06, 720,  200, 260,
+                            2600,  0.90,  3.0,  7.0,  0.60, 0.30};
+  c.muscles[3].spec.hill = {-0.80, -0.30, 0.20, 0.03, 420,  150, 140,
+                            3600,  0.70,  10.0, 12.0, 0.70, 0.60};
+  return c;
+}
+
+runtime::MuscleRuntimeConfig two_muscle_truth(const runtime::MuscleRuntimeConfig& four) {
+  runtime::MuscleRuntimeConfig c = four;
+  c.model = "2-muscle";
+  c.muscles.clear();
+  double flexor_force = 0;
+  for (const auto& m : four.muscles) {
+    if (m.spec.muscle != models::Muscle::triceps) flexor_force += m.spec.hill.F_CEmax_N;
+    if (m.spec.muscle == models::Muscle::biceps || m.spec.muscle == models::Muscle::triceps)
+      c.muscles.push_back(m);
+  }
+  if (c.muscles.size() != 2)
+    throw std::invalid_argument("two_muscle_truth: needs a biceps and a triceps");
+  // The biceps alone flexes the elbow: it gets the flexors' summed force (inside the bounds).
+  for (auto& m : c.muscles)
+    if (m.spec.muscle == models::Muscle::biceps)
+      m.spec.hill.F_CEmax_N = std::min(9500.0, flexor_force);
+  return c;
+}
+
+std::vector<SessionExerciseSpec> thesis_protocol_exercises() {
+  return {{"flexion-1", true, "fit", 60, 10, 130, 10, 3.0, 0.5},
+          {"extension-1", false, "fit", 60, 10, 130, 10, 2.5, 0.5},
+          {"flexion-2", true, "fit", 60, 10, 130, 10, 2.2, 0.35},
+          {"extension-2", false, "fit", 60, 10, 130, 10, 3.2, 0.65},
+          {"flexion-3", true, "fit", 60, 10, 130, 10, 2.8, 0.6},
+          {"extension-3", false, "fit", 60, 10, 130, 10, 2.0, 0.4},
+          {"flexion-4", true, "validate", 60, 10, 130, 10, 3.5, 0.45},
+          {"extension-4", false, "validate", 60, 10, 130, 10, 2.6, 0.55},
+          {"flexion-5", true, "validate", 60, 10, 130, 10, 2.4, 0.55},
+          {"extension-5", false, "validate", 60, 10, 130, 10, 3.0, 0.45}};
+}
+
 SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
                                   const std::vector<SessionExerciseSpec>& exercises,
-                                  std::uint64_t seed, const std::string& subject) {
+                                  std::uint64_t seed, const std::string& subject,
+                                  bool true_offsets) {
   runtime::MuscleRuntimeConfig truth = truth_in;
   SyntheticSession out;
-  const bool two_bands = std::any_of(truth.muscles.begin(), truth.muscles.end(),
-                                     [](const auto& m) { return m.band == 1; });
+  // Both bands are always worn, whatever the model uses: the forearm band's IMU aligns the Kin-Com.
+  constexpr int kBands = 2;
   struct Recorded {
     std::array<EmgStream, 2> emg;
     double kincom_start;
@@ -116,7 +164,7 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
     r.angle = kincom_angles(e, 100.0);
     const double duration = e.lead_in_s + static_cast<double>(r.angle.size()) / 100.0 + 1.0;
     r.kincom_start = epoch + e.lead_in_s + 0.01 * rng.uniform();
-    for (int b = 0; b < (two_bands ? 2 : 1); ++b) {
+    for (int b = 0; b < kBands; ++b) {
       double t = epoch + 0.005 * rng.uniform();
       while (t < epoch + duration) {
         // Two samples per packet, a few microseconds apart, packets every 20-30 ms.
@@ -162,8 +210,7 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
                              {"subject", subject},
                              {"lever_arm_m", 0.22},
                              {"exercises", nlohmann::json::array()}};
-  manifest["bands"] = two_bands ? nlohmann::json{{"0", "upper-arm"}, {"1", "forearm"}}
-                                : nlohmann::json{{"0", "upper-arm"}, {"1", "forearm"}};
+  manifest["bands"] = nlohmann::json{{"0", "upper-arm"}, {"1", "forearm"}};
   for (std::size_t k = 0; k < exercises.size(); ++k) {
     const auto& e = exercises[k];
     const Recorded& r = rec[k];
@@ -190,7 +237,7 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
                          {"offset_s", nullptr}};
     // The forearm band's roll about the forearm is unknown to the tools.
     const double roll = 2 * std::numbers::pi * rng.uniform();
-    for (int b = 0; b < (two_bands ? 2 : 1); ++b) {
+    for (int b = 0; b < kBands; ++b) {
       std::string emg = "time,pod1,pod2,pod3,pod4,pod5,pod6,pod7,pod8\n";
       for (std::size_t s = 0; s < r.emg[b].time_s.size(); ++s) {
         emg += fixed(r.emg[b].time_s[s], 6);
@@ -223,8 +270,9 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
       out.files[in] = imu;
       ex["imu"][std::to_string(b)] = in;
     }
-    manifest["exercises"].push_back(ex);
     out.offset_s[e.name] = r.kincom_start - r.emg[0].time_s.front();
+    if (true_offsets) ex["offset_s"] = out.offset_s[e.name];
+    manifest["exercises"].push_back(ex);
   }
   out.files["session.json"] = manifest.dump(2) + "\n";
 

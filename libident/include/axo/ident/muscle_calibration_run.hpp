@@ -11,10 +11,16 @@
 #include <vector>
 
 #include "axo/ident/muscle_calibration.hpp"
+#include "axo/ident/muscle_objective.hpp"
 
 namespace axo::ident {
 
-enum class MuscleOptimizer { pso, nlopt };
+/// pso: ours, PaGMO's variant; nlopt: COBYLA from seeded random starts; pso_lm (the default):
+/// each start a short PSO, then the Ceres Levenberg-Marquardt polish (muscle_polish.hpp).
+enum class MuscleOptimizer { pso, nlopt, pso_lm };
+
+const char* to_string(MuscleOptimizer o);
+MuscleOptimizer parse_muscle_optimizer(const std::string& name);  ///< throws std::invalid_argument
 
 struct CalibrationRunSettings {
   MuscleOptimizer optimizer{MuscleOptimizer::pso};
@@ -22,6 +28,7 @@ struct CalibrationRunSettings {
   std::uint64_t seed{1};
   PsoSettings pso{};  ///< PaGMO's defaults; seed and threads are set per start
   int nlopt_evaluations{2000};
+  int polish_iterations{100};  ///< pso_lm: Levenberg-Marquardt iterations per start
   int threads{1};
   std::string checkpoint;  ///< path, or empty for none
 };

@@ -17,6 +17,7 @@
 // the same for any thread count.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -32,6 +33,10 @@ struct Evaluation {
 bool better(const Evaluation& a, const Evaluation& b) noexcept;
 
 using BlackBox = std::function<Evaluation(const std::vector<double>& x)>;
+/// Evaluates `count` points at once (x[k] has the problem's dimension), writing out[k]; must be
+/// pure and thread-safe, and give each point the same result whatever batch it is in.
+using BatchBlackBox =
+    std::function<void(const double* const* x, std::size_t count, Evaluation* out)>;
 
 struct PsoSettings {
   int particles{25};
@@ -58,6 +63,11 @@ class ParticleSwarm {
   /// Throws std::invalid_argument when the bounds are empty, of different sizes, or not
   /// lower < upper. `on_generation` (optional) sees the generation and the best so far.
   PsoResult minimize(const BlackBox& f, const std::vector<double>& lower,
+                     const std::vector<double>& upper,
+                     const std::function<void(int, const Evaluation&)>& on_generation = {}) const;
+  /// The same, evaluating the swarm `batch` particles at a time (batches dealt to the threads in
+  /// turn); the result does not depend on `batch` or the thread count.
+  PsoResult minimize(const BatchBlackBox& f, std::size_t batch, const std::vector<double>& lower,
                      const std::vector<double>& upper,
                      const std::function<void(int, const Evaluation&)>& on_generation = {}) const;
   const PsoSettings& settings() const { return s_; }

@@ -39,14 +39,29 @@ struct SyntheticSession {
 };
 
 /// `truth` gives the muscles, channels, geometry; its emg_rate_Hz is replaced by the effective
-/// rate of the generated fit records (MODEL.md section 4).
+/// rate of the generated fit records (MODEL.md section 4). With `true_offsets` the manifest gives
+/// each exercise's true offset_s (the data are the same): a calibration then sees no alignment
+/// error, and the fit MSE at the truth is the noise floor of the torque measurement alone.
 SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth,
                                   const std::vector<SessionExerciseSpec>& exercises,
-                                  std::uint64_t seed, const std::string& subject = "S-SYN");
+                                  std::uint64_t seed, const std::string& subject = "S-SYN",
+                                  bool true_offsets = false);
 
 /// The bundled wearer: the thesis's 4-muscle values (MODEL.md section 9, all admissible) on the
 /// thesis channel map; 2 flexion and 2 extension exercises, one of each for validation.
 runtime::MuscleRuntimeConfig bundled_wearer_truth();
 std::vector<SessionExerciseSpec> bundled_wearer_exercises();
+
+/// A second wearer, for recovery and speed studies: other admissible values inside the MODEL.md
+/// section 6 bounds (a stronger, slower subject: larger forces, longer delays, other poles).
+runtime::MuscleRuntimeConfig second_wearer_truth();
+
+/// A wearer whose torque a 2-muscle model generates: the biceps (carrying all of the flexion: its
+/// F_CEmax is the three flexors' summed, at most 9500 N) and the triceps of `four_muscle`.
+runtime::MuscleRuntimeConfig two_muscle_truth(const runtime::MuscleRuntimeConfig& four_muscle);
+
+/// The thesis's protocol (appendix B): 3 flexion and 3 extension isokinetic exercises of 10
+/// repetitions for fitting, 2 + 2 for validation, at 60 deg/s over 10-130 deg.
+std::vector<SessionExerciseSpec> thesis_protocol_exercises();
 
 }  // namespace axo::ident
