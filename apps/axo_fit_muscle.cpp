@@ -5,6 +5,7 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "axo/ident/atomic_file.hpp"
 #include "axo/ident/muscle_pack.hpp"
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
   // Defaults per optimizer (configs/README.md): pso and nlopt as the thesis (200 starts, 500
   // generations); pso-lm a few short swarms, each polished.
   int starts = 0, generations = 0;
+  s.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   app.add_option("--session", session, "Session manifest (FORMATS.md section 6)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -42,7 +44,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"pso-lm", "pso", "nlopt"}))
       ->capture_default_str();
   app.add_option("--starts", starts,
-                 "Multistart count (default: pso-lm 4; pso and nlopt 200, as the thesis)")
+                 "Multistart count (default: pso-lm 1; pso and nlopt 200, as the thesis)")
       ->check(CLI::PositiveNumber);
   app.add_option("--polish-iterations", s.polish_iterations,
                  "pso-lm: Levenberg-Marquardt iterations per start")
@@ -50,14 +52,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", s.seed, "Seed of the whole run")->capture_default_str();
   app.add_option("--threads", s.threads,
-                 "Threads evaluating the swarm (results do not depend on it)")
+                 "Threads evaluating the swarm (default: all cores; results do not depend on it)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--particles", s.pso.particles, "PSO particles")
       ->check(CLI::Range(2, 10000))
       ->capture_default_str();
   app.add_option("--generations", generations,
-                 "PSO generations (default: pso-lm 60 for 2-muscle and 150 for 4-muscle; pso 500)")
+                 "PSO generations (default 500, PaGMO's and the thesis's)")
       ->check(CLI::Range(1, 1000000));
   app.add_option("--evaluations", s.nlopt_evaluations, "NLopt evaluations per start")
       ->check(CLI::PositiveNumber)
@@ -80,9 +82,9 @@ int main(int argc, char** argv) {
     const std::filesystem::path parent = std::filesystem::path(out).parent_path();
     ident::check_folder_writable(parent.empty() ? "." : parent.string());  // before hours of work
     s.optimizer = ident::parse_muscle_optimizer(optimizer);
-    const bool lm = s.optimizer == ident::MuscleOptimizer::pso_lm;
-    s.starts = starts > 0 ? starts : lm ? 4 : 200;
-    s.pso.generations = generations > 0 ? generations : !lm ? 500 : model == "2-muscle" ? 60 : 150;
+    const ident::CalibrationRunSettings d = ident::default_calibration_settings(s.optimizer, model);
+    s.starts = starts > 0 ? starts : d.starts;
+    s.pso.generations = generations > 0 ? generations : d.pso.generations;
     s.pso.neighbours = std::min(s.pso.neighbours, s.pso.particles - 1);
     s.checkpoint = checkpoint.empty() ? out + ".checkpoint.json" : checkpoint;
     ident::MuscleFitConfig config = ident::load_muscle_fit_config(model, config_path);

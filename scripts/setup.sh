@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libceres-dev libnlopt-cxx-dev libnlopt-dev libeigen3-dev
   libsundials-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libpagmo-dev
   libsodium-dev libfccp-dev libvalijson-dev
   clang-format
   gnuplot-nox                       # axo-validate's plots (SVG)

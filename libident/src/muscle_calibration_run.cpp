@@ -35,6 +35,17 @@ MuscleOptimizer parse_muscle_optimizer(const std::string& name) {
   throw std::invalid_argument("optimizer '" + name + "': expected pso, nlopt or pso-lm");
 }
 
+CalibrationRunSettings default_calibration_settings(MuscleOptimizer o, const std::string& model) {
+  if (model != "2-muscle" && model != "4-muscle")
+    throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
+  CalibrationRunSettings s;
+  s.optimizer = o;
+  s.starts = o == MuscleOptimizer::pso_lm ? 1 : 200;
+  s.pso.generations = 500;
+  s.polish_iterations = 100;
+  return s;
+}
+
 std::string calibration_fingerprint(const CalibrationRunSettings& s, const CalibrationData& d) {
   nlohmann::json j = {{"optimizer", to_string(s.optimizer)},
                       {"polish_iterations", s.polish_iterations},
@@ -213,6 +224,14 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
         break;
     }
     evals += run.starts.back().evaluations;
+    {
+      std::size_t b = 0;
+      for (std::size_t i = 1; i < run.starts.size(); ++i)
+        if (better(run.starts[i].best, run.starts[b].best)) b = i;
+      run.finished_at_s.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      run.best_after.push_back(run.starts[b].best.objective);
+    }
     if (!s.checkpoint.empty()) {
       nlohmann::json c = {{"format", "axo-calibration-checkpoint"},
                           {"version", 1},

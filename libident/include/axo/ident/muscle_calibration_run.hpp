@@ -46,7 +46,16 @@ struct CalibrationRun {
   std::size_t best{};               ///< index into starts (Deb's rules)
   bool interrupted{false};
   int resumed_from{0};  ///< starts read back from the checkpoint
+  /// Seconds from the call to the end of each start run in it (not those read back), and the best
+  /// objective then: for time-to-precision figures.
+  std::vector<double> finished_at_s, best_after;
 };
+
+/// axo-fit-muscle's defaults for an optimizer and model (one place for both the tool and
+/// axo-bench): pso and nlopt as the thesis (200 starts; PSO 25 x 500); pso-lm one PSO of
+/// 25 x 500 polished by up to 100 LM iterations (measured best for the time: README).
+CalibrationRunSettings default_calibration_settings(MuscleOptimizer optimizer,
+                                                    const std::string& model);
 
 /// A fingerprint of what determines the result (settings and data), stored in the checkpoint: a
 /// checkpoint of another run is refused rather than mixed in.

@@ -1,0 +1,271 @@
+// axo-bench calibration: our default muscle calibration against PaGMO's PSO (the thesis's
+// settings) and CMA-ES on exactly our objective, plus the kernel's cost per (sample x muscle)
+// (issue 8). A benchmark, not a test: it prints figures and writes them as JSON.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "axo/ident/atomic_file.hpp"
+#include "axo/ident/muscle_calibration_run.hpp"
+#include "axo/ident/muscle_objective.hpp"
+#include "axo/ident/parameter_estimate.hpp"
+#include "axo/ident/provenance.hpp"
+#include "axo/ident/random_stream.hpp"
+#include "axo/ident/synthetic_session.hpp"
+#include "axo/models/nmse.hpp"
+#include "axo/runtime/muscle_runtime_config.hpp"
+
+#ifdef AXO_HAVE_PAGMO
+#include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/algorithms/pso.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+#endif
+
+using namespace axo;
+using namespace axo::ident;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct Case {
+  std::string label, manifest, model;
+  std::optional<runtime::MuscleRuntimeConfig> truth;
+};
+
+double validation_nmse(const MuscleObjective& obj, const CalibrationData& data,
+                       const std::vector<double>& x) {
+  if (obj.violation(x.data()) > 0) return NAN;
+  std::vector<std::vector<double>> model;
+  std::vector<std::span<const double>> ms, hs;
+  for (std::size_t e = 0; e < data.exercises.size(); ++e)
+    if (!data.exercises[e].fit) model.push_back(obj.torque(x, e));
+  std::size_t k = 0;
+  for (const auto& e : data.exercises) {
+    if (e.fit) continue;
+    ms.emplace_back(e.torque_Nm);
+    hs.emplace_back(model[k++]);
+  }
+  return ms.empty() ? NAN : models::nmse_fitness_pooled(ms, hs);
+}
+
+/// Nanoseconds per (grid sample x muscle) of one batched evaluation on one core.
+double kernel_cost(const MuscleObjective& obj, const MuscleCalibrationProblem& p,
+                   std::uint64_t seed) {
+  RandomStream rng(seed);
+  std::vector<std::vector<double>> xs;
+  while (xs.size() < kObjectiveLanes) {
+    std::vector<double> x(p.dimension());
+    for (std::size_t d = 0; d < x.size(); ++d) x[d] = rng.uniform(p.lower()[d], p.upper()[d]);
+    if (obj.violation(x.data()) == 0) xs.push_back(x);
+  }
+  std::vector<const double*> ptr;
+  for (const auto& x : xs) ptr.push_back(x.data());
+  std::size_t grid = 0;
+  for (const auto& e : obj.exercises())
+    if (e.fit) grid += e.samples;
+  Evaluation out[kObjectiveLanes];
+  int reps = 0;
+  const auto t0 = Clock::now();
+  while (since(t0) < 1.0 || reps < 3) {
+    obj.evaluate(ptr.data(), ptr.size(), out);
+    ++reps;
+  }
+  return since(t0) * 1e9 /
+         (static_cast<double>(reps) * static_cast<double>(kObjectiveLanes * grid * obj.muscles()));
+}
+
+#ifdef AXO_HAVE_PAGMO
+/// Our objective as a PaGMO problem: box bounds; an infeasible point (MODEL.md section 6
+/// constraints) costs 1e6 (1 + violation), PaGMO's PSO and CMA-ES being unconstrained. One
+/// point at a time through the scalar reference path (PaGMO's algorithms do not batch).
+struct PagmoMuscleProblem {
+  const MuscleCalibrationProblem* p{nullptr};
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    const Evaluation e = (*p)(x);
+    return {e.violation > 0 ? 1e6 * (1 + e.violation) : e.objective};
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    return {p->lower(), p->upper()};
+  }
+  std::string get_name() const { return "axo muscle calibration"; }
+};
+#endif
+
+struct Row {
+  std::string name;
+  bool is_default{false};
+  double wall_s{}, fit_mse{}, validation{};
+  long evaluations{};
+  std::optional<double> time_to_pagmo_s;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"axo-bench: benchmarks that print figures (issue 8)"};
+  auto* cal = app.add_subcommand(
+      "calibration",
+      "Our default muscle calibration beside PaGMO's PSO (thesis settings) and CMA-ES on the same "
+      "objective; without --session on four simulated wearers (bundled and second, generated "
+      "by the 2- and the 4-muscle model, true offsets in the manifest)");
+  std::string session, json_out, work = "build/bench-sessions";
+  std::vector<std::string> models_wanted{"2-muscle", "4-muscle"};
+  std::uint64_t seed = 1;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool skip_pagmo = false;
+  cal->add_option("--session", session,
+                  "A session manifest (its truth.pack.json, if beside it "
+                  "and of the model, gives the noise floor)")
+      ->check(CLI::ExistingFile);
+  cal->add_option("--model", models_wanted, "Models to run")->capture_default_str();
+  cal->add_option("--json", json_out, "Write the table as JSON");
+  cal->add_option("--seed", seed, "Seed of every optimizer")->capture_default_str();
+  cal->add_option("--threads", threads, "Threads for our calibration")->capture_default_str();
+  cal->add_option("--work", work, "Folder for the generated sessions")->capture_default_str();
+  cal->add_flag("--skip-pagmo", skip_pagmo, "Only our optimizers");
+  app.require_subcommand(1);
+  CLI11_PARSE(app, argc, argv);
+  quiet_solver_logging();
+  try {
+    std::vector<Case> cases;
+    if (!session.empty()) {
+      const fs::path truth_path = fs::path(session).parent_path() / "truth.pack.json";
+      for (const auto& m : models_wanted) {
+        Case c{session, session, m, std::nullopt};
+        if (fs::exists(truth_path)) {
+          const auto t =
+              runtime::load_muscle_pack(read_pack_file(truth_path.string()), truth_path.string());
+          if (t->model == m) c.truth = *t;
+        }
+        cases.push_back(c);
+      }
+    } else {
+      for (const std::string wearer : {"bundled", "second"})
+        for (const auto& m : models_wanted) {
+          runtime::MuscleRuntimeConfig truth =
+              wearer == "bundled" ? bundled_wearer_truth() : second_wearer_truth();
+          if (m == "2-muscle") truth = two_muscle_truth(truth);
+          const fs::path dir = fs::path(work) / (wearer + "-" + m);
+          fs::create_directories(dir);
+          const SyntheticSession s = simulate_session(
+              truth, bundled_wearer_exercises(), derive_seed(seed, wearer + m), "S-BENCH", true);
+          for (const auto& [name, text] : s.files)
+            write_file_atomically((dir / name).string(), text);
+          cases.push_back({wearer + "/" + m, (dir / "session.json").string(), m,
+                           *runtime::load_muscle_pack(s.truth_pack, "truth")});
+        }
+    }
+    nlohmann::json report = {
+        {"machine",
+         {{"threads", threads}, {"hardware_concurrency", std::thread::hardware_concurrency()}}},
+        {"seed", seed},
+        {"ns_per_sample_muscle", nlohmann::json::object()},
+        {"runs", nlohmann::json::array()}};
+    std::printf("%-20s %-26s %8s %8s %12s %10s %8s %9s\n", "case", "optimizer", "wall_s", "evals",
+                "fit_mse", "/floor", "val_nmse", "t_to_pso");
+    for (const Case& c : cases) {
+      const MuscleModelSetup setup = thesis_muscle_model(c.model);
+      const CalibrationData data = load_calibration_data(c.manifest, setup);
+      const MuscleCalibrationProblem problem(data);
+      const MuscleObjective obj(data);
+      const double ns = kernel_cost(obj, problem, seed);
+      report["ns_per_sample_muscle"][c.model] = ns;
+      const double floor = c.truth ? obj(encode(*c.truth, setup)).objective : NAN;
+      std::vector<Row> rows;
+      std::optional<double> pagmo_pso_final;
+#ifdef AXO_HAVE_PAGMO
+      if (!skip_pagmo) {
+        pagmo::problem prob{PagmoMuscleProblem{&problem}};
+        for (const std::string algo : {"pagmo-pso", "pagmo-cmaes"}) {
+          const auto t0 = Clock::now();
+          pagmo::population pop(prob, 25u, static_cast<unsigned>(seed));
+          pagmo::algorithm a =
+              algo == "pagmo-pso"
+                  ? pagmo::algorithm{pagmo::pso(500u, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, false,
+                                                static_cast<unsigned>(seed))}
+                  : pagmo::algorithm{pagmo::cmaes(500u, -1, -1, -1, -1, 0.5, 1e-6, 1e-6, false,
+                                                  true, static_cast<unsigned>(seed))};
+          pop = a.evolve(pop);
+          Row r;
+          r.name = algo;
+          r.wall_s = since(t0);
+          r.evaluations = static_cast<long>(pop.get_problem().get_fevals());
+          const auto x = pop.champion_x();
+          r.fit_mse = problem(x).violation > 0 ? NAN : problem(x).objective;
+          r.validation = validation_nmse(obj, data, x);
+          if (algo == "pagmo-pso") pagmo_pso_final = r.fit_mse;
+          rows.push_back(r);
+        }
+      }
+#endif
+      // Ours: the default calibration (axo-fit-muscle's defaults), then our PSO with the
+      // thesis's settings (one start) for the like-for-like comparison.
+      for (const bool is_default : {true, false}) {
+        CalibrationRunSettings s = default_calibration_settings(
+            is_default ? MuscleOptimizer::pso_lm : MuscleOptimizer::pso, c.model);
+        s.seed = seed;
+        s.threads = threads;
+        if (!is_default) s.starts = 1;
+        std::atomic<bool> stop{false};
+        const auto t0 = Clock::now();
+        const CalibrationRun run = run_calibration(problem, s, stop);
+        Row r;
+        r.name = is_default ? "axo default (pso-lm)" : "axo pso (thesis settings)";
+        r.is_default = is_default;
+        r.wall_s = since(t0);
+        for (const auto& st : run.starts) r.evaluations += st.evaluations;
+        const auto& best = run.starts[run.best];
+        r.fit_mse = best.best.violation > 0 ? NAN : best.best.objective;
+        r.validation = validation_nmse(obj, data, best.x);
+        if (pagmo_pso_final)
+          for (std::size_t k = 0; k < run.best_after.size(); ++k)
+            if (run.best_after[k] <= *pagmo_pso_final) {
+              r.time_to_pagmo_s = run.finished_at_s[k];
+              break;
+            }
+        rows.push_back(r);
+      }
+      for (const Row& r : rows) {
+        std::printf(
+            "%-20s %-26s %8.2f %8ld %12.5g %10.3f %8.4f %9s\n", c.label.c_str(), r.name.c_str(),
+            r.wall_s, r.evaluations, r.fit_mse, r.fit_mse / floor, r.validation,
+            r.time_to_pagmo_s ? (std::to_string(*r.time_to_pagmo_s).substr(0, 6)).c_str() : "-");
+        report["runs"].push_back(
+            {{"case", c.label},
+             {"session", c.manifest},
+             {"name", r.name},
+             {"model", c.model},
+             {"default", r.is_default},
+             {"wall_s", r.wall_s},
+             {"evaluations", r.evaluations},
+             {"fit_mse", std::isfinite(r.fit_mse) ? nlohmann::json(r.fit_mse) : nullptr},
+             {"noise_floor_mse", std::isfinite(floor) ? nlohmann::json(floor) : nullptr},
+             {"validation_nmse",
+              std::isfinite(r.validation) ? nlohmann::json(r.validation) : nullptr},
+             {"time_to_pagmo_pso_final_s",
+              r.time_to_pagmo_s ? nlohmann::json(*r.time_to_pagmo_s) : nullptr}});
+      }
+      std::fflush(stdout);
+    }
+    std::printf("kernel: %s ns per (sample x muscle), one core\n",
+                report["ns_per_sample_muscle"].dump().c_str());
+    if (!json_out.empty()) write_file_atomically(json_out, report.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::cerr << "axo-bench: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
