@@ -8,6 +8,7 @@ add_library(axo_models
   src/nmse.cpp
   src/pack.cpp
   src/pack_parameters.cpp
+  src/pack_signature.cpp
   src/runtime/arm_runtime_config.cpp
   src/runtime/computed_torque_controller.cpp
   src/runtime/muscle_runtime_config.cpp

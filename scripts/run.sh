@@ -30,9 +30,9 @@ echo "== axo-fit-motor arm: full-arm refit on the two-joint logs (motor2 = shoul
              $d/both/motor2_both_sine_2.log:$d/both/motor1_both_sine_2.log \
   --out "$out/arm.pack.json"
 echo "packs written to $out/ (elbow, shoulder, arm)"
-echo "== axo-fit-muscle: 2-muscle calibration of the bundled wearer (2 starts x 25 particles x 60 generations)"
-./build/apps/axo-fit-muscle --session $d/wearer/session.json --model 2-muscle \
-  --starts 2 --particles 25 --generations 60 --seed 1 --threads "$(nproc)" \
+echo "== axo-fit-muscle: 2-muscle calibration of the bundled wearer (default: PSO 25 x 500, LM polish)"
+rm -f "$out/wearer-2muscle.pack.json.checkpoint.json"  # a fresh calibration every run
+./build/apps/axo-fit-muscle --session $d/wearer/session.json --model 2-muscle --seed 1 \
   --out "$out/wearer-2muscle.pack.json"
 echo "== axo-validate: the packs on held-out data (elbow logs, two-joint logs, the wearer's validation exercises)"
 ./build/apps/axo-validate --pack "$out/elbow.pack.json" "$out/arm.pack.json" \

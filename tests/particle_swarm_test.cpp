@@ -105,3 +105,26 @@ TEST(ParticleSwarm, RefusesBadSettingsNamingThem) {
   EXPECT_EQ(message(s), "ParticleSwarm: threads must be at least 1, got 0");
   EXPECT_THROW(ParticleSwarm({}).minimize(sphere, {1.0}, {0.0}), std::invalid_argument);
 }
+
+TEST(ParticleSwarm, BatchedEvaluationGivesTheSameSwarmForAnyBatchAndThreadCount) {
+  PsoSettings s;
+  s.generations = 40;
+  s.seed = 17;
+  const std::vector<double> lo(4, -3.0), hi(4, 3.0);
+  const PsoResult one = ParticleSwarm(s).minimize(sphere, lo, hi);
+  for (std::size_t batch : {1u, 3u, 8u, 25u})
+    for (int threads : {1, 2, 3}) {
+      s.threads = threads;
+      const PsoResult r = ParticleSwarm(s).minimize(
+          [](const double* const* x, std::size_t count, Evaluation* out) {
+            for (std::size_t k = 0; k < count; ++k)
+              out[k] = sphere(std::vector<double>(x[k], x[k] + 4));
+          },
+          batch, lo, hi);
+      EXPECT_EQ(r.x, one.x) << "batch " << batch << ", threads " << threads;
+      EXPECT_EQ(r.best_per_generation, one.best_per_generation);
+    }
+  EXPECT_THROW(
+      ParticleSwarm(s).minimize([](const double* const*, std::size_t, Evaluation*) {}, 0, lo, hi),
+      std::invalid_argument);
+}

@@ -26,7 +26,7 @@ std::string folder_of(const std::string& path) {
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, const std::string& content) {
+void write_file_atomically(const std::string& path, const std::string& content, unsigned mode) {
   const std::string folder = folder_of(path);
   std::string tmpl =
       (fs::path(folder) / ("." + fs::path(path).filename().string() + ".tmp-XXXXXX")).string();
@@ -44,7 +44,7 @@ void write_file_atomically(const std::string& path, const std::string& content) 
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0) {
+  if (::fchmod(fd, static_cast<mode_t>(mode)) != 0 || ::fsync(fd) != 0) {
     const int err = errno;
     ::close(fd);
     ::unlink(tmpl.c_str());

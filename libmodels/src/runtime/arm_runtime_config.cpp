@@ -65,8 +65,20 @@ void check_links(const std::string& source, const models::ArmLinks& L) {
 
 }  // namespace
 
-ConfigPtr load_arm_pack(const nlohmann::json& pack, const std::string& source) {
+void check_pack_trust(const nlohmann::json& pack, const std::string& source,
+                      const PackTrust& trust) {
+  if (!trust.key) return;
+  const models::SignatureStatus st = models::pack_signature_status(pack, trust.key);
+  if (st == models::SignatureStatus::valid) return;
+  throw PackError(source + ": field 'signature': " + models::to_string(st) +
+                  "; this runtime loads only packs signed by key " +
+                  models::to_hex(trust.key->data(), 8) + "...");
+}
+
+ConfigPtr load_arm_pack(const nlohmann::json& pack, const std::string& source,
+                        const PackTrust& trust) {
   check_envelope(pack, source, "arm");
+  check_pack_trust(pack, source, trust);
   auto cfg = std::make_shared<ArmRuntimeConfig>();
   try {
     cfg->arm = models::arm_parameters_from_json(pack["parameters"]);
@@ -83,10 +95,13 @@ ConfigPtr load_arm_pack(const nlohmann::json& pack, const std::string& source) {
 }
 
 ConfigPtr load_joint_motor_packs(const nlohmann::json& shoulder, const nlohmann::json& elbow,
-                                 const models::ArmLinks& links, const std::string& source) {
+                                 const models::ArmLinks& links, const std::string& source,
+                                 const PackTrust& trust) {
   auto cfg = std::make_shared<ArmRuntimeConfig>();
   cfg->arm.joint[0] = joint_from(shoulder, source + " (shoulder)");
   cfg->arm.joint[1] = joint_from(elbow, source + " (elbow)");
+  check_pack_trust(shoulder, source + " (shoulder)", trust);
+  check_pack_trust(elbow, source + " (elbow)", trust);
   const char* names[2] = {"shoulder", "elbow"};
   for (int k = 0; k < 2; ++k) {
     if (cfg->arm.joint[k].joint != static_cast<models::JointId>(k))

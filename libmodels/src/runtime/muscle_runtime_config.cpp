@@ -33,7 +33,8 @@ double number(const nlohmann::json& j, const std::string& source, const std::str
 
 }  // namespace
 
-MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& source) {
+MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& source,
+                                 const PackTrust& trust) {
   if (!pack.is_object()) throw PackError(source + ": not a JSON object");
   if (pack.value("format", "") != models::kPackFormat)
     refuse(source, "format", "expected \"axo-pack\"");
@@ -45,6 +46,7 @@ MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& 
     refuse(source, "checksum", "missing");
   if (!models::pack_checksum_matches(pack))
     refuse(source, "checksum", "does not match the content");
+  check_pack_trust(pack, source, trust);
   if (!pack.contains("parameters") || !pack["parameters"].is_object())
     refuse(source, "parameters", "missing");
   const nlohmann::json& p = pack["parameters"];

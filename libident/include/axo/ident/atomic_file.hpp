@@ -7,7 +7,9 @@
 namespace axo::ident {
 
 /// Writes `content` to `path` atomically; throws std::runtime_error naming the path on failure.
-void write_file_atomically(const std::string& path, const std::string& content);
+/// `mode`: the file's permission bits (0600 for a secret key).
+void write_file_atomically(const std::string& path, const std::string& content,
+                           unsigned mode = 0644);
 
 /// Throws std::runtime_error unless a file can be created in `folder` (checked before long work).
 void check_folder_writable(const std::string& folder);

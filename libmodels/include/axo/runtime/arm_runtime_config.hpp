@@ -3,15 +3,22 @@
 // A loaded configuration is an immutable value: the controller holds a shared pointer to a const
 // config and swaps it only between ticks. Loading verifies format, version, kind, checksum and
 // that every parameter is finite and physically plausible; any failure throws PackError naming
-// the field. The safety limits (safety_limits.hpp) are not part of it.
+// the field. The safety limits (safety_limits.hpp) are not part of it: they are compiled in, and
+// no pack can raise them.
+//
+// Trust: with a PackTrust holding a public key, every loader also refuses a pack that is unsigned,
+// whose signature does not verify, or that another key signed (pack_signature.hpp); without one,
+// signatures are not required.
 #pragma once
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "axo/models/pack_parameters.hpp"
+#include "axo/models/pack_signature.hpp"
 
 namespace axo::runtime {
 
@@ -19,6 +26,15 @@ class PackError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// Which packs the runtime accepts: any sealed pack (no key), or only packs signed by `key`.
+struct PackTrust {
+  std::optional<models::PublicKey> key;
+};
+
+/// Throws PackError naming `signature` when `trust` has a key and the pack is not signed by it.
+void check_pack_trust(const nlohmann::json& pack, const std::string& source,
+                      const PackTrust& trust);
 
 struct ArmRuntimeConfig {
   models::ArmParameters arm;
@@ -30,10 +46,12 @@ struct ArmRuntimeConfig {
 using ConfigPtr = std::shared_ptr<const ArmRuntimeConfig>;
 
 /// An `arm` pack.
-ConfigPtr load_arm_pack(const nlohmann::json& pack, const std::string& source);
+ConfigPtr load_arm_pack(const nlohmann::json& pack, const std::string& source,
+                        const PackTrust& trust = {});
 
 /// Two `joint-motor` packs and the link values (e.g. MODEL.md section 9).
 ConfigPtr load_joint_motor_packs(const nlohmann::json& shoulder, const nlohmann::json& elbow,
-                                 const models::ArmLinks& links, const std::string& source);
+                                 const models::ArmLinks& links, const std::string& source,
+                                 const PackTrust& trust = {});
 
 }  // namespace axo::runtime

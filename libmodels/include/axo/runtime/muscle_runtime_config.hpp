@@ -32,6 +32,7 @@ struct MuscleRuntimeConfig {
 
 using MuscleConfigPtr = std::shared_ptr<const MuscleRuntimeConfig>;
 
-MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& source);
+MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& source,
+                                 const PackTrust& trust = {});
 
 }  // namespace axo::runtime

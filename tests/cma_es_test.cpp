@@ -1,0 +1,97 @@
+// Our CMA-ES: finds known minima (shifted ellipsoid, Rosenbrock), honours bounds and constraints
+// by Deb's rules, refuses bad settings naming them, and is deterministic for a seed whatever the
+// thread count.
+#include "axo/ident/cma_es.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace axo::ident;
+
+namespace {
+void ellipsoid(const double* const* x, std::size_t count, Evaluation* out) {
+  for (std::size_t k = 0; k < count; ++k) {
+    double s = 0;
+    for (int d = 0; d < 6; ++d) s += std::pow(10.0, d) * (x[k][d] - 0.1 * d) * (x[k][d] - 0.1 * d);
+    out[k] = {s, 0.0};
+  }
+}
+}  // namespace
+
+TEST(CmaEs, FindsTheMinimumOfAnIllConditionedEllipsoid) {
+  CmaEsSettings s;
+  s.max_evaluations = 6000;
+  const CmaEsResult r =
+      CmaEs(s).minimize(ellipsoid, 4, std::vector<double>(6, -2.0), std::vector<double>(6, 2.0));
+  for (int d = 0; d < 6; ++d) EXPECT_NEAR(r.x[d], 0.1 * d, 1e-3) << d;
+  EXPECT_LE(r.evaluations, 6000 + 64);
+}
+
+TEST(CmaEs, SolvesRosenbrockInsideTheBounds) {
+  CmaEsSettings s;
+  s.max_evaluations = 20000;
+  const CmaEsResult r = CmaEs(s).minimize(
+      [](const double* const* x, std::size_t count, Evaluation* out) {
+        for (std::size_t k = 0; k < count; ++k) {
+          double f = 0;
+          for (int d = 0; d < 3; ++d)
+            f += 100 * std::pow(x[k][d + 1] - x[k][d] * x[k][d], 2) + std::pow(1 - x[k][d], 2);
+          out[k] = {f, 0.0};
+        }
+      },
+      8, std::vector<double>(4, -3.0), std::vector<double>(4, 3.0));
+  for (int d = 0; d < 4; ++d) EXPECT_NEAR(r.x[d], 1.0, 1e-3);
+}
+
+TEST(CmaEs, ConstrainedOptimumOnTheConstraint) {
+  // min x0 + x1 subject to x0^2 + x1^2 >= 1 (g = 1 - |x|^2 <= 0), in [0, 2]^2: the optimum is
+  // (1, 0) or (0, 1), objective 1.
+  CmaEsSettings s;
+  s.max_evaluations = 8000;
+  const CmaEsResult r = CmaEs(s).minimize(
+      [](const double* const* x, std::size_t count, Evaluation* out) {
+        for (std::size_t k = 0; k < count; ++k)
+          out[k] = {x[k][0] + x[k][1], std::max(0.0, 1 - x[k][0] * x[k][0] - x[k][1] * x[k][1])};
+      },
+      4, {0.0, 0.0}, {2.0, 2.0});
+  EXPECT_EQ(r.best.violation, 0.0);
+  EXPECT_NEAR(r.best.objective, 1.0, 1e-3);
+}
+
+TEST(CmaEs, SameResultForAnyThreadCount) {
+  CmaEsSettings s;
+  s.max_evaluations = 1500;
+  s.seed = 4;
+  const CmaEsResult a =
+      CmaEs(s).minimize(ellipsoid, 4, std::vector<double>(6, -2.0), std::vector<double>(6, 2.0));
+  s.threads = 3;
+  const CmaEsResult b =
+      CmaEs(s).minimize(ellipsoid, 4, std::vector<double>(6, -2.0), std::vector<double>(6, 2.0));
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.best_per_generation, b.best_per_generation);
+}
+
+TEST(CmaEs, RefusesBadSettingsNamingThem) {
+  auto msg = [](CmaEsSettings s) {
+    try {
+      CmaEs{s};
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CmaEsSettings s;
+  s.population = 1;
+  EXPECT_NE(msg(s).find("population"), std::string::npos);
+  s = {};
+  s.initial_step = 0;
+  EXPECT_NE(msg(s).find("initial_step"), std::string::npos);
+  s = {};
+  s.threads = 0;
+  EXPECT_NE(msg(s).find("threads"), std::string::npos);
+  s = {};
+  s.max_evaluations = 0;
+  EXPECT_NE(msg(s).find("max_evaluations"), std::string::npos);
+  EXPECT_THROW(CmaEs(CmaEsSettings{}).minimize(ellipsoid, 4, {0.0}, {0.0}), std::invalid_argument);
+}
