@@ -228,3 +228,26 @@ TEST(ControllerModes, TorqueModeAddsTheAmplifiedHumanTorque) {
   EXPECT_NEAR(tau(1), 2.0 * 0.5, 1e-9);
   EXPECT_NEAR(tau(0), 0.0, 1e-9);
 }
+
+TEST(TorqueEstimator, ANonFiniteAngleDoesNotPoisonTheEstimate) {
+  // Found by the soak test: one NaN elbow reading used to enter the Hill state and make every
+  // later estimate NaN. Now the last finite angle is held for that step.
+  auto make = [] {
+    return TorqueEstimator(
+        load_muscle_pack(muscle_pack(80, {muscle("biceps", 4), muscle("triceps", 8)}), "m"));
+  };
+  TorqueEstimator clean = make(), hit = make();
+  std::array<int, 8> pods{};
+  double a = 0, b = 0;
+  for (int k = 0; k < 400; ++k) {
+    pods[3] = (k * 37) % 200 - 100;
+    pods[7] = (k * 53) % 200 - 100;
+    clean.push_emg(0, k * 0.01, pods);
+    hit.push_emg(0, k * 0.01, pods);
+    const double angle = 70.0;
+    a = clean.grid_step(k * 0.01, angle, 0);
+    b = hit.grid_step(k * 0.01, k == 200 ? NAN : (k == 201 ? INFINITY : angle), 0);
+    ASSERT_TRUE(std::isfinite(b)) << k;
+  }
+  EXPECT_NEAR(a, b, 1e-12);  // a held angle equal to the true one changes nothing
+}

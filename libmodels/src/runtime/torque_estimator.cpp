@@ -1,6 +1,7 @@
 #include "axo/runtime/torque_estimator.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace axo::runtime {
@@ -27,7 +28,17 @@ void TorqueEstimator::push_emg(int band, double t, const std::array<int, 8>& pod
 }
 
 double TorqueEstimator::grid_step(double t, double elbow_deg, double shoulder_deg) noexcept {
-  raw_ = model_.step(psi_, elbow_deg, shoulder_deg);
+  // A non-finite angle (a broken sensor reading) must not enter the muscle state, where it would
+  // stay forever: the last finite angles are held instead. Should the model's output still be
+  // non-finite, its state is reset and the estimate is zero for that step.
+  if (std::isfinite(elbow_deg)) last_elbow_deg_ = elbow_deg;
+  if (std::isfinite(shoulder_deg)) last_shoulder_deg_ = shoulder_deg;
+  raw_ = model_.step(psi_, last_elbow_deg_, last_shoulder_deg_);
+  if (!std::isfinite(raw_)) {
+    model_.reset();
+    raw_ = 0.0;
+  }
+  if (!std::isfinite(t)) t = last_grid_s_ ? *last_grid_s_ : 0.0;
   const double dt = last_grid_s_ ? std::max(0.0, t - *last_grid_s_) : 0.0;
   last_grid_s_ = t;
   stale_ = !last_emg_s_ || t - *last_emg_s_ > kEmgStaleAfter_s;

@@ -9,6 +9,10 @@
 // Stale EMG: when no sample has arrived for 100 ms, the estimate ramps linearly to zero over
 // 200 ms; it ramps up over 200 ms at the start and once samples return (a soft start). Nothing here
 // allocates or throws after construction.
+//
+// Bad input: a non-finite angle is replaced by the last finite one (a NaN inside the muscle state
+// would stay there for good; the soak test found that), and a non-finite model output resets the
+// muscle state and gives zero for that step.
 #pragma once
 
 #include <array>
@@ -45,6 +49,7 @@ class TorqueEstimator {
   models::MuscleTorqueModel model_;
   std::optional<double> last_emg_s_, last_grid_s_;
   double scale_{0.0};
+  double last_elbow_deg_{0.0}, last_shoulder_deg_{0.0};
   double raw_{0.0};
   bool stale_{true};
 };
