@@ -41,6 +41,13 @@ set(AXO_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(AXO_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the shared specification, golden vectors and real logs (tests skip when absent)")
 
+# The fuzz build (scripts/fuzz.sh, clang): only the fuzz targets.
+option(AXO_FUZZ "Build the libFuzzer targets instead of the project (needs clang)" OFF)
+if(AXO_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 add_subdirectory(libmodels)
 add_subdirectory(libident)
 add_subdirectory(apps)

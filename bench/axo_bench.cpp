@@ -221,6 +221,11 @@ int main(int argc, char** argv) {
         if (!is_default) s.starts = 1;
         std::atomic<bool> stop{false};
         const auto t0 = Clock::now();
+        std::optional<double> reached;
+        if (pagmo_pso_final)
+          s.on_generation = [&](double best) {
+            if (!reached && best <= *pagmo_pso_final) reached = since(t0);
+          };
         const CalibrationRun run = run_calibration(problem, s, stop);
         Row r;
         r.name = is_default ? "axo default (pso-lm)" : "axo pso (thesis settings)";
@@ -230,7 +235,8 @@ int main(int argc, char** argv) {
         const auto& best = run.starts[run.best];
         r.fit_mse = best.best.violation > 0 ? NAN : best.best.objective;
         r.validation = validation_nmse(obj, data, best.x);
-        if (pagmo_pso_final)
+        r.time_to_pagmo_s = reached;
+        if (pagmo_pso_final && !reached)  // reached only by the polish: at the end of a start
           for (std::size_t k = 0; k < run.best_after.size(); ++k)
             if (run.best_after[k] <= *pagmo_pso_final) {
               r.time_to_pagmo_s = run.finished_at_s[k];

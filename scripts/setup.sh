@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libpagmo-dev
   libsodium-dev libfccp-dev libvalijson-dev
   clang-format
+  clang libclang-rt-14-dev          # the fuzz targets (scripts/fuzz.sh): libFuzzer, ASan, UBSan
   gnuplot-nox                       # axo-validate's plots (SVG)
   chromium fonts-dejavu-core        # the report test opens report.html headless
 )

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The whole test suite on a fresh Debian 12 machine: install dependencies, build, run CTest.
+# The whole test suite on a fresh Debian 12 machine: install dependencies, build, run CTest, then
+# a short run of every fuzz target.
 # Tests that need ../shared (the specification's golden vectors and the thesis logs) skip, saying
 # why, when that folder is absent.
 set -euo pipefail
@@ -7,3 +8,6 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure --parallel "$(nproc)"
+# Every fuzz target briefly (20 s each, issue 7), so a reader regression that crashes is caught;
+# the long campaign is `scripts/fuzz.sh 600`.
+bash scripts/fuzz.sh 20

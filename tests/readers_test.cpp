@@ -371,6 +371,9 @@ TEST(SessionManifestReader, RefusesWithTheFieldNamed) {
           [&] { read_session_manifest(d.write("s/f.json", "{\"format\": \"axo-session\",\n")); }),
       "<dir>/s/f.json:2: not valid JSON: parse error at line 2, column 1: syntax error while "
       "parsing object key - unexpected end of input; expected string literal");
+  // Found by the fuzzer: a number beyond a double used to escape as nlohmann's own exception.
+  EXPECT_EQ(error_of(d, [&] { read_session_manifest(d.write("s/h.json", "{\"a\": 1e99999}")); }),
+            "<dir>/s/h.json: not valid JSON: number overflow parsing '1e99999'");
   std::string bad_band = manifest();
   bad_band.replace(bad_band.find("{\"0\":\"e0.csv\"}"), 14, "{\"1\":\"e0.csv\"}");
   EXPECT_EQ(error_of(d, [&] { read_session_manifest(d.write("s/g.json", bad_band)); }),

@@ -65,6 +65,13 @@ nlohmann::json parse_json_text(const std::string& path, const std::string& text)
     const auto tag = what.find("] ");  // drop nlohmann's "[json.exception.parse_error.101] "
     if (tag != std::string::npos) what = what.substr(tag + 2);
     throw InputError(path, text.empty() ? 0 : line, "not valid JSON: " + what);
+  } catch (const nlohmann::json::exception& e) {
+    // E.g. a number too large for a double (out_of_range 406), found by the fuzzer: no byte
+    // position is given, so no line either.
+    std::string what = e.what();
+    const auto tag = what.find("] ");
+    if (tag != std::string::npos) what = what.substr(tag + 2);
+    throw InputError(path, 0, "not valid JSON: " + what);
   }
 }
 

@@ -77,7 +77,10 @@ StartResult run_pso(const MuscleCalibrationProblem& p, const MuscleObjective& fa
   const PsoResult r =
       ParticleSwarm(ps).minimize([&](const double* const* x, std::size_t count,
                                      Evaluation* out) { fast.evaluate(x, count, out); },
-                                 kObjectiveLanes, p.lower(), p.upper());
+                                 kObjectiveLanes, p.lower(), p.upper(),
+                                 [&](int, const Evaluation& best) {
+                                   if (s.on_generation) s.on_generation(best.objective);
+                                 });
   return {start, r.x, r.best, r.evaluations, r.best_per_generation};
 }
 

@@ -31,6 +31,9 @@ struct CalibrationRunSettings {
   int polish_iterations{100};  ///< pso_lm: Levenberg-Marquardt iterations per start
   int threads{1};
   std::string checkpoint;  ///< path, or empty for none
+  /// Optional, not part of the result: sees the best objective of the current start after every
+  /// PSO generation (axo-bench's time-to-precision figures).
+  std::function<void(double best_objective)> on_generation;
 };
 
 struct StartResult {
