@@ -23,10 +23,10 @@ int main(int argc, char** argv) {
   CLI::App app{
       "axo-fit-muscle: aligns each Kin-Com exercise to the Myo clock, runs the EMG chain "
       "(causal mode) and calibrates the Hill muscle parameters (MODEL.md sections 4-6) with "
-      "a multistart of our PSO, each start polished by Ceres Levenberg-Marquardt (default), or "
-      "the thesis's PSO, or NLopt, writing a muscle pack. Interrupted runs resume from the "
+      "our CMA-ES polished by Ceres Levenberg-Marquardt (default), our PSO polished, the "
+      "thesis's PSO multistart, or NLopt, writing a muscle pack. Interrupted runs resume from the "
       "checkpoint with the same command."};
-  std::string session, model = "2-muscle", optimizer = "pso-lm", out, checkpoint;
+  std::string session, model = "2-muscle", optimizer = "cmaes-lm", out, checkpoint;
   ident::CalibrationRunSettings s;
   // Defaults per optimizer (configs/README.md): pso and nlopt as the thesis (200 starts, 500
   // generations); pso-lm a few short swarms, each polished.
@@ -39,15 +39,17 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"2-muscle", "4-muscle"}))
       ->capture_default_str();
   app.add_option("--optimizer", optimizer,
-                 "pso-lm (short PSO swarms, each polished by Ceres LM), pso (ours, PaGMO's "
-                 "defaults) or nlopt (COBYLA from seeded random starts)")
-      ->check(CLI::IsMember({"pso-lm", "pso", "nlopt"}))
+                 "cmaes-lm (our CMA-ES, polished by Ceres LM), pso-lm (our PSO, polished), pso "
+                 "(ours, PaGMO's defaults, the thesis) or nlopt (COBYLA from seeded random "
+                 "starts)")
+      ->check(CLI::IsMember({"cmaes-lm", "pso-lm", "pso", "nlopt"}))
       ->capture_default_str();
   app.add_option("--starts", starts,
-                 "Multistart count (default: pso-lm 1; pso and nlopt 200, as the thesis)")
+                 "Multistart count (default: cmaes-lm and pso-lm 1; pso and nlopt 200, as the "
+                 "thesis)")
       ->check(CLI::PositiveNumber);
   app.add_option("--polish-iterations", s.polish_iterations,
-                 "pso-lm: Levenberg-Marquardt iterations per start")
+                 "cmaes-lm, pso-lm: Levenberg-Marquardt iterations per start")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--seed", s.seed, "Seed of the whole run")->capture_default_str();
@@ -61,9 +63,11 @@ int main(int argc, char** argv) {
   app.add_option("--generations", generations,
                  "PSO generations (default 500, PaGMO's and the thesis's)")
       ->check(CLI::Range(1, 1000000));
-  app.add_option("--evaluations", s.nlopt_evaluations, "NLopt evaluations per start")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  long evaluations = 0;
+  app.add_option("--evaluations", evaluations,
+                 "Evaluations per start: cmaes-lm's CMA-ES (default 12500) or NLopt (default "
+                 "2000)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--checkpoint", checkpoint, "Checkpoint file (default: OUT.checkpoint.json)");
   std::string config_path, emg_mode = "causal";
   app.add_option(
@@ -85,6 +89,11 @@ int main(int argc, char** argv) {
     const ident::CalibrationRunSettings d = ident::default_calibration_settings(s.optimizer, model);
     s.starts = starts > 0 ? starts : d.starts;
     s.pso.generations = generations > 0 ? generations : d.pso.generations;
+    s.cmaes = d.cmaes;
+    if (evaluations > 0) {
+      s.cmaes.max_evaluations = evaluations;
+      s.nlopt_evaluations = static_cast<int>(std::min<long>(evaluations, 1'000'000'000));
+    }
     s.pso.neighbours = std::min(s.pso.neighbours, s.pso.particles - 1);
     s.checkpoint = checkpoint.empty() ? out + ".checkpoint.json" : checkpoint;
     ident::MuscleFitConfig config = ident::load_muscle_fit_config(model, config_path);

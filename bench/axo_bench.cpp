@@ -105,6 +105,7 @@ struct PagmoMuscleProblem {
 #endif
 
 struct Row {
+  std::vector<std::pair<double, double>> trace;  ///< (seconds, best fit MSE) per generation
   std::string name;
   bool is_default{false};
   double wall_s{}, fit_mse{}, validation{};
@@ -215,20 +216,21 @@ int main(int argc, char** argv) {
       // thesis's settings (one start) for the like-for-like comparison.
       for (const bool is_default : {true, false}) {
         CalibrationRunSettings s = default_calibration_settings(
-            is_default ? MuscleOptimizer::pso_lm : MuscleOptimizer::pso, c.model);
+            is_default ? MuscleOptimizer::cmaes_lm : MuscleOptimizer::pso, c.model);
         s.seed = seed;
         s.threads = threads;
         if (!is_default) s.starts = 1;
         std::atomic<bool> stop{false};
         const auto t0 = Clock::now();
         std::optional<double> reached;
-        if (pagmo_pso_final)
-          s.on_generation = [&](double best) {
-            if (!reached && best <= *pagmo_pso_final) reached = since(t0);
-          };
+        std::vector<std::pair<double, double>> trace;
+        s.on_generation = [&](double best) {
+          trace.emplace_back(since(t0), best);
+          if (pagmo_pso_final && !reached && best <= *pagmo_pso_final) reached = since(t0);
+        };
         const CalibrationRun run = run_calibration(problem, s, stop);
         Row r;
-        r.name = is_default ? "axo default (pso-lm)" : "axo pso (thesis settings)";
+        r.name = is_default ? "axo default (cmaes-lm)" : "axo pso (thesis settings)";
         r.is_default = is_default;
         r.wall_s = since(t0);
         for (const auto& st : run.starts) r.evaluations += st.evaluations;
@@ -236,12 +238,29 @@ int main(int argc, char** argv) {
         r.fit_mse = best.best.violation > 0 ? NAN : best.best.objective;
         r.validation = validation_nmse(obj, data, best.x);
         r.time_to_pagmo_s = reached;
+        r.trace = std::move(trace);
+        r.trace.emplace_back(r.wall_s, r.fit_mse);
         if (pagmo_pso_final && !reached)  // reached only by the polish: at the end of a start
           for (std::size_t k = 0; k < run.best_after.size(); ++k)
             if (run.best_after[k] <= *pagmo_pso_final) {
               r.time_to_pagmo_s = run.finished_at_s[k];
               break;
             }
+        rows.push_back(r);
+      }
+      {  // pso-lm: our PSO with the thesis's settings, then the LM polish.
+        CalibrationRunSettings s = default_calibration_settings(MuscleOptimizer::pso_lm, c.model);
+        s.seed = seed;
+        s.threads = threads;
+        std::atomic<bool> stop{false};
+        const auto t0 = Clock::now();
+        const CalibrationRun run = run_calibration(problem, s, stop);
+        Row r;
+        r.name = "axo pso-lm";
+        r.wall_s = since(t0);
+        r.evaluations = run.starts[run.best].evaluations;
+        r.fit_mse = run.starts[run.best].best.objective;
+        r.validation = validation_nmse(obj, data, run.starts[run.best].x);
         rows.push_back(r);
       }
       for (const Row& r : rows) {
@@ -262,7 +281,8 @@ int main(int argc, char** argv) {
              {"validation_nmse",
               std::isfinite(r.validation) ? nlohmann::json(r.validation) : nullptr},
              {"time_to_pagmo_pso_final_s",
-              r.time_to_pagmo_s ? nlohmann::json(*r.time_to_pagmo_s) : nullptr}});
+              r.time_to_pagmo_s ? nlohmann::json(*r.time_to_pagmo_s) : nullptr},
+             {"trace", r.trace}});
       }
       std::fflush(stdout);
     }

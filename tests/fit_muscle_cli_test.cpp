@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "axo/ident/provenance.hpp"
+#include "axo/ident/random_stream.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -28,7 +29,7 @@ struct TempDir {
 
 std::string command(const std::string& out, int starts) {
   return kTool + " --session " + kWearer + "/session.json --starts " + std::to_string(starts) +
-         " --particles 8 --generations 6 --seed 5 --out " + out + " >/dev/null 2>&1";
+         " --evaluations 200 --polish-iterations 5 --seed 5 --out " + out + " >/dev/null 2>&1";
 }
 }  // namespace
 
@@ -76,12 +77,48 @@ TEST(FitMuscleCli, SigintStopsAfterSavingAndTheSameCommandResumes) {
             axo::ident::read_pack_file(ref)["parameters"]);
 }
 
+TEST(FitMuscleCli, KilledAtRandomMomentsAndResumedGivesTheUninterruptedPack) {
+  // SIGKILL (no chance to save anything) at five random moments; each rerun of the same command
+  // resumes from the last atomically written checkpoint; the final pack equals an uninterrupted
+  // run's, checksum included (the creation time fixed by SOURCE_DATE_EPOCH).
+  TempDir t;
+  const std::string out = (t.p / "k.json").string(), ref = (t.p / "ref.json").string();
+  auto cmd = [&](const std::string& o) { return "SOURCE_DATE_EPOCH=1700000000 " + command(o, 8); };
+  axo::ident::RandomStream rng(99);
+  int killed = 0;
+  for (int k = 0; k < 5; ++k) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::execl("/bin/sh", "sh", "-c", ("exec env " + cmd(out)).c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(rng.uniform(150, 900))));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (WIFSIGNALED(status)) ++killed;
+    EXPECT_FALSE(fs::exists(out) && WIFSIGNALED(status)) << "a killed run left a pack";
+    if (fs::exists(out)) break;  // it finished before this kill
+  }
+  std::printf("killed %d times\n", killed);
+  EXPECT_GE(killed, 3);
+  ASSERT_EQ(std::system(cmd(out).c_str()), 0);
+  // The reference under the same name (the path is part of the recorded command).
+  const auto resumed = axo::ident::read_pack_file(out);
+  fs::remove(out);
+  fs::remove(out + ".checkpoint.json");
+  ASSERT_EQ(std::system(cmd(out).c_str()), 0);
+  EXPECT_EQ(resumed["checksum"], axo::ident::read_pack_file(out)["checksum"]);
+  EXPECT_EQ(resumed["parameters"], axo::ident::read_pack_file(out)["parameters"]);
+  (void)ref;
+}
+
 TEST(FitMuscleCli, SameSeedDifferentThreadsGiveTheSamePack) {
   TempDir t;
   const std::string out = (t.p / "same.json").string();  // same path: it is part of the command
   const std::string base =
       "SOURCE_DATE_EPOCH=1700000000 " + kTool + " --session " + kWearer +
-      "/session.json --starts 2 --particles 8 --generations 4 --seed 9 --out " + out;
+      "/session.json --starts 2 --evaluations 150 --polish-iterations 5 --seed 9 --out " + out;
   ASSERT_EQ(std::system((base + " --threads 1 >/dev/null 2>&1").c_str()), 0);
   const auto first = axo::ident::read_pack_file(out)["checksum"];
   fs::remove(out + ".checkpoint.json");  // compute again, do not resume
@@ -94,11 +131,11 @@ TEST(FitMuscleCli, BadConfigurationNamesTheField) {
   const std::string cfg = (t.p / "c.json").string();
   std::ofstream(cfg) << R"({"models": {"2-muscle": [{"name": "deltoid", "band": 0, "pod": 4}]}})";
   const std::string out = (t.p / "x.json").string();
-  FILE* p = ::popen((kTool + " --session " + kWearer +
-                     "/session.json --starts 1 --particles 4 --generations 1 --config " + cfg +
-                     " --out " + out + " 2>&1")
-                        .c_str(),
-                    "r");
+  FILE* p = ::popen(
+      (kTool + " --session " + kWearer + "/session.json --starts 1 --evaluations 50 --config " +
+       cfg + " --out " + out + " 2>&1")
+          .c_str(),
+      "r");
   std::string log;
   char buf[512];
   std::size_t n;

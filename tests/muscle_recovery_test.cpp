@@ -1,8 +1,8 @@
 // Recovery (issue 4): on wearers whose torque the model itself generated, the default calibration
-// (pso-lm, through alignment by cross-correlation as the tool runs it) reaches the validation NMSE
-// the issue asks for: >= 0.95 with the 2-muscle model, >= 0.93 with the 4-muscle model. The test
-// prints, per parameter, the truth, the estimate, its marginal standard error and whether the data
-// identify it (the README's table comes from this output).
+// (cmaes-lm, through alignment by cross-correlation as the tool runs it) reaches the validation
+// NMSE the issue asks for: >= 0.95 with the 2-muscle model, >= 0.93 with the 4-muscle model. The
+// test prints, per parameter, the truth, the estimate, its marginal standard error and whether the
+// data identify it (the README's table comes from this output).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -31,7 +31,7 @@ double recover(const std::string& manifest, const runtime::MuscleRuntimeConfig& 
   const CalibrationData data = load_calibration_data(manifest, setup);
   const MuscleCalibrationProblem problem(data);
   const MuscleObjective obj(data);
-  CalibrationRunSettings s = default_calibration_settings(MuscleOptimizer::pso_lm, model);
+  CalibrationRunSettings s = default_calibration_settings(MuscleOptimizer::cmaes_lm, model);
   s.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<bool> stop{false};
   const CalibrationRun run = run_calibration(problem, s, stop);

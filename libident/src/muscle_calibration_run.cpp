@@ -24,6 +24,8 @@ const char* to_string(MuscleOptimizer o) {
       return "nlopt";
     case MuscleOptimizer::pso_lm:
       return "pso-lm";
+    case MuscleOptimizer::cmaes_lm:
+      return "cmaes-lm";
   }
   return "?";
 }
@@ -32,7 +34,8 @@ MuscleOptimizer parse_muscle_optimizer(const std::string& name) {
   if (name == "pso") return MuscleOptimizer::pso;
   if (name == "nlopt") return MuscleOptimizer::nlopt;
   if (name == "pso-lm") return MuscleOptimizer::pso_lm;
-  throw std::invalid_argument("optimizer '" + name + "': expected pso, nlopt or pso-lm");
+  if (name == "cmaes-lm") return MuscleOptimizer::cmaes_lm;
+  throw std::invalid_argument("optimizer '" + name + "': expected cmaes-lm, pso-lm, pso or nlopt");
 }
 
 CalibrationRunSettings default_calibration_settings(MuscleOptimizer o, const std::string& model) {
@@ -40,7 +43,10 @@ CalibrationRunSettings default_calibration_settings(MuscleOptimizer o, const std
     throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
   CalibrationRunSettings s;
   s.optimizer = o;
-  s.starts = o == MuscleOptimizer::pso_lm ? 1 : 200;
+  s.starts = o == MuscleOptimizer::pso_lm || o == MuscleOptimizer::cmaes_lm ? 1 : 200;
+  s.cmaes.population = 24;
+  s.cmaes.initial_step = 0.5;
+  s.cmaes.max_evaluations = 12500;
   s.pso.generations = 500;
   s.polish_iterations = 100;
   return s;
@@ -49,6 +55,9 @@ CalibrationRunSettings default_calibration_settings(MuscleOptimizer o, const std
 std::string calibration_fingerprint(const CalibrationRunSettings& s, const CalibrationData& d) {
   nlohmann::json j = {{"optimizer", to_string(s.optimizer)},
                       {"polish_iterations", s.polish_iterations},
+                      {"cmaes_population", s.cmaes.population},
+                      {"cmaes_initial_step", s.cmaes.initial_step},
+                      {"cmaes_evaluations", s.cmaes.max_evaluations},
                       {"seed", s.seed},
                       {"particles", s.pso.particles},
                       {"generations", s.pso.generations},
@@ -81,12 +90,44 @@ StartResult run_pso(const MuscleCalibrationProblem& p, const MuscleObjective& fa
                                  [&](int, const Evaluation& best) {
                                    if (s.on_generation) s.on_generation(best.objective);
                                  });
-  return {start, r.x, r.best, r.evaluations, r.best_per_generation};
+  StartResult out{start, r.x, r.best, r.evaluations, r.best_per_generation, {}};
+  for (std::size_t g = 0; g < r.best_per_generation.size(); ++g)
+    out.convergence_evaluations.push_back(static_cast<double>(ps.particles) *
+                                          static_cast<double>(g + 2));
+  return out;
 }
+
+StartResult run_cmaes(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
+                      const CalibrationRunSettings& s, int start) {
+  CmaEsSettings cs = s.cmaes;
+  std::vector<double> spent;
+  cs.seed = derive_seed(s.seed, "start " + std::to_string(start));
+  cs.threads = s.threads;
+  const CmaEsResult r = CmaEs(cs).minimize([&](const double* const* x, std::size_t count,
+                                               Evaluation* out) { fast.evaluate(x, count, out); },
+                                           kObjectiveLanes, p.lower(), p.upper(),
+                                           [&](long evaluations, const Evaluation& best) {
+                                             spent.push_back(static_cast<double>(evaluations));
+                                             if (s.on_generation) s.on_generation(best.objective);
+                                           });
+  return {start, r.x, r.best, r.evaluations, r.best_per_generation, spent};
+}
+
+StartResult polish_start(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
+                         const CalibrationRunSettings& s, StartResult r);
 
 StartResult run_pso_lm(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
                        const CalibrationRunSettings& s, int start) {
-  StartResult r = run_pso(p, fast, s, start);
+  return polish_start(p, fast, s, run_pso(p, fast, s, start));
+}
+
+StartResult run_cmaes_lm(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
+                         const CalibrationRunSettings& s, int start) {
+  return polish_start(p, fast, s, run_cmaes(p, fast, s, start));
+}
+
+StartResult polish_start(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
+                         const CalibrationRunSettings& s, StartResult r) {
   if (r.best.violation > 0) return r;  // nothing feasible to polish
   PolishSettings ps;
   ps.max_iterations = s.polish_iterations;
@@ -96,6 +137,11 @@ StartResult run_pso_lm(const MuscleCalibrationProblem& p, const MuscleObjective&
     r.x = pr.x;
     r.best = pr.best;
   }
+  const double jacobian =
+      static_cast<double>(fast.dimension() - fast.muscles() + 1);  // about one per iteration
+  for (std::size_t k = 0; k < pr.history.size(); ++k)
+    r.convergence_evaluations.push_back(static_cast<double>(r.evaluations) +
+                                        jacobian * static_cast<double>(k + 1));
   r.evaluations += pr.evaluations;
   r.convergence.insert(r.convergence.end(), pr.history.begin(), pr.history.end());
   return r;
@@ -161,7 +207,7 @@ StartResult run_nlopt(const MuscleCalibrationProblem& p, const CalibrationRunSet
   } catch (const nlopt::roundoff_limited&) {
   } catch (const nlopt::forced_stop&) {
   }
-  StartResult r{start, x, p(x), data.evaluations, data.history};
+  StartResult r{start, x, p(x), data.evaluations, data.history, {}};
   return r;
 }
 
@@ -171,7 +217,8 @@ nlohmann::json to_json(const StartResult& r) {
           {"objective", r.best.objective},
           {"violation", r.best.violation},
           {"evaluations", r.evaluations},
-          {"convergence", r.convergence}};
+          {"convergence", r.convergence},
+          {"convergence_evaluations", r.convergence_evaluations}};
 }
 
 StartResult from_json(const nlohmann::json& j) {
@@ -181,6 +228,8 @@ StartResult from_json(const nlohmann::json& j) {
   r.best = {j["objective"].is_null() ? INFINITY : j["objective"].get<double>(), j["violation"]};
   r.evaluations = j["evaluations"];
   r.convergence = j["convergence"].get<std::vector<double>>();
+  if (j.contains("convergence_evaluations"))
+    r.convergence_evaluations = j["convergence_evaluations"].get<std::vector<double>>();
   return r;
 }
 
@@ -221,6 +270,9 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
         break;
       case MuscleOptimizer::pso_lm:
         run.starts.push_back(run_pso_lm(p, fast, s, k));
+        break;
+      case MuscleOptimizer::cmaes_lm:
+        run.starts.push_back(run_cmaes_lm(p, fast, s, k));
         break;
       case MuscleOptimizer::nlopt:
         run.starts.push_back(run_nlopt(p, s, k));

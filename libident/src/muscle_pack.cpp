@@ -80,15 +80,10 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
     }
   }
   nlohmann::json convergence = nlohmann::json::array();
-  // x axis: evaluations (PSO: a swarm per generation; LM: about one Jacobian per iteration).
-  const double jacobian = static_cast<double>(problem.dimension() - setup.muscles.size() + 1);
-  double evaluations = 0;
   for (std::size_t g = 0; g < best.convergence.size(); ++g) {
-    const bool swarm =
-        s.optimizer != MuscleOptimizer::nlopt && static_cast<int>(g) < s.pso.generations;
-    evaluations += s.optimizer == MuscleOptimizer::nlopt ? 50.0
-                   : swarm                               ? s.pso.particles
-                                                         : jacobian;
+    const double evaluations = g < best.convergence_evaluations.size()
+                                   ? best.convergence_evaluations[g]
+                                   : 50.0 * static_cast<double>(g + 1);  // NLopt: blocks of 50
     convergence.push_back({{"evaluations", evaluations}, {"best_objective", best.convergence[g]}});
   }
   // Uncertainty at the best point (pso-lm): marginal and conditional standard errors from the
@@ -96,7 +91,9 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
   nlohmann::json std_error = nlohmann::json::object(), conditional = nlohmann::json::object(),
                  correlated = nlohmann::json::array(), poorly = nlohmann::json::array();
   bool have_errors = false;
-  if (s.optimizer == MuscleOptimizer::pso_lm && best.best.violation <= 0) {
+  const bool polished =
+      s.optimizer == MuscleOptimizer::pso_lm || s.optimizer == MuscleOptimizer::cmaes_lm;
+  if (polished && best.best.violation <= 0) {
     const MuscleObjective fast(problem.data());
     const MuscleUncertainty u = muscle_uncertainty(fast, setup, best.x, s.threads);
     for (std::size_t j = 0; j < u.names.size(); ++j) {
@@ -111,7 +108,9 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
   }
   const char* method = s.optimizer == MuscleOptimizer::pso     ? "our PSO (PaGMO's default variant)"
                        : s.optimizer == MuscleOptimizer::nlopt ? "NLopt COBYLA"
-                                                               : "our PSO, then Ceres LM polish";
+                       : s.optimizer == MuscleOptimizer::pso_lm
+                           ? "our PSO, then Ceres LM polish"
+                           : "our CMA-ES, then Ceres LM polish";
   nlohmann::json notes = {
       std::string("calibrated with ") + method + ", " + std::to_string(run.starts.size()) +
           " starts; the best start by Deb's rules",
@@ -161,8 +160,10 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
        {"convergence", convergence},
        {"optimizer",
         {{"name", s.optimizer == MuscleOptimizer::nlopt ? "nlopt-cobyla" : to_string(s.optimizer)},
-         {"polish_iterations", s.optimizer == MuscleOptimizer::pso_lm
-                                   ? nlohmann::json(s.polish_iterations)
+         {"polish_iterations",
+          polished ? nlohmann::json(s.polish_iterations) : nlohmann::json(nullptr)},
+         {"cmaes_evaluations", s.optimizer == MuscleOptimizer::cmaes_lm
+                                   ? nlohmann::json(s.cmaes.max_evaluations)
                                    : nlohmann::json(nullptr)},
          {"starts", run.starts.size()},
          {"seed", s.seed},

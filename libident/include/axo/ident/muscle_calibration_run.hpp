@@ -10,14 +10,16 @@
 #include <string>
 #include <vector>
 
+#include "axo/ident/cma_es.hpp"
 #include "axo/ident/muscle_calibration.hpp"
 #include "axo/ident/muscle_objective.hpp"
 
 namespace axo::ident {
 
-/// pso: ours, PaGMO's variant; nlopt: COBYLA from seeded random starts; pso_lm (the default):
-/// each start a short PSO, then the Ceres Levenberg-Marquardt polish (muscle_polish.hpp).
-enum class MuscleOptimizer { pso, nlopt, pso_lm };
+/// pso: ours, PaGMO's variant; nlopt: COBYLA from seeded random starts; pso_lm: each start a PSO,
+/// then the Ceres Levenberg-Marquardt polish (muscle_polish.hpp); cmaes_lm (the default): each
+/// start our CMA-ES (cma_es.hpp), then the same polish.
+enum class MuscleOptimizer { pso, nlopt, pso_lm, cmaes_lm };
 
 const char* to_string(MuscleOptimizer o);
 MuscleOptimizer parse_muscle_optimizer(const std::string& name);  ///< throws std::invalid_argument
@@ -28,7 +30,8 @@ struct CalibrationRunSettings {
   std::uint64_t seed{1};
   PsoSettings pso{};  ///< PaGMO's defaults; seed and threads are set per start
   int nlopt_evaluations{2000};
-  int polish_iterations{100};  ///< pso_lm: Levenberg-Marquardt iterations per start
+  int polish_iterations{100};  ///< pso_lm, cmaes_lm: Levenberg-Marquardt iterations per start
+  CmaEsSettings cmaes{};       ///< cmaes_lm; seed and threads are set per start
   int threads{1};
   std::string checkpoint;  ///< path, or empty for none
   /// Optional, not part of the result: sees the best objective of the current start after every
@@ -42,6 +45,7 @@ struct StartResult {
   Evaluation best;
   long evaluations{};
   std::vector<double> convergence;  ///< best objective after each generation / evaluation block
+  std::vector<double> convergence_evaluations;  ///< evaluations spent at each convergence entry
 };
 
 struct CalibrationRun {
@@ -56,7 +60,8 @@ struct CalibrationRun {
 
 /// axo-fit-muscle's defaults for an optimizer and model (one place for both the tool and
 /// axo-bench): pso and nlopt as the thesis (200 starts; PSO 25 x 500); pso-lm one PSO of
-/// 25 x 500 polished by up to 100 LM iterations (measured best for the time: README).
+/// 25 x 500, cmaes-lm one CMA-ES of 12500 evaluations (population 24, sigma_0 0.5: PaGMO's
+/// budget), each polished by up to 100 LM iterations (measured: README).
 CalibrationRunSettings default_calibration_settings(MuscleOptimizer optimizer,
                                                     const std::string& model);
 
