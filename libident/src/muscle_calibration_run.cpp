@@ -221,15 +221,23 @@ nlohmann::json to_json(const StartResult& r) {
           {"convergence_evaluations", r.convergence_evaluations}};
 }
 
+/// JSON has no infinity: nlohmann writes it as null (e.g. the best of a generation with no
+/// feasible point), and null reads back as infinity.
+std::vector<double> numbers_or_inf(const nlohmann::json& a) {
+  std::vector<double> v;
+  for (const auto& e : a) v.push_back(e.is_null() ? INFINITY : e.get<double>());
+  return v;
+}
+
 StartResult from_json(const nlohmann::json& j) {
   StartResult r;
   r.start = j["start"];
   r.x = j["x"].get<std::vector<double>>();
   r.best = {j["objective"].is_null() ? INFINITY : j["objective"].get<double>(), j["violation"]};
   r.evaluations = j["evaluations"];
-  r.convergence = j["convergence"].get<std::vector<double>>();
+  r.convergence = numbers_or_inf(j["convergence"]);
   if (j.contains("convergence_evaluations"))
-    r.convergence_evaluations = j["convergence_evaluations"].get<std::vector<double>>();
+    r.convergence_evaluations = numbers_or_inf(j["convergence_evaluations"]);
   return r;
 }
 

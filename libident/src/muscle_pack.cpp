@@ -81,6 +81,7 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
   }
   nlohmann::json convergence = nlohmann::json::array();
   for (std::size_t g = 0; g < best.convergence.size(); ++g) {
+    if (!std::isfinite(best.convergence[g])) continue;  // no feasible point yet
     const double evaluations = g < best.convergence_evaluations.size()
                                    ? best.convergence_evaluations[g]
                                    : 50.0 * static_cast<double>(g + 1);  // NLopt: blocks of 50
