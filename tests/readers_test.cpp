@@ -106,8 +106,8 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, MotorLogBad,
     ::testing::Values(
         BadCase{"empty", "",
-                "<dir>/m.log: empty file: expected a header line 'time,angle,velocity,current'"},
-        BadCase{"header_only", kMotorHeader, "<dir>/m.log: no data rows after the header"},
+                "<dir>/m.log:1: empty file: expected a header line 'time,angle,velocity,current'"},
+        BadCase{"header_only", kMotorHeader, "<dir>/m.log:2: no data rows after the header"},
         BadCase{"short_row", kMotorHeader + "0,1,2,3\n10,1,2\n",
                 "<dir>/m.log:3: row has fewer than the 4 fields of 'time,angle,velocity,current'"},
         BadCase{"long_row", kMotorHeader + "0,1,2,3,4\n",
@@ -324,7 +324,7 @@ TEST(KinComReader, RefusesBadMetadataAndRows) {
   EXPECT_EQ(error_of(d, [&] { read_kincom_export(d.write("f.txt", with("0.22", "zero"))); }),
             "<dir>/f.txt:6: column 'lever_arm_m': 'zero' is not a number");
   EXPECT_EQ(error_of(d, [&] { read_kincom_export(d.write("g.txt", "")); }),
-            "<dir>/g.txt: empty file");
+            "<dir>/g.txt:1: empty file");
 }
 
 namespace {

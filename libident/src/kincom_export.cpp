@@ -60,7 +60,7 @@ KinComExport read_kincom_export(const std::string& path) {
     meta[key] = {value, line_no};
   }
   if (!magic)
-    throw InputError(path, text.empty() ? 0 : 1,
+    throw InputError(path, 1,
                      text.empty() ? "empty file" : "expected the first line '# kincom-export 1'");
 
   static const char* known[] = {"subject",     "exercise",    "mode",

@@ -106,7 +106,7 @@ NumericTable parse_fixed(const std::string& path, const std::string& text,
       std::apply([&](const auto&... n) { in.set_header(n...); }, names);
     }
   } catch (const io::error::header_missing&) {
-    throw InputError(path, 0, "empty file: expected a header line '" + header_text + "'");
+    throw InputError(path, 1, "empty file: expected a header line '" + header_text + "'");
   } catch (const io::error::missing_column_in_header& e) {
     throw InputError(path, static_cast<long>(in.get_file_line()),
                      std::string("header lacks column '") + e.column_name + "' (expected '" +
@@ -160,7 +160,7 @@ NumericTable parse_fixed(const std::string& path, const std::string& text,
     table.line.push_back(line);
   }
   if (table.rows() == 0)
-    throw InputError(path, 0,
+    throw InputError(path, opt.header ? 2 : 1,
                      opt.header ? "no data rows after the header" : "empty file: no data rows");
   return table;
 }
