@@ -6,6 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-600}"
+fuzz_seed="${AXO_FUZZ_SEED:-0}"  # 0: libFuzzer picks one; the test command fixes it
 bash scripts/setup.sh
 build=build-fuzz
 if [ ! -f "$build/build.ninja" ]; then
@@ -47,7 +48,8 @@ for t in motor_log input_log controller_log myo_emg myo_imu kincom_export sessio
   set +e
   (cd "$build/findings/$t" &&
     ASAN_OPTIONS="poison_heap=$((1 - csv))" "../../fuzz/fuzz_$t" -max_total_time="$seconds" \
-      -max_len=8192 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "../../corpus/$t") \
+      -max_len=8192 -timeout=10 -rss_limit_mb=2048 -seed="$fuzz_seed" -print_final_stats=1 \
+      "../../corpus/$t") \
     > "$log" 2>&1
   rc=$?
   if [ "$rc" -eq 0 ] && [ "$csv" -eq 1 ]; then

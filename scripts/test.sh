@@ -10,4 +10,4 @@ bash scripts/build.sh
 ctest --test-dir build --output-on-failure --parallel "$(nproc)"
 # Every fuzz target briefly (20 s each, issue 7), so a reader regression that crashes is caught;
 # the long campaign is `scripts/fuzz.sh 600`.
-bash scripts/fuzz.sh 20
+AXO_FUZZ_SEED=1 bash scripts/fuzz.sh 20
