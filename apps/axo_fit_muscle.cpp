@@ -65,8 +65,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   long evaluations = 0;
   app.add_option("--evaluations", evaluations,
-                 "Evaluations per start: cmaes-lm's CMA-ES (default 12500) or NLopt (default "
-                 "2000)")
+                 "Evaluations per start: cmaes-lm's CMA-ES (default 5000 for 2-muscle, 20000 "
+                 "for 4-muscle) or NLopt (default 2000)")
       ->check(CLI::PositiveNumber);
   app.add_option("--checkpoint", checkpoint, "Checkpoint file (default: OUT.checkpoint.json)");
   std::string config_path, emg_mode = "causal";

@@ -46,7 +46,9 @@ CalibrationRunSettings default_calibration_settings(MuscleOptimizer o, const std
   s.starts = o == MuscleOptimizer::pso_lm || o == MuscleOptimizer::cmaes_lm ? 1 : 200;
   s.cmaes.population = 24;
   s.cmaes.initial_step = 0.5;
-  s.cmaes.max_evaluations = 12500;
+  // Measured (README, "Calibration speed"): 5000 evaluations bring the 2-muscle model to its
+  // noise floor in about 4 s; the 4-muscle model needs more, 20000 fit inside 30 s.
+  s.cmaes.max_evaluations = model == "2-muscle" ? 5000 : 20000;
   s.pso.generations = 500;
   s.polish_iterations = 100;
   return s;

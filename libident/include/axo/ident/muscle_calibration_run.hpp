@@ -60,8 +60,9 @@ struct CalibrationRun {
 
 /// axo-fit-muscle's defaults for an optimizer and model (one place for both the tool and
 /// axo-bench): pso and nlopt as the thesis (200 starts; PSO 25 x 500); pso-lm one PSO of
-/// 25 x 500, cmaes-lm one CMA-ES of 12500 evaluations (population 24, sigma_0 0.5: PaGMO's
-/// budget), each polished by up to 100 LM iterations (measured: README).
+/// 25 x 500, cmaes-lm one CMA-ES (population 24, sigma_0 0.5) of 5000 evaluations for the
+/// 2-muscle and 20000 for the 4-muscle model, each polished by up to 100 LM iterations
+/// (measured: README).
 CalibrationRunSettings default_calibration_settings(MuscleOptimizer optimizer,
                                                     const std::string& model);
 
