@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every fuzz target (fuzz/, libFuzzer + ASan + UBSan, clang) for SECONDS each (default 600)
 # and prints executions, coverage and crashes per target. Exit status 1 when any target crashed.
-#   scripts/fuzz.sh [SECONDS]
+#   scripts/fuzz.sh [SECONDS]        (AXO_FUZZ_TARGETS="pack myo_emg" to run some only)
 # Seed corpora: the bundled datasets and, when present, ../shared/data/exo-arm-logs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,7 +36,8 @@ seed pack $d/wearer/truth.pack.json $(ls reports/*/*.pack.json 2>/dev/null | hea
 
 status=0
 printf '%-18s %12s %10s %8s %8s\n' target executions exec/s coverage crashes
-for t in motor_log input_log controller_log myo_emg myo_imu kincom_export session_manifest pack; do
+targets="${AXO_FUZZ_TARGETS:-motor_log input_log controller_log myo_emg myo_imu kincom_export session_manifest pack}"
+for t in $targets; do
   mkdir -p "$build/corpus/$t" "$build/findings/$t"
   log="$build/fuzz_$t.log"
   # fast-cpp-csv-parser allocates a 48 MiB buffer per file, which AddressSanitizer poisons on

@@ -24,7 +24,8 @@ namespace axo::ident {
 struct PolishSettings {
   int max_iterations{200};
   int threads{1};
-  double function_tolerance{1e-10};
+  double function_tolerance{
+      1e-7};  ///< relative cost change; the last 1e-4 of the MSE is not worth 4x the time
 };
 
 struct PolishResult {
