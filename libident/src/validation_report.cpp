@@ -319,11 +319,22 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
       for (const char* k : {"C1", "C2", "A", "d", "L_max_mm", "L_CE0_mm", "L_ts_mm", "F_CEmax",
                             "xi", "S_PE", "S_SE", "phi_m", "phi_v"}) {
         h << "<tr><td class=l>" << k << "</td>";
-        for (const auto& mu : params["muscles"])
-          h << "<td>" << (mu.contains(k) && mu[k].is_number() ? num(mu[k].get<double>(), 5) : "-")
-            << "</td>";
+        for (const auto& mu : params["muscles"]) {
+          const std::string full = mu.value("name", "?") + "." + k;
+          h << "<td>" << (mu.contains(k) && mu[k].is_number() ? num(mu[k].get<double>(), 5) : "-");
+          if (se.contains(full) && se[full].is_number())
+            h << " &plusmn; " << num(se[full].get<double>(), 2);
+          if (std::find(bounds.begin(), bounds.end(), full) != bounds.end())
+            h << " <span class=bound>(at a bound)</span>";
+          for (const auto& q : p.pack.value("poorly_identifiable", nlohmann::json::array()))
+            if (q == full) h << " <span class=bound>(poorly identified)</span>";
+          h << "</td>";
+        }
         h << "</tr>\n";
       }
+      h << "</table>\n<p>&plusmn;: marginal standard error (local); <i>at a bound</i>: a limit, "
+           "not an estimate; <i>poorly identified</i>: the data do not place it within half its "
+           "search range (see the pack's notes)</p>\n<table>";
     } else {
       walk(params, "");
     }
