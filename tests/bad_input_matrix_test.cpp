@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -168,6 +169,7 @@ struct Format {
   bool clock;             ///< first column is a clock
   /// Command on the damaged file (in dir), writing `out`.
   std::function<std::string(const fs::path& dir, const fs::path& file, const fs::path& out)> command;
+  std::vector<std::string> not_applicable{};
 };
 
 std::string tool(const std::string& name) {
@@ -179,6 +181,17 @@ void copy_session(const fs::path& dir) {
   fs::create_directories(dir);
   for (const auto& e : fs::directory_iterator(kData / "wearer"))
     fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing);
+}
+
+/// A valid controller log (FORMATS.md 2), written once.
+fs::path root_controller_log() {
+  const fs::path p = fs::temp_directory_path() / ("axo-controller-" + std::to_string(::getpid()) +
+                                                  ".log");
+  std::ofstream out(p);
+  for (int k = 0; k < 300; ++k)
+    out << "S," << 1000 + 5 * k << ",1,157,10,-3," << 150 + k % 7
+        << ",12,85,120,1,2,100,0,0,99,-5,-20,60,0\n";
+  return p;
 }
 
 std::string fit_muscle(const fs::path& dir, const fs::path&, const fs::path& out) {
@@ -200,6 +213,13 @@ TEST(BadInputMatrix, EveryFormatAndDamageIsRefusedNamingFileAndLineAndWritesNoth
          (void)out;  // axo-inspect writes no file
          return tool("axo-inspect") + " " + f.string();
        }},
+      // FORMATS.md 2: no header, 20 fields, the clock in the second: "header only" is one valid
+      // row, and the clock damages are not applied (the first field is the message tag).
+      {"controller log", root_controller_log(), "controller_bad.log", 4, false,
+       [](const fs::path&, const fs::path& f, const fs::path&) {
+         return tool("axo-inspect") + " " + f.string();
+       },
+       {"header only"}},
       {"Myo EMG", kData / "wearer/flexion-1_emg0.csv", "flexion-1_emg0.csv", 4, true, fit_muscle},
       {"Myo IMU", kData / "wearer/flexion-1_imu1.csv", "flexion-1_imu1.csv", 1, true, fit_muscle},
       {"Kin-Com export", kData / "wearer/flexion-1_kincom.txt", "flexion-1_kincom.txt", 2, false,
@@ -217,6 +237,9 @@ TEST(BadInputMatrix, EveryFormatAndDamageIsRefusedNamingFileAndLineAndWritesNoth
         // FORMATS.md 3: two EMG samples of one packet may share an arrival time.
         if (!(f.name == "Myo EMG" && k == "duplicate time")) all[k] = v;
     for (const auto& [damage, make] : all) {
+      if (std::find(f.not_applicable.begin(), f.not_applicable.end(), damage) !=
+          f.not_applicable.end())
+        continue;
       const fs::path dir = root / std::to_string(cases++);
       copy_session(dir);
       const fs::path file = dir / f.file_name;
