@@ -170,6 +170,7 @@ struct Format {
   /// Command on the damaged file (in dir), writing `out`.
   std::function<std::string(const fs::path& dir, const fs::path& file, const fs::path& out)> command;
   std::vector<std::string> not_applicable{};
+  std::map<std::string, Damage> own{};  ///< damages only this format can have
 };
 
 std::string tool(const std::string& name) {
@@ -223,7 +224,13 @@ TEST(BadInputMatrix, EveryFormatAndDamageIsRefusedNamingFileAndLineAndWritesNoth
       {"Myo EMG", kData / "wearer/flexion-1_emg0.csv", "flexion-1_emg0.csv", 4, true, fit_muscle},
       {"Myo IMU", kData / "wearer/flexion-1_imu1.csv", "flexion-1_imu1.csv", 1, true, fit_muscle},
       {"Kin-Com export", kData / "wearer/flexion-1_kincom.txt", "flexion-1_kincom.txt", 2, false,
-       fit_muscle},
+       fit_muscle, {},
+       {{"wrong units flag",
+         [](const std::string& text) {
+           std::string t = text;
+           const auto at = t.find("# speed_deg_s: 60");
+           return at == std::string::npos ? t : t.replace(at, 17, "# speed_rad_s: 1.05");
+         }}}},
   };
   const fs::path root =
       fs::temp_directory_path() / ("axo-matrix-" + std::to_string(::getpid()));
@@ -232,6 +239,7 @@ TEST(BadInputMatrix, EveryFormatAndDamageIsRefusedNamingFileAndLineAndWritesNoth
   for (const Format& f : formats) {
     const std::string good = slurp(f.good);
     auto all = damages(f.column);
+    for (const auto& [k, v] : f.own) all[k] = v;
     if (f.clock)
       for (auto& [k, v] : clock_damages())
         // FORMATS.md 3: two EMG samples of one packet may share an arrival time.
