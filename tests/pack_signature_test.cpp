@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "axo/ident/input_error.hpp"
 #include "axo/ident/provenance.hpp"
 #include "axo/models/pack.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
@@ -159,4 +160,25 @@ TEST(PackSignature, AxoPackKeygenSignVerifyInspect) {
   EXPECT_NE(out.find("checksum"), std::string::npos) << out;
   EXPECT_NE(run("sign --key " + key + " " + pack, &out), 0) << "never sign what does not verify";
   fs::remove_all(dir);
+}
+
+TEST(PackLoading, FieldsOfTheWrongTypeAreTypedErrorsNamingTheFile) {
+  // Found by the pack fuzzer: "format": {} made nlohmann's value() throw its own type_error.
+  const fs::path p = fs::temp_directory_path() / ("axo-wrongtype-" + std::to_string(::getpid()));
+  std::ofstream(p) << R"({"format": {"a": 1}, "version": 1, "checksum": "x"})";
+  try {
+    ident::read_pack_file(p.string());
+    ADD_FAILURE() << "accepted";
+  } catch (const ident::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(p.string() + ": field 'format'"), std::string::npos)
+        << e.what();
+  }
+  fs::remove(p);
+  // A sealed pack whose fields have other types: PackError, never nlohmann's exceptions.
+  nlohmann::json pack = ident::read_pack_file(kTruth);
+  pack["parameters"]["muscles"][0]["channel"]["band"] = "zero";
+  EXPECT_NE(refusal(models::seal_pack(pack), {}).find("p.json"), std::string::npos);
+  pack = ident::read_pack_file(kTruth);
+  pack["kind"] = 7;
+  EXPECT_NE(refusal(models::seal_pack(pack), {}).find("field 'kind'"), std::string::npos);
 }

@@ -52,6 +52,8 @@ std::string file_sha256(const std::string& path) {
   return models::sha256_hex(bytes);
 }
 
+nlohmann::json checked_pack(const std::string& path, const nlohmann::json& pack);
+
 nlohmann::json input_records(const std::vector<std::string>& paths) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& p : paths) out.push_back({{"path", p}, {"sha256", file_sha256(p)}});
@@ -60,8 +62,16 @@ nlohmann::json input_records(const std::vector<std::string>& paths) {
 
 nlohmann::json read_pack_file(const std::string& path) {
   const nlohmann::json pack = parse_json_text(path, read_text_file(path));
+  try {
+    return checked_pack(path, pack);
+  } catch (const nlohmann::json::exception& e) {  // a field of the wrong type, say
+    throw InputError(path, 0, std::string("malformed pack: ") + e.what());
+  }
+}
+
+nlohmann::json checked_pack(const std::string& path, const nlohmann::json& pack) {
   if (!pack.is_object()) throw InputError(path, 0, "a pack must be a JSON object");
-  if (pack.value("format", "") != models::kPackFormat)
+  if (models::string_field(pack, "format") != models::kPackFormat)
     throw InputError(path, 0, "field 'format': expected \"axo-pack\"");
   if (!pack.contains("version") || pack["version"] != models::kPackVersion)
     throw InputError(path, 0, "field 'version': this tool reads version 1 packs only");

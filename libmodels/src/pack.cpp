@@ -40,4 +40,10 @@ bool pack_checksum_matches(const nlohmann::json& pack) {
   return pack["checksum"].get<std::string>() == pack_checksum(pack);
 }
 
+std::string string_field(const nlohmann::json& j, const char* key, const std::string& fallback) {
+  if (!j.is_object()) return fallback;
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
+
 }  // namespace axo::models

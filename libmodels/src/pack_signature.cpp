@@ -84,7 +84,7 @@ SignatureStatus pack_signature_status(const nlohmann::json& pack,
   init_sodium();
   if (!pack.is_object() || !pack.contains("signature")) return SignatureStatus::unsigned_pack;
   const nlohmann::json& s = pack["signature"];
-  if (!s.is_object() || s.value("algorithm", "") != "ed25519" || !s.contains("public_key") ||
+  if (!s.is_object() || string_field(s, "algorithm") != "ed25519" || !s.contains("public_key") ||
       !s["public_key"].is_string() || !s.contains("value") || !s["value"].is_string())
     return SignatureStatus::malformed;
   PublicKey pk;
@@ -123,9 +123,9 @@ void check_key_envelope(const nlohmann::json& j, const std::string& source) {
     throw std::invalid_argument(source + ": field '" + field + "': " + why);
   };
   if (!j.is_object()) throw std::invalid_argument(source + ": not a JSON object");
-  if (j.value("format", "") != "axo-key") bad("format", "expected \"axo-key\"");
+  if (string_field(j, "format") != "axo-key") bad("format", "expected \"axo-key\"");
   if (!j.contains("version") || j["version"] != 1) bad("version", "only version 1 is known");
-  if (j.value("algorithm", "") != "ed25519") bad("algorithm", "expected \"ed25519\"");
+  if (string_field(j, "algorithm") != "ed25519") bad("algorithm", "expected \"ed25519\"");
   if (!j.contains("public_key") || !j["public_key"].is_string()) bad("public_key", "missing");
 }
 }  // namespace

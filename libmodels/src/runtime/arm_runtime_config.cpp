@@ -10,13 +10,13 @@ namespace {
 
 void check_envelope(const nlohmann::json& pack, const std::string& source, const char* kind) {
   if (!pack.is_object()) throw PackError(source + ": not a JSON object");
-  if (pack.value("format", "") != models::kPackFormat)
+  if (models::string_field(pack, "format") != models::kPackFormat)
     throw PackError(source + ": field 'format': expected \"axo-pack\"");
   if (!pack.contains("version") || pack["version"] != models::kPackVersion)
     throw PackError(source + ": field 'version': only version 1 is known");
-  if (pack.value("kind", "") != kind)
+  if (models::string_field(pack, "kind") != kind)
     throw PackError(source + ": field 'kind': expected '" + kind + "', found '" +
-                    pack.value("kind", "") + "'");
+                    models::string_field(pack, "kind") + "'");
   if (!pack.contains("checksum") || !pack["checksum"].is_string())
     throw PackError(source + ": field 'checksum': missing");
   if (!models::pack_checksum_matches(pack))
@@ -75,8 +75,36 @@ void check_pack_trust(const nlohmann::json& pack, const std::string& source,
                   models::to_hex(trust.key->data(), 8) + "...");
 }
 
+namespace {
+ConfigPtr load_arm_pack_body(const nlohmann::json& pack, const std::string& source,
+                             const PackTrust& trust);
+ConfigPtr load_joint_motor_packs_body(const nlohmann::json& shoulder, const nlohmann::json& elbow,
+                                      const models::ArmLinks& links, const std::string& source,
+                                      const PackTrust& trust);
+}  // namespace
+
 ConfigPtr load_arm_pack(const nlohmann::json& pack, const std::string& source,
                         const PackTrust& trust) {
+  try {
+    return load_arm_pack_body(pack, source, trust);
+  } catch (const nlohmann::json::exception& e) {  // a field of the wrong type, say
+    throw PackError(source + ": malformed pack: " + e.what());
+  }
+}
+
+ConfigPtr load_joint_motor_packs(const nlohmann::json& shoulder, const nlohmann::json& elbow,
+                                 const models::ArmLinks& links, const std::string& source,
+                                 const PackTrust& trust) {
+  try {
+    return load_joint_motor_packs_body(shoulder, elbow, links, source, trust);
+  } catch (const nlohmann::json::exception& e) {
+    throw PackError(source + ": malformed pack: " + e.what());
+  }
+}
+
+namespace {
+ConfigPtr load_arm_pack_body(const nlohmann::json& pack, const std::string& source,
+                             const PackTrust& trust) {
   check_envelope(pack, source, "arm");
   check_pack_trust(pack, source, trust);
   auto cfg = std::make_shared<ArmRuntimeConfig>();
@@ -94,9 +122,9 @@ ConfigPtr load_arm_pack(const nlohmann::json& pack, const std::string& source,
   return cfg;
 }
 
-ConfigPtr load_joint_motor_packs(const nlohmann::json& shoulder, const nlohmann::json& elbow,
-                                 const models::ArmLinks& links, const std::string& source,
-                                 const PackTrust& trust) {
+ConfigPtr load_joint_motor_packs_body(const nlohmann::json& shoulder, const nlohmann::json& elbow,
+                                      const models::ArmLinks& links, const std::string& source,
+                                      const PackTrust& trust) {
   auto cfg = std::make_shared<ArmRuntimeConfig>();
   cfg->arm.joint[0] = joint_from(shoulder, source + " (shoulder)");
   cfg->arm.joint[1] = joint_from(elbow, source + " (elbow)");
@@ -117,5 +145,7 @@ ConfigPtr load_joint_motor_packs(const nlohmann::json& shoulder, const nlohmann:
       shoulder["checksum"].get<std::string>() + "+" + elbow["checksum"].get<std::string>();
   return cfg;
 }
+
+}  // namespace
 
 }  // namespace axo::runtime

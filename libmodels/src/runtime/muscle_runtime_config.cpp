@@ -33,15 +33,30 @@ double number(const nlohmann::json& j, const std::string& source, const std::str
 
 }  // namespace
 
+namespace {
+MuscleConfigPtr load_muscle_pack_body(const nlohmann::json& pack, const std::string& source,
+                                      const PackTrust& trust);
+}
+
 MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& source,
                                  const PackTrust& trust) {
+  try {
+    return load_muscle_pack_body(pack, source, trust);
+  } catch (const nlohmann::json::exception& e) {  // a field of the wrong type, say
+    throw PackError(source + ": malformed pack: " + e.what());
+  }
+}
+
+namespace {
+MuscleConfigPtr load_muscle_pack_body(const nlohmann::json& pack, const std::string& source,
+                                      const PackTrust& trust) {
   if (!pack.is_object()) throw PackError(source + ": not a JSON object");
-  if (pack.value("format", "") != models::kPackFormat)
+  if (models::string_field(pack, "format") != models::kPackFormat)
     refuse(source, "format", "expected \"axo-pack\"");
   if (!pack.contains("version") || pack["version"] != models::kPackVersion)
     refuse(source, "version", "only version 1 is known");
-  if (pack.value("kind", "") != "muscle")
-    refuse(source, "kind", "expected 'muscle', found '" + pack.value("kind", "") + "'");
+  if (models::string_field(pack, "kind") != "muscle")
+    refuse(source, "kind", "expected 'muscle', found '" + models::string_field(pack, "kind") + "'");
   if (!pack.contains("checksum") || !pack["checksum"].is_string())
     refuse(source, "checksum", "missing");
   if (!models::pack_checksum_matches(pack))
@@ -53,10 +68,11 @@ MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& 
   auto cfg = std::make_shared<MuscleRuntimeConfig>();
   cfg->source = source;
   cfg->checksum = pack["checksum"];
-  cfg->model = p.value("model", "");
-  if (p.value("emg_mode", "") != "causal")
+  cfg->model = models::string_field(p, "model");
+  if (models::string_field(p, "emg_mode") != "causal")
     refuse(source, "parameters.emg_mode",
-           "'" + p.value("emg_mode", "") + "': the runtime runs only 'causal' calibrations");
+           "'" + models::string_field(p, "emg_mode") +
+               "': the runtime runs only 'causal' calibrations");
   cfg->emg_rate_Hz =
       number(p.value("emg_rate_hz", nlohmann::json()), source, "parameters.emg_rate_hz");
   if (!(cfg->emg_rate_Hz > 2 * models::kEmgHighPassHz) || cfg->emg_rate_Hz > 1000)
@@ -66,7 +82,7 @@ MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& 
   if (cfg->torque_rate_Hz != 100.0)
     refuse(source, "parameters.torque_rate_hz", "the runtime's grid is 100 Hz");
   try {
-    cfg->geometry = models::parse_muscle_geometry(p.value("geometry", ""));
+    cfg->geometry = models::parse_muscle_geometry(models::string_field(p, "geometry"));
   } catch (const std::invalid_argument& e) {
     refuse(source, "parameters.geometry", e.what());
   }
@@ -78,7 +94,7 @@ MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& 
     const std::string w = "parameters.muscles[" + std::to_string(k) + "]";
     MuscleChannel ch;
     try {
-      ch.spec.muscle = models::parse_muscle(m.value("name", ""));
+      ch.spec.muscle = models::parse_muscle(models::string_field(m, "name"));
     } catch (const std::invalid_argument& e) {
       refuse(source, w + ".name", e.what());
     }
@@ -110,5 +126,7 @@ MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& 
   }
   return cfg;
 }
+
+}  // namespace
 
 }  // namespace axo::runtime

@@ -30,4 +30,9 @@ nlohmann::json seal_pack(nlohmann::json pack);
 /// True when the pack carries a checksum and it matches its content.
 bool pack_checksum_matches(const nlohmann::json& pack);
 
+/// j[key] when j is an object and j[key] a string; otherwise `fallback`. Never throws (unlike
+/// nlohmann's value(), which throws when the field has another type: found by the fuzzer).
+std::string string_field(const nlohmann::json& j, const char* key,
+                         const std::string& fallback = "");
+
 }  // namespace axo::models
