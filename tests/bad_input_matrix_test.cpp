@@ -4,10 +4,10 @@
 // prints it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <algorithm>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -49,8 +49,8 @@ Table split(const std::string& text) {
   Table t;
   std::istringstream in(text);
   std::string line;
-  while (std::getline(in, line)) (line.rfind('#', 0) == 0 && t.rows.empty() ? t.comments : t.rows)
-                                     .push_back(line);
+  while (std::getline(in, line))
+    (line.rfind('#', 0) == 0 && t.rows.empty() ? t.comments : t.rows).push_back(line);
   return t;
 }
 
@@ -134,13 +134,14 @@ std::map<std::string, Damage> damages(int col) {
       {"non-number", [set_cell](const std::string& s) { return set_cell(s, 5, "abc"); }},
       {"NaN", [set_cell](const std::string& s) { return set_cell(s, 5, "nan"); }},
       {"inf", [set_cell](const std::string& s) { return set_cell(s, 5, "inf"); }},
-      {"out of physical range", [set_cell](const std::string& s) { return set_cell(s, 5, "1e12"); }},
+      {"out of physical range",
+       [set_cell](const std::string& s) { return set_cell(s, 5, "1e12"); }},
   };
 }
 
 std::map<std::string, Damage> clock_damages() {
-  auto at = [](const std::string& s, std::size_t row, const std::function<std::string(
-                                                          const std::string&, const std::string&)>& f) {
+  auto at = [](const std::string& s, std::size_t row,
+               const std::function<std::string(const std::string&, const std::string&)>& f) {
     Table t = keep(s, 400);
     auto a = fields(t.rows.at(row)), b = fields(t.rows.at(row + 1));
     b[0] = f(a[0], b[0]);
@@ -168,7 +169,8 @@ struct Format {
   int column;             ///< a numeric column to spoil
   bool clock;             ///< first column is a clock
   /// Command on the damaged file (in dir), writing `out`.
-  std::function<std::string(const fs::path& dir, const fs::path& file, const fs::path& out)> command;
+  std::function<std::string(const fs::path& dir, const fs::path& file, const fs::path& out)>
+      command;
   std::vector<std::string> not_applicable{};
   std::map<std::string, Damage> own{};  ///< damages only this format can have
 };
@@ -186,8 +188,8 @@ void copy_session(const fs::path& dir) {
 
 /// A valid controller log (FORMATS.md 2), written once.
 fs::path root_controller_log() {
-  const fs::path p = fs::temp_directory_path() / ("axo-controller-" + std::to_string(::getpid()) +
-                                                  ".log");
+  const fs::path p =
+      fs::temp_directory_path() / ("axo-controller-" + std::to_string(::getpid()) + ".log");
   std::ofstream out(p);
   for (int k = 0; k < 300; ++k)
     out << "S," << 1000 + 5 * k << ",1,157,10,-3," << 150 + k % 7
@@ -216,15 +218,24 @@ TEST(BadInputMatrix, EveryFormatAndDamageIsRefusedNamingFileAndLineAndWritesNoth
        }},
       // FORMATS.md 2: no header, 20 fields, the clock in the second: "header only" is one valid
       // row, and the clock damages are not applied (the first field is the message tag).
-      {"controller log", root_controller_log(), "controller_bad.log", 4, false,
+      {"controller log",
+       root_controller_log(),
+       "controller_bad.log",
+       4,
+       false,
        [](const fs::path&, const fs::path& f, const fs::path&) {
          return tool("axo-inspect") + " " + f.string();
        },
        {"header only"}},
       {"Myo EMG", kData / "wearer/flexion-1_emg0.csv", "flexion-1_emg0.csv", 4, true, fit_muscle},
       {"Myo IMU", kData / "wearer/flexion-1_imu1.csv", "flexion-1_imu1.csv", 1, true, fit_muscle},
-      {"Kin-Com export", kData / "wearer/flexion-1_kincom.txt", "flexion-1_kincom.txt", 2, false,
-       fit_muscle, {},
+      {"Kin-Com export",
+       kData / "wearer/flexion-1_kincom.txt",
+       "flexion-1_kincom.txt",
+       2,
+       false,
+       fit_muscle,
+       {},
        {{"wrong units flag",
          [](const std::string& text) {
            std::string t = text;
@@ -232,8 +243,7 @@ TEST(BadInputMatrix, EveryFormatAndDamageIsRefusedNamingFileAndLineAndWritesNoth
            return at == std::string::npos ? t : t.replace(at, 17, "# speed_rad_s: 1.05");
          }}}},
   };
-  const fs::path root =
-      fs::temp_directory_path() / ("axo-matrix-" + std::to_string(::getpid()));
+  const fs::path root = fs::temp_directory_path() / ("axo-matrix-" + std::to_string(::getpid()));
   std::map<std::string, std::map<std::string, std::string>> table;  // damage -> format -> verdict
   int cases = 0;
   for (const Format& f : formats) {
