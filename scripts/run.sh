@@ -30,7 +30,7 @@ echo "== axo-fit-motor arm: full-arm refit on the two-joint logs (motor2 = shoul
              $d/both/motor2_both_sine_2.log:$d/both/motor1_both_sine_2.log \
   --out "$out/arm.pack.json"
 echo "packs written to $out/ (elbow, shoulder, arm)"
-echo "== axo-fit-muscle: 2-muscle calibration of the bundled wearer (default: PSO 25 x 500, LM polish)"
+echo "== axo-fit-muscle: 2-muscle calibration of the bundled wearer (default cmaes-lm: CMA-ES, then LM polish)"
 rm -f "$out/wearer-2muscle.pack.json.checkpoint.json"  # a fresh calibration every run
 ./build/apps/axo-fit-muscle --session $d/wearer/session.json --model 2-muscle --seed 1 \
   --out "$out/wearer-2muscle.pack.json"
