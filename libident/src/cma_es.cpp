@@ -6,7 +6,6 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "axo/ident/random_stream.hpp"
 
@@ -93,24 +92,7 @@ CmaEsResult CmaEs::minimize(const BatchBlackBox& f, std::size_t batch,
         }
         pen[k] = dist;
       }
-      const std::size_t batches = (static_cast<std::size_t>(lambda) + batch - 1) / batch;
-      const std::size_t T = std::min<std::size_t>(static_cast<std::size_t>(s_.threads), batches);
-      auto work = [&](std::size_t t) {
-        std::vector<const double*> ptr(batch);
-        for (std::size_t bb = t; bb < batches; bb += T) {
-          const std::size_t first = bb * batch;
-          const std::size_t count = std::min(batch, static_cast<std::size_t>(lambda) - first);
-          for (std::size_t k = 0; k < count; ++k) ptr[k] = xs[first + k].data();
-          f(ptr.data(), count, &fx[first]);
-        }
-      };
-      if (T == 1) {
-        work(0);
-      } else {
-        std::vector<std::thread> pool;
-        for (std::size_t t = 0; t < T; ++t) pool.emplace_back(work, t);
-        for (auto& th : pool) th.join();
-      }
+      evaluate_batched(f, batch, s_.threads, xs, fx);
       out.evaluations += lambda;
       // Ranking: Deb's rules on the penalised objective.
       std::vector<int> order(lambda);

@@ -51,16 +51,15 @@ MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::stri
   } catch (const std::invalid_argument& e) {
     bad("geometry", e.what());
   }
-  const char* names[13] = {"C1",      "C2", "A",    "d",    "L_max_mm", "L_CE0_mm", "L_ts_mm",
-                           "F_CEmax", "xi", "S_PE", "S_SE", "phi_m",    "phi_v"};
   for (int k = 0; k < 13; ++k) {
     for (const char* side : {"lower", "upper"})
-      if (!j.contains(side) || !j[side].contains(names[k]) || !j[side][names[k]].is_number())
-        bad(std::string(side) + "." + names[k], "expected a number");
-    c.setup.lower[k] = j["lower"][names[k]];
-    c.setup.upper[k] = j["upper"][names[k]];
+      if (!j.contains(side) || !j[side].contains(models::kHillParameterNames[k]) ||
+          !j[side][models::kHillParameterNames[k]].is_number())
+        bad(std::string(side) + "." + models::kHillParameterNames[k], "expected a number");
+    c.setup.lower[k] = j["lower"][models::kHillParameterNames[k]];
+    c.setup.upper[k] = j["upper"][models::kHillParameterNames[k]];
     if (!(c.setup.lower[k] < c.setup.upper[k]))
-      bad(std::string("lower.") + names[k], "must be below upper");
+      bad(std::string("lower.") + models::kHillParameterNames[k], "must be below upper");
   }
   const auto& al = j.value("alignment", nlohmann::json::object());
   c.alignment.min_peak = al.value("min_peak", c.alignment.min_peak);

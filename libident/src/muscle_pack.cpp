@@ -9,11 +9,6 @@
 
 namespace axo::ident {
 
-namespace {
-const char* kNames[13] = {"C1",      "C2", "A",    "d",    "L_max_mm", "L_CE0_mm", "L_ts_mm",
-                          "F_CEmax", "xi", "S_PE", "S_SE", "phi_m",    "phi_v"};
-}
-
 nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const CalibrationRun& run,
                            const CalibrationRunSettings& s, const Provenance& prov) {
   const StartResult& best = run.starts.at(run.best);
@@ -28,10 +23,10 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
         {"channel", {{"band", setup.channel[m].first}, {"pod", setup.channel[m].second}}}};
     for (int k = 0; k < 13; ++k) {
       const std::size_t i = 13 * m + static_cast<std::size_t>(k);
-      mj[kNames[k]] = best.x[i];
+      mj[models::kHillParameterNames[k]] = best.x[i];
       const double tol = 1e-6 * (hi[i] - lo[i]);
       if (best.x[i] - lo[i] <= tol || hi[i] - best.x[i] <= tol)
-        at_bound.push_back({{"name", name + "." + kNames[k]},
+        at_bound.push_back({{"name", name + "." + models::kHillParameterNames[k]},
                             {"bound", best.x[i] - lo[i] <= tol ? "lower" : "upper"},
                             {"value", best.x[i] - lo[i] <= tol ? lo[i] : hi[i]}});
       // Spread over the feasible starts: how well the data pin each parameter down.
@@ -46,7 +41,7 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
         mean /= n;
         for (const auto& r : run.starts)
           if (r.best.violation <= 0) var += (r.x[i] - mean) * (r.x[i] - mean);
-        spread[name + "." + kNames[k]] = std::sqrt(var / (n - 1));
+        spread[name + "." + models::kHillParameterNames[k]] = std::sqrt(var / (n - 1));
       }
     }
     muscles.push_back(mj);

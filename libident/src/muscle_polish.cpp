@@ -11,12 +11,10 @@
 namespace axo::ident {
 
 std::vector<std::string> muscle_parameter_names(const MuscleModelSetup& setup) {
-  static const char* names[13] = {"C1",       "C2",      "A",       "d",  "L_max_mm",
-                                  "L_CE0_mm", "L_ts_mm", "F_CEmax", "xi", "S_PE",
-                                  "S_SE",     "phi_m",   "phi_v"};
   std::vector<std::string> out;
   for (models::Muscle m : setup.muscles)
-    for (const char* n : names) out.push_back(std::string(models::to_string(m)) + "." + n);
+    for (const char* n : models::kHillParameterNames)
+      out.push_back(std::string(models::to_string(m)) + "." + n);
   return out;
 }
 

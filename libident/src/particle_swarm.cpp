@@ -17,6 +17,28 @@ bool better(const Evaluation& a, const Evaluation& b) noexcept {
   return a.violation < b.violation;
 }
 
+void evaluate_batched(const BatchBlackBox& f, std::size_t batch, int threads,
+                      const std::vector<std::vector<double>>& x, std::vector<Evaluation>& out) {
+  const std::size_t n = x.size(), batches = (n + batch - 1) / batch;
+  const std::size_t T =
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), batches);
+  auto work = [&](std::size_t t) {
+    std::vector<const double*> ptr(batch);
+    for (std::size_t b = t; b < batches; b += T) {
+      const std::size_t first = b * batch, count = std::min(batch, n - first);
+      for (std::size_t k = 0; k < count; ++k) ptr[k] = x[first + k].data();
+      f(ptr.data(), count, &out[first]);
+    }
+  };
+  if (T <= 1) {
+    work(0);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (std::size_t t = 0; t < T; ++t) pool.emplace_back(work, t);
+  for (auto& th : pool) th.join();
+}
+
 ParticleSwarm::ParticleSwarm(const PsoSettings& s) : s_(s) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("ParticleSwarm: " + what); };
   if (s.particles < 2) bad("particles must be at least 2, got " + std::to_string(s.particles));
@@ -66,24 +88,8 @@ PsoResult ParticleSwarm::minimize(
     }
   std::vector<Evaluation> fx(n), fp(n);
   PsoResult out;
-  const std::size_t batches = (n + batch - 1) / batch;
   auto evaluate_all = [&]() {
-    const std::size_t T = std::min<std::size_t>(static_cast<std::size_t>(s_.threads), batches);
-    auto work = [&](std::size_t t) {
-      std::vector<const double*> ptr(batch);
-      for (std::size_t b = t; b < batches; b += T) {
-        const std::size_t first = b * batch, count = std::min(batch, n - first);
-        for (std::size_t k = 0; k < count; ++k) ptr[k] = x[first + k].data();
-        f(ptr.data(), count, &fx[first]);
-      }
-    };
-    if (T == 1) {
-      work(0);
-    } else {
-      std::vector<std::thread> pool;
-      for (std::size_t t = 0; t < T; ++t) pool.emplace_back(work, t);
-      for (auto& th : pool) th.join();
-    }
+    evaluate_batched(f, batch, s_.threads, x, fx);
     out.evaluations += static_cast<long>(n);
   };
   evaluate_all();

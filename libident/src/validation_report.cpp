@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "axo/ident/atomic_file.hpp"
+#include "axo/models/hill_muscle.hpp"
 
 namespace axo::ident {
 
@@ -316,8 +317,7 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
           << mu["channel"].value("band", 0) << ", pod " << mu["channel"].value("pod", 0)
           << ")</th>";
       h << "</tr>\n";
-      for (const char* k : {"C1", "C2", "A", "d", "L_max_mm", "L_CE0_mm", "L_ts_mm", "F_CEmax",
-                            "xi", "S_PE", "S_SE", "phi_m", "phi_v"}) {
+      for (const char* k : models::kHillParameterNames) {
         h << "<tr><td class=l>" << k << "</td>";
         for (const auto& mu : params["muscles"]) {
           const std::string full = mu.value("name", "?") + "." + k;

@@ -38,6 +38,11 @@ using BlackBox = std::function<Evaluation(const std::vector<double>& x)>;
 using BatchBlackBox =
     std::function<void(const double* const* x, std::size_t count, Evaluation* out)>;
 
+/// Evaluates x[k] into out[k], `batch` points per call of f, the batches dealt to `threads`
+/// threads in turn (out must have x's size). The one parallel loop of our PSO and CMA-ES.
+void evaluate_batched(const BatchBlackBox& f, std::size_t batch, int threads,
+                      const std::vector<std::vector<double>>& x, std::vector<Evaluation>& out);
+
 struct PsoSettings {
   int particles{25};
   int generations{500};

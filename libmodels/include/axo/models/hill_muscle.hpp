@@ -27,13 +27,19 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "axo/models/muscle_geometry.hpp"
 
 namespace axo::models {
 
-/// The 13 parameters of one muscle (thesis Table 10.1, MODEL.md names).
+/// The names of the 13 parameters in their order (packs, configurations, reports).
+inline constexpr std::array<const char*, 13> kHillParameterNames{
+    "C1",      "C2", "A",    "d",    "L_max_mm", "L_CE0_mm", "L_ts_mm",
+    "F_CEmax", "xi", "S_PE", "S_SE", "phi_m",    "phi_v"};
+
+/// The 13 parameters of one muscle (thesis Table 10.1, MODEL.md names), in that order.
 struct HillParameters {
   double C1{}, C2{}, A{}, d_s{};  ///< excitation/activation (d in seconds)
   double L_max_mm{}, L_CE0_mm{}, L_ts_mm{};
