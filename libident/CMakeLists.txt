@@ -1,5 +1,6 @@
 # libident: the offline side. Readers, simulation, (later) fitting and reports.
 add_library(axo_ident
+  src/arm_plant.cpp
   src/arm_refit.cpp
   src/arm_simulation.cpp
   src/atomic_file.cpp
@@ -7,6 +8,7 @@ add_library(axo_ident
   src/cma_es.cpp
   src/controller_log.cpp
   src/cvodes_integrator.cpp
+  src/escon_board_emulator.cpp
   src/excitation_signals.cpp
   src/fourier_resample.cpp
   src/input_error.cpp
@@ -36,6 +38,7 @@ add_library(axo_ident
   src/parameter_estimate.cpp
   src/particle_swarm.cpp
   src/session_manifest.cpp
+  src/sim_arm_link.cpp
   src/synthetic_lab.cpp
   src/synthetic_session.cpp
   src/validation_report.cpp
@@ -58,5 +61,5 @@ target_sources(axo_ident PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_configs.cpp
 target_compile_definitions(axo_ident PUBLIC AXO_VERSION="${PROJECT_VERSION}")
 target_include_directories(axo_ident PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(axo_ident SYSTEM PRIVATE ${FCCP_INCLUDE_DIR} ${VALIJSON_INCLUDE_DIR})
-target_link_libraries(axo_ident PUBLIC axo::models Ceres::ceres NLopt::nlopt_cxx
+target_link_libraries(axo_ident PUBLIC axo::models axo::arm Ceres::ceres NLopt::nlopt_cxx
                                 PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared)

@@ -19,3 +19,27 @@ add_library(axo::models ALIAS axo_models)
 target_include_directories(axo_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(axo_models PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                                  PRIVATE PkgConfig::SODIUM)
+
+# axo_arm: the program side of the runtime that talks to the arm's I/O (serial links, the control
+# loop, the log writer). Linux/POSIX; still only Eigen, nlohmann-json and libsodium beneath it.
+add_library(axo_arm
+  src/arm/arm_link_config.cpp
+  src/arm/arm_log_format.cpp
+  src/arm/arm_log_writer.cpp
+  src/arm/arm_program.cpp
+  src/arm/e3_link.cpp
+  src/arm/e3_protocol.cpp
+  src/arm/emg_source.cpp
+  src/arm/escon_link.cpp
+  src/arm/escon_protocol.cpp
+  src/arm/serial_port.cpp
+  src/arm/trajectory_file.cpp
+)
+add_library(axo::arm ALIAS axo_arm)
+# The link defaults are configs/arm-link.json, compiled in (one place per fact).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AXO_SOURCE_DIR}/configs/arm-link.json)
+file(READ ${AXO_SOURCE_DIR}/configs/arm-link.json AXO_ARM_LINK_JSON)
+configure_file(src/arm/default_arm_link.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_arm_link.cpp @ONLY)
+target_sources(axo_arm PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_arm_link.cpp)
+target_include_directories(axo_arm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(axo_arm PUBLIC axo::models Threads::Threads)

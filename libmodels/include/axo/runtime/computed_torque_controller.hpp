@@ -78,6 +78,9 @@ class ComputedTorqueController {
   /// The elbow velocity reference the admittance produced on the last tick [rad/s].
   double admittance_velocity_rad_s() const noexcept { return admittance_velocity_; }
   Fault latched_fault() const noexcept { return fault_; }
+  /// The PID's integral of the angle error per joint after the last tick [rad s].
+  const std::array<double, 2>& integral_error() const noexcept { return integral_; }
+  double tick_s() const noexcept { return tick_s_; }
 
  private:
   ConfigPtr active_;

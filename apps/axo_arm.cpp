@@ -1,0 +1,217 @@
+// axo-arm: runs the packs on the arm (issue 13). Parses options, opens the link, hands both to
+// axo::arm::run_arm (libmodels/arm/arm_program.hpp), prints what happened.
+//
+// Exit codes: 0 finished or stopped by SIGINT/SIGTERM; 1 refused before anything moved (a pack that
+// does not verify, a bad trajectory or link configuration, a device that cannot be opened, a bad
+// option); 2 a fault while running (silence, malformed data, a bad reading, a device error).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "axo/arm/arm_program.hpp"
+#include "axo/arm/e3_link.hpp"
+#include "axo/arm/escon_link.hpp"
+#include "axo/arm/trajectory_file.hpp"
+#include "axo/models/pack_signature.hpp"
+#ifdef AXO_ARM_HAVE_SIM
+#include "axo/ident/arm_plant.hpp"
+#include "axo/ident/sim_arm_link.hpp"
+#endif
+
+namespace {
+
+nlohmann::json read_json_file(const std::string& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(std::string(what) + " " + path + ": cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string(what) + " " + path + ": not a JSON document: " + e.what());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "axo-arm: run parameter packs on the AXO-arm.\n"
+      "Loads and verifies the packs, then runs the computed-torque controller (and, with a muscle\n"
+      "pack, the EMG torque estimator) once per measurement of the link, with the compiled-in\n"
+      "safety limits. Any fault commands zero current at once and exits 2; SIGINT/SIGTERM command\n"
+      "zero current and exit 0; SIGHUP reloads the packs (a pack that fails verification is\n"
+      "refused and the running one stays). The link protocols and the log format: docs in the\n"
+      "README, section \"Deploying to the arm\".\n"
+      "Exit codes: 0 finished or stopped by a signal, 1 refused before anything moved (pack,\n"
+      "trajectory, configuration, device, options), 2 a fault while running."};
+  app.set_version_flag("--version", std::string("axo-arm ") + AXO_VERSION);
+  std::string arm_pack, muscle_pack, trust, link = "", log_dir, trajectory, link_config;
+  std::vector<std::string> emg;
+  bool hold = false, admittance = false, torque = false, e3_log = false, realtime = false,
+       quiet = false;
+  double duration = 0;
+  double sim_mismatch = 0, sim_mass_scale = 1, sim_load = 0, sim_lag = 0.036;
+  std::vector<double> sim_initial{0.0, 0.3};
+  bool sim_unpaced = false;
+  app.add_option("--arm", arm_pack, "The arm pack (kind `arm`) the controller runs")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--muscle", muscle_pack,
+                 "A muscle pack for the EMG -> elbow torque estimator (admittance, torque)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--trust", trust,
+                 "Public key file (axo-pack keygen's KEY.pub): load only packs it signed")
+      ->check(CLI::ExistingFile);
+  app.add_option("--link", link,
+                 "sim | escon:DEVICE[:BAUD] (the lab's ESCON logger board, FORMATS section 7; "
+                 "default 230400 baud) | e3:DEVICE[:BAUD] (the thesis's real-time core: "
+                 "references only)")
+      ->required();
+  app.add_option("--link-config", link_config,
+                 "JSON merged over configs/arm-link.json (RFC 7396): channels, current gains, "
+                 "directions, signs and offsets of the board's wiring")
+      ->check(CLI::ExistingFile);
+  auto* mode = app.add_option_group("mode", "What the arm does (exactly one)");
+  mode->add_option("--trajectory", trajectory,
+                   "CSV time_s,shoulder_rad,elbow_rad: follow it (cubic spline; velocities and "
+                   "accelerations its derivatives), then hold its last point")
+      ->check(CLI::ExistingFile);
+  mode->add_flag("--hold", hold, "Hold the posture measured at start");
+  mode->add_flag("--admittance", admittance,
+                 "Elbow follows the wearer's EMG torque through 10/(s+10); shoulder holds");
+  mode->add_flag("--torque", torque,
+                 "Elbow: K_tau x the wearer's EMG torque added to the feed-forward; shoulder holds");
+  mode->require_option(1);
+  app.add_option("--emg", emg,
+                 "EMG source(s) for --admittance/--torque: - (stdin), a FIFO, a UNIX socket or a "
+                 "growing file, carrying FORMATS section 3 EMG rows, band-prefixed "
+                 "(band,time,pod1..pod8) or one source per band (first = band 0)");
+  app.add_option("--duration", duration,
+                 "Stop after S seconds (default: trajectory end + 1 s; other modes run until a "
+                 "signal)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--log", log_dir,
+                 "Folder for arm.log (every tick, lossless; format in the README)")
+      ->required();
+  app.add_flag("--e3-log", e3_log, "Also write arm.e3.log in the thesis's 19-integer rows");
+  app.add_flag("--realtime", realtime,
+               "Ask for SCHED_FIFO and mlockall (says clearly when the system refuses)");
+  app.add_flag("--quiet", quiet, "Print only errors and the exit summary");
+#ifdef AXO_ARM_HAVE_SIM
+  auto* sim = app.add_option_group("sim", "The simulated arm of --link sim");
+  sim->add_option("--sim-mismatch", sim_mismatch,
+                  "Plant dynamics x (1 + F) against the pack (masses, inertias, friction)");
+  sim->add_option("--sim-mass-scale", sim_mass_scale, "Plant link masses and inertias x S");
+  sim->add_option("--sim-load", sim_load, "A point mass at the hand [kg]");
+  sim->add_option("--sim-current-lag", sim_lag, "The drivers' current lag [s] (default 0.036)");
+  sim->add_option("--sim-initial", sim_initial, "Initial shoulder and elbow angle [rad]")
+      ->expected(2);
+  sim->add_flag("--sim-unpaced", sim_unpaced, "Run as fast as it computes (no real-time pacing)");
+#endif
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 1;
+  }
+  auto say = [&](const std::string& s) {
+    if (!quiet) std::cerr << "axo-arm: " << s << "\n";
+  };
+  axo::arm::PackPaths paths{arm_pack, muscle_pack, std::nullopt};
+  std::unique_ptr<axo::arm::ArmLink> link_ptr;
+  try {
+    if (!trust.empty())
+      paths.trust = axo::models::public_key_from_json(read_json_file(trust, "--trust"), trust);
+    // Packs first: nothing but zero current is ever sent before they verify.
+    axo::arm::LoadedPacks packs;
+    std::string refused;
+    try {
+      packs = axo::arm::load_packs(paths);
+    } catch (const std::exception& e) {
+      refused = e.what();
+    }
+    axo::arm::ArmLinkConfig wiring = axo::arm::arm_link_config_from_json(
+        axo::arm::default_arm_link_json(), "configs/arm-link.json");
+    if (!link_config.empty())
+      wiring = axo::arm::arm_link_config_with_patch(read_json_file(link_config, "--link-config"),
+                                                    link_config);
+    std::array<double, 2> gear{50.0, 50.0};
+    if (packs.arm)
+      for (int j = 0; j < 2; ++j) gear[j] = packs.arm->arm.joint[j].motor.gear_ratio;
+    if (link.rfind("escon:", 0) == 0) {
+      link_ptr = std::make_unique<axo::arm::EsconLink>(
+          axo::arm::parse_serial_spec(link.substr(6)), wiring, gear);
+    } else if (link.rfind("e3:", 0) == 0) {
+      link_ptr = std::make_unique<axo::arm::E3Link>(axo::arm::parse_serial_spec(link.substr(3)));
+    } else if (link == "sim") {
+#ifdef AXO_ARM_HAVE_SIM
+      if (!packs.arm) throw std::runtime_error(refused);
+      auto truth = axo::ident::with_mass_scale(
+          axo::ident::with_mismatch(packs.arm->model, sim_mismatch), sim_mass_scale);
+      truth.links = axo::ident::with_hand_load(truth.links, sim_load);
+      axo::ident::ArmPlantOptions po;
+      po.current_lag_s = sim_lag;
+      axo::ident::ArmState init;
+      init.theta_rad = {sim_initial[0], sim_initial[1]};
+      axo::ident::SimArmLinkOptions so;
+      so.paced = !sim_unpaced;
+      link_ptr = std::make_unique<axo::ident::SimArmLink>(
+          std::make_unique<axo::ident::ArmPlant>(truth, init, po), so);
+#else
+      throw std::runtime_error("--link sim: this is the runtime-only build (no simulator)");
+#endif
+    } else {
+      throw std::runtime_error("--link '" + link +
+                               "': expected sim, escon:DEVICE[:BAUD] or e3:DEVICE[:BAUD]");
+    }
+    if (!refused.empty()) {
+      link_ptr->send_zero();
+      std::cerr << "axo-arm: refused, the drivers stay off: " << refused << "\n";
+      return 1;
+    }
+    std::unique_ptr<axo::arm::JointTrajectory> traj;
+    if (!trajectory.empty())
+      traj = std::make_unique<axo::arm::JointTrajectory>(axo::arm::read_trajectory_file(trajectory));
+    if (realtime) {
+      const std::string why = axo::arm::request_realtime();
+      if (why.empty())
+        say("real time: SCHED_FIFO priority 80, memory locked");
+      else
+        std::cerr << "axo-arm: --realtime: the system refused: " << why
+                  << "; running without real-time scheduling\n";
+    }
+    axo::arm::ArmProgramOptions opt;
+    opt.mode = hold         ? axo::arm::ArmMode::hold
+               : admittance ? axo::arm::ArmMode::admittance
+               : torque     ? axo::arm::ArmMode::torque
+                            : axo::arm::ArmMode::trajectory;
+    opt.trajectory = traj.get();
+    opt.emg_sources = emg;
+    opt.duration_s = duration;
+    opt.log_dir = log_dir;
+    opt.e3_log = e3_log;
+    opt.say = say;
+    axo::arm::install_arm_signal_handlers();
+    say("link: " + link_ptr->describe() + "; mode " + axo::arm::to_string(opt.mode) +
+        "; arm pack " + packs.arm->checksum.substr(0, 19) + "...");
+    const axo::arm::ArmRunResult r = axo::arm::run_arm(*link_ptr, paths, packs, opt);
+    const auto& st = r.stats;
+    std::fprintf(stderr,
+                 "axo-arm: stopped: %s%s%s\n"
+                 "axo-arm: %lld ticks, deadline misses %lld, tick time mean %.1f us, worst %.1f us, "
+                 "worst period %.1f ms; max current %.3f A shoulder, %.3f A elbow; reloads %lld "
+                 "(%lld refused); log %s/arm.log (%zu records dropped)\n",
+                 axo::arm::to_string(r.reason), r.detail.empty() ? "" : ": ", r.detail.c_str(),
+                 static_cast<long long>(st.ticks), static_cast<long long>(st.deadline_misses),
+                 st.mean_tick_us, st.worst_tick_us, st.worst_period_us / 1000.0,
+                 st.max_abs_current_A[0], st.max_abs_current_A[1],
+                 static_cast<long long>(st.reloads), static_cast<long long>(st.reloads_refused),
+                 log_dir.c_str(), st.log_dropped);
+    return r.exit_code();
+  } catch (const std::exception& e) {
+    if (link_ptr) link_ptr->send_zero();
+    std::cerr << "axo-arm: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,95 @@
+#include "axo/ident/sim_arm_link.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "axo/arm/escon_protocol.hpp"
+#include "axo/runtime/safety_limits.hpp"
+
+namespace axo::ident {
+
+namespace {
+
+void add_ns(timespec& t, long ns) {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= 1000000000L) {
+    t.tv_nsec -= 1000000000L;
+    ++t.tv_sec;
+  }
+}
+
+double diff_us(const timespec& a, const timespec& b) {
+  return static_cast<double>(a.tv_sec - b.tv_sec) * 1e6 +
+         static_cast<double>(a.tv_nsec - b.tv_nsec) * 1e-3;
+}
+
+}  // namespace
+
+SimArmLink::SimArmLink(std::unique_ptr<ArmPlant> plant, SimArmLinkOptions options)
+    : plant_(std::move(plant)),
+      options_(std::move(options)),
+      wiring_(arm::arm_link_config_from_json(arm::default_arm_link_json(), "configs/arm-link.json")) {}
+
+std::string SimArmLink::describe() const {
+  return std::string("simulated arm (SUNDIALS plant, ") + (options_.paced ? "paced" : "unpaced") +
+         " at " + std::to_string(static_cast<int>(std::lround(1.0 / options_.period_s))) + " Hz)";
+}
+
+arm::ArmLink::Wait SimArmLink::wait(arm::LinkSample& out, double, std::string& error) {
+  if (options_.paced) {
+    if (!started_) {
+      ::clock_gettime(CLOCK_MONOTONIC, &next_);
+      started_ = true;
+    }
+    add_ns(next_, static_cast<long>(options_.period_s * 1e9));
+    ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next_, nullptr);
+    timespec now{};
+    ::clock_gettime(CLOCK_MONOTONIC, &now);
+    worst_latency_us_ = std::max(worst_latency_us_, diff_us(now, next_));
+  }
+  try {
+    const double human =
+        options_.human_torque ? options_.human_torque(plant_->time_s(), plant_->state()) : 0.0;
+    plant_->step(options_.period_s, command_, human);
+  } catch (const std::exception& e) {
+    error = std::string("simulated arm: ") + e.what();
+    return Wait::failed;
+  }
+  const ArmState s = plant_->state();
+  const auto w = plant_->averaged_motor_velocity_rad_s();
+  const auto i = plant_->current_A();
+  out.time_s = plant_->time_s();
+  for (int j = 0; j < 2; ++j) {
+    const double N = plant_->truth().joints[j].gear_ratio;
+    if (options_.quantise) {
+      arm::EsconChannelCounts c;
+      c.angle = arm::escon_angle_counts(s.theta_rad[j] * 180.0 / std::numbers::pi);
+      c.velocity = arm::escon_velocity_counts(w[j]);
+      c.current = arm::escon_current_counts(i[j]);
+      out.joint[j] = arm::convert_counts(wiring_.joint[j], c, N);
+      out.counts[j] = {c.angle, c.velocity, c.current};
+    } else {
+      out.joint[j] = {s.theta_rad[j], w[j] / N, i[j]};
+      out.counts[j] = {-1, -1, -1};
+    }
+  }
+  return Wait::sample;
+}
+
+arm::LinkEcho SimArmLink::send(const arm::LinkCommand& c) {
+  arm::LinkEcho e;
+  for (int j = 0; j < 2; ++j) {
+    const double lim = runtime::kSafetyLimits[j].max_current_A;
+    command_[j] = std::isfinite(c.current_A[j]) ? std::clamp(c.current_A[j], -lim, lim) : 0.0;
+    e.current_A[j] = command_[j];
+  }
+  return e;
+}
+
+bool SimArmLink::send_zero() noexcept {
+  command_ = {0.0, 0.0};
+  return true;
+}
+
+}  // namespace axo::ident

@@ -1,0 +1,56 @@
+// What axo-arm's control loop talks to: the arm's I/O, one measurement in and one command out per
+// tick. Three implementations: the lab's ESCON logger board (escon_link.hpp, FORMATS.md section 7),
+// the thesis's real-time core (e3_link.hpp, section 2) and, in libident, the SUNDIALS arm plant
+// in-process (sim_arm_link.hpp).
+//
+// The loop is timed by the link: wait() returns when the next measurement is there (the board's
+// 10 ms timer) or, for the simulation, at the next absolute deadline. Every link must be able to
+// command zero current at any moment, whatever state it is in (send_zero: the board has no
+// watchdog and keeps the last PWM applied).
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "axo/arm/arm_link_config.hpp"
+
+namespace axo::arm {
+
+struct LinkSample {
+  double time_s{};                    ///< the link's own clock (board millis, plant time)
+  std::array<JointReading, 2> joint;  ///< SI, joint side; index 0 shoulder
+  /// Raw ADC counts per joint (angle, velocity, current), -1 where the link has none.
+  std::array<std::array<int, 3>, 2> counts{{{-1, -1, -1}, {-1, -1, -1}}};
+};
+
+struct LinkCommand {
+  std::array<double, 2> current_A{};  ///< used by links that run the low level (escon, sim)
+  std::array<double, 2> theta_ref_rad{}, dtheta_ref_rad_s{};  ///< used by the e3 link
+};
+
+/// What was put on the wire for each joint (PWM and direction; zero for links without them).
+struct LinkEcho {
+  std::array<int, 2> pwm{}, dir{};
+  std::array<double, 2> current_A{};  ///< the current the encoded command asks for
+};
+
+class ArmLink {
+ public:
+  enum class Wait { sample, timeout, malformed, failed };
+
+  virtual ~ArmLink() = default;
+  virtual std::string describe() const = 0;
+  /// The nominal period between measurements [s].
+  virtual double period_s() const = 0;
+  /// False when the low level runs elsewhere (the e3 core): then only references are sent.
+  virtual bool runs_low_level() const { return true; }
+  /// Waits at most timeout_s for the next complete measurement. On `malformed` or `failed`,
+  /// `error` says what (with the line number for malformed input).
+  virtual Wait wait(LinkSample& out, double timeout_s, std::string& error) = 0;
+  /// Sends one command; returns what went on the wire. Throws on a device error.
+  virtual LinkEcho send(const LinkCommand& c) = 0;
+  /// Commands zero current (or stops the drivers); never throws; true when it reached the device.
+  virtual bool send_zero() noexcept = 0;
+};
+
+}  // namespace axo::arm

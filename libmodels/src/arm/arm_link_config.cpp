@@ -1,0 +1,148 @@
+#include "axo/arm/arm_link_config.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+namespace axo::arm {
+
+extern const char* const kDefaultArmLinkJson;  // generated from configs/arm-link.json
+
+namespace {
+
+[[noreturn]] void fail(const std::string& source, const std::string& field,
+                       const std::string& why) {
+  throw LinkConfigError(source + ": field '" + field + "': " + why);
+}
+
+void only_keys(const nlohmann::json& j, const std::string& source, const std::string& where,
+               const std::set<std::string>& keys) {
+  if (!j.is_object()) fail(source, where.empty() ? "(top level)" : where, "expected an object");
+  for (const auto& [k, v] : j.items())
+    if (!keys.count(k))
+      fail(source, where.empty() ? k : where + "." + k, "unknown field (a typo?)");
+  for (const auto& k : keys)
+    if (!j.contains(k)) fail(source, where.empty() ? k : where + "." + k, "missing");
+}
+
+double number(const nlohmann::json& j, const std::string& source, const std::string& field,
+              double lo, double hi) {
+  if (!j.is_number()) fail(source, field, "expected a number");
+  const double v = j.get<double>();
+  if (!std::isfinite(v) || v < lo || v > hi)
+    fail(source, field, std::to_string(v) + " is outside [" + std::to_string(lo) + ", " +
+                            std::to_string(hi) + "]");
+  return v;
+}
+
+int integer(const nlohmann::json& j, const std::string& source, const std::string& field,
+            std::initializer_list<int> allowed) {
+  if (!j.is_number_integer()) fail(source, field, "expected an integer");
+  const long v = j.get<long>();
+  for (int a : allowed)
+    if (v == a) return a;
+  std::string list;
+  for (int a : allowed) list += (list.empty() ? "" : ", ") + std::to_string(a);
+  fail(source, field, std::to_string(v) + " is not one of " + list);
+}
+
+int integer_in(const nlohmann::json& j, const std::string& source, const std::string& field,
+               int lo, int hi) {
+  if (!j.is_number_integer()) fail(source, field, "expected an integer");
+  const long v = j.get<long>();
+  if (v < lo || v > hi)
+    fail(source, field,
+         std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+const nlohmann::json& default_arm_link_json() {
+  static const nlohmann::json j = nlohmann::json::parse(kDefaultArmLinkJson);
+  return j;
+}
+
+ArmLinkConfig arm_link_config_from_json(const nlohmann::json& j, const std::string& source) {
+  only_keys(j, source, "", {"format", "version", "pwm_zero", "pwm_full_scale", "pwm_max", "joints"});
+  if (!j["format"].is_string() || j["format"] != "axo-arm-link")
+    fail(source, "format", "expected \"axo-arm-link\"");
+  if (!j["version"].is_number_integer() || j["version"] != 1)
+    fail(source, "version", "only version 1 is known");
+  ArmLinkConfig c;
+  c.pwm_zero = integer_in(j["pwm_zero"], source, "pwm_zero", 0, 254);
+  c.pwm_full_scale = integer_in(j["pwm_full_scale"], source, "pwm_full_scale", 1, 255);
+  c.pwm_max = integer_in(j["pwm_max"], source, "pwm_max", c.pwm_zero + 1, 255);
+  only_keys(j["joints"], source, "joints", {"shoulder", "elbow"});
+  const char* names[2] = {"shoulder", "elbow"};
+  for (int k = 0; k < 2; ++k) {
+    const std::string w = std::string("joints.") + names[k];
+    const nlohmann::json& J = j["joints"][names[k]];
+    only_keys(J, source, w,
+              {"channel", "current_gain_A", "command_offset_A", "positive_dir", "angle_offset_deg",
+               "angle_sign", "velocity_sign", "velocity_offset_rad_s", "current_sign"});
+    JointWiring& o = c.joint[k];
+    o.channel = integer(J["channel"], source, w + ".channel", {1, 2});
+    o.current_gain_A = number(J["current_gain_A"], source, w + ".current_gain_A", 1e-3, 50.0);
+    o.command_offset_A = number(J["command_offset_A"], source, w + ".command_offset_A", -1.0, 1.0);
+    o.positive_dir = integer(J["positive_dir"], source, w + ".positive_dir", {0, 1});
+    o.angle_offset_deg = number(J["angle_offset_deg"], source, w + ".angle_offset_deg", -360, 360);
+    o.angle_sign = integer(J["angle_sign"], source, w + ".angle_sign", {-1, 1});
+    o.velocity_sign = integer(J["velocity_sign"], source, w + ".velocity_sign", {-1, 1});
+    o.velocity_offset_rad_s =
+        number(J["velocity_offset_rad_s"], source, w + ".velocity_offset_rad_s", -50.0, 50.0);
+    o.current_sign = integer(J["current_sign"], source, w + ".current_sign", {-1, 1});
+  }
+  if (c.joint[0].channel == c.joint[1].channel)
+    fail(source, "joints.elbow.channel", "the shoulder already uses channel " +
+                                             std::to_string(c.joint[0].channel));
+  return c;
+}
+
+ArmLinkConfig arm_link_config_with_patch(const nlohmann::json& patch, const std::string& source) {
+  nlohmann::json merged = default_arm_link_json();
+  merged.merge_patch(patch);
+  return arm_link_config_from_json(merged, source);
+}
+
+JointReading convert_counts(const JointWiring& w, const EsconChannelCounts& c, double N) {
+  JointReading r;
+  r.theta_rad = w.angle_sign * (escon_angle_deg(c.angle) - w.angle_offset_deg) *
+                std::numbers::pi / 180.0;
+  r.dtheta_rad_s = w.velocity_sign * (escon_velocity_rad_s(c.velocity) - w.velocity_offset_rad_s) / N;
+  r.current_A = w.current_sign * escon_current_A(c.current);
+  return r;
+}
+
+EsconCommand encode_currents(const ArmLinkConfig& cfg, const std::array<double, 2>& current_A) {
+  EsconCommand cmd = zero_command();
+  for (int j = 0; j < 2; ++j) {
+    const JointWiring& w = cfg.joint[j];
+    const int ch = w.channel - 1;
+    const double i = current_A[j] + (current_A[j] != 0.0 ? w.command_offset_A : 0.0);
+    if (!std::isfinite(i)) continue;  // stays zero
+    const double steps = std::abs(i) / w.current_gain_A * cfg.pwm_full_scale;
+    if (steps < 0.5) continue;
+    const int pwm = std::min(cfg.pwm_max, cfg.pwm_zero + static_cast<int>(std::lround(steps)));
+    cmd.pwm[ch] = pwm;
+    cmd.dir[ch] = i >= 0 ? w.positive_dir : 1 - w.positive_dir;
+  }
+  return cmd;
+}
+
+std::array<double, 2> decode_currents(const ArmLinkConfig& cfg, const EsconCommand& c) {
+  std::array<double, 2> i{};
+  for (int j = 0; j < 2; ++j) {
+    const JointWiring& w = cfg.joint[j];
+    const int ch = w.channel - 1;
+    const int pwm = std::min(c.pwm[ch], cfg.pwm_max);
+    if (pwm < cfg.pwm_zero) continue;
+    const double mag = w.current_gain_A * (pwm - cfg.pwm_zero) / cfg.pwm_full_scale;
+    i[j] = (c.dir[ch] == w.positive_dir ? mag : -mag);
+  }
+  return i;
+}
+
+EsconCommand zero_command() { return EsconCommand{{0, 0}, {0, 0}}; }
+
+}  // namespace axo::arm

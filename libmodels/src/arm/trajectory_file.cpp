@@ -1,0 +1,145 @@
+#include "axo/arm/trajectory_file.hpp"
+
+#include <unsupported/Eigen/Splines>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "axo/runtime/safety_limits.hpp"
+
+namespace axo::arm {
+
+// The spline through (u_k, theta_k) with u = (t - t0) / (t_end - t0) in [0, 1].
+struct JointTrajectory::Spline {
+  Eigen::Spline<double, 2> s;
+  double t0, span;
+};
+
+JointTrajectory::JointTrajectory(std::vector<double> time_s,
+                                 std::vector<std::array<double, 2>> theta_rad)
+    : time_(std::move(time_s)), theta_(std::move(theta_rad)) {
+  if (time_.size() < 2 || time_.size() != theta_.size())
+    throw std::invalid_argument("JointTrajectory: needs at least two waypoints, one angle pair each");
+  for (std::size_t k = 1; k < time_.size(); ++k)
+    if (!(time_[k] > time_[k - 1]))
+      throw std::invalid_argument("JointTrajectory: time must increase strictly");
+  const Eigen::Index n = static_cast<Eigen::Index>(time_.size());
+  Eigen::Matrix<double, 2, Eigen::Dynamic> pts(2, n);
+  Eigen::RowVectorXd u(n);
+  const double t0 = time_.front(), span = time_.back() - time_.front();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    pts(0, k) = theta_[static_cast<std::size_t>(k)][0];
+    pts(1, k) = theta_[static_cast<std::size_t>(k)][1];
+    u(k) = (time_[static_cast<std::size_t>(k)] - t0) / span;
+  }
+  const int degree = static_cast<int>(std::min<Eigen::Index>(3, n - 1));
+  spline_ = std::make_unique<Spline>(Spline{
+      Eigen::SplineFitting<Eigen::Spline<double, 2>>::Interpolate(pts, degree, u), t0, span});
+}
+
+JointTrajectory::~JointTrajectory() = default;
+JointTrajectory::JointTrajectory(JointTrajectory&&) noexcept = default;
+JointTrajectory& JointTrajectory::operator=(JointTrajectory&&) noexcept = default;
+
+std::array<runtime::ReferenceSample, 2> JointTrajectory::at(double t) const noexcept {
+  std::array<runtime::ReferenceSample, 2> r{};
+  if (!(t > time_.front())) {
+    for (int j = 0; j < 2; ++j) r[j].theta_rad = theta_.front()[j];
+    return r;
+  }
+  if (t >= time_.back()) {
+    for (int j = 0; j < 2; ++j) r[j].theta_rad = theta_.back()[j];
+    return r;
+  }
+  const double u = (t - spline_->t0) / spline_->span;
+  const auto d = spline_->s.derivatives(u, 2);  // 2 x 3: value, d/du, d2/du2
+  for (int j = 0; j < 2; ++j) {
+    r[j].theta_rad = d(j, 0);
+    r[j].dtheta_rad_s = d(j, 1) / spline_->span;
+    r[j].ddtheta_rad_s2 = d(j, 2) / (spline_->span * spline_->span);
+  }
+  return r;
+}
+
+namespace {
+
+std::string trim(std::string s) {
+  while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\t')) s.pop_back();
+  std::size_t b = 0;
+  while (b < s.size() && (s[b] == ' ' || s[b] == '\t')) ++b;
+  return s.substr(b);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(trim(f));
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+}  // namespace
+
+JointTrajectory read_trajectory_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw TrajectoryError(path + ": cannot open");
+  auto fail = [&](long line, const std::string& why) -> TrajectoryError {
+    return TrajectoryError(path + ":" + std::to_string(line) + ": " + why);
+  };
+  std::string line;
+  long n = 0;
+  int col[3] = {-1, -1, -1};
+  const char* names[3] = {"time_s", "shoulder_rad", "elbow_rad"};
+  std::vector<double> t;
+  std::vector<std::array<double, 2>> th;
+  std::size_t fields = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    line = trim(line);
+    if (n == 1) {
+      const auto h = split(line);
+      fields = h.size();
+      for (std::size_t i = 0; i < h.size(); ++i)
+        for (int k = 0; k < 3; ++k)
+          if (h[i] == names[k]) col[k] = static_cast<int>(i);
+      for (int k = 0; k < 3; ++k)
+        if (col[k] < 0)
+          throw fail(n, std::string("header lacks column '") + names[k] +
+                            "' (expected time_s,shoulder_rad,elbow_rad)");
+      continue;
+    }
+    if (line.empty()) continue;
+    const auto f = split(line);
+    if (f.size() != fields)
+      throw fail(n, "expected " + std::to_string(fields) + " fields, found " + std::to_string(f.size()));
+    double v[3];
+    for (int k = 0; k < 3; ++k) {
+      const std::string& s = f[static_cast<std::size_t>(col[k])];
+      const auto r = std::from_chars(s.data(), s.data() + s.size(), v[k]);
+      if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
+        throw fail(n, std::string("column '") + names[k] + "': '" + s + "' is not a number");
+      if (!std::isfinite(v[k])) throw fail(n, std::string("column '") + names[k] + "': not finite");
+    }
+    if (!t.empty() && !(v[0] > t.back()))
+      throw fail(n, "time_s " + f[static_cast<std::size_t>(col[0])] + " does not increase");
+    for (int j = 0; j < 2; ++j) {
+      const auto& L = runtime::kSafetyLimits[j];
+      if (v[1 + j] < L.min_angle_rad || v[1 + j] > L.max_angle_rad)
+        throw fail(n, std::string(names[1 + j]) + " " + f[static_cast<std::size_t>(col[1 + j])] +
+                          " is outside the joint's range of motion [" +
+                          std::to_string(L.min_angle_rad) + ", " +
+                          std::to_string(L.max_angle_rad) + "] rad");
+    }
+    t.push_back(v[0]);
+    th.push_back({v[1], v[2]});
+  }
+  if (n == 0) throw fail(1, "empty file (expected the header time_s,shoulder_rad,elbow_rad)");
+  if (t.size() < 2) throw fail(n, "needs at least two waypoints");
+  return JointTrajectory(std::move(t), std::move(th));
+}
+
+}  // namespace axo::arm
