@@ -1,10 +1,16 @@
 // axo-simulate: synthetic lab logs from a parameter pack or the reference values.
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "axo/ident/atomic_file.hpp"
+#include "axo/arm/arm_link_config.hpp"
 #include "axo/ident/bundled_dataset.hpp"
+#include "axo/ident/escon_board_emulator.hpp"
 #include "axo/ident/input_error.hpp"
 #include "axo/ident/provenance.hpp"
 #include "axo/ident/random_stream.hpp"
@@ -12,6 +18,7 @@
 #include "axo/ident/synthetic_session.hpp"
 #include "axo/models/pack_parameters.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
+#include "axo/runtime/reference_generators.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo;
@@ -52,6 +59,9 @@ Truth load_truth(const std::string& pack_path) {
   t.sha256 = ident::file_sha256(pack_path);
   return t;
 }
+
+std::atomic<bool> g_board_stop{false};
+extern "C" void on_board_signal(int) { g_board_stop.store(true); }
 
 void write_test(const std::string& out, const ident::SyntheticTest& t) {
   for (const auto& [prefix, text] :
@@ -213,8 +223,120 @@ int main(int argc, char** argv) {
                     "Write the true Kin-Com offsets into the manifest (no alignment error)");
   session->add_option("--seed", seed, "Random seed")->capture_default_str();
 
+  // board: the ESCON logger board on a pseudo-terminal (FORMATS.md section 7, issue 13).
+  std::string board_link_config, board_command_log, board_state_log;
+  bool board_pty = false;
+  double board_mismatch = 0, board_mass_scale = 1, board_load = 0,
+         board_duration = 0, board_noise = 0.3, board_silence = -1, board_garbage = -1,
+         board_dead_at = -1;
+  int board_dead_channel = 0;
+  std::vector<double> board_initial{0.2, 0.3};
+  auto* board = app.add_subcommand(
+      "board",
+      "The lab's ESCON logger board, simulated: opens a pseudo-terminal, prints its path on the "
+      "first line of stdout, and plays the board's side of the serial link (10 ms measurement "
+      "blocks of ADC counts, commands applied at once, no watchdog) against the SUNDIALS arm "
+      "plant with the drivers' current lag and 5 Hz velocity filter. The arm is held at its "
+      "initial posture until the first non-zero current command. Runs until SIGINT/SIGTERM or "
+      "--duration; fault times count from the first command.");
+  board->add_flag("--pty", board_pty, "Serve on a pseudo-terminal (the only transport)")
+      ->required();
+  common(board);
+  board->add_option("--mismatch", board_mismatch,
+                    "True dynamics x (1 + F) against the pack: masses, inertias, friction");
+  board->add_option("--mass-scale", board_mass_scale, "True link masses and inertias x S");
+  board->add_option("--load-kg", board_load, "A point mass at the hand [kg]");
+  board->add_option("--initial", board_initial, "Initial shoulder and elbow angles [rad]")
+      ->expected(2)
+      ->capture_default_str();
+  board->add_option("--noise", board_noise, "ADC noise before rounding [counts, std. dev.]")
+      ->capture_default_str();
+  board->add_option("--silence-at", board_silence, "Stop sending measurements S s in");
+  board->add_option("--garbage-at", board_garbage, "Send lines that are no block from S s in");
+  board->add_option("--dead-channel", board_dead_channel, "Channel (1 or 2) that goes dead")
+      ->check(CLI::Range(1, 2));
+  board->add_option("--dead-at", board_dead_at, "When the dead channel stops [s]");
+  board->add_option("--duration", board_duration, "Stop after S s (default: until a signal)");
+  board->add_option("--link-config", board_link_config,
+                    "Wiring merged over configs/arm-link.json (as axo-arm's)")
+      ->check(CLI::ExistingFile);
+  board->add_option("--command-log", board_command_log,
+                    "CSV of every command received: t_s,command,shoulder_A,elbow_A");
+  board->add_option("--state-log", board_state_log, "CSV of the true arm state every tick");
+
+  // trajectory: a bang-bang-jerk trajectory file for axo-arm --trajectory.
+  std::string traj_out;
+  std::vector<double> traj_shoulder{0.2, 0.6}, traj_elbow{0.3, 1.3};
+  double traj_duration = 3.0, traj_rate = 100.0;
+  auto* traj = app.add_subcommand(
+      "trajectory",
+      "A trajectory file (time_s,shoulder_rad,elbow_rad) for axo-arm --trajectory: the thesis's "
+      "bang-bang-jerk test trajectory (MODEL.md section 7) from start to end angles");
+  traj->add_option("--shoulder", traj_shoulder, "Start and end [rad]")->expected(2)->capture_default_str();
+  traj->add_option("--elbow", traj_elbow, "Start and end [rad]")->expected(2)->capture_default_str();
+  traj->add_option("--duration", traj_duration, "Seconds")->capture_default_str();
+  traj->add_option("--rate", traj_rate, "Waypoints per second")->capture_default_str();
+  traj->add_option("--out", traj_out, "Output file")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (traj->parsed()) {
+      const runtime::BangBangJerkTrajectory s(traj_shoulder[0], traj_shoulder[1], traj_duration),
+          e(traj_elbow[0], traj_elbow[1], traj_duration);
+      std::string text = "time_s,shoulder_rad,elbow_rad\n";
+      const long n = std::lround(traj_duration * traj_rate);
+      char buf[96];
+      for (long k = 0; k <= n; ++k) {
+        const double t = static_cast<double>(k) / traj_rate;
+        std::snprintf(buf, sizeof buf, "%.4f,%.9f,%.9f\n", t, s.at(t).theta_rad,
+                      k == n ? traj_elbow[1] : e.at(t).theta_rad);
+        if (k == n)
+          std::snprintf(buf, sizeof buf, "%.4f,%.9f,%.9f\n", t, traj_shoulder[1], traj_elbow[1]);
+        text += buf;
+      }
+      ident::write_file_atomically(traj_out, text);
+      std::cout << "wrote " << traj_out << " (" << n + 1 << " waypoints)\n";
+      return 0;
+    }
+    if (board->parsed()) {
+      const Truth truth = load_truth(pack_path);
+      ident::EsconBoardOptions o;
+      o.truth = ident::with_mass_scale(ident::with_mismatch(truth.params.model(), board_mismatch),
+                                       board_mass_scale);
+      o.truth.links = ident::with_hand_load(o.truth.links, board_load);
+      o.initial.theta_rad = {board_initial[0], board_initial[1]};
+      o.plant.current_lag_s = meas.driver_current_lag_s;
+      nlohmann::json patch = nlohmann::json::object();
+      if (!board_link_config.empty()) {
+        std::ifstream in(board_link_config);
+        patch = nlohmann::json::parse(in);
+      }
+      o.wiring = arm::arm_link_config_with_patch(patch, board_link_config.empty()
+                                                            ? "configs/arm-link.json"
+                                                            : board_link_config);
+      o.duration_s = board_duration;
+      o.noise_steps = board_noise;
+      o.seed = seed;
+      o.silence_at_s = board_silence;
+      o.garbage_at_s = board_garbage;
+      o.dead_channel = board_dead_channel;
+      o.dead_channel_at_s = board_dead_at;
+      o.command_log = board_command_log;
+      o.state_log = board_state_log;
+      ident::EsconBoardEmulator emu(o);
+      std::signal(SIGINT, on_board_signal);
+      std::signal(SIGTERM, on_board_signal);
+      std::cout << emu.device() << std::endl;
+      const ident::EsconBoardSummary sum = emu.run(g_board_stop);
+      std::fprintf(stderr,
+                   "axo-simulate board: %ld commands (%ld malformed), %ld blocks; max current "
+                   "%.3f A shoulder, %.3f A elbow; last command %.3f A, %.3f A; final angles "
+                   "%.4f, %.4f rad\n",
+                   sum.commands, sum.bad_commands, sum.blocks, sum.max_abs_current_A[0],
+                   sum.max_abs_current_A[1], sum.last_current_A[0], sum.last_current_A[1],
+                   sum.final_state.theta_rad[0], sum.final_state.theta_rad[1]);
+      return 0;
+    }
     if (session->parsed()) {
       runtime::MuscleRuntimeConfig truth =
           session_wearer == "second" ? ident::second_wearer_truth() : ident::bundled_wearer_truth();
