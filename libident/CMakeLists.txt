@@ -7,6 +7,7 @@ add_library(axo_ident
   src/bundled_dataset.cpp
   src/cma_es.cpp
   src/controller_log.cpp
+  src/controller_scenarios.cpp
   src/cvodes_integrator.cpp
   src/escon_board_emulator.cpp
   src/excitation_signals.cpp
@@ -39,6 +40,8 @@ add_library(axo_ident
   src/particle_swarm.cpp
   src/session_manifest.cpp
   src/sim_arm_link.cpp
+  src/simulated_wearer.cpp
+  src/svg_plot.cpp
   src/synthetic_lab.cpp
   src/synthetic_session.cpp
   src/validation_report.cpp

@@ -37,7 +37,6 @@ std::vector<double> kincom_angles(const SessionExerciseSpec& e, double rate) {
   return a;
 }
 
-bool is_flexor(models::Muscle m) { return m != models::Muscle::triceps; }
 
 nlohmann::json muscle_json(const runtime::MuscleChannel& c) {
   const auto& h = c.spec.hill;
@@ -180,7 +179,7 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
             double drive = 0.03;  // background
             for (const auto& m : truth.muscles)
               if (m.band == b && m.pod == p + 1) {
-                const bool agonist = is_flexor(m.spec.muscle) == e.flexion;
+                const bool agonist = models::is_flexor(m.spec.muscle) == e.flexion;
                 drive = std::max(drive, active * (agonist ? e.effort * wave : 0.08));
               }
             const double x = std::round(drive * 120.0 * rng.normal());

@@ -156,7 +156,7 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
   const bool emg_mode = opt.mode == ArmMode::admittance || opt.mode == ArmMode::torque;
   if (emg_mode && !packs.muscle)
     throw std::runtime_error(std::string("--") + to_string(opt.mode) + " needs --muscle PACK");
-  if (emg_mode && opt.emg_sources.empty())
+  if (emg_mode && opt.emg_sources.empty() && !opt.emg_feed)
     throw std::runtime_error(std::string("--") + to_string(opt.mode) + " needs --emg SOURCE");
   if (opt.mode == ArmMode::trajectory && !opt.trajectory)
     throw std::runtime_error("--trajectory: no trajectory given");
@@ -179,7 +179,6 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
            "; arm pack " + paths.arm + " " + packs.arm->checksum +
            (packs.muscle ? "; muscle pack " + paths.muscle + " " + packs.muscle->checksum : ""));
 
-  const auto t_wall0 = clock::now();
   std::optional<double> t_link0;
   std::array<double, 2> hold{};
   double end_s = opt.duration_s;
@@ -265,7 +264,7 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
     last_sample = t_in;
     last_good = t_in;
     if (!t_link0) t_link0 = s.time_s;
-    const double t = std::chrono::duration<double>(t_in - t_wall0).count();
+    const double t = s.time_s - *t_link0;
 
     // 2. Check the reading.
     rec = ArmLogRecord{};
@@ -326,11 +325,12 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
 
     // 3. EMG and the human torque (100 Hz grid).
     if (estimator) {
-      for (auto& src : emg)
-        src->poll([&](const EmgRow& row) {
-          if (!emg_offset) emg_offset = row.time_s - t;
-          estimator->push_emg(row.band, row.time_s, row.pods);
-        });
+      auto push = [&](const EmgRow& row) {
+        if (!emg_offset) emg_offset = row.time_s - t;
+        estimator->push_emg(row.band, row.time_s, row.pods);
+      };
+      for (auto& src : emg) src->poll(push);
+      if (opt.emg_feed) opt.emg_feed(t, push);
       if (t >= next_grid_s) {
         const double grid = emg_offset ? t + *emg_offset : t;
         human_torque = estimator->grid_step(grid, s.joint[1].theta_rad * 180 / M_PI,

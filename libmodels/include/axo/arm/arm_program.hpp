@@ -1,6 +1,10 @@
 // The program that runs on the arm (axo-arm): packs in, a link to the arm's I/O, one control step
 // per measurement, a log, and every way of stopping ending in zero current.
 //
+// The loop's time is the link's clock (the board's milliseconds, the plant's time) from the first
+// measurement on: the trajectory and the EMG grid follow the measurements, not the wall clock,
+// while the silence watchdog and the tick timing use CLOCK_MONOTONIC.
+//
 // Per tick: wait for the link's measurement (at most 50 ms after the last good one), check it
 // (finite, not at an ADC rail or faster than 20 rad/s at the joint, inside the joint's range of
 // motion within 2 degrees), form the references (hold the posture at start, follow a trajectory,
@@ -20,6 +24,7 @@
 #include <vector>
 
 #include "axo/arm/arm_link.hpp"
+#include "axo/arm/emg_source.hpp"
 #include "axo/arm/stop_reason.hpp"
 #include "axo/arm/trajectory_file.hpp"
 #include "axo/models/pack_signature.hpp"
@@ -50,6 +55,9 @@ struct ArmProgramOptions {
   ArmMode mode{ArmMode::hold};
   const JointTrajectory* trajectory{nullptr};  ///< for ArmMode::trajectory
   std::vector<std::string> emg_sources;        ///< for admittance / torque
+  /// In-process EMG instead of (or beside) the sources: called once per tick with the loop time;
+  /// hands every EMG row that has arrived by then to the sink (a simulated wearer).
+  std::function<void(double t_s, const std::function<void(const EmgRow&)>& sink)> emg_feed;
   double duration_s{0.0};  ///< 0: until a signal (trajectory: its end + settle_s)
   double settle_s{1.0};
   double silence_timeout_s{0.050};

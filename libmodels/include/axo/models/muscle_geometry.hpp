@@ -17,6 +17,9 @@ namespace axo::models {
 enum class Muscle { biceps, brachialis, brachioradialis, triceps };
 enum class MuscleGeometry { excursion, pigeon_table };
 
+/// Flexors turn the elbow towards positive angles (flexion); the triceps extends it.
+inline constexpr bool is_flexor(Muscle m) { return m != Muscle::triceps; }
+
 const char* to_string(Muscle m);
 Muscle parse_muscle(const std::string& name);                   ///< throws std::invalid_argument
 MuscleGeometry parse_muscle_geometry(const std::string& name);  ///< "excursion" | "pigeon-table"

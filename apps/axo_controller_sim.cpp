@@ -1,0 +1,111 @@
+// axo-controller-sim: the shipped control loop in closed loop against the simulated arm, with a
+// simulated wearer for the admittance and load scenarios (libident/controller_scenarios.hpp).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "axo/arm/arm_program.hpp"
+#include "axo/ident/atomic_file.hpp"
+#include "axo/ident/controller_scenarios.hpp"
+#include "axo/ident/provenance.hpp"
+#include "axo/ident/synthetic_session.hpp"
+#include "axo/runtime/arm_runtime_config.hpp"
+
+using namespace axo;
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "axo-controller-sim: runs axo-arm's control loop (computed torque, admittance, estimator, "
+      "safety) against the SUNDIALS arm plant, whose true dynamics may differ from the pack's, "
+      "and writes DIR/arm.log, DIR/report.json and DIR/report.html.\n"
+      "Scenarios: trajectory (the thesis's bang-bang-jerk test, 0 -> 1.57 rad in 2 s on both "
+      "joints), admittance (a simulated wearer flexes, holds and extends the elbow; the arm "
+      "follows their EMG torque), load (the wearer lifts and holds a 560 g disc; the share of its "
+      "torque the arm carries).\n"
+      "Exit codes: 0 ran (the report says whether each check passed), 1 bad input."};
+  app.set_version_flag("--version", std::string("axo-controller-sim ") + AXO_VERSION);
+  std::string arm_pack, muscle_pack, wearer_pack, scenario = "trajectory", out;
+  double mismatch = 0, load = 0.56;
+  std::uint64_t seed = 1;
+  app.add_option("--arm", arm_pack, "The arm pack the controller runs")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--muscle", muscle_pack,
+                 "The estimator's muscle pack (admittance, load; default: the simulated wearer's "
+                 "own parameters)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--wearer", wearer_pack,
+                 "Muscle pack of the simulated wearer's true muscles (default: the bundled "
+                 "wearer, datasets/synthetic/wearer/truth.pack.json)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--scenario", scenario, "trajectory | admittance | load")
+      ->check(CLI::IsMember({"trajectory", "admittance", "load"}))
+      ->capture_default_str();
+  app.add_option("--mismatch", mismatch,
+                 "Plant dynamics x (1 + F) against the pack: masses, inertias, friction")
+      ->check(CLI::Range(-0.9, 5.0))
+      ->capture_default_str();
+  app.add_option("--load-kg", load, "The disc of the load scenario [kg]")->capture_default_str();
+  double lag = 0.036;
+  app.add_option("--current-lag", lag,
+                 "The drivers' current lag [s] (the data README measures 35-38 ms; 0 = ideal)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--seed", seed, "Seed of the wearer's EMG")->capture_default_str();
+  app.add_option("--out", out, "Output folder (created)")->required();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 1;
+  }
+  try {
+    arm::PackPaths paths{arm_pack, muscle_pack, std::nullopt};
+    arm::LoadedPacks packs = arm::load_packs(paths);
+    ident::ControllerScenarioOptions o;
+    o.scenario = ident::parse_controller_scenario(scenario);
+    o.mismatch = mismatch;
+    o.seed = seed;
+    o.load_kg = load;
+    o.current_lag_s = lag;
+    o.log_dir = out;
+    std::filesystem::create_directories(out);
+    ident::check_folder_writable(out);
+    if (o.scenario != ident::ControllerScenario::trajectory) {
+      o.wearer = wearer_pack.empty()
+                     ? std::make_shared<const runtime::MuscleRuntimeConfig>(
+                           ident::bundled_wearer_truth())
+                     : runtime::load_muscle_pack(ident::read_pack_file(wearer_pack), wearer_pack);
+      if (!packs.muscle) packs.muscle = o.wearer;
+    }
+    const ident::ControllerScenarioResult r = ident::run_controller_scenario(packs, o);
+    const nlohmann::json ctx = {{"created", ident::iso_time_now()},
+                                {"command", ident::command_line(argc, argv)},
+                                {"arm_pack", {{"path", arm_pack}, {"checksum", packs.arm->checksum}}},
+                                {"seed", seed}};
+    ident::write_controller_report(out, r, ctx);
+    std::printf("%s, mismatch %+.2f:\n", ident::to_string(r.scenario), mismatch);
+    const char* names[2] = {"shoulder", "elbow"};
+    for (int j = 0; j < 2; ++j) {
+      const auto& f = r.joint[j];
+      std::printf("  %-8s target %.3f rad  overshoot %s  settling %.2f s  steady-state error %.4f rad\n",
+                  names[j], f.target_rad,
+                  std::isfinite(f.overshoot_rad)
+                      ? (std::to_string(f.overshoot_rad).substr(0, 6) + " rad" +
+                         (f.overshoot_rad <= ident::kNoOvershootTolerance_rad ? " (none)" : " (OVERSHOOT)"))
+                            .c_str()
+                      : "-",
+                  f.settling_time_s, f.steady_state_error_rad);
+    }
+    if (r.load_share)
+      std::printf("  load share carried by the arm %.1f %% (requirement 50 %%: %s)\n",
+                  100 * *r.load_share, *r.load_share >= 0.5 ? "met" : "NOT met");
+    if (r.estimator_nmse) std::printf("  estimated wearer torque NMSE %.3f\n", *r.estimator_nmse);
+    std::printf("  report: %s/report.html\n", out.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "axo-controller-sim: " << e.what() << "\n";
+    return 1;
+  }
+}

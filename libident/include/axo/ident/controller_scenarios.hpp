@@ -1,0 +1,73 @@
+// axo-controller-sim's scenarios (issue 13; the runtime issue's item 6): the shipped control loop
+// (arm_program.hpp, the very code axo-arm runs) closed against the simulated arm (sim_arm_link.hpp)
+// whose true dynamics may differ from the pack's, and, for the upper layers, a simulated wearer
+// (simulated_wearer.hpp) whose EMG the on-arm estimator reads.
+//
+// - trajectory: the thesis's bang-bang-jerk test, 0 -> 1.57 rad in 2 s on both joints at once,
+//   then 2 s of hold (thesis 3.2.1: no overshoot, no steady-state error).
+// - admittance: the wearer flexes the elbow from 0.3 to 1.3 rad, holds, extends back (2 s moves,
+//   2 s hold), the arm in admittance mode following their EMG torque; the shoulder holds.
+// - load: the wearer lifts a 560 g disc in the hand from 0.3 to 1.2 rad and holds it, admittance
+//   mode (thesis ch. 15). The share of the load's torque the arm carries at the hold, 1 -
+//   tau_wearer / tau_load averaged over the hold's last 4 s, against the 50 % of thesis 3.2.4.
+//
+// Figures per joint, on the true (not the measured) angle: overshoot beyond the target, the
+// settling time into 2 % of the travel, the steady-state error over the hold's last 0.5 s.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "axo/arm/arm_program.hpp"
+
+namespace axo::ident {
+
+enum class ControllerScenario { trajectory, admittance, load };
+ControllerScenario parse_controller_scenario(const std::string& s);
+const char* to_string(ControllerScenario s);
+
+struct ControllerScenarioOptions {
+  ControllerScenario scenario{ControllerScenario::trajectory};
+  double mismatch{0.0};  ///< plant dynamics x (1 + mismatch) against the pack
+  std::uint64_t seed{1};
+  double load_kg{0.56};
+  double current_lag_s{0.036};
+  runtime::MuscleConfigPtr wearer;  ///< the wearer's true muscles (admittance, load)
+  std::string log_dir;              ///< arm.log of the run
+};
+
+struct JointFigures {
+  double target_rad{}, overshoot_rad{}, settling_time_s{}, steady_state_error_rad{};
+};
+
+struct ControllerScenarioResult {
+  ControllerScenario scenario{};
+  double mismatch{};
+  std::vector<double> time_s;
+  std::array<std::vector<double>, 2> theta_rad, reference_rad, current_A;
+  std::vector<double> wearer_torque_Nm, estimated_torque_Nm, load_torque_Nm;
+  std::array<JointFigures, 2> joint{};
+  std::optional<double> load_share;
+  std::optional<double> estimator_nmse;  ///< estimated vs true wearer torque
+  arm::ArmRunResult run;
+  std::vector<std::string> notes;
+};
+
+/// Runs one scenario. `packs.muscle` is the controller's estimator pack (admittance, load).
+ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
+                                                 const ControllerScenarioOptions& options);
+
+/// Overshoot below which a response counts as "no overshoot": 0.5 % of the 1.57 rad travel.
+inline constexpr double kNoOvershootTolerance_rad = 0.005 * 1.57;
+
+nlohmann::json controller_report_json(const ControllerScenarioResult& r,
+                                      const nlohmann::json& context);
+/// Writes DIR/report.json and DIR/report.html (figures by gnuplot, inline SVG).
+void write_controller_report(const std::string& dir, const ControllerScenarioResult& r,
+                             const nlohmann::json& context);
+
+}  // namespace axo::ident
