@@ -6,7 +6,7 @@ function(axo_test name)
   target_compile_definitions(${name} PRIVATE
     AXO_TEST_SHARED_DIR="${AXO_SHARED_DIR}" AXO_TEST_SOURCE_DIR="${AXO_SOURCE_DIR}"
     AXO_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${AXO_TEST_PROPERTIES})
 endfunction()
 
 axo_test(models_test models_friction_test.cpp models_arm_dynamics_test.cpp models_misc_test.cpp)
@@ -30,7 +30,7 @@ if(CLANG_FORMAT)
            COMMAND ${CLANG_FORMAT} --dry-run -Werror --style=file ${AXO_FORMATTED_SOURCES}
            WORKING_DIRECTORY ${AXO_SOURCE_DIR})
 endif()
-axo_test(runtime_test runtime_test.cpp allocation_counter.cpp)
+axo_test(runtime_test runtime_test.cpp)
 axo_test(muscle_models_test muscle_models_test.cpp)
 axo_test(estimator_test estimator_test.cpp allocation_counter.cpp)
 axo_test(wearer_session_test wearer_session_test.cpp)
@@ -49,7 +49,12 @@ add_dependencies(pack_signature_test axo-pack)
 axo_test(runtime_soak_test runtime_soak_test.cpp allocation_counter.cpp)
 axo_test(bad_input_matrix_test bad_input_matrix_test.cpp)
 add_dependencies(bad_input_matrix_test axo-fit-muscle axo-fit-motor axo-inspect)
+# The end-to-end tests time real deadlines (zero current within 50 ms of silence): each runs alone,
+# not beside the CPU-heavy calibration tests.
+set(AXO_TEST_PROPERTIES PROPERTIES RUN_SERIAL TRUE)
 axo_test(arm_e2e_test arm_e2e_test.cpp)
+unset(AXO_TEST_PROPERTIES)
 add_dependencies(arm_e2e_test axo-arm axo-simulate axo-pack)
 axo_test(controller_sim_test controller_sim_test.cpp)
 add_dependencies(controller_sim_test axo-controller-sim)
+add_subdirectory(runtime)

@@ -30,8 +30,9 @@ double number(const nlohmann::json& j, const std::string& source, const std::str
   if (!j.is_number()) fail(source, field, "expected a number");
   const double v = j.get<double>();
   if (!std::isfinite(v) || v < lo || v > hi)
-    fail(source, field, std::to_string(v) + " is outside [" + std::to_string(lo) + ", " +
-                            std::to_string(hi) + "]");
+    fail(
+        source, field,
+        std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return v;
 }
 
@@ -46,13 +47,14 @@ int integer(const nlohmann::json& j, const std::string& source, const std::strin
   fail(source, field, std::to_string(v) + " is not one of " + list);
 }
 
-int integer_in(const nlohmann::json& j, const std::string& source, const std::string& field,
-               int lo, int hi) {
+int integer_in(const nlohmann::json& j, const std::string& source, const std::string& field, int lo,
+               int hi) {
   if (!j.is_number_integer()) fail(source, field, "expected an integer");
   const long v = j.get<long>();
   if (v < lo || v > hi)
-    fail(source, field,
-         std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    fail(
+        source, field,
+        std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return static_cast<int>(v);
 }
 
@@ -64,7 +66,8 @@ const nlohmann::json& default_arm_link_json() {
 }
 
 ArmLinkConfig arm_link_config_from_json(const nlohmann::json& j, const std::string& source) {
-  only_keys(j, source, "", {"format", "version", "pwm_zero", "pwm_full_scale", "pwm_max", "joints"});
+  only_keys(j, source, "",
+            {"format", "version", "pwm_zero", "pwm_full_scale", "pwm_max", "joints"});
   if (!j["format"].is_string() || j["format"] != "axo-arm-link")
     fail(source, "format", "expected \"axo-arm-link\"");
   if (!j["version"].is_number_integer() || j["version"] != 1)
@@ -94,8 +97,8 @@ ArmLinkConfig arm_link_config_from_json(const nlohmann::json& j, const std::stri
     o.current_sign = integer(J["current_sign"], source, w + ".current_sign", {-1, 1});
   }
   if (c.joint[0].channel == c.joint[1].channel)
-    fail(source, "joints.elbow.channel", "the shoulder already uses channel " +
-                                             std::to_string(c.joint[0].channel));
+    fail(source, "joints.elbow.channel",
+         "the shoulder already uses channel " + std::to_string(c.joint[0].channel));
   return c;
 }
 
@@ -107,9 +110,10 @@ ArmLinkConfig arm_link_config_with_patch(const nlohmann::json& patch, const std:
 
 JointReading convert_counts(const JointWiring& w, const EsconChannelCounts& c, double N) {
   JointReading r;
-  r.theta_rad = w.angle_sign * (escon_angle_deg(c.angle) - w.angle_offset_deg) *
-                std::numbers::pi / 180.0;
-  r.dtheta_rad_s = w.velocity_sign * (escon_velocity_rad_s(c.velocity) - w.velocity_offset_rad_s) / N;
+  r.theta_rad =
+      w.angle_sign * (escon_angle_deg(c.angle) - w.angle_offset_deg) * std::numbers::pi / 180.0;
+  r.dtheta_rad_s =
+      w.velocity_sign * (escon_velocity_rad_s(c.velocity) - w.velocity_offset_rad_s) / N;
   r.current_A = w.current_sign * escon_current_A(c.current);
   return r;
 }

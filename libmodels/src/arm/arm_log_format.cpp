@@ -36,14 +36,13 @@ const char* fault_name(std::uint8_t code) {
 
 const std::vector<std::string>& arm_log_columns() {
   static const std::vector<std::string> cols = [] {
-    std::vector<std::string> c{"t_s",       "tick",      "mode",            "fault",
-                               "enabled",   "stale_emg", "human_torque_Nm", "tick_us"};
+    std::vector<std::string> c{
+        "t_s", "tick", "mode", "fault", "enabled", "stale_emg", "human_torque_Nm", "tick_us"};
     for (const char* j : {"shoulder", "elbow"})
-      for (const char* f : {"theta_rad", "dtheta_rad_s", "current_meas_A", "angle_counts",
-                            "velocity_counts", "current_counts", "theta_ref_rad",
-                            "dtheta_ref_rad_s", "ddtheta_ref_rad_s2", "integral_error_rad_s",
-                            "current_cmd_A", "pwm",
-                            "dir"})
+      for (const char* f :
+           {"theta_rad", "dtheta_rad_s", "current_meas_A", "angle_counts", "velocity_counts",
+            "current_counts", "theta_ref_rad", "dtheta_ref_rad_s", "ddtheta_ref_rad_s2",
+            "integral_error_rad_s", "current_cmd_A", "pwm", "dir"})
         c.push_back(std::string(j) + "." + f);
     return c;
   }();
@@ -82,7 +81,7 @@ void append_arm_log_row(const ArmLogRecord& r, std::string& out) {
       append_int(out, v);
     }
     for (double v : {j.theta_ref_rad, j.dtheta_ref_rad_s, j.ddtheta_ref_rad_s2,
-                      j.integral_error_rad_s, j.current_cmd_A}) {
+                     j.integral_error_rad_s, j.current_cmd_A}) {
       out += ',';
       append_double(out, v);
     }
@@ -165,9 +164,11 @@ bool parse_arm_log_row(std::string_view s, ArmLogRecord& r, std::string* error) 
                      &o.integral_error_rad_s, &o.current_cmd_A};
     for (std::size_t k = 0; k < 5; ++k)
       if (!dbl(b + 6 + k, *d2[k])) return fail("column '" + cols[b + 6 + k] + "': not a number");
-    if (!lng(b + 11, v) || v < 0 || v > 255) return fail("column '" + cols[b + 11] + "': expected 0-255");
+    if (!lng(b + 11, v) || v < 0 || v > 255)
+      return fail("column '" + cols[b + 11] + "': expected 0-255");
     o.pwm = static_cast<int>(v);
-    if (!lng(b + 12, v) || v < 0 || v > 1) return fail("column '" + cols[b + 12] + "': expected 0 or 1");
+    if (!lng(b + 12, v) || v < 0 || v > 1)
+      return fail("column '" + cols[b + 12] + "': expected 0 or 1");
     o.dir = static_cast<int>(v);
   }
   static_assert(kCommonColumns + 2 * kJointColumns == 34);

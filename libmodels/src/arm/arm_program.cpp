@@ -89,10 +89,14 @@ class PackReloader {
 
 const char* to_string(ArmMode m) {
   switch (m) {
-    case ArmMode::hold: return "hold";
-    case ArmMode::trajectory: return "trajectory";
-    case ArmMode::admittance: return "admittance";
-    case ArmMode::torque: return "torque";
+    case ArmMode::hold:
+      return "hold";
+    case ArmMode::trajectory:
+      return "trajectory";
+    case ArmMode::admittance:
+      return "admittance";
+    case ArmMode::torque:
+      return "torque";
   }
   return "?";
 }
@@ -237,8 +241,7 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
     LinkSample s;
     std::string error;
     const double left =
-        opt.silence_timeout_s -
-        std::chrono::duration<double>(clock::now() - last_good).count();
+        opt.silence_timeout_s - std::chrono::duration<double>(clock::now() - last_good).count();
     const ArmLink::Wait w = link.wait(s, left, error);
     const auto t_in = clock::now();
     if (w == ArmLink::Wait::timeout) {
@@ -294,13 +297,15 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
                  std::abs(r.dtheta_rad_s) > kMaxJointSpeed_rad_s) {
         bad = StopReason::out_of_range;
         why = std::string(name) + ": velocity " + std::to_string(r.dtheta_rad_s) +
-              " rad/s or current " + std::to_string(r.current_A) + " A is at the ADC's rail or impossible";
+              " rad/s or current " + std::to_string(r.current_A) +
+              " A is at the ADC's rail or impossible";
       } else if (r.theta_rad < L.min_angle_rad - opt.range_tolerance_rad ||
                  r.theta_rad > L.max_angle_rad + opt.range_tolerance_rad) {
         bad = StopReason::beyond_joint_range;
         why = std::string(name) + ": angle " + std::to_string(r.theta_rad * 180 / M_PI) +
-              " deg is outside its range of motion [" + std::to_string(L.min_angle_rad * 180 / M_PI) +
-              ", " + std::to_string(L.max_angle_rad * 180 / M_PI) + "] deg";
+              " deg is outside its range of motion [" +
+              std::to_string(L.min_angle_rad * 180 / M_PI) + ", " +
+              std::to_string(L.max_angle_rad * 180 / M_PI) + "] deg";
       }
     }
     if (bad != StopReason::none) {

@@ -7,7 +7,11 @@
 
 namespace axo::arm {
 
-long e3_scaled(double v) { return static_cast<long>(std::trunc(v * 100.0)); }
+// Truncated toward zero as the authors' program did, after a nudge of 1e-6 counts away from zero so
+// that a value read from such a row (0.29 = 28.999... x 100 in binary) writes back the same digits.
+long e3_scaled(double v) {
+  return static_cast<long>(std::trunc(v * 100.0 + std::copysign(1e-6, v)));
+}
 
 namespace {
 
@@ -37,10 +41,10 @@ std::string encode_e3_reference(const std::array<double, 2>& theta,
 std::string encode_e3_row(const E3Measurement& m) {
   std::string out = std::to_string(m.time_ms);
   for (const E3JointState& j : m.joint) {
-    for (long v : {static_cast<long>(j.id), e3_scaled(j.theta_ref_rad), e3_scaled(j.dtheta_ref_rad_s),
-                   e3_scaled(j.integral_error_rad_s), e3_scaled(j.theta_rad),
-                   e3_scaled(j.dtheta_rad_s), e3_scaled(j.current_A), static_cast<long>(j.pwm),
-                   static_cast<long>(j.dir)})
+    for (long v :
+         {static_cast<long>(j.id), e3_scaled(j.theta_ref_rad), e3_scaled(j.dtheta_ref_rad_s),
+          e3_scaled(j.integral_error_rad_s), e3_scaled(j.theta_rad), e3_scaled(j.dtheta_rad_s),
+          e3_scaled(j.current_A), static_cast<long>(j.pwm), static_cast<long>(j.dir)})
       out += "," + std::to_string(v);
   }
   return out;
@@ -51,7 +55,8 @@ std::optional<E3Measurement> parse_e3_measurement(std::string_view s, std::strin
     if (error) *error = why;
     return std::nullopt;
   };
-  while (!s.empty() && (s.back() == '\r' || s.back() == '\n' || s.back() == ' ')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == '\r' || s.back() == '\n' || s.back() == ' '))
+    s.remove_suffix(1);
   while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
   if (s.size() >= 2 && (s[0] == '$' || s[0] == 'S') && s[1] == ',') s.remove_prefix(2);
   long f[19];
@@ -84,8 +89,9 @@ std::optional<E3Measurement> parse_e3_measurement(std::string_view s, std::strin
     o.current_A = b[6] / 100.0;
     o.pwm = static_cast<int>(b[7]);
     o.dir = static_cast<int>(b[8]);
-    if (o.id != j) return fail("joint id " + std::to_string(o.id) + " where " + std::to_string(j) +
-                               " (" + (j == 0 ? "shoulder" : "elbow") + ") was expected");
+    if (o.id != j)
+      return fail("joint id " + std::to_string(o.id) + " where " + std::to_string(j) + " (" +
+                  (j == 0 ? "shoulder" : "elbow") + ") was expected");
   }
   return m;
 }

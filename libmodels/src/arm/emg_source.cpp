@@ -95,7 +95,8 @@ EmgSource::EmgSource(const std::string& spec, int default_band)
     } else {
       regular_file_ = S_ISREG(st.st_mode);
       fd_ = ::open(spec.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-      if (fd_ < 0) throw std::runtime_error("--emg " + spec + ": cannot open: " + std::strerror(errno));
+      if (fd_ < 0)
+        throw std::runtime_error("--emg " + spec + ": cannot open: " + std::strerror(errno));
     }
   }
   const int flags = ::fcntl(fd_, F_GETFL);

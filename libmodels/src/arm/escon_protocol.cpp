@@ -104,14 +104,16 @@ EsconStreamParser::Event EsconStreamParser::finish_line() {
     buf_.clear();
     return e;
   }
-  if (s.front() != ',') return fail("expected '$' or ',<channel>,<time>,<angle>,<velocity>,<current>'");
+  if (s.front() != ',')
+    return fail("expected '$' or ',<channel>,<time>,<angle>,<velocity>,<current>'");
   if (!expecting_block_) return fail("measurement block without its '$' line");
   expecting_block_ = false;
   long f[5];
   std::size_t n = 0, start = 1;
   for (;;) {
     const std::size_t comma = s.find(',', start);
-    const std::string_view field = s.substr(start, comma == std::string_view::npos ? s.npos : comma - start);
+    const std::string_view field =
+        s.substr(start, comma == std::string_view::npos ? s.npos : comma - start);
     if (n == 5 || !parse_long(field, f[n])) return fail("expected 5 integer fields after ','");
     ++n;
     if (comma == std::string_view::npos) break;
@@ -122,15 +124,17 @@ EsconStreamParser::Event EsconStreamParser::finish_line() {
   for (int k = 2; k < 5; ++k)
     if (f[k] < 0 || f[k] > kEsconAdcMax)
       return fail("ADC count " + std::to_string(f[k]) + " outside 0..1023");
-  EsconChannelCounts c{static_cast<int>(f[0]), f[1], static_cast<int>(f[2]),
-                       static_cast<int>(f[3]), static_cast<int>(f[4])};
+  EsconChannelCounts c{static_cast<int>(f[0]), f[1], static_cast<int>(f[2]), static_cast<int>(f[3]),
+                       static_cast<int>(f[4])};
   buf_.clear();
   if (c.channel == 1) {
-    if (pending_) return fail("sample at " + std::to_string(pending_->time_ms) + " ms has no channel 2 block");
+    if (pending_)
+      return fail("sample at " + std::to_string(pending_->time_ms) + " ms has no channel 2 block");
     pending_ = c;
     return e;
   }
-  if (!pending_) return fail("channel 2 block at " + std::to_string(c.time_ms) + " ms without channel 1");
+  if (!pending_)
+    return fail("channel 2 block at " + std::to_string(c.time_ms) + " ms without channel 1");
   if (pending_->time_ms != c.time_ms)
     return fail("channel 2 time " + std::to_string(c.time_ms) + " ms differs from channel 1's " +
                 std::to_string(pending_->time_ms) + " ms");

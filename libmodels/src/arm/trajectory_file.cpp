@@ -1,12 +1,11 @@
 #include "axo/arm/trajectory_file.hpp"
 
-#include <unsupported/Eigen/Splines>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <unsupported/Eigen/Splines>
 
 #include "axo/runtime/safety_limits.hpp"
 
@@ -22,7 +21,8 @@ JointTrajectory::JointTrajectory(std::vector<double> time_s,
                                  std::vector<std::array<double, 2>> theta_rad)
     : time_(std::move(time_s)), theta_(std::move(theta_rad)) {
   if (time_.size() < 2 || time_.size() != theta_.size())
-    throw std::invalid_argument("JointTrajectory: needs at least two waypoints, one angle pair each");
+    throw std::invalid_argument(
+        "JointTrajectory: needs at least two waypoints, one angle pair each");
   for (std::size_t k = 1; k < time_.size(); ++k)
     if (!(time_[k] > time_[k - 1]))
       throw std::invalid_argument("JointTrajectory: time must increase strictly");
@@ -115,7 +115,8 @@ JointTrajectory read_trajectory_file(const std::string& path) {
     if (line.empty()) continue;
     const auto f = split(line);
     if (f.size() != fields)
-      throw fail(n, "expected " + std::to_string(fields) + " fields, found " + std::to_string(f.size()));
+      throw fail(
+          n, "expected " + std::to_string(fields) + " fields, found " + std::to_string(f.size()));
     double v[3];
     for (int k = 0; k < 3; ++k) {
       const std::string& s = f[static_cast<std::size_t>(col[k])];
@@ -131,8 +132,8 @@ JointTrajectory read_trajectory_file(const std::string& path) {
       if (v[1 + j] < L.min_angle_rad || v[1 + j] > L.max_angle_rad)
         throw fail(n, std::string(names[1 + j]) + " " + f[static_cast<std::size_t>(col[1 + j])] +
                           " is outside the joint's range of motion [" +
-                          std::to_string(L.min_angle_rad) + ", " +
-                          std::to_string(L.max_angle_rad) + "] rad");
+                          std::to_string(L.min_angle_rad) + ", " + std::to_string(L.max_angle_rad) +
+                          "] rad");
     }
     t.push_back(v[0]);
     th.push_back({v[1], v[2]});

@@ -28,11 +28,11 @@ class LinkConfigError : public std::runtime_error {
 };
 
 struct JointWiring {
-  int channel{1};                   ///< board channel, 1 or 2
-  double current_gain_A{1.0};       ///< G: the current at full scale of the set-value band
-  double command_offset_A{0.0};     ///< added to every current command before it is encoded
-  int positive_dir{1};              ///< the direction digit that makes a positive current
-  double angle_offset_deg{0.0};     ///< joint angle = angle_sign (reading - offset)
+  int channel{1};                ///< board channel, 1 or 2
+  double current_gain_A{1.0};    ///< G: the current at full scale of the set-value band
+  double command_offset_A{0.0};  ///< added to every current command before it is encoded
+  int positive_dir{1};           ///< the direction digit that makes a positive current
+  double angle_offset_deg{0.0};  ///< joint angle = angle_sign (reading - offset)
   int angle_sign{1};
   int velocity_sign{1};             ///< motor velocity = velocity_sign (reading - offset)
   double velocity_offset_rad_s{0};  ///< the motor-side reading at rest

@@ -5,11 +5,11 @@
 //   0.005,1,position,none,1,0,0,12.5,0.52359877559829882,...
 //
 // Every floating-point value is written in its shortest round-trip form (std::to_chars), so reading
-// a row back gives the very doubles the controller used; integers (ADC counts, PWM, direction) as integers, -1
-// where a link has no such count (sim, e3). Per joint (shoulder, then elbow): measured angle,
-// velocity and current in SI, the raw angle/velocity/current counts, the references, the PID's
-// integral, the current commanded and its PWM and direction. The column names are kArmLogColumns; the reader
-// (libident's controller_log.hpp) and the writer share this header.
+// a row back gives the very doubles the controller used; integers (ADC counts, PWM, direction) as
+// integers, -1 where a link has no such count (sim, e3). Per joint (shoulder, then elbow): measured
+// angle, velocity and current in SI, the raw angle/velocity/current counts, the references, the
+// PID's integral, the current commanded and its PWM and direction. The column names are
+// kArmLogColumns; the reader (libident's controller_log.hpp) and the writer share this header.
 #pragma once
 
 #include <array>

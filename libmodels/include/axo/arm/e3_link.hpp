@@ -5,9 +5,10 @@
 // pack's parameters cannot reach that core, and axo-arm says so when it starts.
 #pragma once
 
+#include <time.h>
+
 #include <array>
 #include <string>
-#include <time.h>
 
 #include "axo/arm/arm_link.hpp"
 #include "axo/arm/serial_port.hpp"

@@ -4,8 +4,8 @@
 //
 //   reference   "R<th1d>,<th2d>,<dth1d>,<dth2d>,E"   x100, truncated, at least 3 digits
 //               (a negative value is "-" and three digits: -0.57 rad -> "-057")
-//   request     "M"      answer: "$,<time ms>,<shoulder: id,thd,dthd,inte,th,dth,i,pwm,dir>,<elbow: ...>"
-//   stop        "S"      drivers off
+//   request     "M"      answer: "$,<time ms>,<shoulder: id,thd,dthd,inte,th,dth,i,pwm,dir>,<elbow:
+//   ...>" stop        "S"      drivers off
 //
 // Joint 1 of the thesis is our shoulder (index 0), joint 2 the elbow. The answer's values are
 // x100 and truncated as well. The authors' logs store each answer without its "$," prefix

@@ -6,8 +6,9 @@
 // (one source carrying both bands), or plain `<time>,<pod1>..<pod8>`, which takes the source's own
 // band (the first --emg is band 0, the second band 1). Header lines (`time,...`, `band,...`) are
 // skipped. A malformed row is counted and dropped, not fatal: EMG is the wearer's intent, not the
-// arm's state, and the estimator ramps its output to zero when EMG goes stale (torque_estimator.hpp).
-// poll() reads what is there and returns; it allocates nothing once running.
+// arm's state, and the estimator ramps its output to zero when EMG goes stale
+// (torque_estimator.hpp). poll() reads what is there and returns; it allocates nothing once
+// running.
 #pragma once
 
 #include <array>

@@ -2,7 +2,8 @@
 // ESCON drivers, spoken over a serial line.
 //
 //   computer -> board   "$<dir1><pwm1><dir2><pwm2>"   exactly 8 digits after '$', nothing else
-//   board -> computer   every 10 ms, per channel: "$\r\n" then ",<ch>,<time ms>,<angle>,<vel>,<cur>\r\n"
+//   board -> computer   every 10 ms, per channel: "$\r\n" then ",<ch>,<time
+//   ms>,<angle>,<vel>,<cur>\r\n"
 //                       (10-bit ADC counts; both blocks of one sample carry the same time)
 //
 // This header is the protocol alone, both directions (the runtime encodes commands and decodes

@@ -1,0 +1,220 @@
+// axo-arm's control loop (arm_program.hpp) against a scripted link: every way of stopping ends in
+// zero current, each fault is named and gives exit 2, a trajectory that does not start at the arm
+// is refused before anything moves, a damaged pack on reload is refused while the loop runs on.
+#include "axo/arm/arm_program.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "../support/process.hpp"
+
+using namespace axo::arm;
+
+namespace {
+
+const std::string kPack = AXO_TEST_SOURCE_DIR "/datasets/synthetic/truth.pack.json";
+
+/// A link that plays back a script of measurements and records every command.
+class ScriptedLink final : public ArmLink {
+ public:
+  struct Step {
+    ArmLink::Wait what{ArmLink::Wait::sample};
+    std::array<double, 2> theta{0.2, 0.5}, dtheta{0.0, 0.0};
+    std::array<int, 2> velocity_counts{511, 511};
+  };
+  std::vector<Step> script;
+  std::function<void(std::size_t)> on_step;  ///< called before step k is returned
+  std::vector<std::array<double, 2>> sent;   ///< every command, zero commands included
+  std::size_t zeros{0};
+  bool last_was_zero{false};
+  std::string describe() const override { return "scripted link"; }
+  double period_s() const override { return 0.01; }
+  Wait wait(LinkSample& out, double, std::string& error) override {
+    if (k_ >= script.size()) return Wait::timeout;
+    if (on_step) on_step(k_);
+    const Step& s = script[k_++];
+    if (s.what == Wait::malformed) error = "line 7: garbage";
+    if (s.what != Wait::sample) return s.what;
+    out.time_s = 0.01 * static_cast<double>(k_);
+    for (int j = 0; j < 2; ++j) {
+      out.joint[j] = {s.theta[j], s.dtheta[j], 0.0};
+      out.counts[j] = {500, s.velocity_counts[j], 512};
+    }
+    return Wait::sample;
+  }
+  LinkEcho send(const LinkCommand& c) override {
+    sent.push_back(c.current_A);
+    last_was_zero = false;
+    LinkEcho e;
+    e.current_A = c.current_A;
+    return e;
+  }
+  bool send_zero() noexcept override {
+    ++zeros;
+    last_was_zero = true;
+    return true;
+  }
+
+ private:
+  std::size_t k_{0};
+};
+
+ArmRunResult run(ScriptedLink& link, ArmProgramOptions o, const axo::test::TempDir& d,
+                 const std::string& pack = kPack) {
+  o.log_dir = d / "log";
+  clear_arm_requests();
+  const PackPaths paths{pack, "", std::nullopt};
+  return run_arm(link, paths, load_packs(paths), o);
+}
+
+std::vector<ScriptedLink::Step> steady(int n) { return std::vector<ScriptedLink::Step>(n); }
+
+}  // namespace
+
+TEST(ArmProgram, HoldsThePostureForTheDurationAndEndsOnZero) {
+  axo::test::TempDir d("prog-hold");
+  ScriptedLink link;
+  link.script = steady(60);
+  ArmProgramOptions o;
+  o.mode = ArmMode::hold;
+  o.duration_s = 0.3;
+  const ArmRunResult r = run(link, o, d);
+  EXPECT_EQ(r.reason, StopReason::finished);
+  EXPECT_EQ(r.exit_code(), 0);
+  EXPECT_TRUE(link.last_was_zero);
+  ASSERT_GE(link.sent.size(), 29u);
+  EXPECT_GT(std::abs(link.sent[5][0]), 0.05);  // the shoulder held against gravity
+  // Every tick is in the log, then the stop row.
+  const std::string log = axo::test::slurp(d / "log/arm.log");
+  EXPECT_EQ(static_cast<long>(std::count(log.begin(), log.end(), '\n')),
+            2 /*header*/ + 1 /*start note*/ + r.stats.ticks + 1 /*stop row*/ + 1 /*stop note*/);
+  EXPECT_NE(log.find("# stop: finished"), std::string::npos);
+}
+
+TEST(ArmProgram, EachFaultCommandsZeroAndExitsTwo) {
+  struct Case {
+    ScriptedLink::Step bad;
+    StopReason reason;
+    std::string words;
+  };
+  ScriptedLink::Step silence{ArmLink::Wait::timeout}, garbage{ArmLink::Wait::malformed},
+      failed{ArmLink::Wait::failed}, nan_angle, rail, too_far, shoulder_low;
+  nan_angle.theta = {0.2, NAN};
+  rail.velocity_counts = {511, 1023};
+  too_far.theta = {0.2, 152.5 * M_PI / 180};  // 150 deg + 2.5: beyond the 2 deg tolerance
+  shoulder_low.theta = {-62.5 * M_PI / 180, 0.5};
+  const std::vector<Case> cases{
+      {silence, StopReason::silence, "no complete measurement for 50 ms"},
+      {garbage, StopReason::malformed, "line 7: garbage"},
+      {failed, StopReason::link_error, ""},
+      {nan_angle, StopReason::non_finite, "elbow: a reading is not finite"},
+      {rail, StopReason::out_of_range, "elbow: velocity"},
+      {too_far, StopReason::beyond_joint_range, "elbow: angle 152.5"},
+      {shoulder_low, StopReason::beyond_joint_range, "shoulder: angle -62.5"},
+  };
+  for (const auto& c : cases) {
+    axo::test::TempDir d("prog-fault");
+    ScriptedLink link;
+    link.script = steady(10);
+    link.script.push_back(c.bad);
+    link.script.push_back({});  // a good sample after the fault must not be used
+    ArmProgramOptions o;
+    o.mode = ArmMode::hold;
+    const ArmRunResult r = run(link, o, d);
+    EXPECT_EQ(r.reason, c.reason) << c.words;
+    EXPECT_EQ(r.exit_code(), 2);
+    EXPECT_NE(r.detail.find(c.words), std::string::npos) << r.detail;
+    EXPECT_TRUE(link.last_was_zero);
+    EXPECT_EQ(link.sent.size(), 10u);  // nothing after the fault
+    EXPECT_NE(
+        axo::test::slurp(d / "log/arm.log").find(std::string(",") + to_string(c.reason) + ","),
+        std::string::npos);
+  }
+  // A reading within 2 degrees beyond the range (an end stop, quantisation) is not a fault.
+  axo::test::TempDir d("prog-tol");
+  ScriptedLink link;
+  link.script = steady(5);
+  link.script[2].theta = {0.2, -1.5 * M_PI / 180};
+  ArmProgramOptions o;
+  o.duration_s = 0.04;
+  EXPECT_EQ(run(link, o, d).reason, StopReason::finished);
+}
+
+TEST(ArmProgram, ATrajectoryThatDoesNotStartAtTheArmIsRefusedBeforeAnythingMoves) {
+  axo::test::TempDir d("prog-traj");
+  const JointTrajectory tr({0.0, 1.0}, {{{0.2, 1.0}}, {{0.3, 1.2}}});  // elbow 1.0, arm at 0.5
+  ScriptedLink link;
+  link.script = steady(10);
+  ArmProgramOptions o;
+  o.mode = ArmMode::trajectory;
+  o.trajectory = &tr;
+  try {
+    run(link, o, d);
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("--trajectory starts at elbow 1.0"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(link.sent.empty());
+  EXPECT_TRUE(link.last_was_zero);
+}
+
+TEST(ArmProgram, AStopRequestEndsOnZeroWithExitZero) {
+  axo::test::TempDir d("prog-stop");
+  ScriptedLink link;
+  link.script = steady(100);
+  link.on_step = [](std::size_t k) {
+    if (k == 20) request_arm_stop();
+  };
+  ArmProgramOptions o;
+  o.log_dir = d / "log";
+  clear_arm_requests();
+  const PackPaths paths{kPack, "", std::nullopt};
+  const ArmRunResult r = run_arm(link, paths, load_packs(paths), o);
+  EXPECT_EQ(r.reason, StopReason::interrupted);
+  EXPECT_EQ(r.exit_code(), 0);
+  EXPECT_TRUE(link.last_was_zero);
+  EXPECT_EQ(link.sent.size(), 21u);  // the tick whose measurement was in flight completes
+  clear_arm_requests();
+}
+
+TEST(ArmProgram, AReloadOfADamagedPackIsRefusedAndTheLoopRunsOn) {
+  axo::test::TempDir d("prog-reload");
+  const std::string pack = d / "arm.pack.json";
+  std::filesystem::copy_file(kPack, pack);
+  ScriptedLink link;
+  link.script = steady(300);
+  link.on_step = [&](std::size_t k) {
+    if (k == 10) {
+      std::ofstream(pack) << "{ \"format\": \"axo-pack\", truncated";
+      request_arm_reload();
+    }
+    if (k > 10 && k < 250) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  };
+  ArmProgramOptions o;
+  o.duration_s = 2.5;
+  const ArmRunResult r = run(link, o, d, pack);
+  EXPECT_EQ(r.reason, StopReason::finished);
+  EXPECT_EQ(r.stats.reloads, 0);
+  EXPECT_EQ(r.stats.reloads_refused, 1);
+  EXPECT_NE(
+      axo::test::slurp(d / "log/arm.log")
+          .find("# reload refused, the running packs stay: " + pack + ": not a JSON document"),
+      std::string::npos);
+  EXPECT_GT(link.sent.size(), 200u);
+}
+
+TEST(ArmProgram, RefusesAnUnwritableLogFolderBeforeAnythingMoves) {
+  ScriptedLink link;
+  link.script = steady(10);
+  ArmProgramOptions o;
+  o.log_dir = "/proc/no/such/folder";
+  const PackPaths paths{kPack, "", std::nullopt};
+  EXPECT_THROW(run_arm(link, paths, load_packs(paths), o), std::runtime_error);
+  EXPECT_TRUE(link.sent.empty());
+}

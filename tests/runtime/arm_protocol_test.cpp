@@ -1,0 +1,289 @@
+// The arm's link protocols and files (libmodels axo::arm), against FORMATS.md sections 2 and 7 and
+// closed forms: the ESCON board's commands and measurement blocks, the ADC conversions, the link
+// configuration, the e3 reference link, the lossless controller log, the trajectory file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "../support/process.hpp"
+#include "axo/arm/arm_link_config.hpp"
+#include "axo/arm/arm_log_format.hpp"
+#include "axo/arm/e3_protocol.hpp"
+#include "axo/arm/escon_protocol.hpp"
+#include "axo/arm/trajectory_file.hpp"
+
+using namespace axo::arm;
+
+namespace {
+
+std::vector<EsconStreamParser::Event> feed(EsconStreamParser& p, const std::string& bytes) {
+  std::vector<EsconStreamParser::Event> out;
+  for (char c : bytes) {
+    auto e = p.feed(c);
+    if (e.kind != EsconStreamParser::Event::Kind::none) out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(EsconProtocol, CommandsAreADollarAndEightDigits) {
+  EXPECT_EQ(encode_escon_command({{1, 0}, {46, 25}}), "$10460025");  // FORMATS.md's example
+  const auto c = decode_escon_command("$10460025");
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->dir[0], 1);
+  EXPECT_EQ(c->pwm[0], 46);
+  EXPECT_EQ(c->dir[1], 0);
+  EXPECT_EQ(c->pwm[1], 25);
+  EXPECT_FALSE(decode_escon_command("$1046002"));    // 7 digits
+  EXPECT_FALSE(decode_escon_command("$104600255"));  // 9 digits
+  EXPECT_FALSE(decode_escon_command("$20460025"));   // direction 2
+  EXPECT_FALSE(decode_escon_command("$12600025"));   // PWM 260
+  EXPECT_FALSE(decode_escon_command("#10460025"));
+  EXPECT_THROW(encode_escon_command({{2, 0}, {0, 0}}), std::invalid_argument);
+  EXPECT_THROW(encode_escon_command({{0, 0}, {256, 0}}), std::invalid_argument);
+}
+
+TEST(EsconProtocol, AdcCountsConvertAsTheLabsLogsWere) {
+  // FORMATS.md section 7: angle = 204.0 - 0.296 k deg, velocity = (k - 511.5) x 0.6141814 rad/s,
+  // current = (k - 512) x 0.005865 A; the logs' rest velocity -1.535 rad/s is ADC 509.
+  EXPECT_DOUBLE_EQ(escon_angle_deg(0), 204.0);
+  EXPECT_NEAR(escon_angle_deg(1023), 204.0 - 302.808, 1e-12);
+  EXPECT_NEAR(escon_velocity_rad_s(509), -1.5354535, 1e-9);
+  EXPECT_DOUBLE_EQ(escon_current_A(512), 0.0);
+  EXPECT_NEAR(escon_current_A(600), 88 * 0.005865, 1e-12);
+  for (int k : {0, 1, 100, 509, 511, 512, 777, 1023}) {
+    EXPECT_EQ(escon_angle_counts(escon_angle_deg(k)), k);
+    EXPECT_EQ(escon_velocity_counts(escon_velocity_rad_s(k)), k);
+    EXPECT_EQ(escon_current_counts(escon_current_A(k)), k);
+  }
+  EXPECT_EQ(escon_current_counts(100.0), 1023);  // clipped to the ADC
+  EXPECT_EQ(escon_angle_counts(1000.0), 0);
+}
+
+TEST(EsconProtocol, BlocksAssembleIntoSamplesAndBadLinesAreNamed) {
+  EsconStreamParser p;
+  const std::string two =
+      encode_escon_block({1, 2496, 300, 509, 512}) + encode_escon_block({2, 2496, 400, 520, 600});
+  auto ev = feed(p, two);
+  ASSERT_EQ(ev.size(), 1u);
+  ASSERT_EQ(ev[0].kind, EsconStreamParser::Event::Kind::sample);
+  EXPECT_EQ(ev[0].sample.time_ms, 2496);
+  EXPECT_EQ(ev[0].sample.channel[0].angle, 300);
+  EXPECT_EQ(ev[0].sample.channel[1].current, 600);
+  // LF only and blanks are fine.
+  ev = feed(p, "$\n , 1 ,2506,300,509,512\n$\n,2,2506,400,520,600\n\n");
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, EsconStreamParser::Event::Kind::sample);
+  // Each damage class, with its line number (this parser has read 9 lines so far: 4, then 4 and a
+  // blank).
+  struct Case {
+    std::string bytes, error;
+  };
+  const std::vector<Case> cases{
+      {"garbage\r\n", "line 10: expected '$' or ',<channel>,<time>,<angle>,<velocity>,<current>'"},
+      {",1,10,1,2,3\r\n", "line 11: measurement block without its '$' line"},
+      {"$\r\n$\r\n", "line 13: '$' twice without a measurement block"},
+      {"$\r\n,3,10,1,2,3\r\n", "line 15: channel 3 (expected 1 or 2)"},
+      {"$\r\n,1,10,1,2,1024\r\n", "line 17: ADC count 1024 outside 0..1023"},
+      {"$\r\n,1,10,1,2\r\n", "line 19: expected 5 integer fields after ','"},
+      {"$\r\n,1,10,1,2,x\r\n", "line 21: expected 5 integer fields after ','"},
+      {"$\r\n,2,10,1,2,3\r\n", "line 23: channel 2 block at 10 ms without channel 1"},
+      {"$\r\n,1,10,1,2,3\r\n$\r\n,2,20,1,2,3\r\n",
+       "line 27: channel 2 time 20 ms differs from channel 1's 10 ms"},
+      {"$\r\n,1,10,1,2,3\r\n$\r\n,1,20,1,2,3\r\n",
+       "line 31: sample at 10 ms has no channel 2 block"},
+  };
+  for (const auto& c : cases) {
+    ev = feed(p, c.bytes);
+    ASSERT_EQ(ev.size(), 1u) << c.bytes;
+    EXPECT_EQ(ev[0].kind, EsconStreamParser::Event::Kind::error);
+    EXPECT_EQ(ev[0].error, c.error);
+  }
+  ev = feed(p, std::string(200, 'x'));
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_NE(ev[0].error.find("longer than any measurement line"), std::string::npos);
+}
+
+TEST(LinkConfig, DefaultsMatchTheThesisTwoJointLogs) {
+  const ArmLinkConfig c = arm_link_config_from_json(default_arm_link_json(), "defaults");
+  EXPECT_EQ(c.joint[0].channel, 2);  // shoulder
+  EXPECT_EQ(c.joint[1].channel, 1);  // elbow
+  EXPECT_DOUBLE_EQ(c.joint[0].current_gain_A, 3.0);
+  EXPECT_DOUBLE_EQ(c.joint[1].current_gain_A, 1.0);
+  // +-G (pwm - 25) / 205 A: the elbow at +0.5 A is PWM 25 + 102.5 -> 128 (nearest), dir 1.
+  EsconCommand cmd = encode_currents(c, {0.0, 0.5});
+  EXPECT_EQ(encode_escon_command(cmd), "$11280000");
+  cmd = encode_currents(c, {-1.5, 0.0});  // shoulder on channel 2, negative: dir 0
+  EXPECT_EQ(cmd.dir[1], 0);
+  EXPECT_EQ(cmd.pwm[1], 25 + 103);
+  const auto back = decode_currents(c, cmd);
+  EXPECT_NEAR(back[0], -1.5, 3.0 / 205 / 2 + 1e-12);  // within half a PWM step (102.5 rounds up)
+  EXPECT_EQ(back[1], 0.0);
+  // Below half a step: zero (PWM 0, under the set-value band); above the band's top: clamped.
+  EXPECT_EQ(encode_escon_command(encode_currents(c, {0.001, -0.001})), "$00000000");
+  EXPECT_EQ(encode_currents(c, {100.0, 0}).pwm[1], 230);
+  EXPECT_EQ(encode_escon_command(encode_currents(c, {NAN, NAN})), "$00000000");
+  // Counts to SI with the joint's wiring: the velocity is motor side over the gear.
+  const JointReading r = convert_counts(c.joint[1], {1, 0, 338, 520, 600}, 50.0);
+  EXPECT_NEAR(r.theta_rad, (204.0 - 0.296 * 338) * M_PI / 180, 1e-12);
+  EXPECT_NEAR(r.dtheta_rad_s, 8.5 * 0.6141814 / 50.0, 1e-12);
+  EXPECT_NEAR(r.current_A, 88 * 0.005865, 1e-12);
+}
+
+TEST(LinkConfig, PatchesMergeAndBadValuesAreRefusedNamingTheField) {
+  const ArmLinkConfig c = arm_link_config_with_patch(
+      nlohmann::json::parse(
+          R"({"joints":{"elbow":{"positive_dir":0,"velocity_offset_rad_s":-1.5}}})"),
+      "mine.json");
+  EXPECT_EQ(c.joint[1].positive_dir, 0);
+  EXPECT_DOUBLE_EQ(c.joint[1].velocity_offset_rad_s, -1.5);
+  EXPECT_EQ(encode_currents(c, {0, 0.5}).dir[0], 0);
+  auto error = [](const std::string& patch) {
+    try {
+      arm_link_config_with_patch(nlohmann::json::parse(patch), "mine.json");
+    } catch (const LinkConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(error(R"({"joints":{"elbow":{"chanel":2}}})"),
+            "mine.json: field 'joints.elbow.chanel': unknown field (a typo?)");
+  EXPECT_EQ(error(R"({"joints":{"elbow":{"channel":2}}})"),
+            "mine.json: field 'joints.elbow.channel': the shoulder already uses channel 2");
+  EXPECT_EQ(error(R"({"joints":{"elbow":{"channel":3}}})"),
+            "mine.json: field 'joints.elbow.channel': 3 is not one of 1, 2");
+  EXPECT_EQ(error(R"({"joints":{"shoulder":{"current_gain_A":"3"}}})"),
+            "mine.json: field 'joints.shoulder.current_gain_A': expected a number");
+  EXPECT_EQ(error(R"({"joints":{"shoulder":{"current_gain_A":-1}}})").substr(0, 60),
+            "mine.json: field 'joints.shoulder.current_gain_A': -1.000000");
+  EXPECT_EQ(error(R"({"joints":{"shoulder":null}})"),
+            "mine.json: field 'joints.shoulder': missing");
+  EXPECT_EQ(error(R"({"version":2})"), "mine.json: field 'version': only version 1 is known");
+  EXPECT_EQ(error(R"({"pwm_max":20})"), "mine.json: field 'pwm_max': 20 is outside [26, 255]");
+}
+
+TEST(E3Protocol, ReferencesAndAnswersAsTheAuthorsProgramWroteThem) {
+  EXPECT_EQ(encode_e3_reference({1.5708, 0.0}, {0.0, 0.0}), "R157,000,000,000,E");
+  EXPECT_EQ(encode_e3_reference({0.123, 2.5}, {-0.57, 0.019}), "R012,250,-057,001,E");
+  std::string err;
+  const auto m =
+      parse_e3_measurement("$,2496,0,157,0,-3,120,15,82,230,1,1,30,0,0,29,-1,-12,40,0\r\n", &err);
+  ASSERT_TRUE(m) << err;
+  EXPECT_EQ(m->time_ms, 2496);
+  EXPECT_DOUBLE_EQ(m->joint[0].theta_ref_rad, 1.57);
+  EXPECT_DOUBLE_EQ(m->joint[0].integral_error_rad_s, -0.03);
+  EXPECT_DOUBLE_EQ(m->joint[0].current_A, 0.82);
+  EXPECT_EQ(m->joint[0].pwm, 230);
+  EXPECT_DOUBLE_EQ(m->joint[1].dtheta_rad_s, -0.01);
+  // The logs' rows (no prefix) and the thesis text's "S," prefix read the same.
+  EXPECT_TRUE(
+      parse_e3_measurement("2496,0,157,0,-3,120,15,82,230,1,1,30,0,0,29,-1,-12,40,0", &err));
+  EXPECT_TRUE(
+      parse_e3_measurement("S,2496,0,157,0,-3,120,15,82,230,1,1,30,0,0,29,-1,-12,40,0", &err));
+  EXPECT_FALSE(parse_e3_measurement("2496,0,157", &err));
+  EXPECT_EQ(err, "expected 19 integer fields, found 3");
+  EXPECT_FALSE(
+      parse_e3_measurement("2496,1,157,0,-3,120,15,82,230,1,1,30,0,0,29,-1,-12,40,0", &err));
+  EXPECT_EQ(err, "joint id 1 where 0 (shoulder) was expected");
+  E3Measurement w = *m;
+  EXPECT_EQ(encode_e3_row(w), "2496,0,157,0,-3,120,15,82,230,1,1,30,0,0,29,-1,-12,40,0");
+}
+
+TEST(ArmLog, RowsReadBackToTheVeryDoubles) {
+  ArmLogRecord r;
+  r.t_s = 0.1 + 0.2;  // 0.30000000000000004
+  r.tick = 1234567;
+  r.mode = ArmLogMode::admittance;
+  r.fault = 3;  // silence
+  r.enabled = true;
+  r.human_torque_Nm = -1.0 / 3.0;
+  r.tick_us = 12.345678901234567;
+  r.joint[0] = {M_PI / 7, -1e-300, 5e-324,        1,   1023, 512, 0.1, 0.2,
+                0.3,      1e-17,   -0.9499999999, 230, 1};
+  r.joint[1] = {1.0, 2.0, 3.0, -1, -1, -1, 4.0, 5.0, 6.0, 7.0, 8.0, 0, 0};
+  std::string line;
+  append_arm_log_row(r, line);
+  ArmLogRecord back;
+  std::string err;
+  ASSERT_TRUE(parse_arm_log_row(line, back, &err)) << err;
+  EXPECT_EQ(back.t_s, r.t_s);
+  EXPECT_EQ(back.tick, r.tick);
+  EXPECT_EQ(back.mode, r.mode);
+  EXPECT_EQ(back.fault, r.fault);
+  EXPECT_EQ(back.human_torque_Nm, r.human_torque_Nm);
+  EXPECT_EQ(back.tick_us, r.tick_us);
+  EXPECT_EQ(back.joint[0].theta_rad, r.joint[0].theta_rad);
+  EXPECT_EQ(back.joint[0].dtheta_rad_s, r.joint[0].dtheta_rad_s);
+  EXPECT_EQ(back.joint[0].current_meas_A, r.joint[0].current_meas_A);
+  EXPECT_EQ(back.joint[0].integral_error_rad_s, r.joint[0].integral_error_rad_s);
+  EXPECT_EQ(back.joint[0].current_cmd_A, r.joint[0].current_cmd_A);
+  EXPECT_EQ(back.joint[0].pwm, 230);
+  EXPECT_EQ(back.joint[1].angle_counts, -1);
+  EXPECT_EQ(arm_log_header().substr(0, 16), "# axo-arm-log 1\n");
+  EXPECT_EQ(std::count(line.begin(), line.end(), ','), 33);  // 34 columns
+  EXPECT_FALSE(parse_arm_log_row("1,2,3", back, &err));
+  EXPECT_EQ(err, "expected 34 fields, found 3");
+  std::string bad = line;
+  bad.replace(bad.find("admittance"), 10, "juggling");
+  EXPECT_FALSE(parse_arm_log_row(bad, back, &err));
+  EXPECT_EQ(err, "column 'mode': unknown mode 'juggling'");
+}
+
+TEST(TrajectoryFile, TheSplineReproducesACubicAndItsDerivatives) {
+  // Waypoints of a cubic in time: the interpolating cubic spline contains it exactly, so the
+  // reference, velocity and acceleration are the polynomial's (an independent closed form).
+  auto q = [](double t) { return 0.3 + 0.2 * t + 0.15 * t * t - 0.04 * t * t * t; };
+  auto dq = [](double t) { return 0.2 + 0.3 * t - 0.12 * t * t; };
+  auto ddq = [](double t) { return 0.3 - 0.24 * t; };
+  axo::test::TempDir d("traj");
+  {
+    std::ofstream f(d / "t.csv");
+    f << "elbow_rad, time_s ,shoulder_rad\r\n";  // any order, blanks, CRLF
+    for (int k = 0; k <= 30; ++k) {
+      const double t = 0.1 * k;
+      f << q(t) + 0.5 << "," << t << "," << q(t) << "\r\n";
+    }
+  }
+  const JointTrajectory tr = read_trajectory_file(d / "t.csv");
+  for (double t : {0.05, 0.77, 1.5, 2.33, 2.95}) {
+    const auto r = tr.at(t);
+    EXPECT_NEAR(r[0].theta_rad, q(t), 1e-9) << t;
+    EXPECT_NEAR(r[1].theta_rad, q(t) + 0.5, 1e-9) << t;
+    EXPECT_NEAR(r[0].dtheta_rad_s, dq(t), 1e-8) << t;
+    EXPECT_NEAR(r[0].ddtheta_rad_s2, ddq(t), 1e-6) << t;
+  }
+  const auto end = tr.at(10.0);  // after the end: the last point at rest
+  EXPECT_DOUBLE_EQ(end[0].theta_rad, q(3.0));
+  EXPECT_EQ(end[0].dtheta_rad_s, 0.0);
+  EXPECT_DOUBLE_EQ(tr.at(-1.0)[1].theta_rad, q(0) + 0.5);
+}
+
+TEST(TrajectoryFile, BadFilesAreRefusedWithFileAndLine) {
+  axo::test::TempDir d("traj-bad");
+  auto error = [&](const std::string& text) {
+    std::ofstream(d / "t.csv") << text;
+    try {
+      read_trajectory_file(d / "t.csv");
+    } catch (const TrajectoryError& e) {
+      return std::string(e.what()).substr((d / "t.csv").size());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(error(""), ":1: empty file (expected the header time_s,shoulder_rad,elbow_rad)");
+  EXPECT_EQ(error("time_s,shoulder\n"),
+            ":1: header lacks column 'shoulder_rad' (expected time_s,shoulder_rad,elbow_rad)");
+  EXPECT_EQ(error("time_s,shoulder_rad,elbow_rad\n0,0,0\n"), ":2: needs at least two waypoints");
+  EXPECT_EQ(error("time_s,shoulder_rad,elbow_rad\n0,0,0\n0.1,0,abc\n"),
+            ":3: column 'elbow_rad': 'abc' is not a number");
+  EXPECT_EQ(error("time_s,shoulder_rad,elbow_rad\n0,0,0\n0.1,0\n"),
+            ":3: expected 3 fields, found 2");
+  EXPECT_EQ(error("time_s,shoulder_rad,elbow_rad\n0,0,0\n0,0,0.1\n"),
+            ":3: time_s 0 does not increase");
+  EXPECT_EQ(error("time_s,shoulder_rad,elbow_rad\n0,0,0\n1,0,inf\n"),
+            ":3: column 'elbow_rad': not finite");
+  EXPECT_EQ(error("time_s,shoulder_rad,elbow_rad\n0,0,0\n1,0,3\n").substr(0, 50),
+            ":3: elbow_rad 3 is outside the joint's range of mo");
+  EXPECT_THROW(read_trajectory_file(d / "missing.csv"), TrajectoryError);
+}
