@@ -80,8 +80,9 @@ int main(int argc, char** argv) {
   mode->add_flag("--hold", hold, "Hold the posture measured at start");
   mode->add_flag("--admittance", admittance,
                  "Elbow follows the wearer's EMG torque through 10/(s+10); shoulder holds");
-  mode->add_flag("--torque", torque,
-                 "Elbow: K_tau x the wearer's EMG torque added to the feed-forward; shoulder holds");
+  mode->add_flag(
+      "--torque", torque,
+      "Elbow: K_tau x the wearer's EMG torque added to the feed-forward; shoulder holds");
   mode->require_option(1);
   app.add_option("--emg", emg,
                  "EMG source(s) for --admittance/--torque: - (stdin), a FIFO, a UNIX socket or a "
@@ -140,8 +141,8 @@ int main(int argc, char** argv) {
     if (packs.arm)
       for (int j = 0; j < 2; ++j) gear[j] = packs.arm->arm.joint[j].motor.gear_ratio;
     if (link.rfind("escon:", 0) == 0) {
-      link_ptr = std::make_unique<axo::arm::EsconLink>(
-          axo::arm::parse_serial_spec(link.substr(6)), wiring, gear);
+      link_ptr = std::make_unique<axo::arm::EsconLink>(axo::arm::parse_serial_spec(link.substr(6)),
+                                                       wiring, gear);
     } else if (link.rfind("e3:", 0) == 0) {
       link_ptr = std::make_unique<axo::arm::E3Link>(axo::arm::parse_serial_spec(link.substr(3)));
     } else if (link == "sim") {
@@ -172,7 +173,8 @@ int main(int argc, char** argv) {
     }
     std::unique_ptr<axo::arm::JointTrajectory> traj;
     if (!trajectory.empty())
-      traj = std::make_unique<axo::arm::JointTrajectory>(axo::arm::read_trajectory_file(trajectory));
+      traj =
+          std::make_unique<axo::arm::JointTrajectory>(axo::arm::read_trajectory_file(trajectory));
     if (realtime) {
       const std::string why = axo::arm::request_realtime();
       if (why.empty())
@@ -197,17 +199,17 @@ int main(int argc, char** argv) {
         "; arm pack " + packs.arm->checksum.substr(0, 19) + "...");
     const axo::arm::ArmRunResult r = axo::arm::run_arm(*link_ptr, paths, packs, opt);
     const auto& st = r.stats;
-    std::fprintf(stderr,
-                 "axo-arm: stopped: %s%s%s\n"
-                 "axo-arm: %lld ticks, deadline misses %lld, tick time mean %.1f us, worst %.1f us, "
-                 "worst period %.1f ms; max current %.3f A shoulder, %.3f A elbow; reloads %lld "
-                 "(%lld refused); log %s/arm.log (%zu records dropped)\n",
-                 axo::arm::to_string(r.reason), r.detail.empty() ? "" : ": ", r.detail.c_str(),
-                 static_cast<long long>(st.ticks), static_cast<long long>(st.deadline_misses),
-                 st.mean_tick_us, st.worst_tick_us, st.worst_period_us / 1000.0,
-                 st.max_abs_current_A[0], st.max_abs_current_A[1],
-                 static_cast<long long>(st.reloads), static_cast<long long>(st.reloads_refused),
-                 log_dir.c_str(), st.log_dropped);
+    std::fprintf(
+        stderr,
+        "axo-arm: stopped: %s%s%s\n"
+        "axo-arm: %lld ticks, deadline misses %lld, tick time mean %.1f us, worst %.1f us, "
+        "worst period %.1f ms; max current %.3f A shoulder, %.3f A elbow; reloads %lld "
+        "(%lld refused); log %s/arm.log (%zu records dropped)\n",
+        axo::arm::to_string(r.reason), r.detail.empty() ? "" : ": ", r.detail.c_str(),
+        static_cast<long long>(st.ticks), static_cast<long long>(st.deadline_misses),
+        st.mean_tick_us, st.worst_tick_us, st.worst_period_us / 1000.0, st.max_abs_current_A[0],
+        st.max_abs_current_A[1], static_cast<long long>(st.reloads),
+        static_cast<long long>(st.reloads_refused), log_dir.c_str(), st.log_dropped);
     return r.exit_code();
   } catch (const std::exception& e) {
     if (link_ptr) link_ptr->send_zero();

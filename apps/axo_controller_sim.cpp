@@ -73,30 +73,32 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out);
     ident::check_folder_writable(out);
     if (o.scenario != ident::ControllerScenario::trajectory) {
-      o.wearer = wearer_pack.empty()
-                     ? std::make_shared<const runtime::MuscleRuntimeConfig>(
-                           ident::bundled_wearer_truth())
-                     : runtime::load_muscle_pack(ident::read_pack_file(wearer_pack), wearer_pack);
+      o.wearer =
+          wearer_pack.empty()
+              ? std::make_shared<const runtime::MuscleRuntimeConfig>(ident::bundled_wearer_truth())
+              : runtime::load_muscle_pack(ident::read_pack_file(wearer_pack), wearer_pack);
       if (!packs.muscle) packs.muscle = o.wearer;
     }
     const ident::ControllerScenarioResult r = ident::run_controller_scenario(packs, o);
-    const nlohmann::json ctx = {{"created", ident::iso_time_now()},
-                                {"command", ident::command_line(argc, argv)},
-                                {"arm_pack", {{"path", arm_pack}, {"checksum", packs.arm->checksum}}},
-                                {"seed", seed}};
+    const nlohmann::json ctx = {
+        {"created", ident::iso_time_now()},
+        {"command", ident::command_line(argc, argv)},
+        {"arm_pack", {{"path", arm_pack}, {"checksum", packs.arm->checksum}}},
+        {"seed", seed}};
     ident::write_controller_report(out, r, ctx);
     std::printf("%s, mismatch %+.2f:\n", ident::to_string(r.scenario), mismatch);
     const char* names[2] = {"shoulder", "elbow"};
     for (int j = 0; j < 2; ++j) {
       const auto& f = r.joint[j];
-      std::printf("  %-8s target %.3f rad  overshoot %s  settling %.2f s  steady-state error %.4f rad\n",
-                  names[j], f.target_rad,
-                  std::isfinite(f.overshoot_rad)
-                      ? (std::to_string(f.overshoot_rad).substr(0, 6) + " rad" +
-                         (f.overshoot_rad <= ident::kNoOvershootTolerance_rad ? " (none)" : " (OVERSHOOT)"))
-                            .c_str()
-                      : "-",
-                  f.settling_time_s, f.steady_state_error_rad);
+      std::printf(
+          "  %-8s target %.3f rad  overshoot %s  settling %.2f s  steady-state error %.4f rad\n",
+          names[j], f.target_rad,
+          std::isfinite(f.overshoot_rad)
+              ? (std::to_string(f.overshoot_rad).substr(0, 6) + " rad" +
+                 (f.overshoot_rad <= ident::kNoOvershootTolerance_rad ? " (none)" : " (OVERSHOOT)"))
+                    .c_str()
+              : "-",
+          f.settling_time_s, f.steady_state_error_rad);
     }
     if (r.load_share)
       std::printf("  load share carried by the arm %.1f %% (requirement 50 %%: %s)\n",

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <iostream>
 
-#include "axo/ident/atomic_file.hpp"
 #include "axo/arm/arm_link_config.hpp"
+#include "axo/ident/atomic_file.hpp"
 #include "axo/ident/bundled_dataset.hpp"
 #include "axo/ident/escon_board_emulator.hpp"
 #include "axo/ident/input_error.hpp"
@@ -226,9 +226,8 @@ int main(int argc, char** argv) {
   // board: the ESCON logger board on a pseudo-terminal (FORMATS.md section 7, issue 13).
   std::string board_link_config, board_command_log, board_state_log;
   bool board_pty = false;
-  double board_mismatch = 0, board_mass_scale = 1, board_load = 0,
-         board_duration = 0, board_noise = 0.3, board_silence = -1, board_garbage = -1,
-         board_dead_at = -1;
+  double board_mismatch = 0, board_mass_scale = 1, board_load = 0, board_duration = 0,
+         board_noise = 0.3, board_silence = -1, board_garbage = -1, board_dead_at = -1;
   int board_dead_channel = 0;
   std::vector<double> board_initial{0.2, 0.3};
   auto* board = app.add_subcommand(
@@ -257,8 +256,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 2));
   board->add_option("--dead-at", board_dead_at, "When the dead channel stops [s]");
   board->add_option("--duration", board_duration, "Stop after S s (default: until a signal)");
-  board->add_option("--link-config", board_link_config,
-                    "Wiring merged over configs/arm-link.json (as axo-arm's)")
+  board
+      ->add_option("--link-config", board_link_config,
+                   "Wiring merged over configs/arm-link.json (as axo-arm's)")
       ->check(CLI::ExistingFile);
   board->add_option("--command-log", board_command_log,
                     "CSV of every command received: t_s,command,shoulder_A,elbow_A");
@@ -272,8 +272,12 @@ int main(int argc, char** argv) {
       "trajectory",
       "A trajectory file (time_s,shoulder_rad,elbow_rad) for axo-arm --trajectory: the thesis's "
       "bang-bang-jerk test trajectory (MODEL.md section 7) from start to end angles");
-  traj->add_option("--shoulder", traj_shoulder, "Start and end [rad]")->expected(2)->capture_default_str();
-  traj->add_option("--elbow", traj_elbow, "Start and end [rad]")->expected(2)->capture_default_str();
+  traj->add_option("--shoulder", traj_shoulder, "Start and end [rad]")
+      ->expected(2)
+      ->capture_default_str();
+  traj->add_option("--elbow", traj_elbow, "Start and end [rad]")
+      ->expected(2)
+      ->capture_default_str();
   traj->add_option("--duration", traj_duration, "Seconds")->capture_default_str();
   traj->add_option("--rate", traj_rate, "Waypoints per second")->capture_default_str();
   traj->add_option("--out", traj_out, "Output file")->required();
@@ -311,9 +315,8 @@ int main(int argc, char** argv) {
         std::ifstream in(board_link_config);
         patch = nlohmann::json::parse(in);
       }
-      o.wiring = arm::arm_link_config_with_patch(patch, board_link_config.empty()
-                                                            ? "configs/arm-link.json"
-                                                            : board_link_config);
+      o.wiring = arm::arm_link_config_with_patch(
+          patch, board_link_config.empty() ? "configs/arm-link.json" : board_link_config);
       o.duration_s = board_duration;
       o.noise_steps = board_noise;
       o.seed = seed;

@@ -72,8 +72,9 @@ struct Board {
     device = axo::test::wait_first_line(d / "board.out");
   }
   static std::vector<std::string> args(TempDir& d, std::vector<std::string> extra) {
-    std::vector<std::string> a{kBin + "axo-simulate", "board", "--pty", "--command-log",
-                               d / "commands.csv", "--state-log", d / "state.csv"};
+    std::vector<std::string> a{
+        kBin + "axo-simulate", "board",       "--pty",        "--command-log",
+        d / "commands.csv",    "--state-log", d / "state.csv"};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }

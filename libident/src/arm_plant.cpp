@@ -48,8 +48,12 @@ ArmPlant::ArmPlant(const models::ArmModel<double>& truth, const ArmState& initia
     : truth_(truth), options_(options) {
   if (!(options.current_lag_s >= 0))
     throw std::invalid_argument("ArmPlant: current_lag_s must be >= 0");
-  x_ = {initial.theta_rad[0], initial.theta_rad[1], initial.dtheta_rad_s[0],
-        initial.dtheta_rad_s[1], 0.0, 0.0,
+  x_ = {initial.theta_rad[0],
+        initial.theta_rad[1],
+        initial.dtheta_rad_s[0],
+        initial.dtheta_rad_s[1],
+        0.0,
+        0.0,
         truth.joints[0].gear_ratio * initial.dtheta_rad_s[0],
         truth.joints[1].gear_ratio * initial.dtheta_rad_s[1]};
   const double tau_f = models::driver_velocity_filter_time_constant_s();

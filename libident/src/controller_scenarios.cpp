@@ -31,9 +31,12 @@ ControllerScenario parse_controller_scenario(const std::string& s) {
 
 const char* to_string(ControllerScenario s) {
   switch (s) {
-    case ControllerScenario::trajectory: return "trajectory";
-    case ControllerScenario::admittance: return "admittance";
-    case ControllerScenario::load: return "load";
+    case ControllerScenario::trajectory:
+      return "trajectory";
+    case ControllerScenario::admittance:
+      return "admittance";
+    case ControllerScenario::load:
+      return "load";
   }
   return "?";
 }
@@ -221,7 +224,8 @@ ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
   if (res.time_s.empty()) throw std::runtime_error("the scenario ran no controller tick");
 
   if (upper) {
-    res.joint[0] = figures(res.time_s, res.theta_rad[0], init.theta_rad[0], 1.0, move_start, hold_end);
+    res.joint[0] =
+        figures(res.time_s, res.theta_rad[0], init.theta_rad[0], 1.0, move_start, hold_end);
     res.joint[0].overshoot_rad = NAN;  // a hold has no overshoot to speak of
     res.joint[1] = figures(res.time_s, res.theta_rad[1], target, travel, move_start, hold_end);
     std::vector<double> est, tru;
@@ -245,7 +249,8 @@ ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
         ++n;
       }
     if (n > 0 && tl > 0) res.load_share = 1.0 - tw / tl;
-    res.notes.push_back("load share = 1 - wearer torque / load torque, both averaged over the hold's last 4 s");
+    res.notes.push_back(
+        "load share = 1 - wearer torque / load torque, both averaged over the hold's last 4 s");
   }
   return res;
 }
@@ -255,7 +260,9 @@ nlohmann::json controller_report_json(const ControllerScenarioResult& r,
   nlohmann::json j = context;
   j["scenario"] = to_string(r.scenario);
   j["mismatch"] = r.mismatch;
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  auto num = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   const char* names[2] = {"shoulder", "elbow"};
   for (int k = 0; k < 2; ++k) {
     const JointFigures& f = r.joint[k];
@@ -301,7 +308,8 @@ void write_controller_report(const std::string& dir, const ControllerScenarioRes
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>axo-controller-sim "
        "report</title>\n<style>body{font-family:'DejaVu Sans',sans-serif;margin:2em;max-width:"
-       "1100px}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.3em "
+       "1100px}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid "
+       "#bbb;padding:.3em "
        ".6em;text-align:right}th{background:#eee}td.l,th.l{text-align:left}.pass{color:#0a0;"
        "font-weight:bold}.fail{color:#c00;font-weight:bold}figure{margin:1em 0}</style></head>"
        "<body>\n<h1>axo-controller-sim: "

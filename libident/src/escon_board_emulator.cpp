@@ -76,7 +76,9 @@ EsconBoardSummary EsconBoardEmulator::run(const std::atomic<bool>& stop) {
   double next = start + o_.period_s;
   long board_ms = 0;
   auto since_first = [&](double t) { return first_cmd < 0 ? -1.0 : t - first_cmd; };
-  auto active = [&](double at, double t) { return at >= 0 && first_cmd >= 0 && since_first(t) >= at; };
+  auto active = [&](double at, double t) {
+    return at >= 0 && first_cmd >= 0 && since_first(t) >= at;
+  };
 
   while (!stop.load()) {
     // Read commands until the next tick.
@@ -135,7 +137,8 @@ EsconBoardSummary EsconBoardEmulator::run(const std::atomic<bool>& stop) {
     const auto i = released ? plant.current_A() : std::array<double, 2>{};
     if (state_log.f && first_cmd >= 0)
       std::fprintf(state_log.f, "%.6f,%.9f,%.9f,%.9f,%.9f,%.6f,%.6f\n", since_first(t),
-                   s.theta_rad[0], s.theta_rad[1], s.dtheta_rad_s[0], s.dtheta_rad_s[1], i[0], i[1]);
+                   s.theta_rad[0], s.theta_rad[1], s.dtheta_rad_s[0], s.dtheta_rad_s[1], i[0],
+                   i[1]);
     sum.final_state = s;
 
     // The blocks, channel 1 then 2.
@@ -156,7 +159,8 @@ EsconBoardSummary EsconBoardEmulator::run(const std::atomic<bool>& stop) {
         c.time_ms = board_ms;
         c.angle = arm::escon_angle_counts(reading_deg + 0.296 * noise * rng.normal());
         c.velocity = arm::escon_velocity_counts(reading_w + 0.6141814 * noise * rng.normal());
-        c.current = arm::escon_current_counts(i[j] / wj.current_sign + 0.005865 * noise * rng.normal());
+        c.current =
+            arm::escon_current_counts(i[j] / wj.current_sign + 0.005865 * noise * rng.normal());
         ch[static_cast<std::size_t>(wj.channel - 1)] = c;
       }
       for (int k = 0; k < 2; ++k) {

@@ -29,7 +29,8 @@ double diff_us(const timespec& a, const timespec& b) {
 SimArmLink::SimArmLink(std::unique_ptr<ArmPlant> plant, SimArmLinkOptions options)
     : plant_(std::move(plant)),
       options_(std::move(options)),
-      wiring_(arm::arm_link_config_from_json(arm::default_arm_link_json(), "configs/arm-link.json")) {}
+      wiring_(
+          arm::arm_link_config_from_json(arm::default_arm_link_json(), "configs/arm-link.json")) {}
 
 std::string SimArmLink::describe() const {
   return std::string("simulated arm (SUNDIALS plant, ") + (options_.paced ? "paced" : "unpaced") +

@@ -19,8 +19,8 @@ double SimulatedWearer::advance(double t, const ArmState& s, double intent, doub
   const double e = intent - s.theta_rad[1];
   const double dt = std::max(0.0, t - last_t_);
   last_t_ = t;
-  const double u_unclamped = gains_.k_p * e + gains_.k_i * integral_ +
-                             gains_.k_d * (intent_rate - s.dtheta_rad_s[1]);
+  const double u_unclamped =
+      gains_.k_p * e + gains_.k_i * integral_ + gains_.k_d * (intent_rate - s.dtheta_rad_s[1]);
   drive_ = std::clamp(u_unclamped, -1.0, 1.0);
   if (drive_ == u_unclamped) integral_ += e * dt;  // a person does not wind up either
   // EMG packets due by t.

@@ -82,7 +82,8 @@ std::string render_svg_plot(const std::vector<double>& t, const std::vector<Plot
   s << in.rdbuf();
   const std::string text = s.str();
   const auto start = text.find("<svg");
-  if (start == std::string::npos) throw std::runtime_error("gnuplot wrote no SVG for '" + tag + "'");
+  if (start == std::string::npos)
+    throw std::runtime_error("gnuplot wrote no SVG for '" + tag + "'");
   return text.substr(start);
 }
 

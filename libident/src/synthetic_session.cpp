@@ -37,7 +37,6 @@ std::vector<double> kincom_angles(const SessionExerciseSpec& e, double rate) {
   return a;
 }
 
-
 nlohmann::json muscle_json(const runtime::MuscleChannel& c) {
   const auto& h = c.spec.hill;
   return {{"name", models::to_string(c.spec.muscle)},

@@ -30,13 +30,13 @@ struct EsconBoardOptions {
   ArmPlantOptions plant{};
   arm::ArmLinkConfig wiring{};
   double period_s{0.010};
-  double duration_s{0.0};  ///< 0: until stopped
+  double duration_s{0.0};   ///< 0: until stopped
   double noise_steps{0.3};  ///< std. dev. of the ADC noise before rounding [counts]
   std::uint64_t seed{1};
   double silence_at_s{-1}, garbage_at_s{-1}, dead_channel_at_s{-1};
   int dead_channel{0};      ///< 1 or 2 (with dead_channel_at_s)
   std::string command_log;  ///< "t_s,command,shoulder_A,elbow_A" per command received
-  std::string state_log;    ///< "t_s,shoulder_rad,elbow_rad,shoulder_rad_s,elbow_rad_s,..." per tick
+  std::string state_log;  ///< "t_s,shoulder_rad,elbow_rad,shoulder_rad_s,elbow_rad_s,..." per tick
 };
 
 struct EsconBoardSummary {

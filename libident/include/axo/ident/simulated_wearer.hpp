@@ -28,7 +28,7 @@ namespace axo::ident {
 
 struct WearerGains {
   double k_p{0.12}, k_i{0.04}, k_d{0.01};  ///< drive per rad, per rad s, per rad/s
-  double background{0.005};                 ///< drive of every pod at rest
+  double background{0.005};                ///< drive of every pod at rest
 };
 
 class SimulatedWearer {
