@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(axo-ident VERSION 0.1.0 LANGUAGES C CXX)
+include(GNUInstallDirs)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,9 +21,42 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   add_compile_options(-Wno-restrict)
 endif()
 
-# Dependencies: all from Debian 12 packages (scripts/setup.sh installs them).
+set(AXO_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The runtime-only build (issue 13): libmodels (the physics, the controller, axo::arm), axo-arm
+# without --link sim, the runtime tests, and the installed CMake package axo_runtime. It needs only
+# Eigen, nlohmann-json and libsodium (plus the header-only CLI11 for axo-arm's options and
+# GoogleTest for the tests): no Ceres, SUNDIALS or NLopt. This is what goes on the arm's ARM board
+# (scripts/runtime_only.sh builds it natively and for armhf).
+option(AXO_RUNTIME_ONLY "Build only the deployable runtime (libmodels, axo-arm, runtime tests)" OFF)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
+# Static executables (the armhf cross build turns it on): static archives only, -static at link.
+option(AXO_STATIC_EXECUTABLES "Link the executables statically" OFF)
+if(AXO_STATIC_EXECUTABLES)
+  set(CMAKE_FIND_LIBRARY_SUFFIXES .a)
+  add_link_options(-static)
+endif()
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_package(Threads REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+if(AXO_RUNTIME_ONLY)
+  add_subdirectory(libmodels)
+  add_executable(axo-arm apps/axo_arm.cpp)
+  target_link_libraries(axo-arm PRIVATE axo::arm CLI11::CLI11)
+  target_compile_definitions(axo-arm PRIVATE AXO_VERSION="${PROJECT_VERSION}")
+  install(TARGETS axo-arm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  include(CTest)
+  if(BUILD_TESTING)
+    find_package(GTest REQUIRED)
+    include(GoogleTest)
+    add_subdirectory(tests/runtime)
+  endif()
+  return()
+endif()
+
+# The offline toolchain's dependencies: all from Debian 12 packages (scripts/setup.sh).
 find_package(Ceres 2.1 REQUIRED)
 # Debian ships the C and the C++ flavours of NLopt under the same package name; ask for the C++ one.
 find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
@@ -30,14 +64,9 @@ if(NOT TARGET NLopt::nlopt_cxx)
   message(FATAL_ERROR "NLopt's C++ API (libnlopt-cxx-dev) not found; run scripts/setup.sh")
 endif()
 find_package(SUNDIALS 6.4 REQUIRED)
-find_package(CLI11 2.1 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
-find_package(Threads REQUIRED)
 
-set(AXO_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(AXO_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the shared specification, golden vectors and real logs (tests skip when absent)")
 

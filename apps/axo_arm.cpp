@@ -51,9 +51,6 @@ int main(int argc, char** argv) {
   bool hold = false, admittance = false, torque = false, e3_log = false, realtime = false,
        quiet = false;
   double duration = 0;
-  double sim_mismatch = 0, sim_mass_scale = 1, sim_load = 0, sim_lag = 0.036;
-  std::vector<double> sim_initial{0.0, 0.3};
-  bool sim_unpaced = false;
   app.add_option("--arm", arm_pack, "The arm pack (kind `arm`) the controller runs")
       ->required()
       ->check(CLI::ExistingFile);
@@ -100,6 +97,9 @@ int main(int argc, char** argv) {
                "Ask for SCHED_FIFO and mlockall (says clearly when the system refuses)");
   app.add_flag("--quiet", quiet, "Print only errors and the exit summary");
 #ifdef AXO_ARM_HAVE_SIM
+  double sim_mismatch = 0, sim_mass_scale = 1, sim_load = 0, sim_lag = 0.036;
+  std::vector<double> sim_initial{0.0, 0.3};
+  bool sim_unpaced = false;
   auto* sim = app.add_option_group("sim", "The simulated arm of --link sim");
   sim->add_option("--sim-mismatch", sim_mismatch,
                   "Plant dynamics x (1 + F) against the pack (masses, inertias, friction)");

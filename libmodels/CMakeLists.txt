@@ -16,7 +16,8 @@ add_library(axo_models
   src/runtime/reference_generators.cpp
 )
 add_library(axo::models ALIAS axo_models)
-target_include_directories(axo_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(axo_models PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(axo_models PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                                  PRIVATE PkgConfig::SODIUM)
 
@@ -41,5 +42,25 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AXO_SOURCE_DIR}
 file(READ ${AXO_SOURCE_DIR}/configs/arm-link.json AXO_ARM_LINK_JSON)
 configure_file(src/arm/default_arm_link.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_arm_link.cpp @ONLY)
 target_sources(axo_arm PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_arm_link.cpp)
-target_include_directories(axo_arm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(axo_arm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(axo_arm PUBLIC axo::models Threads::Threads)
+
+# The installed runtime: libraries, headers and the CMake package axo_runtime, so a controller
+# program elsewhere can find_package(axo_runtime) and link axo::models / axo::arm.
+include(CMakePackageConfigHelpers)
+set_target_properties(axo_models PROPERTIES EXPORT_NAME models)
+set_target_properties(axo_arm PROPERTIES EXPORT_NAME arm)
+install(TARGETS axo_models axo_arm EXPORT axo_runtime_targets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/axo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(AXO_RUNTIME_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/axo_runtime)
+install(EXPORT axo_runtime_targets NAMESPACE axo:: FILE axo_runtimeTargets.cmake
+        DESTINATION ${AXO_RUNTIME_CMAKE_DIR})
+configure_package_config_file(axo_runtimeConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/axo_runtimeConfig.cmake INSTALL_DESTINATION ${AXO_RUNTIME_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/axo_runtimeConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/axo_runtimeConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/axo_runtimeConfigVersion.cmake
+        DESTINATION ${AXO_RUNTIME_CMAKE_DIR})

@@ -13,12 +13,20 @@ packages=(
   clang libclang-rt-14-dev          # the fuzz targets (scripts/fuzz.sh): libFuzzer, ASan, UBSan
   gnuplot-nox                       # axo-validate's plots (SVG)
   chromium fonts-dejavu-core        # the report test opens report.html headless
+  crossbuild-essential-armhf qemu-user file   # the runtime for the arm's board (scripts/runtime_only.sh)
+  libsodium-dev:armhf libgtest-dev:armhf
 )
 
 if [ "$(id -u)" -ne 0 ]; then
   SUDO=sudo
 else
   SUDO=
+fi
+
+# The armhf packages need Debian's armhf architecture beside the machine's own (multiarch); the
+# apt-get update below then fetches its package lists.
+if ! dpkg --print-foreign-architectures | grep -qx armhf; then
+  $SUDO dpkg --add-architecture armhf
 fi
 
 missing=()
