@@ -1,6 +1,8 @@
 // axo-inspect: reads lab logs, session manifests and packs with the strict readers and prints a
 // one-line summary of each (or the first problem, naming file and line).
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -54,9 +56,15 @@ std::string inspect(const std::string& path, AngleUnitChoice unit) {
            " samples at " + format_number(k.sample_rate_Hz) + " Hz (" +
            format_number(k.duration_s()) + " s), lever arm " + format_number(k.lever_arm_m) + " m";
   }
-  if (head.rfind("S,", 0) == 0) {
+  const bool thesis_controller =
+      head.rfind("S,", 0) == 0 || head.rfind("$,", 0) == 0 ||
+      (!head.empty() && std::isdigit(static_cast<unsigned char>(head[0])) &&
+       std::count(head.begin(), head.end(), ',') == 18);
+  if (thesis_controller || head.rfind("# axo-arm-log", 0) == 0) {
     const ControllerLog c = read_controller_log(path);
-    return name + ": controller log, " + std::to_string(c.size()) + " rows over " +
+    return name + ": controller log (" +
+           (c.format == ControllerLogFormat::axo_arm ? "axo-arm" : "thesis, FORMATS.md section 2") +
+           "), " + std::to_string(c.size()) + " rows over " +
            format_number(c.time_s.back() - c.time_s.front()) + " s";
   }
   if (!head.empty() && head[0] == '{') {

@@ -18,6 +18,8 @@ add_library(axo_fuzz_code STATIC
   ${AXO_SOURCE_DIR}/libident/src/session_manifest.cpp
   ${AXO_SOURCE_DIR}/libident/src/json_schema_check.cpp
   ${AXO_SOURCE_DIR}/libident/src/provenance.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/arm/arm_log_format.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/arm/e3_protocol.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/pack.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/pack_parameters.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/pack_signature.cpp

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "axo/arm/arm_log_format.hpp"
+#include "axo/ident/controller_log.hpp"
 #include "support/process.hpp"
 
 using axo::test::Child;
@@ -101,7 +102,7 @@ TEST(ArmEndToEnd, TracksATrajectoryOnTheBoardWhoseMassesAreTenPercentOff) {
   Board board(d, {"--mass-scale", "1.1", "--initial", "0.2", "0.3"});
   ASSERT_FALSE(board.device.empty()) << board.child.err();
   Child arm({kBin + "axo-arm", "--arm", kPack, "--link", "escon:" + board.device, "--trajectory",
-             traj, "--log", d / "log"},
+             traj, "--log", d / "log", "--e3-log"},
             d.path().string(), "arm");
   ASSERT_EQ(arm.wait(), 0) << arm.err();
   const auto cmds = board.stop();
@@ -124,6 +125,13 @@ TEST(ArmEndToEnd, TracksATrajectoryOnTheBoardWhoseMassesAreTenPercentOff) {
   EXPECT_GT(max_s, 0.1);   // it did drive the arm
   EXPECT_EQ(cmds.back().shoulder_A, 0.0);
   EXPECT_EQ(cmds.back().elbow_A, 0.0);
+  // The controller-log reader takes axo-arm's log, and the --e3-log rows, as it takes the thesis's.
+  const auto read = axo::ident::read_controller_log(d / "log/arm.log");
+  EXPECT_EQ(read.size(), log.size());
+  EXPECT_EQ(read.format, axo::ident::ControllerLogFormat::axo_arm);
+  const auto e3 = axo::ident::read_controller_log(d / "log/arm.e3.log");
+  EXPECT_EQ(e3.format, axo::ident::ControllerLogFormat::thesis);
+  EXPECT_GT(e3.size(), 350u);
 }
 
 TEST(ArmEndToEnd, SilenceAtARandomMomentCommandsZeroWithinFiftyMillisecondsAndExitsTwo) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "axo/arm/arm_log_format.hpp"
 #include "axo/ident/controller_log.hpp"
 #include "axo/ident/input_error.hpp"
 #include "axo/ident/input_log.hpp"
@@ -204,33 +205,70 @@ TEST(InputLogReader, RefusesBadFlagsAndPwm) {
             "(8-bit PWM)");
 }
 
-TEST(ControllerLogReader, ReadsTheTwentyFieldMessage) {
+TEST(ControllerLogReader, ReadsTheThesisRowsWithOrWithoutTheirPrefix) {
   TempDir d;
+  // FORMATS.md section 2: 19 integers, shoulder id 0 then elbow id 1; the serial answer's "$,"
+  // prefix and the thesis text's "S," are accepted as well.
   const auto p = d.write("c.log",
-                         "S,1000,1,157,10,-3,150,12,85,120,1,2,100,0,0,99,-5,-20,60,0\n"
-                         "S,1005,1,157,10,-3,151,12,85,120,1,2,100,0,0,99,-5,-20,60,0\n");
+                         "1000,0,157,10,-3,150,12,85,120,1,1,100,0,0,99,-5,-20,60,0\r\n"
+                         "$,1005,0,157,10,-3,151,12,85,120,1,1,100,0,0,99,-5,-20,60,0\n"
+                         "S,1010,0,157,10,-3,151,12,85,120,1,1,100,0,0,99,-5,-20,60,0");
   const ControllerLog log = read_controller_log(p);
-  ASSERT_EQ(log.size(), 2u);
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_EQ(log.format, ControllerLogFormat::thesis);
   EXPECT_DOUBLE_EQ(log.time_s[1], 1.005);
   EXPECT_DOUBLE_EQ(log.joint[0][0].theta_ref_rad, 1.57);
   EXPECT_DOUBLE_EQ(log.joint[1][1].theta_rad, 0.99);
   EXPECT_DOUBLE_EQ(log.joint[1][1].current_A, -0.2);
   EXPECT_EQ(log.joint[0][0].dir, 1);
-  EXPECT_EQ(
-      error_of(d,
-               [&] {
-                 read_controller_log(d.write(
-                     "x.log", "X,1000,1,157,10,-3,150,12,85,120,1,2,100,0,0,99,-5,-20,60,0\n"));
-               }),
-      "<dir>/x.log:1: expected the row to start with 'S', found 'X'");
-  EXPECT_EQ(
-      error_of(d, [&] { read_controller_log(d.write("y.log", "S,1000,1,157\n")); }),
-      "<dir>/y.log:1: row has fewer than the 20 fields of 'S,time_ms,shoulder.id,shoulder.theta_d,"
-      "shoulder.dtheta_d,shoulder.int_e,shoulder.theta,shoulder.dtheta,shoulder.i,shoulder.pwm,"
-      "shoulder.dir,elbow.id,elbow.theta_d,elbow.dtheta_d,elbow.int_e,elbow.theta,elbow.dtheta,"
-      "elbow.i,elbow.pwm,elbow.dir'");
+  EXPECT_EQ(error_of(d,
+                     [&] {
+                       read_controller_log(d.write(
+                           "x.log", "1000,1,157,10,-3,150,12,85,120,1,1,100,0,0,99,-5,-20,60,0\n"));
+                     }),
+            "<dir>/x.log:1: joint id 1 where 0 (shoulder) was expected");
+  EXPECT_EQ(error_of(d, [&] { read_controller_log(d.write("y.log", "1000,0,157\n")); }),
+            "<dir>/y.log:1: expected 19 integer fields, found 3");
+  EXPECT_EQ(error_of(d,
+                     [&] {
+                       read_controller_log(d.write(
+                           "z.log",
+                           "1000,0,157,10,-3,150,12,85,120,1,1,100,0,0,99,-5,-20,60,0\n"
+                           "1000,0,157,10,-3,150,12,85,120,1,1,100,0,0,99,-5,-20,60,0\n"));
+                     }),
+            "<dir>/z.log:2: time 1.000000 s does not increase (previous row 1.000000 s)");
+  EXPECT_EQ(error_of(d,
+                     [&] {
+                       read_controller_log(d.write(
+                           "w.log", "1000,0,157,10,-3,150,12,85,300,1,1,100,0,0,99,-5,-20,60,0\n"));
+                     }),
+            "<dir>/w.log:1: shoulder pwm 300 outside 0-255 (8-bit PWM)");
 }
 
+TEST(ControllerLogReader, ReadsAxoArmsOwnLogLosslessly) {
+  TempDir d;
+  axo::arm::ArmLogRecord r;
+  r.t_s = 0.01;
+  r.tick = 1;
+  r.joint[0].theta_rad = 0.1 + 0.2;
+  r.joint[1].current_cmd_A = 1.0 / 3.0;
+  r.joint[1].pwm = 93;
+  std::string text = axo::arm::arm_log_header() + "# axo-arm start: test\n";
+  axo::arm::append_arm_log_row(r, text);
+  r.t_s = 0.02;
+  r.tick = 2;
+  axo::arm::append_arm_log_row(r, text);
+  const ControllerLog log = read_controller_log(d.write("arm.log", text));
+  EXPECT_EQ(log.format, ControllerLogFormat::axo_arm);
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_EQ(log.joint[0][0].theta_rad, 0.1 + 0.2);  // the very double
+  EXPECT_EQ(log.joint[1][1].current_A, 1.0 / 3.0);
+  EXPECT_EQ(log.records[1].tick, 2);
+  ASSERT_EQ(log.events.size(), 1u);
+  EXPECT_EQ(log.events[0], "axo-arm start: test");
+  EXPECT_EQ(error_of(d, [&] { read_controller_log(d.write("b.log", axo::arm::arm_log_header() + "1,2\n")); }),
+            "<dir>/b.log:3: expected 34 fields, found 2");
+}
 TEST(MyoReaders, ReadEmgAndImu) {
   TempDir d;
   const auto e = d.write("s_emg0.csv",

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "axo/ident/controller_log.hpp"
 #include "axo/ident/input_log.hpp"
 #include "axo/ident/log_summary.hpp"
 #include "axo/ident/motor_log.hpp"
@@ -56,4 +57,30 @@ TEST(RealLogs, TimingAndQuantisationAreAsTheReadmeSays) {
   EXPECT_NEAR(s.velocity_motor_rad_s.quantum, 0.614, 0.001);
   EXPECT_NEAR(s.current_A.quantum, 0.005865, 1e-6);
   EXPECT_EQ(log.size(), 5999u);  // wc -l says 6000 with the header
+}
+
+TEST(RealLogs, TheThesisControllersClosedLoopLogsLoad) {
+  AXO_REQUIRE_SHARED("data/exo-arm-logs/controller/pid_100Hz.log");
+  const fs::path root = axo::test::shared_dir() / "data/exo-arm-logs/controller";
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(root)) {
+    if (e.path().extension() != ".log") continue;  // minjerk.csv is the replayed reference
+    const ControllerLog log = read_controller_log(e.path().string());
+    ++files;
+    std::cout << e.path().filename().string() << ": " << log.size() << " rows over "
+              << log.time_s.back() - log.time_s.front() << " s\n";
+    // The data README: short runs of 28-50 rows, shoulder id 0 then elbow id 1.
+    EXPECT_GE(log.size(), 28u);
+    EXPECT_LE(log.size(), 50u);
+    for (const auto& row : log.joint) {
+      EXPECT_EQ(row[0].id, 0);
+      EXPECT_EQ(row[1].id, 1);
+    }
+  }
+  EXPECT_EQ(files, 4);
+  // Row 1 of pid_100Hz.log is the startup sample: theta_d 1.57 and PWM 230 on both joints.
+  const ControllerLog pid = read_controller_log((root / "pid_100Hz.log").string());
+  EXPECT_DOUBLE_EQ(pid.joint[0][0].theta_ref_rad, 1.57);
+  EXPECT_EQ(pid.joint[0][0].pwm, 230);
+  EXPECT_EQ(pid.joint[0][1].pwm, 230);
 }

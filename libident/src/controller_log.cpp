@@ -1,47 +1,97 @@
 #include "axo/ident/controller_log.hpp"
 
-#include "axo/ident/numeric_csv.hpp"
-#include "axo/ident/value_checks.hpp"
+#include <fstream>
+#include <sstream>
+
+#include "axo/arm/e3_protocol.hpp"
+#include "axo/ident/input_error.hpp"
 
 namespace axo::ident {
 
+namespace {
+
+std::string trimmed(std::string s) {
+  while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\t')) s.pop_back();
+  return s;
+}
+
+void add_row(ControllerLog& log, long line, double t, const std::array<ControllerJointSample, 2>& s) {
+  if (!log.time_s.empty() && !(t > log.time_s.back()))
+    throw InputError(log.path, line,
+                     "time " + std::to_string(t) + " s does not increase (previous row " +
+                         std::to_string(log.time_s.back()) + " s)");
+  log.line.push_back(line);
+  log.time_s.push_back(t);
+  log.joint.push_back(s);
+}
+
+}  // namespace
+
 ControllerLog read_controller_log(const std::string& path) {
-  std::vector<std::string> cols{"time_ms"};
-  for (const char* j : {"shoulder", "elbow"})
-    for (const char* f :
-         {"id", "theta_d", "dtheta_d", "int_e", "theta", "dtheta", "i", "pwm", "dir"})
-      cols.push_back(std::string(j) + "." + f);
-  NumericCsvOptions opt;
-  opt.header = false;
-  opt.row_tag = "S";
-  const NumericTable t = read_numeric_csv(path, cols, opt);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "cannot open");
   ControllerLog log;
   log.path = path;
-  log.line = t.line;
-  std::vector<double> time_ms = t.column(0);
-  check_whole_milliseconds(path, t.line, time_ms, cols[0]);
-  check_strictly_increasing(path, t.line, time_ms, cols[0], "ms");
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    const long line = t.line[r];
-    log.time_s.push_back(time_ms[r] * 1e-3);
-    std::array<ControllerJointSample, 2> s;
-    for (std::size_t j = 0; j < 2; ++j) {
-      const std::size_t b = 1 + 9 * j;
-      s[j].id = check_integer(path, line, cols[b], t.at(r, b), 0, 255);
-      for (std::size_t k = 1; k <= 6; ++k)
-        check_integer(path, line, cols[b + k], t.at(r, b + k), -1000000, 1000000);
-      s[j].theta_ref_rad = t.at(r, b + 1) / 100.0;
-      s[j].dtheta_ref_rad_s = t.at(r, b + 2) / 100.0;
-      s[j].integral_error_rad_s = t.at(r, b + 3) / 100.0;
-      s[j].theta_rad = t.at(r, b + 4) / 100.0;
-      s[j].dtheta_rad_s = t.at(r, b + 5) / 100.0;
-      s[j].current_A = t.at(r, b + 6) / 100.0;
-      check_range(path, line, cols[b + 7], t.at(r, b + 7), 0.0, 255.0, "(8-bit PWM)");
-      s[j].pwm = t.at(r, b + 7);
-      s[j].dir = check_integer(path, line, cols[b + 8], t.at(r, b + 8), 0, 1);
+  std::string text;
+  long n = 0;
+  bool own = false;
+  while (std::getline(in, text)) {
+    ++n;
+    const std::string s = trimmed(text);
+    if (n == 1 && s.rfind(arm::kArmLogMagic, 0) == 0) {
+      if (s != arm::kArmLogMagic)
+        throw InputError(path, n, "unknown axo-arm log version '" + s + "' (this reader knows '" +
+                                      std::string(arm::kArmLogMagic) + "')");
+      own = true;
+      log.format = ControllerLogFormat::axo_arm;
+      continue;
     }
-    log.joint.push_back(s);
+    if (own && n == 2) {
+      const std::string expected = arm::arm_log_header().substr(arm::kArmLogMagic.size() + 1);
+      if (s + "\n" != expected)
+        throw InputError(path, n, "expected the column header of axo-arm-log 1");
+      continue;
+    }
+    if (s.empty()) continue;
+    if (own) {
+      if (s[0] == '#') {
+        log.events.push_back(s.substr(s.size() > 1 && s[1] == ' ' ? 2 : 1));
+        continue;
+      }
+      arm::ArmLogRecord r;
+      std::string why;
+      if (!arm::parse_arm_log_row(s, r, &why)) throw InputError(path, n, why);
+      std::array<ControllerJointSample, 2> js{};
+      for (int j = 0; j < 2; ++j) {
+        const arm::ArmLogJoint& a = r.joint[j];
+        js[j] = {j,           a.theta_ref_rad, a.dtheta_ref_rad_s, a.integral_error_rad_s,
+                 a.theta_rad, a.dtheta_rad_s,  a.current_cmd_A,    static_cast<double>(a.pwm),
+                 a.dir};
+      }
+      add_row(log, n, r.t_s, js);
+      log.records.push_back(r);
+      continue;
+    }
+    std::string why;
+    const auto m = arm::parse_e3_measurement(s, &why);
+    if (!m) throw InputError(path, n, why);
+    std::array<ControllerJointSample, 2> js{};
+    for (int j = 0; j < 2; ++j) {
+      const arm::E3JointState& e = m->joint[j];
+      if (e.pwm < 0 || e.pwm > 255)
+        throw InputError(path, n, std::string(j ? "elbow" : "shoulder") + " pwm " +
+                                      std::to_string(e.pwm) + " outside 0-255 (8-bit PWM)");
+      if (e.dir != 0 && e.dir != 1)
+        throw InputError(path, n, std::string(j ? "elbow" : "shoulder") + " dir " +
+                                      std::to_string(e.dir) + " is not 0 or 1");
+      js[j] = {e.id,       e.theta_ref_rad, e.dtheta_ref_rad_s, e.integral_error_rad_s,
+               e.theta_rad, e.dtheta_rad_s, e.current_A,        static_cast<double>(e.pwm),
+               e.dir};
+    }
+    add_row(log, n, static_cast<double>(m->time_ms) * 1e-3, js);
   }
+  if (log.time_s.empty())
+    throw InputError(path, n == 0 ? 1 : n, n == 0 ? "empty file" : "no measurement rows");
   return log;
 }
 

@@ -100,7 +100,15 @@ void ArmLogWriter::drain() {
   flush_notes_up_to(t);
   while (t != h) {
     append_arm_log_row(ring_[t], line_buf_);
-    if (e3_file_) e3_buf += encode_e3_row(to_e3(ring_[t])) + "\n";
+    if (e3_file_) {
+      // The thesis's rows carry whole milliseconds: a row in the same millisecond as the previous
+      // one (the stop row, written right after the last tick) is left out of that file.
+      const E3Measurement m = to_e3(ring_[t]);
+      if (m.time_ms > last_e3_ms_) {
+        e3_buf += encode_e3_row(m) + "\n";
+        last_e3_ms_ = m.time_ms;
+      }
+    }
     t = (t + 1) % ring_.size();
     tail_.store(t, std::memory_order_release);
     flush_notes_up_to(t);

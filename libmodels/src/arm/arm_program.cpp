@@ -195,10 +195,15 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
   double tick_sum_us = 0.0;
   ArmLogRecord rec;
 
+  double last_t = 0.0;  // loop time of the last measurement
   auto stop = [&](StopReason r, const std::string& why) {
     link.send_zero();
     result.reason = r;
     result.detail = why;
+    // The stop row: when the stop happened on the loop's clock (after the last measurement).
+    const double since = std::chrono::duration<double>(clock::now() - last_sample).count();
+    rec.t_s = std::max(std::nextafter(last_t, 1e300), last_t + since);
+    rec.tick = st.ticks;
     rec.fault = static_cast<std::uint8_t>(r);
     rec.enabled = false;
     for (auto& j : rec.joint) {
@@ -268,6 +273,7 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
     last_good = t_in;
     if (!t_link0) t_link0 = s.time_s;
     const double t = s.time_s - *t_link0;
+    last_t = t;
 
     // 2. Check the reading.
     rec = ArmLogRecord{};

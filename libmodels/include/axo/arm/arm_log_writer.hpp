@@ -52,6 +52,7 @@ class ArmLogWriter {
   std::atomic<std::size_t> dropped_{0};
   std::atomic<bool> stop_{false};
   std::string line_buf_;
+  long last_e3_ms_{-1};
   std::thread thread_;
   struct Notes;
   std::unique_ptr<Notes> notes_;
