@@ -210,6 +210,11 @@ int main(int argc, char** argv) {
         st.mean_tick_us, st.worst_tick_us, st.worst_period_us / 1000.0, st.max_abs_current_A[0],
         st.max_abs_current_A[1], static_cast<long long>(st.reloads),
         static_cast<long long>(st.reloads_refused), log_dir.c_str(), st.log_dropped);
+#ifdef AXO_ARM_HAVE_SIM
+    if (const auto* sim_link = dynamic_cast<const axo::ident::SimArmLink*>(link_ptr.get()))
+      std::fprintf(stderr, "axo-arm: sim: worst wake-up after a deadline %.1f us\n",
+                   sim_link->worst_wake_latency_us());
+#endif
     return r.exit_code();
   } catch (const std::exception& e) {
     if (link_ptr) link_ptr->send_zero();

@@ -4,6 +4,10 @@
 // The board's command log (every command with its arrival time) is the independent witness of
 // what axo-arm put on the wire: the currents it asked for, and when it went to zero.
 #include <gtest/gtest.h>
+#include <pty.h>
+
+#include <algorithm>
+#include <atomic>
 
 #include <cmath>
 #include <fstream>
@@ -11,6 +15,7 @@
 #include <sstream>
 
 #include "axo/arm/arm_log_format.hpp"
+#include "axo/arm/e3_protocol.hpp"
 #include "axo/ident/controller_log.hpp"
 #include "support/process.hpp"
 
@@ -261,4 +266,55 @@ TEST(ArmEndToEnd, SighupWithADamagedPackKeepsTheRunningOne) {
   ASSERT_GT(cmds.size(), 100u);
   EXPECT_GT(std::abs(cmds[cmds.size() - 5].shoulder_A), 0.05);
   EXPECT_EQ(cmds.back().shoulder_A, 0.0);
+}
+
+TEST(ArmEndToEnd, TheE3LinkSendsReferencesToTheRealTimeCoreAndStopsIt) {
+  // A stand-in for the thesis's real-time core on a pty: answers each `M` with a measurement
+  // (FORMATS.md section 2) and records everything it is sent.
+  int master = -1, slave = -1;
+  char name[128];
+  ASSERT_EQ(::openpty(&master, &slave, name, nullptr, nullptr), 0);
+  ::close(slave);
+  std::atomic<bool> stop{false};
+  std::string received;
+  std::thread core([&] {
+    ::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK);
+    long ms = 1000;
+    while (!stop) {
+      char buf[256];
+      const ssize_t n = ::read(master, buf, sizeof buf);
+      if (n <= 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        continue;
+      }
+      for (ssize_t i = 0; i < n; ++i) {
+        received += buf[i];
+        if (buf[i] == 'M') {  // R lines hold only digits, commas, '-' and E
+          axo::arm::E3Measurement m;
+          m.time_ms = (ms += 10);
+          m.joint[0] = {0, 0.5, 0, 0, 0.5, 0, 0.3, 60, 1};
+          m.joint[1] = {1, 1.0, 0, 0, 1.0, 0, 0.1, 40, 1};
+          const std::string line = "$," + axo::arm::encode_e3_row(m) + "\r\n";
+          if (::write(master, line.data(), line.size()) < 0) break;
+        }
+      }
+    }
+  });
+  TempDir d("arm-e2e-e3");
+  Child arm({kBin + "axo-arm", "--arm", kPack, "--link", std::string("e3:") + name, "--hold",
+             "--duration", "0.5", "--log", d / "log"},
+            d.path().string(), "arm");
+  const int code = arm.wait_for(10.0);
+  stop = true;
+  core.join();
+  ::close(master);
+  ASSERT_EQ(code, 0) << arm.err();
+  EXPECT_NE(arm.err().find("the arm pack's parameters cannot reach that core"), std::string::npos)
+      << arm.err();
+  // References held at the posture the core reported: 0.50 and 1.00 rad, zero velocity.
+  const auto refs = std::count_if(received.begin(), received.end(), [](char c) { return c == 'E'; });
+  EXPECT_GT(refs, 30);
+  EXPECT_NE(received.find("R050,100,000,000,E"), std::string::npos) << received.substr(0, 200);
+  ASSERT_FALSE(received.empty());
+  EXPECT_EQ(received.back(), 'S');  // the drivers stopped last
 }
