@@ -178,7 +178,7 @@ int main(int argc, char** argv) {
     if (realtime) {
       const std::string why = axo::arm::request_realtime();
       if (why.empty())
-        say("real time: SCHED_FIFO priority 80, memory locked");
+        std::cerr << "axo-arm: --realtime: SCHED_FIFO priority 80, memory locked\n";
       else
         std::cerr << "axo-arm: --realtime: the system refused: " << why
                   << "; running without real-time scheduling\n";
