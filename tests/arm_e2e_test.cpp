@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <atomic>
-
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -312,7 +311,8 @@ TEST(ArmEndToEnd, TheE3LinkSendsReferencesToTheRealTimeCoreAndStopsIt) {
   EXPECT_NE(arm.err().find("the arm pack's parameters cannot reach that core"), std::string::npos)
       << arm.err();
   // References held at the posture the core reported: 0.50 and 1.00 rad, zero velocity.
-  const auto refs = std::count_if(received.begin(), received.end(), [](char c) { return c == 'E'; });
+  const auto refs =
+      std::count_if(received.begin(), received.end(), [](char c) { return c == 'E'; });
   EXPECT_GT(refs, 30);
   EXPECT_NE(received.find("R050,100,000,000,E"), std::string::npos) << received.substr(0, 200);
   ASSERT_FALSE(received.empty());

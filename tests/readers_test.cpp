@@ -231,10 +231,10 @@ TEST(ControllerLogReader, ReadsTheThesisRowsWithOrWithoutTheirPrefix) {
             "<dir>/y.log:1: expected 19 integer fields, found 3");
   EXPECT_EQ(error_of(d,
                      [&] {
-                       read_controller_log(d.write(
-                           "z.log",
-                           "1000,0,157,10,-3,150,12,85,120,1,1,100,0,0,99,-5,-20,60,0\n"
-                           "1000,0,157,10,-3,150,12,85,120,1,1,100,0,0,99,-5,-20,60,0\n"));
+                       read_controller_log(
+                           d.write("z.log",
+                                   "1000,0,157,10,-3,150,12,85,120,1,1,100,0,0,99,-5,-20,60,0\n"
+                                   "1000,0,157,10,-3,150,12,85,120,1,1,100,0,0,99,-5,-20,60,0\n"));
                      }),
             "<dir>/z.log:2: time 1.000000 s does not increase (previous row 1.000000 s)");
   EXPECT_EQ(error_of(d,
@@ -266,8 +266,10 @@ TEST(ControllerLogReader, ReadsAxoArmsOwnLogLosslessly) {
   EXPECT_EQ(log.records[1].tick, 2);
   ASSERT_EQ(log.events.size(), 1u);
   EXPECT_EQ(log.events[0], "axo-arm start: test");
-  EXPECT_EQ(error_of(d, [&] { read_controller_log(d.write("b.log", axo::arm::arm_log_header() + "1,2\n")); }),
-            "<dir>/b.log:3: expected 34 fields, found 2");
+  EXPECT_EQ(
+      error_of(
+          d, [&] { read_controller_log(d.write("b.log", axo::arm::arm_log_header() + "1,2\n")); }),
+      "<dir>/b.log:3: expected 34 fields, found 2");
 }
 TEST(MyoReaders, ReadEmgAndImu) {
   TempDir d;

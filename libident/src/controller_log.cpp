@@ -15,7 +15,8 @@ std::string trimmed(std::string s) {
   return s;
 }
 
-void add_row(ControllerLog& log, long line, double t, const std::array<ControllerJointSample, 2>& s) {
+void add_row(ControllerLog& log, long line, double t,
+             const std::array<ControllerJointSample, 2>& s) {
   if (!log.time_s.empty() && !(t > log.time_s.back()))
     throw InputError(log.path, line,
                      "time " + std::to_string(t) + " s does not increase (previous row " +
@@ -40,8 +41,9 @@ ControllerLog read_controller_log(const std::string& path) {
     const std::string s = trimmed(text);
     if (n == 1 && s.rfind(arm::kArmLogMagic, 0) == 0) {
       if (s != arm::kArmLogMagic)
-        throw InputError(path, n, "unknown axo-arm log version '" + s + "' (this reader knows '" +
-                                      std::string(arm::kArmLogMagic) + "')");
+        throw InputError(path, n,
+                         "unknown axo-arm log version '" + s + "' (this reader knows '" +
+                             std::string(arm::kArmLogMagic) + "')");
       own = true;
       log.format = ControllerLogFormat::axo_arm;
       continue;
@@ -79,13 +81,15 @@ ControllerLog read_controller_log(const std::string& path) {
     for (int j = 0; j < 2; ++j) {
       const arm::E3JointState& e = m->joint[j];
       if (e.pwm < 0 || e.pwm > 255)
-        throw InputError(path, n, std::string(j ? "elbow" : "shoulder") + " pwm " +
-                                      std::to_string(e.pwm) + " outside 0-255 (8-bit PWM)");
+        throw InputError(path, n,
+                         std::string(j ? "elbow" : "shoulder") + " pwm " + std::to_string(e.pwm) +
+                             " outside 0-255 (8-bit PWM)");
       if (e.dir != 0 && e.dir != 1)
-        throw InputError(path, n, std::string(j ? "elbow" : "shoulder") + " dir " +
-                                      std::to_string(e.dir) + " is not 0 or 1");
-      js[j] = {e.id,       e.theta_ref_rad, e.dtheta_ref_rad_s, e.integral_error_rad_s,
-               e.theta_rad, e.dtheta_rad_s, e.current_A,        static_cast<double>(e.pwm),
+        throw InputError(path, n,
+                         std::string(j ? "elbow" : "shoulder") + " dir " + std::to_string(e.dir) +
+                             " is not 0 or 1");
+      js[j] = {e.id,        e.theta_ref_rad, e.dtheta_ref_rad_s, e.integral_error_rad_s,
+               e.theta_rad, e.dtheta_rad_s,  e.current_A,        static_cast<double>(e.pwm),
                e.dir};
     }
     add_row(log, n, static_cast<double>(m->time_ms) * 1e-3, js);

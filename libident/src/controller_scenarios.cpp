@@ -107,7 +107,7 @@ ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
   truth.links = with_hand_load(truth.links, load);
   ArmState init;
   Intent intent{0.3, {}};
-  double duration = 0, hold_start = 0, hold_end = 0, move_start = 0, target = 0, travel = 0;
+  double duration = 0, hold_end = 0, move_start = 0, target = 0, travel = 0;
   std::unique_ptr<arm::JointTrajectory> traj;
   switch (o.scenario) {
     case ControllerScenario::trajectory: {
@@ -133,7 +133,6 @@ ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
       intent = {0.3, {{1.0, 2.0, 0.3, 1.3}, {5.0, 2.0, 1.3, 0.3}}};
       duration = 8.0;
       move_start = 1.0;
-      hold_start = 3.0;
       hold_end = 5.0;
       target = 1.3;
       travel = 1.0;
@@ -143,13 +142,11 @@ ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
       intent = {0.3, {{0.5, 1.5, 0.3, 1.2}}};
       duration = 10.0;
       move_start = 0.5;
-      hold_start = 2.0;
       hold_end = 10.0;
       target = 1.2;
       travel = 0.9;
       break;
   }
-  (void)hold_start;
 
   std::unique_ptr<SimulatedWearer> wearer;
   if (upper) wearer = std::make_unique<SimulatedWearer>(o.wearer, o.seed);

@@ -5,26 +5,10 @@
 #include <numbers>
 
 #include "axo/arm/escon_protocol.hpp"
+#include "axo/arm/monotonic_deadline.hpp"
 #include "axo/runtime/safety_limits.hpp"
 
 namespace axo::ident {
-
-namespace {
-
-void add_ns(timespec& t, long ns) {
-  t.tv_nsec += ns;
-  while (t.tv_nsec >= 1000000000L) {
-    t.tv_nsec -= 1000000000L;
-    ++t.tv_sec;
-  }
-}
-
-double diff_us(const timespec& a, const timespec& b) {
-  return static_cast<double>(a.tv_sec - b.tv_sec) * 1e6 +
-         static_cast<double>(a.tv_nsec - b.tv_nsec) * 1e-3;
-}
-
-}  // namespace
 
 SimArmLink::SimArmLink(std::unique_ptr<ArmPlant> plant, SimArmLinkOptions options)
     : plant_(std::move(plant)),
@@ -43,11 +27,11 @@ arm::ArmLink::Wait SimArmLink::wait(arm::LinkSample& out, double, std::string& e
       ::clock_gettime(CLOCK_MONOTONIC, &next_);
       started_ = true;
     }
-    add_ns(next_, static_cast<long>(options_.period_s * 1e9));
+    arm::add_nanoseconds(next_, static_cast<long>(options_.period_s * 1e9));
     ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next_, nullptr);
     timespec now{};
     ::clock_gettime(CLOCK_MONOTONIC, &now);
-    worst_latency_us_ = std::max(worst_latency_us_, diff_us(now, next_));
+    worst_latency_us_ = std::max(worst_latency_us_, arm::microseconds_between(now, next_));
   }
   try {
     const double human =

@@ -4,20 +4,9 @@
 #include <cmath>
 
 #include "axo/arm/e3_protocol.hpp"
+#include "axo/arm/monotonic_deadline.hpp"
 
 namespace axo::arm {
-
-namespace {
-
-void add_ns(timespec& t, long ns) {
-  t.tv_nsec += ns;
-  while (t.tv_nsec >= 1000000000L) {
-    t.tv_nsec -= 1000000000L;
-    ++t.tv_sec;
-  }
-}
-
-}  // namespace
 
 E3Link::E3Link(const SerialSpec& spec) : spec_(spec), port_(spec.device, spec.baud) {
   ::clock_gettime(CLOCK_MONOTONIC, &next_poll_);
@@ -31,7 +20,7 @@ std::string E3Link::describe() const {
 ArmLink::Wait E3Link::wait(LinkSample& out, double timeout_s, std::string& error) {
   using clock = std::chrono::steady_clock;
   ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next_poll_, nullptr);
-  add_ns(next_poll_, 10000000L);
+  add_nanoseconds(next_poll_, 10000000L);
   const auto deadline =
       clock::now() + std::chrono::microseconds(static_cast<long>(std::max(0.0, timeout_s) * 1e6));
   try {
