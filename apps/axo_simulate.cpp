@@ -1,17 +1,21 @@
 // axo-simulate: synthetic lab logs from a parameter pack or the reference values.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include "axo/arm/arm_link_config.hpp"
 #include "axo/ident/atomic_file.hpp"
 #include "axo/ident/bundled_dataset.hpp"
 #include "axo/ident/escon_board_emulator.hpp"
 #include "axo/ident/input_error.hpp"
+#include "axo/ident/myo_log.hpp"
 #include "axo/ident/provenance.hpp"
 #include "axo/ident/random_stream.hpp"
 #include "axo/ident/synthetic_lab.hpp"
@@ -282,8 +286,59 @@ int main(int argc, char** argv) {
   traj->add_option("--rate", traj_rate, "Waypoints per second")->capture_default_str();
   traj->add_option("--out", traj_out, "Output file")->required();
 
+  // emg-replay: a recorded session's EMG streamed as a Myo bridge would, for axo-arm --emg.
+  std::vector<std::string> replay_files;
+  double replay_speed = 1.0, replay_skip = 0.0;
+  auto* replay = app.add_subcommand(
+      "emg-replay",
+      "Streams recorded Myo EMG logs (FORMATS.md section 3) to stdout at the pace of their "
+      "timestamps, as band-prefixed rows (band,time,pod1..pod8), for axo-arm --emg -: the first "
+      "file is band 0, the second band 1");
+  replay->add_option("--emg", replay_files, "EMG log(s), one per band")
+      ->required()
+      ->check(CLI::ExistingFile);
+  replay->add_option("--speed", replay_speed, "Playback speed (1 = real time)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  replay->add_option("--skip", replay_skip, "Seconds of the recording to skip")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (replay->parsed()) {
+      struct Row {
+        double t;
+        int band;
+        std::array<int, 8> pods;
+      };
+      std::vector<Row> rows;
+      for (std::size_t b = 0; b < replay_files.size(); ++b) {
+        const ident::MyoEmgLog log = ident::read_myo_emg(replay_files[b]);
+        for (std::size_t k = 0; k < log.size(); ++k)
+          rows.push_back({log.time_s[k], static_cast<int>(b), log.pod[k]});
+      }
+      std::stable_sort(rows.begin(), rows.end(),
+                       [](const Row& a, const Row& b) { return a.t < b.t; });
+      if (rows.empty()) return 0;
+      std::signal(SIGPIPE, SIG_DFL);  // the reader went away: end quietly
+      const double t0 = rows.front().t + replay_skip;
+      const auto start = std::chrono::steady_clock::now();
+      char buf[160];
+      for (const Row& r : rows) {
+        if (r.t < t0) continue;
+        std::this_thread::sleep_until(
+            start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>((r.t - t0) / replay_speed)));
+        int n = std::snprintf(buf, sizeof buf, "%d,%.6f", r.band, r.t);
+        for (int p : r.pods)
+          n += std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), ",%d", p);
+        std::fputs(buf, stdout);
+        std::fputc('\n', stdout);
+        std::fflush(stdout);
+      }
+      return 0;
+    }
     if (traj->parsed()) {
       const runtime::BangBangJerkTrajectory s(traj_shoulder[0], traj_shoulder[1], traj_duration),
           e(traj_elbow[0], traj_elbow[1], traj_duration);

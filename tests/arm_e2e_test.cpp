@@ -318,3 +318,33 @@ TEST(ArmEndToEnd, TheE3LinkSendsReferencesToTheRealTimeCoreAndStopsIt) {
   ASSERT_FALSE(received.empty());
   EXPECT_EQ(received.back(), 'S');  // the drivers stopped last
 }
+
+TEST(ArmEndToEnd, AdmittanceFollowsARecordedWearersEmgFromStdin) {
+  // The bundled wearer's first flexion exercise, replayed at its own pace into axo-arm's stdin
+  // (band-prefixed rows, as a Myo bridge streams them): once the flexors fire, the estimated
+  // torque rises and the admittance lifts the forearm.
+  TempDir d("arm-e2e-emg");
+  Board board(d, {"--initial", "0.0", "0.3"});
+  const std::string w = AXO_TEST_SOURCE_DIR "/datasets/synthetic/wearer/";
+  const std::string cmd = kBin + "axo-simulate emg-replay --emg " + w +
+                          "flexion-1_emg0.csv --emg " + w + "flexion-1_emg1.csv | " + kBin +
+                          "axo-arm --arm " + kPack + " --muscle " + w +
+                          "truth.pack.json --link escon:" + board.device +
+                          " --admittance --emg - --duration 1.0 --log " + (d / "log");
+  Child arm({"/bin/sh", "-c", cmd}, d.path().string(), "arm");
+  ASSERT_EQ(arm.wait_for(20.0), 0) << arm.err();
+  board.stop();
+  const auto log = read_arm_log(d / "log/arm.log");
+  ASSERT_GT(log.size(), 90u);
+  double peak_torque = 0;
+  bool stale_late = false;
+  for (const auto& r : log) {
+    peak_torque = std::max(peak_torque, r.human_torque_Nm);
+    if (r.t_s > 0.3 && r.enabled) stale_late = stale_late || r.stale_emg;
+  }
+  const double lift = log[log.size() - 2].joint[1].theta_rad - log.front().joint[1].theta_rad;
+  std::printf("peak estimated wearer torque %.2f N m, elbow lifted %.3f rad\n", peak_torque, lift);
+  EXPECT_GT(peak_torque, 0.5);
+  EXPECT_FALSE(stale_late);
+  EXPECT_GT(lift, 0.05);
+}
