@@ -96,6 +96,10 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", realtime,
                "Ask for SCHED_FIFO and mlockall (says clearly when the system refuses)");
   app.add_flag("--quiet", quiet, "Print only errors and the exit summary");
+  bool raw_velocity = false;
+  app.add_flag("--raw-velocity", raw_velocity,
+               "Damp with the velocity reading as it comes (by default the ESCON's 5 Hz "
+               "first-order speed filter is undone: w = y + tau dy/dt)");
 #ifdef AXO_ARM_HAVE_SIM
   double sim_mismatch = 0, sim_mass_scale = 1, sim_load = 0, sim_lag = 0.036;
   std::vector<double> sim_initial{0.0, 0.3};
@@ -194,6 +198,7 @@ int main(int argc, char** argv) {
     opt.log_dir = log_dir;
     opt.e3_log = e3_log;
     opt.say = say;
+    opt.undo_velocity_filter = !raw_velocity;
     axo::arm::install_arm_signal_handlers();
     say("link: " + link_ptr->describe() + "; mode " + axo::arm::to_string(opt.mode) +
         "; arm pack " + packs.arm->checksum.substr(0, 19) + "...");

@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
                  "The drivers' current lag [s] (the data README measures 35-38 ms; 0 = ideal)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  bool raw_velocity = false;
+  app.add_flag("--raw-velocity", raw_velocity,
+               "Damp with the driver's filtered speed as read (do not undo its 5 Hz filter)");
   app.add_option("--seed", seed, "Seed of the wearer's EMG")->capture_default_str();
   app.add_option("--out", out, "Output folder (created)")->required();
   try {
@@ -69,6 +72,7 @@ int main(int argc, char** argv) {
     o.seed = seed;
     o.load_kg = load;
     o.current_lag_s = lag;
+    o.undo_velocity_filter = !raw_velocity;
     o.log_dir = out;
     std::filesystem::create_directories(out);
     ident::check_folder_writable(out);

@@ -166,7 +166,7 @@ TEST(ArmEndToEnd, SilenceAtARandomMomentCommandsZeroWithinFiftyMillisecondsAndEx
     ASSERT_NE(first_zero, nullptr);
     std::printf("silence at %.3f s: zero current commanded %.1f ms later\n", at,
                 1000 * (first_zero->t_s - at));
-    EXPECT_LE(first_zero->t_s - at, 0.050 + 0.005);  // 50 ms, plus the time to put it on the wire
+    EXPECT_LE(first_zero->t_s - at, 0.050);  // the watchdog is 45 ms: 5 ms to reach the wire
     EXPECT_FALSE(nonzero_after);
     EXPECT_EQ(cmds.back().shoulder_A, 0.0);
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -180,6 +181,7 @@ ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
   ao.mode = upper ? arm::ArmMode::admittance : arm::ArmMode::trajectory;
   ao.trajectory = traj.get();
   ao.duration_s = duration;
+  ao.undo_velocity_filter = o.undo_velocity_filter;
   ao.log_dir = o.log_dir;
   ao.silence_timeout_s = 1e9;  // unpaced: wall-clock silence means nothing here
   if (wearer)

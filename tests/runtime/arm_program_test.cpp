@@ -109,7 +109,7 @@ TEST(ArmProgram, EachFaultCommandsZeroAndExitsTwo) {
   too_far.theta = {0.2, 152.5 * M_PI / 180};  // 150 deg + 2.5: beyond the 2 deg tolerance
   shoulder_low.theta = {-62.5 * M_PI / 180, 0.5};
   const std::vector<Case> cases{
-      {silence, StopReason::silence, "no complete measurement for 50 ms"},
+      {silence, StopReason::silence, "no complete measurement for 45 ms"},
       {garbage, StopReason::malformed, "line 7: garbage"},
       {failed, StopReason::link_error, ""},
       {nan_angle, StopReason::non_finite, "elbow: a reading is not finite"},

@@ -196,6 +196,9 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
   ArmLogRecord rec;
 
   double last_t = 0.0;  // loop time of the last measurement
+  double prev_t = 0.0;
+  const double lead_s = opt.undo_velocity_filter ? link.velocity_filter_time_constant_s() : 0.0;
+  std::array<double, 2> prev_y{};
   auto stop = [&](StopReason r, const std::string& why) {
     link.send_zero();
     result.reason = r;
@@ -359,8 +362,14 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
     for (int j = 0; j < 2; ++j) {
       in.theta_rad[j] = s.joint[j].theta_rad;
       in.dtheta_rad_s[j] = s.joint[j].dtheta_rad_s;
+      if (lead_s > 0 && st.ticks > 0 && t > prev_t) {
+        // Undo the driver's first-order "averaged speed" filter: w = y + tau dy/dt.
+        in.dtheta_rad_s[j] += lead_s * (s.joint[j].dtheta_rad_s - prev_y[j]) / (t - prev_t);
+      }
+      prev_y[j] = s.joint[j].dtheta_rad_s;
       in.theta_ref_rad[j] = hold[j];
     }
+    prev_t = t;
     if (opt.mode == ArmMode::trajectory) {
       const auto r = opt.trajectory->at(opt.trajectory->start_s() + t);
       for (int j = 0; j < 2; ++j) {

@@ -2,8 +2,8 @@
 //
 // - the thesis's (FORMATS.md section 2, appendix E.3): one measurement answer per row, the 19
 //   integers `<time ms>, [<id>,<theta_d>,<dtheta_d>,<int e>,<theta>,<dtheta>,<i>,<pwm>,<dir>] x 2`
-//   (shoulder id 0, then elbow id 1; angles rad, velocities rad/s (joint side), current A, each x100
-//   and truncated), with or without the `$,` prefix of the serial answer (or the thesis text's
+//   (shoulder id 0, then elbow id 1; angles rad, velocities rad/s (joint side), current A, each
+//   x100 and truncated), with or without the `$,` prefix of the serial answer (or the thesis text's
 //   `S,`), no header. Read back into SI. axo-arm --e3-log writes this format too.
 // - axo-arm's own lossless log (libmodels axo/arm/arm_log_format.hpp): `# axo-arm-log 1`, a column
 //   header, one row per control tick; `#` lines are events. Every field is kept in `records`, and

@@ -36,6 +36,7 @@ struct ControllerScenarioOptions {
   std::uint64_t seed{1};
   double load_kg{0.56};
   double current_lag_s{0.036};
+  bool undo_velocity_filter{true};  ///< as axo-arm does by default (arm_program.hpp)
   runtime::MuscleConfigPtr wearer;  ///< the wearer's true muscles (admittance, load)
   std::string log_dir;              ///< arm.log of the run
 };

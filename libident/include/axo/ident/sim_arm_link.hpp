@@ -29,6 +29,9 @@ class SimArmLink final : public arm::ArmLink {
   SimArmLink(std::unique_ptr<ArmPlant> plant, SimArmLinkOptions options = {});
   std::string describe() const override;
   double period_s() const override { return options_.period_s; }
+  double velocity_filter_time_constant_s() const override {
+    return models::driver_velocity_filter_time_constant_s();
+  }
   Wait wait(arm::LinkSample& out, double timeout_s, std::string& error) override;
   arm::LinkEcho send(const arm::LinkCommand& c) override;
   bool send_zero() noexcept override;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "axo/arm/arm_link_config.hpp"
+#include "axo/models/driver_velocity_filter.hpp"
 
 namespace axo::arm {
 
@@ -44,6 +45,10 @@ class ArmLink {
   virtual double period_s() const = 0;
   /// False when the low level runs elsewhere (the e3 core): then only references are sent.
   virtual bool runs_low_level() const { return true; }
+  /// The time constant of the first-order filter the velocity reading went through [s]: the ESCON
+  /// driver's 5 Hz "averaged speed" (driver_velocity_filter.hpp) for the board and the simulated
+  /// arm, 0 where the velocity comes unfiltered (the e3 core reports its own).
+  virtual double velocity_filter_time_constant_s() const { return 0.0; }
   /// Waits at most timeout_s for the next complete measurement. On `malformed` or `failed`,
   /// `error` says what (with the line number for malformed input).
   virtual Wait wait(LinkSample& out, double timeout_s, std::string& error) = 0;

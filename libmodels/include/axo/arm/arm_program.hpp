@@ -5,7 +5,9 @@
 // measurement on: the trajectory and the EMG grid follow the measurements, not the wall clock,
 // while the silence watchdog and the tick timing use CLOCK_MONOTONIC.
 //
-// Per tick: wait for the link's measurement (at most 50 ms after the last good one), check it
+// Per tick: wait for the link's measurement (at most 45 ms after the last good one, so that the
+// zero command is on the wire within 50 ms of the last block even with a few ms of wake-up
+// latency), check it
 // (finite, not at an ADC rail or faster than 20 rad/s at the joint, inside the joint's range of
 // motion within 2 degrees), form the references (hold the posture at start, follow a trajectory,
 // or the elbow's admittance / torque mode from the streaming EMG estimator), run the computed-
@@ -60,12 +62,15 @@ struct ArmProgramOptions {
   std::function<void(double t_s, const std::function<void(const EmgRow&)>& sink)> emg_feed;
   double duration_s{0.0};  ///< 0: until a signal (trajectory: its end + settle_s)
   double settle_s{1.0};
-  double silence_timeout_s{0.050};
+  double silence_timeout_s{0.045};  ///< see above: zero on the wire within 50 ms
   double start_tolerance_rad{0.10};  ///< trajectory start vs the posture measured at start
   double range_tolerance_rad{2.0 * 3.14159265358979323846 / 180.0};
   std::string log_dir;
   bool e3_log{false};
   runtime::PidGains gains{};
+  /// Undo the first-order filter the link's velocity reading went through (w = y + tau dy/dt, tau
+  /// from the link): the computed torque then damps with the arm's velocity, not one 32 ms old.
+  bool undo_velocity_filter{true};
   std::function<void(const std::string&)> say;  ///< messages for a person (stderr)
 };
 

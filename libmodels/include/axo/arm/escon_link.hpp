@@ -21,6 +21,9 @@ class EsconLink final : public ArmLink {
   EsconLink(const SerialSpec& spec, ArmLinkConfig config, std::array<double, 2> gear_ratio);
   std::string describe() const override;
   double period_s() const override { return 0.010; }
+  double velocity_filter_time_constant_s() const override {
+    return models::driver_velocity_filter_time_constant_s();
+  }
   Wait wait(LinkSample& out, double timeout_s, std::string& error) override;
   LinkEcho send(const LinkCommand& c) override;
   bool send_zero() noexcept override;
