@@ -9,4 +9,4 @@ endfunction()
 
 axo_runtime_test(runtime_controller_test controller_test.cpp ../allocation_counter.cpp)
 axo_runtime_test(arm_protocol_test arm_protocol_test.cpp)
-axo_runtime_test(arm_program_test arm_program_test.cpp)
+axo_runtime_test(arm_program_test arm_program_test.cpp ../allocation_counter.cpp)

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <thread>
 
+#include "../allocation_counter.hpp"
 #include "../support/process.hpp"
 
 using namespace axo::arm;
@@ -217,4 +218,33 @@ TEST(ArmProgram, RefusesAnUnwritableLogFolderBeforeAnythingMoves) {
   const PackPaths paths{kPack, "", std::nullopt};
   EXPECT_THROW(run_arm(link, paths, load_packs(paths), o), std::runtime_error);
   EXPECT_TRUE(link.sent.empty());
+}
+
+TEST(ArmProgram, TheSteadyLoopAllocatesNothing) {
+  // Between tick 50 and tick 550 of a trajectory run (the log writer thread draining beside it),
+  // nothing on any thread takes memory from the heap: the loop, the controller, the link's parsing
+  // and the log's ring and row formatting all run in what they reserved at the start.
+  axo::test::TempDir d("prog-alloc");
+  std::vector<double> ts;
+  std::vector<std::array<double, 2>> th;
+  for (int k = 0; k <= 60; ++k) {
+    ts.push_back(0.1 * k);
+    th.push_back({0.2 + 0.002 * k, 0.5 + 0.004 * k});
+  }
+  const JointTrajectory tr(ts, th);
+  ScriptedLink link;
+  link.script = steady(700);
+  link.sent.reserve(1000);
+  long at50 = 0, at550 = 0;
+  link.on_step = [&](std::size_t k) {
+    if (k == 50) at50 = axo::test::allocations();
+    if (k == 550) at550 = axo::test::allocations();
+  };
+  ArmProgramOptions o;
+  o.mode = ArmMode::trajectory;
+  o.trajectory = &tr;
+  o.duration_s = 6.5;
+  const ArmRunResult r = run(link, o, d);
+  EXPECT_EQ(r.reason, StopReason::finished);
+  EXPECT_EQ(at550 - at50, 0);
 }
