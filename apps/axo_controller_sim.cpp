@@ -92,17 +92,18 @@ int main(int argc, char** argv) {
     ident::write_controller_report(out, r, ctx);
     std::printf("%s, mismatch %+.2f:\n", ident::to_string(r.scenario), mismatch);
     const char* names[2] = {"shoulder", "elbow"};
+    const bool upper = r.scenario != ident::ControllerScenario::trajectory;
     for (int j = 0; j < 2; ++j) {
       const auto& f = r.joint[j];
+      char overshoot[64] = "-";
+      if (std::isfinite(f.overshoot_rad))
+        std::snprintf(overshoot, sizeof overshoot, "%.4f rad%s", f.overshoot_rad,
+                      upper ? " (past the wearer's intent)"
+                      : f.overshoot_rad <= ident::kNoOvershootTolerance_rad ? " (none)"
+                                                                            : " (OVERSHOOT)");
       std::printf(
           "  %-8s target %.3f rad  overshoot %s  settling %.2f s  steady-state error %.4f rad\n",
-          names[j], f.target_rad,
-          std::isfinite(f.overshoot_rad)
-              ? (std::to_string(f.overshoot_rad).substr(0, 6) + " rad" +
-                 (f.overshoot_rad <= ident::kNoOvershootTolerance_rad ? " (none)" : " (OVERSHOOT)"))
-                    .c_str()
-              : "-",
-          f.settling_time_s, f.steady_state_error_rad);
+          names[j], f.target_rad, overshoot, f.settling_time_s, f.steady_state_error_rad);
     }
     if (r.load_share)
       std::printf("  load share carried by the arm %.1f %% (requirement 50 %%: %s)\n",

@@ -269,7 +269,9 @@ nlohmann::json controller_report_json(const ControllerScenarioResult& r,
                              {"overshoot_rad", num(f.overshoot_rad)},
                              {"settling_time_s", num(f.settling_time_s)},
                              {"steady_state_error_rad", num(f.steady_state_error_rad)}};
-    if (std::isfinite(f.overshoot_rad))
+    // Thesis 3.2.1 is about the trajectory test; in the wearer's scenarios an overshoot is the
+    // wearer's (their intent against where they took the arm), not a check of the controller.
+    if (std::isfinite(f.overshoot_rad) && r.scenario == ControllerScenario::trajectory)
       j["checks"][std::string(names[k]) + "_no_overshoot"] =
           f.overshoot_rad <= kNoOvershootTolerance_rad;
   }
