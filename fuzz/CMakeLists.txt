@@ -18,7 +18,11 @@ add_library(axo_fuzz_code STATIC
   ${AXO_SOURCE_DIR}/libident/src/session_manifest.cpp
   ${AXO_SOURCE_DIR}/libident/src/json_schema_check.cpp
   ${AXO_SOURCE_DIR}/libident/src/provenance.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/arm/arm_link_config.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/arm_log_format.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/arm/emg_source.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/arm/escon_protocol.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/arm/trajectory_file.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/e3_protocol.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/pack.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/pack_parameters.cpp
@@ -38,7 +42,12 @@ target_include_directories(axo_fuzz_code PUBLIC ${AXO_SOURCE_DIR}/libident/inclu
 target_include_directories(axo_fuzz_code SYSTEM PRIVATE ${FCCP_INCLUDE_DIR} ${VALIJSON_INCLUDE_DIR})
 target_link_libraries(axo_fuzz_code PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                                            PkgConfig::SODIUM Threads::Threads)
-foreach(t motor_log input_log controller_log myo_emg myo_imu kincom_export session_manifest pack)
+file(READ ${AXO_SOURCE_DIR}/configs/arm-link.json AXO_ARM_LINK_JSON)
+configure_file(${AXO_SOURCE_DIR}/libmodels/src/arm/default_arm_link.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/default_arm_link.cpp @ONLY)
+target_sources(axo_fuzz_code PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_arm_link.cpp)
+foreach(t motor_log input_log controller_log myo_emg myo_imu kincom_export session_manifest pack
+          escon_stream link_config trajectory emg_row)
   add_executable(fuzz_${t} fuzz_readers.cpp)
   string(TOUPPER ${t} T)
   target_compile_definitions(fuzz_${t} PRIVATE AXO_FUZZ_${T})

@@ -1,13 +1,19 @@
 // One libFuzzer entry point per reader (chosen at compile time, fuzz/CMakeLists.txt): the bytes
-// go into a file and through the reader the tools call. Any crash, hang, leak or sanitizer report
-// is a finding; so is an exception other than the readers' typed errors (InputError, PackError),
-// or one without a message.
+// go into a file and through the reader the tools call (axo-arm's too: the board's stream, the
+// link configuration, the trajectory file, live EMG rows). Any crash, hang, leak or sanitizer
+// report is a finding; so is an exception other than the readers' typed errors (InputError,
+// PackError), or one without a message.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <string>
 
+#include "axo/arm/arm_link_config.hpp"
+#include "axo/arm/emg_source.hpp"
+#include "axo/arm/escon_protocol.hpp"
+#include "axo/arm/trajectory_file.hpp"
 #include "axo/ident/controller_log.hpp"
 #include "axo/ident/input_error.hpp"
 #include "axo/ident/input_log.hpp"
@@ -74,6 +80,44 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const axo::runtime::PackError& e) {
       must_say_why(e);
     }
+#elif defined(AXO_FUZZ_ESCON_STREAM)
+    // The board's byte stream as axo-arm parses it, and the board's side of the commands.
+    axo::arm::EsconStreamParser parser;
+    for (std::size_t i = 0; i < size; ++i) {
+      const auto e = parser.feed(static_cast<char>(data[i]));
+      if (e.kind == axo::arm::EsconStreamParser::Event::Kind::error && e.error.empty())
+        __builtin_trap();
+    }
+    const std::string_view text(reinterpret_cast<const char*>(data), size);
+    for (std::size_t i = 0; i + axo::arm::kEsconCommandLength <= size; ++i)
+      if (const auto c = axo::arm::decode_escon_command(text.substr(i, 9)))
+        if (axo::arm::encode_escon_command(*c) != text.substr(i, 9)) __builtin_trap();
+#elif defined(AXO_FUZZ_LINK_CONFIG)
+    try {
+      (void)axo::arm::arm_link_config_with_patch(axo::ident::read_pack_file(path), path);
+    } catch (const axo::arm::LinkConfigError& e) {
+      must_say_why(e);
+    }
+#elif defined(AXO_FUZZ_TRAJECTORY)
+    try {
+      const axo::arm::JointTrajectory t = axo::arm::read_trajectory_file(path);
+      const auto r = t.at(0.5 * (t.start_s() + t.end_s()));
+      if (!std::isfinite(r[0].theta_rad + r[1].dtheta_rad_s + r[1].ddtheta_rad_s2))
+        __builtin_trap();
+    } catch (const axo::arm::TrajectoryError& e) {
+      must_say_why(e);
+    }
+#elif defined(AXO_FUZZ_EMG_ROW)
+    // Live EMG rows as axo-arm reads them from a Myo bridge.
+    axo::arm::EmgSource src(path, 0);
+    std::size_t rows = 0;
+    src.poll([&](const axo::arm::EmgRow& r) {
+      ++rows;
+      for (int p : r.pods)
+        if (p < -128 || p > 127) __builtin_trap();
+      if (!std::isfinite(r.time_s)) __builtin_trap();
+    });
+    if (rows != src.rows_read() && rows < 1024) __builtin_trap();
 #else
 #error "define one AXO_FUZZ_<READER>"
 #endif

@@ -27,16 +27,27 @@ d=datasets/synthetic
 shared=../shared/data/exo-arm-logs
 seed motor_log $(ls $d/elbow/motor*.log | head -3) $(ls $shared/*/motor* 2>/dev/null | head -3)
 seed input_log $(ls $d/elbow/input*.log | head -3) $(ls $shared/*/input* 2>/dev/null | head -2)
-seed controller_log $(ls $d/*/controller* 2>/dev/null | head -3) $(ls $shared/*/controller* 2>/dev/null | head -2)
+seed controller_log $(ls $shared/controller/*.log 2>/dev/null | head -2)
 seed myo_emg $(ls $d/wearer/*_emg*.csv | head -3)
 seed myo_imu $(ls $d/wearer/*_imu*.csv | head -3)
 seed kincom_export $(ls $d/wearer/*_kincom.txt | head -3)
 seed session_manifest $d/wearer/session.json
 seed pack $d/wearer/truth.pack.json $(ls reports/*/*.pack.json 2>/dev/null | head -3)
+seed link_config configs/arm-link.json
+seed emg_row $(ls $d/wearer/*_emg0.csv | head -1)
+# axo-arm's inputs that no file in the repository holds: a few lines of each, written here.
+mkdir -p "$build/corpus/escon_stream" "$build/corpus/trajectory" "$build/corpus/controller_log"
+printf '$\r\n,1,2496,300,509,512\r\n$\r\n,2,2496,400,520,600\r\n$10460025$00000000' \
+  > "$build/corpus/escon_stream/blocks"
+printf 'time_s,shoulder_rad,elbow_rad\n0,0.2,0.3\n0.5,0.25,0.5\n1,0.3,0.9\n1.5,0.3,1.0\n' \
+  > "$build/corpus/trajectory/traj.csv"
+printf '# axo-arm-log 1\n%s\n0.01,1,hold,none,1,0,0,1.5%s\n' \
+  "$(printf 't_s,tick,mode,fault,enabled,stale_emg,human_torque_Nm,tick_us'; for j in shoulder elbow; do for f in theta_rad dtheta_rad_s current_meas_A angle_counts velocity_counts current_counts theta_ref_rad dtheta_ref_rad_s ddtheta_ref_rad_s2 integral_error_rad_s current_cmd_A pwm dir; do printf ',%s.%s' $j $f; done; done)" \
+  "$(for k in $(seq 26); do printf ',0'; done)" > "$build/corpus/controller_log/arm.log"
 
 status=0
 printf '%-18s %12s %10s %8s %8s\n' target executions exec/s coverage crashes
-targets="${AXO_FUZZ_TARGETS:-motor_log input_log controller_log myo_emg myo_imu kincom_export session_manifest pack}"
+targets="${AXO_FUZZ_TARGETS:-motor_log input_log controller_log myo_emg myo_imu kincom_export session_manifest pack escon_stream link_config trajectory emg_row}"
 for t in $targets; do
   mkdir -p "$build/corpus/$t" "$build/findings/$t"
   log="$build/fuzz_$t.log"
@@ -45,7 +56,7 @@ for t in $targets; do
   # (stack, globals, UBSan and leaks still checked, about 5000/s), then replay their whole corpus
   # once with full poisoning, so every input found is also checked for heap errors.
   csv=1
-  case "$t" in session_manifest | pack) csv=0 ;; esac
+  case "$t" in session_manifest | pack | escon_stream | link_config | trajectory | emg_row) csv=0 ;; esac
   set +e
   (cd "$build/findings/$t" &&
     ASAN_OPTIONS="poison_heap=$((1 - csv))" "../../fuzz/fuzz_$t" -max_total_time="$seconds" \

@@ -260,6 +260,18 @@ TEST(TrajectoryFile, TheSplineReproducesACubicAndItsDerivatives) {
   EXPECT_DOUBLE_EQ(tr.at(-1.0)[1].theta_rad, q(0) + 0.5);
 }
 
+TEST(TrajectoryFile, TwoWaypointsAreAStraightLineAtConstantSpeed) {
+  // Degree 1: velocity the slope, no acceleration (the fuzzer found that asking Eigen for the
+  // second derivative of a degree-1 spline read past its buffer).
+  const JointTrajectory tr({0.0, 2.0}, {{{0.2, 0.4}}, {{0.6, 1.4}}});
+  const auto r = tr.at(0.5);
+  EXPECT_NEAR(r[0].theta_rad, 0.3, 1e-12);
+  EXPECT_NEAR(r[1].dtheta_rad_s, 0.5, 1e-12);
+  EXPECT_EQ(r[1].ddtheta_rad_s2, 0.0);
+  const JointTrajectory q({0.0, 1.0, 2.0}, {{{0.2, 0.4}}, {{0.3, 0.9}}, {{0.6, 1.4}}});  // degree 2
+  EXPECT_TRUE(std::isfinite(q.at(1.5)[1].ddtheta_rad_s2));
+}
+
 TEST(TrajectoryFile, BadFilesAreRefusedWithFileAndLine) {
   axo::test::TempDir d("traj-bad");
   auto error = [&](const std::string& text) {

@@ -55,11 +55,14 @@ std::array<runtime::ReferenceSample, 2> JointTrajectory::at(double t) const noex
     return r;
   }
   const double u = (t - spline_->t0) / spline_->span;
-  const auto d = spline_->s.derivatives(u, 2);  // 2 x 3: value, d/du, d2/du2
+  // Derivatives beyond the spline's degree are zero, and Eigen must not be asked for them (with
+  // two or three waypoints the spline is of degree 1 or 2; the fuzzer found the overflow).
+  const int order = std::min(2, static_cast<int>(spline_->s.degree()));
+  const auto d = spline_->s.derivatives(u, order);  // 2 x (order + 1): value, d/du, d2/du2
   for (int j = 0; j < 2; ++j) {
     r[j].theta_rad = d(j, 0);
     r[j].dtheta_rad_s = d(j, 1) / spline_->span;
-    r[j].ddtheta_rad_s2 = d(j, 2) / (spline_->span * spline_->span);
+    r[j].ddtheta_rad_s2 = order >= 2 ? d(j, 2) / (spline_->span * spline_->span) : 0.0;
   }
   return r;
 }
