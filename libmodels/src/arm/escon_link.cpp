@@ -21,6 +21,7 @@ ArmLink::Wait EsconLink::wait(LinkSample& out, double timeout_s, std::string& er
   using clock = std::chrono::steady_clock;
   const auto deadline =
       clock::now() + std::chrono::microseconds(static_cast<long>(std::max(0.0, timeout_s) * 1e6));
+  bool looked_after_deadline = false;
   for (;;) {
     while (buf_pos_ < buf_len_) {
       const EsconStreamParser::Event e = parser_.feed(buf_[buf_pos_++]);
@@ -38,10 +39,18 @@ ArmLink::Wait EsconLink::wait(LinkSample& out, double timeout_s, std::string& er
         return Wait::sample;
       }
     }
+    // Past the deadline, one last look at what the device already holds (a tick that ran long
+    // must not call silence on a block that is waiting in the buffer); then it is a timeout.
     const auto now = clock::now();
-    if (now >= deadline) return Wait::timeout;
-    const int ms = static_cast<int>(
-        std::chrono::duration_cast<std::chrono::microseconds>(deadline - now).count() / 1000 + 1);
+    if (now >= deadline && looked_after_deadline) return Wait::timeout;
+    if (now >= deadline) looked_after_deadline = true;
+    const int ms =
+        now >= deadline
+            ? 0
+            : static_cast<int>(
+                  std::chrono::duration_cast<std::chrono::microseconds>(deadline - now).count() /
+                      1000 +
+                  1);
     try {
       buf_len_ = port_.read_some(buf_.data(), buf_.size(), ms);
       buf_pos_ = 0;
