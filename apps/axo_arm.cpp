@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
                  "Public key file (axo-pack keygen's KEY.pub): load only packs it signed")
       ->check(CLI::ExistingFile);
   app.add_option("--link", link,
-                 "sim | escon:DEVICE[:BAUD] (the lab's ESCON logger board, FORMATS section 7; "
+                 "sim | escon:DEVICE[:BAUD] (the lab's ESCON logger board; "
                  "default 230400 baud) | e3:DEVICE[:BAUD] (the thesis's real-time core: "
                  "references only)")
       ->required();
@@ -81,10 +81,11 @@ int main(int argc, char** argv) {
       "--torque", torque,
       "Elbow: K_tau x the wearer's EMG torque added to the feed-forward; shoulder holds");
   mode->require_option(1);
-  app.add_option("--emg", emg,
-                 "EMG source(s) for --admittance/--torque: - (stdin), a FIFO, a UNIX socket or a "
-                 "growing file, carrying FORMATS section 3 EMG rows, band-prefixed "
-                 "(band,time,pod1..pod8) or one source per band (first = band 0)");
+  app.add_option(
+      "--emg", emg,
+      "EMG source(s) for --admittance/--torque: - (stdin), a FIFO, a UNIX socket or a "
+      "growing file, carrying Myo EMG rows (README, \"Deploying to the arm\"), band-prefixed "
+      "(band,time,pod1..pod8) or one source per band (first = band 0)");
   app.add_option("--duration", duration,
                  "Stop after S seconds (default: trajectory end + 1 s; other modes run until a "
                  "signal)")

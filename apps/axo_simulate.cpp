@@ -291,7 +291,7 @@ int main(int argc, char** argv) {
   double replay_speed = 1.0, replay_skip = 0.0;
   auto* replay = app.add_subcommand(
       "emg-replay",
-      "Streams recorded Myo EMG logs (FORMATS.md section 3) to stdout at the pace of their "
+      "Streams recorded Myo EMG logs (time,pod1..pod8 CSV) to stdout at the pace of their "
       "timestamps, as band-prefixed rows (band,time,pod1..pod8), for axo-arm --emg -: the first "
       "file is band 0, the second band 1");
   replay->add_option("--emg", replay_files, "EMG log(s), one per band")
