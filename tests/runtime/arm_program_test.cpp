@@ -248,3 +248,17 @@ TEST(ArmProgram, TheSteadyLoopAllocatesNothing) {
   EXPECT_EQ(r.reason, StopReason::finished);
   EXPECT_EQ(at550 - at50, 0);
 }
+
+TEST(ArmProgram, ABoardThatNeverSpeaksIsSilenceAfterTheStartBudget) {
+  // The first measurement may take up to 3 s (an Arduino-class board resets when its port opens);
+  // a board that never speaks is then a fault like any silence, with zero current throughout.
+  axo::test::TempDir d("prog-mute");
+  ScriptedLink link;  // empty script: every wait times out
+  ArmProgramOptions o;
+  const ArmRunResult r = run(link, o, d);
+  EXPECT_EQ(r.reason, StopReason::silence);
+  EXPECT_NE(r.detail.find("no complete measurement for 3000 ms since the start"), std::string::npos)
+      << r.detail;
+  EXPECT_TRUE(link.sent.empty());
+  EXPECT_TRUE(link.last_was_zero);
+}

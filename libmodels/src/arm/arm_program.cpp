@@ -248,15 +248,17 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
     // 1. The measurement, at most silence_timeout_s after the last good one.
     LinkSample s;
     std::string error;
-    const double left =
-        opt.silence_timeout_s - std::chrono::duration<double>(clock::now() - last_good).count();
+    // The first measurement may take longer: an Arduino-class board resets when its port is
+    // opened and boots for a second or two before it sends anything (zero current meanwhile).
+    const double budget = st.ticks == 0 ? opt.first_sample_timeout_s : opt.silence_timeout_s;
+    const double left = budget - std::chrono::duration<double>(clock::now() - last_good).count();
     const ArmLink::Wait w = link.wait(s, left, error);
     const auto t_in = clock::now();
     if (w == ArmLink::Wait::timeout) {
       if (g_stop) continue;  // a signal woke the wait: handled at the top
-      stop(StopReason::silence, "no complete measurement for " +
-                                    std::to_string(static_cast<int>(opt.silence_timeout_s * 1000)) +
-                                    " ms");
+      stop(StopReason::silence,
+           "no complete measurement for " + std::to_string(static_cast<int>(budget * 1000)) +
+               " ms" + (st.ticks == 0 ? " since the start (is the board running?)" : ""));
       break;
     }
     if (w == ArmLink::Wait::malformed) {

@@ -62,8 +62,9 @@ struct ArmProgramOptions {
   std::function<void(double t_s, const std::function<void(const EmgRow&)>& sink)> emg_feed;
   double duration_s{0.0};  ///< 0: until a signal (trajectory: its end + settle_s)
   double settle_s{1.0};
-  double silence_timeout_s{0.045};   ///< see above: zero on the wire within 50 ms
-  double start_tolerance_rad{0.10};  ///< trajectory start vs the posture measured at start
+  double silence_timeout_s{0.045};     ///< see above: zero on the wire within 50 ms
+  double first_sample_timeout_s{3.0};  ///< the first measurement: a board that boots on open
+  double start_tolerance_rad{0.10};    ///< trajectory start vs the posture measured at start
   double range_tolerance_rad{2.0 * 3.14159265358979323846 / 180.0};
   std::string log_dir;
   bool e3_log{false};
