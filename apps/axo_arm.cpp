@@ -6,33 +6,19 @@
 // option); 2 a fault while running (silence, malformed data, a bad reading, a device error).
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "axo/arm/arm_program.hpp"
 #include "axo/arm/e3_link.hpp"
 #include "axo/arm/escon_link.hpp"
+#include "axo/arm/json_file.hpp"
 #include "axo/arm/trajectory_file.hpp"
 #include "axo/models/pack_signature.hpp"
 #ifdef AXO_ARM_HAVE_SIM
 #include "axo/ident/arm_plant.hpp"
 #include "axo/ident/sim_arm_link.hpp"
 #endif
-
-namespace {
-
-nlohmann::json read_json_file(const std::string& path, const char* what) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(std::string(what) + " " + path + ": cannot open");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(std::string(what) + " " + path + ": not a JSON document: " + e.what());
-  }
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -128,7 +114,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<axo::arm::ArmLink> link_ptr;
   try {
     if (!trust.empty())
-      paths.trust = axo::models::public_key_from_json(read_json_file(trust, "--trust"), trust);
+      paths.trust = axo::models::public_key_from_json(axo::arm::read_json_file(trust), trust);
     // Packs first: nothing but zero current is ever sent before they verify.
     axo::arm::LoadedPacks packs;
     std::string refused;
@@ -140,8 +126,8 @@ int main(int argc, char** argv) {
     axo::arm::ArmLinkConfig wiring = axo::arm::arm_link_config_from_json(
         axo::arm::default_arm_link_json(), "configs/arm-link.json");
     if (!link_config.empty())
-      wiring = axo::arm::arm_link_config_with_patch(read_json_file(link_config, "--link-config"),
-                                                    link_config);
+      wiring =
+          axo::arm::arm_link_config_with_patch(axo::arm::read_json_file(link_config), link_config);
     std::array<double, 2> gear{50.0, 50.0};
     if (packs.arm)
       for (int j = 0; j < 2; ++j) gear[j] = packs.arm->arm.joint[j].motor.gear_ratio;

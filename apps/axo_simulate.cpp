@@ -6,11 +6,11 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <thread>
 
 #include "axo/arm/arm_link_config.hpp"
+#include "axo/arm/json_file.hpp"
 #include "axo/ident/atomic_file.hpp"
 #include "axo/ident/bundled_dataset.hpp"
 #include "axo/ident/escon_board_emulator.hpp"
@@ -347,10 +347,10 @@ int main(int argc, char** argv) {
       char buf[96];
       for (long k = 0; k <= n; ++k) {
         const double t = static_cast<double>(k) / traj_rate;
-        std::snprintf(buf, sizeof buf, "%.4f,%.9f,%.9f\n", t, s.at(t).theta_rad,
-                      k == n ? traj_elbow[1] : e.at(t).theta_rad);
-        if (k == n)
-          std::snprintf(buf, sizeof buf, "%.4f,%.9f,%.9f\n", t, traj_shoulder[1], traj_elbow[1]);
+        // The last row is the end point exactly (the generator's value there is rounding away).
+        const double sh = k == n ? traj_shoulder[1] : s.at(t).theta_rad;
+        const double el = k == n ? traj_elbow[1] : e.at(t).theta_rad;
+        std::snprintf(buf, sizeof buf, "%.4f,%.9f,%.9f\n", t, sh, el);
         text += buf;
       }
       ident::write_file_atomically(traj_out, text);
@@ -366,10 +366,7 @@ int main(int argc, char** argv) {
       o.initial.theta_rad = {board_initial[0], board_initial[1]};
       o.plant.current_lag_s = meas.driver_current_lag_s;
       nlohmann::json patch = nlohmann::json::object();
-      if (!board_link_config.empty()) {
-        std::ifstream in(board_link_config);
-        patch = nlohmann::json::parse(in);
-      }
+      if (!board_link_config.empty()) patch = arm::read_json_file(board_link_config);
       o.wiring = arm::arm_link_config_with_patch(
           patch, board_link_config.empty() ? "configs/arm-link.json" : board_link_config);
       o.duration_s = board_duration;

@@ -33,6 +33,7 @@ add_library(axo_arm
   src/arm/emg_source.cpp
   src/arm/escon_link.cpp
   src/arm/escon_protocol.cpp
+  src/arm/json_file.cpp
   src/arm/serial_port.cpp
   src/arm/trajectory_file.cpp
 )

@@ -46,7 +46,9 @@ TEST(ControllerSim, TrajectoryEndsOnTargetWithinPlusMinusTwentyPercentMismatch) 
       // Thesis 3.2.1: zero steady-state error (integral action): within 0.01 rad after 2 s of
       // hold, about two steps of the angle sensor.
       EXPECT_LT(r.joint[j].steady_state_error_rad, 0.01) << m;
-      EXPECT_LT(r.joint[j].settling_time_s, 3.5) << m;
+      // Settled (into 2 % of the travel) before the last 0.5 s of the 4 s run, so the window the
+      // steady-state error is taken over is a settled one.
+      EXPECT_LT(r.joint[j].settling_time_s, 4.0 - 0.5) << m;
     }
     EXPECT_EQ(r.run.reason, arm::StopReason::finished);
     EXPECT_LE(r.run.stats.max_abs_current_A[0], 2.0);

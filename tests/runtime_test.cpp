@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "axo/ident/arm_plant.hpp"
 #include "axo/ident/arm_simulation.hpp"
 #include "axo/ident/bundled_dataset.hpp"
 #include "axo/models/pack.hpp"
@@ -162,15 +163,9 @@ TEST(TorqueMode, CarriesMoreThanHalfOfAHeldLoad) {
   // the estimator's accuracy is tested elsewhere). In torque mode with K_tau = 2, statics give
   // tau_h (1 + K_tau) = tau_load, so the arm carries K_tau / (1 + K_tau) = 2/3 of the load.
   const double load_kg = 0.56;
-  auto plant_p = ident::reference_truth();
-  auto& fore = plant_p.links.link[1];
-  const double m = fore.mass_kg + load_kg;
-  const double c = (fore.mass_kg * fore.com_distance_m + load_kg * fore.length_m) / m;
-  fore.inertia_com_kg_m2 += fore.mass_kg * std::pow(fore.com_distance_m - c, 2) +
-                            load_kg * std::pow(fore.length_m - c, 2);
-  fore.mass_kg = m;
-  fore.com_distance_m = c;
-  const auto plant = plant_p.model();
+  auto plant = ident::reference_truth().model();
+  plant.links = ident::with_hand_load(plant.links, load_kg);
+  const auto& fore = plant.links.link[1];
   const ConfigPtr cfg = load_arm_pack(truth_arm_pack(), "truth");  // knows nothing of the load
   ComputedTorqueController ctl(cfg);
   const double target = 1.2, kt_e = cfg->arm.joint[1].motor.torque_constant_Nm_per_A;

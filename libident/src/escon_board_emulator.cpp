@@ -150,17 +150,11 @@ EsconBoardSummary EsconBoardEmulator::run(const std::atomic<bool>& stop) {
       std::array<arm::EsconChannelCounts, 2> ch{};
       for (int j = 0; j < 2; ++j) {
         const arm::JointWiring& wj = o_.wiring.joint[j];
-        const double deg = s.theta_rad[j] * 180.0 / std::numbers::pi;
-        const double reading_deg = deg / wj.angle_sign + wj.angle_offset_deg;
-        const double reading_w = w[j] / wj.velocity_sign + wj.velocity_offset_rad_s;
-        const double noise = o_.noise_steps;
-        arm::EsconChannelCounts c;
-        c.channel = wj.channel;
-        c.time_ms = board_ms;
-        c.angle = arm::escon_angle_counts(reading_deg + 0.296 * noise * rng.normal());
-        c.velocity = arm::escon_velocity_counts(reading_w + 0.6141814 * noise * rng.normal());
-        c.current =
-            arm::escon_current_counts(i[j] / wj.current_sign + 0.005865 * noise * rng.normal());
+        // ADC noise of noise_steps counts on each reading, before rounding.
+        const double n = o_.noise_steps;
+        const arm::EsconChannelCounts c = arm::encode_counts(
+            wj, board_ms, s.theta_rad[j] + 0.296 * n * rng.normal() * std::numbers::pi / 180.0,
+            w[j] + 0.6141814 * n * rng.normal(), i[j] + 0.005865 * n * rng.normal());
         ch[static_cast<std::size_t>(wj.channel - 1)] = c;
       }
       for (int k = 0; k < 2; ++k) {

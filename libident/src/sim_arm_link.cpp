@@ -47,28 +47,18 @@ arm::ArmLink::Wait SimArmLink::wait(arm::LinkSample& out, double, std::string& e
   out.time_s = plant_->time_s();
   for (int j = 0; j < 2; ++j) {
     const double N = plant_->truth().joints[j].gear_ratio;
-    if (options_.quantise) {
-      arm::EsconChannelCounts c;
-      c.angle = arm::escon_angle_counts(s.theta_rad[j] * 180.0 / std::numbers::pi);
-      c.velocity = arm::escon_velocity_counts(w[j]);
-      c.current = arm::escon_current_counts(i[j]);
-      out.joint[j] = arm::convert_counts(wiring_.joint[j], c, N);
-      out.counts[j] = {c.angle, c.velocity, c.current};
-    } else {
-      out.joint[j] = {s.theta_rad[j], w[j] / N, i[j]};
-      out.counts[j] = {-1, -1, -1};
-    }
+    const arm::EsconChannelCounts c =
+        arm::encode_counts(wiring_.joint[j], 0, s.theta_rad[j], w[j], i[j]);
+    out.joint[j] = arm::convert_counts(wiring_.joint[j], c, N);
+    out.counts[j] = {c.angle, c.velocity, c.current};
   }
   return Wait::sample;
 }
 
 arm::LinkEcho SimArmLink::send(const arm::LinkCommand& c) {
   arm::LinkEcho e;
-  for (int j = 0; j < 2; ++j) {
-    const double lim = runtime::kSafetyLimits[j].max_current_A;
-    command_[j] = std::isfinite(c.current_A[j]) ? std::clamp(c.current_A[j], -lim, lim) : 0.0;
-    e.current_A[j] = command_[j];
-  }
+  command_ = runtime::clamp_to_driver_limits(c.current_A);
+  e.current_A = command_;
   return e;
 }
 

@@ -10,12 +10,6 @@ namespace axo::ident {
 
 namespace {
 
-std::string quote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
-
 /// A gnuplot string literal for labels and titles (double quotes; no shell involved).
 std::string label(const std::string& s) {
   std::string o = "\"";
@@ -27,6 +21,31 @@ std::string label(const std::string& s) {
 }
 
 }  // namespace
+
+std::string shell_quote(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
+
+std::string run_gnuplot_svg(const std::filesystem::path& script, const std::filesystem::path& svg,
+                            const std::filesystem::path& err, const std::string& what) {
+  const std::string cmd =
+      "gnuplot " + shell_quote(script.string()) + " 2>" + shell_quote(err.string());
+  if (std::system(cmd.c_str()) != 0) {
+    std::ifstream e(err);
+    std::stringstream es;
+    es << e.rdbuf();
+    throw std::runtime_error("gnuplot failed on " + what + ": " + es.str());
+  }
+  std::ifstream in(svg);
+  std::stringstream s;
+  s << in.rdbuf();
+  const std::string text = s.str();
+  const auto start = text.find("<svg");
+  if (start == std::string::npos) throw std::runtime_error("gnuplot wrote no SVG for " + what);
+  return text.substr(start);
+}
 
 bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
@@ -51,7 +70,7 @@ std::string render_svg_plot(const std::vector<double>& t, const std::vector<Plot
   std::ostringstream g;
   g << "set terminal svg size " << width_px << "," << 80 + 220 * panels.size()
     << " font 'DejaVu Sans,11' background rgb 'white'\n"
-    << "set output " << quote(svg.string()) << "\n"
+    << "set output " << shell_quote(svg.string()) << "\n"
     << "set multiplot layout " << panels.size() << ",1\n"
     << "set grid\nset key outside right top\nset lmargin 12\nset rmargin 24\n"
     << "set autoscale xfix\n";
@@ -62,7 +81,7 @@ std::string render_svg_plot(const std::vector<double>& t, const std::vector<Plot
     g << "plot ";
     for (std::size_t l = 0; l < panels[p].lines.size(); ++l) {
       const PlotLine& line = panels[p].lines[l];
-      g << (l ? ", " : "") << quote(data.string()) << " using 1:" << col++
+      g << (l ? ", " : "") << shell_quote(data.string()) << " using 1:" << col++
         << " with lines lw 1.5 lc rgb '" << line.color << "'"
         << (line.dash.empty() ? "" : " dt " + line.dash) << " title " << label(line.title);
     }
@@ -70,21 +89,7 @@ std::string render_svg_plot(const std::vector<double>& t, const std::vector<Plot
   }
   g << "unset multiplot\n";
   std::ofstream(script) << g.str();
-  const std::string cmd = "gnuplot " + quote(script.string()) + " 2>" + quote(err.string());
-  if (std::system(cmd.c_str()) != 0) {
-    std::ifstream e(err);
-    std::stringstream es;
-    es << e.rdbuf();
-    throw std::runtime_error("gnuplot failed on the figure '" + tag + "': " + es.str());
-  }
-  std::ifstream in(svg);
-  std::stringstream s;
-  s << in.rdbuf();
-  const std::string text = s.str();
-  const auto start = text.find("<svg");
-  if (start == std::string::npos)
-    throw std::runtime_error("gnuplot wrote no SVG for '" + tag + "'");
-  return text.substr(start);
+  return run_gnuplot_svg(script, svg, err, "the figure '" + tag + "'");
 }
 
 }  // namespace axo::ident

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "axo/ident/atomic_file.hpp"
+#include "axo/ident/svg_plot.hpp"
 #include "axo/models/hill_muscle.hpp"
 
 namespace axo::ident {
@@ -41,12 +42,6 @@ std::string num(double v, int prec = 4) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*g", prec, v);
   return b;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
 }
 
 /// Renders one record's figure with gnuplot into an SVG string.
@@ -88,22 +83,7 @@ std::string plot_svg(const ValidatedRecord& r, const fs::path& work, int index) 
   }
   g << "unset multiplot\n";
   std::ofstream(script) << g.str();
-  const std::string cmd = "gnuplot " + shell_quote(script.string()) + " 2>" +
-                          shell_quote((work / "gnuplot.err").string());
-  if (std::system(cmd.c_str()) != 0) {
-    std::ifstream e(work / "gnuplot.err");
-    std::stringstream es;
-    es << e.rdbuf();
-    throw std::runtime_error("gnuplot failed on the plot of '" + r.name + "': " + es.str());
-  }
-  std::ifstream in(svg);
-  std::stringstream s;
-  s << in.rdbuf();
-  std::string text = s.str();
-  const auto start = text.find("<svg");
-  if (start == std::string::npos)
-    throw std::runtime_error("gnuplot wrote no SVG for '" + r.name + "'");
-  return text.substr(start);
+  return run_gnuplot_svg(script, svg, work / "gnuplot.err", "the plot of '" + r.name + "'");
 }
 
 /// The optimizer's convergence history when the pack carries one: `convergence` as a list of
@@ -130,14 +110,7 @@ std::string convergence_svg(const nlohmann::json& conv, const fs::path& work, in
       << "set xlabel 'evaluations'\nset ylabel 'best objective'\n"
       << "plot " << shell_quote(data.string())
       << " using 1:2 with lines lw 2 title 'best so far'\n";
-  if (std::system(("gnuplot " + shell_quote(script.string()) + " 2>/dev/null").c_str()) != 0)
-    throw std::runtime_error("gnuplot failed on the convergence plot");
-  std::ifstream in(svg);
-  std::stringstream s;
-  s << in.rdbuf();
-  const std::string text = s.str();
-  const auto start = text.find("<svg");
-  return start == std::string::npos ? "" : text.substr(start);
+  return run_gnuplot_svg(script, svg, work / "gnuplot.err", "the convergence plot");
 }
 
 }  // namespace
@@ -210,7 +183,7 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
 
 void write_report(const std::string& dir, const std::vector<PackValidation>& v,
                   const ReportContext& ctx) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+  if (!gnuplot_available())
     throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
   fs::create_directories(dir);
   check_folder_writable(dir);

@@ -132,6 +132,29 @@ TEST(LinkConfig, DefaultsMatchTheThesisTwoJointLogs) {
   EXPECT_NEAR(r.current_A, 88 * 0.005865, 1e-12);
 }
 
+TEST(LinkConfig, EncodingCountsIsTheInverseOfReadingThem) {
+  // A wiring with every sign flipped and offsets: what the simulated board encodes reads back as
+  // the true values within half an ADC step of each channel.
+  JointWiring w;
+  w.channel = 2;
+  w.angle_sign = -1;
+  w.angle_offset_deg = 170.0;
+  w.velocity_sign = -1;
+  w.velocity_offset_rad_s = -1.535;
+  w.current_sign = -1;
+  for (const auto& [theta, omega, current] :
+       {std::array<double, 3>{0.3, 12.0, 0.4}, std::array<double, 3>{1.2, -30.0, -0.7},
+        std::array<double, 3>{0.0, 0.0, 0.0}}) {
+    const EsconChannelCounts c = encode_counts(w, 1234, theta, omega, current);
+    EXPECT_EQ(c.channel, 2);
+    EXPECT_EQ(c.time_ms, 1234);
+    const JointReading r = convert_counts(w, c, 50.0);
+    EXPECT_NEAR(r.theta_rad, theta, 0.5 * 0.296 * M_PI / 180 + 1e-12);
+    EXPECT_NEAR(r.dtheta_rad_s * 50.0, omega, 0.5 * 0.6141814 + 1e-12);
+    EXPECT_NEAR(r.current_A, current, 0.5 * 0.005865 + 1e-12);
+  }
+}
+
 TEST(LinkConfig, PatchesMergeAndBadValuesAreRefusedNamingTheField) {
   const ArmLinkConfig c = arm_link_config_with_patch(
       nlohmann::json::parse(
@@ -195,7 +218,7 @@ TEST(ArmLog, RowsReadBackToTheVeryDoubles) {
   ArmLogRecord r;
   r.t_s = 0.1 + 0.2;  // 0.30000000000000004
   r.tick = 1234567;
-  r.mode = ArmLogMode::admittance;
+  r.mode = ArmMode::admittance;
   r.fault = 3;  // silence
   r.enabled = true;
   r.human_torque_Nm = -1.0 / 3.0;

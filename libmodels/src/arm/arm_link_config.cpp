@@ -118,6 +118,19 @@ JointReading convert_counts(const JointWiring& w, const EsconChannelCounts& c, d
   return r;
 }
 
+EsconChannelCounts encode_counts(const JointWiring& w, long time_ms, double theta_rad,
+                                 double motor_velocity_rad_s, double current_A) {
+  EsconChannelCounts c;
+  c.channel = w.channel;
+  c.time_ms = time_ms;
+  c.angle =
+      escon_angle_counts(theta_rad * 180.0 / std::numbers::pi / w.angle_sign + w.angle_offset_deg);
+  c.velocity =
+      escon_velocity_counts(motor_velocity_rad_s / w.velocity_sign + w.velocity_offset_rad_s);
+  c.current = escon_current_counts(current_A / w.current_sign);
+  return c;
+}
+
 EsconCommand encode_currents(const ArmLinkConfig& cfg, const std::array<double, 2>& current_A) {
   EsconCommand cmd = zero_command();
   for (int j = 0; j < 2; ++j) {

@@ -10,7 +10,6 @@ namespace axo::arm {
 
 namespace {
 
-constexpr const char* kModes[] = {"hold", "trajectory", "admittance", "torque"};
 constexpr int kJointColumns = 13;
 constexpr int kCommonColumns = 8;
 
@@ -27,8 +26,6 @@ void append_int(std::string& out, long long v) {
 }
 
 }  // namespace
-
-const char* to_string(ArmLogMode m) { return kModes[static_cast<int>(m)]; }
 
 const char* fault_name(std::uint8_t code) {
   return code < std::size(kStopReasonNames) ? kStopReasonNames[code] : "unknown";
@@ -127,12 +124,7 @@ bool parse_arm_log_row(std::string_view s, ArmLogRecord& r, std::string* error) 
   if (!dbl(0, r.t_s)) return fail("column '" + cols[0] + "': not a number");
   if (!lng(1, v)) return fail("column 'tick': not an integer");
   r.tick = v;
-  bool found = false;
-  for (int m = 0; m < 4; ++m)
-    if (f[2] == kModes[m]) {
-      r.mode = static_cast<ArmLogMode>(m);
-      found = true;
-    }
+  bool found = parse_arm_mode(f[2], r.mode);
   if (!found) return fail("column 'mode': unknown mode '" + std::string(f[2]) + "'");
   found = false;
   for (std::size_t k = 0; k < std::size(kStopReasonNames); ++k)

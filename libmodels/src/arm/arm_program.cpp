@@ -9,13 +9,13 @@
 #include <cmath>
 #include <csignal>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <mutex>
 #include <thread>
 
 #include "axo/arm/arm_log_writer.hpp"
 #include "axo/arm/emg_source.hpp"
+#include "axo/arm/json_file.hpp"
 #include "axo/runtime/safety_limits.hpp"
 #include "axo/runtime/torque_estimator.hpp"
 
@@ -30,12 +30,10 @@ extern "C" void on_stop_signal(int) { g_stop = 1; }
 extern "C" void on_reload_signal(int) { g_reload = 1; }
 
 nlohmann::json read_pack_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw runtime::PackError(path + ": cannot open: " + std::strerror(errno));
   try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw runtime::PackError(path + ": not a JSON document: " + e.what());
+    return read_json_file(path);
+  } catch (const std::runtime_error& e) {
+    throw runtime::PackError(e.what());
   }
 }
 
@@ -86,20 +84,6 @@ class PackReloader {
 };
 
 }  // namespace
-
-const char* to_string(ArmMode m) {
-  switch (m) {
-    case ArmMode::hold:
-      return "hold";
-    case ArmMode::trajectory:
-      return "trajectory";
-    case ArmMode::admittance:
-      return "admittance";
-    case ArmMode::torque:
-      return "torque";
-  }
-  return "?";
-}
 
 LoadedPacks load_packs(const PackPaths& paths) {
   runtime::PackTrust trust;
@@ -284,7 +268,7 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
     rec = ArmLogRecord{};
     rec.t_s = t;
     rec.tick = st.ticks;
-    rec.mode = static_cast<ArmLogMode>(opt.mode);
+    rec.mode = opt.mode;
     StopReason bad = StopReason::none;
     std::string why;
     for (int j = 0; j < 2; ++j) {

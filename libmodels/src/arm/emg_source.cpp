@@ -70,8 +70,7 @@ bool parse_emg_row(const char* b, const char* e, int default_band, EmgRow& row,
   return true;
 }
 
-EmgSource::EmgSource(const std::string& spec, int default_band)
-    : spec_(spec), default_band_(default_band) {
+EmgSource::EmgSource(const std::string& spec, int default_band) : default_band_(default_band) {
   rows_.reserve(1024);
   if (spec == "-") {
     fd_ = STDIN_FILENO;

@@ -62,11 +62,7 @@ ArmLink::Wait EsconLink::wait(LinkSample& out, double timeout_s, std::string& er
 }
 
 LinkEcho EsconLink::send(const LinkCommand& c) {
-  std::array<double, 2> i{};
-  for (int j = 0; j < 2; ++j) {
-    const double lim = runtime::kSafetyLimits[j].max_current_A;
-    i[j] = std::isfinite(c.current_A[j]) ? std::clamp(c.current_A[j], -lim, lim) : 0.0;
-  }
+  const std::array<double, 2> i = runtime::clamp_to_driver_limits(c.current_A);
   const EsconCommand cmd = encode_currents(config_, i);
   port_.write_all(encode_escon_command(cmd));
   LinkEcho echo;

@@ -19,7 +19,6 @@ namespace axo::ident {
 struct SimArmLinkOptions {
   double period_s{0.005};
   bool paced{true};
-  bool quantise{true};
   /// The human torque at the elbow at plant time t [N m] (none by default).
   std::function<double(double t_s, const ArmState&)> human_torque;
 };

@@ -42,9 +42,6 @@ class SimulatedWearer {
   /// Hands the EMG rows recorded since the last call to `sink`, in time order.
   void drain(const std::function<void(const arm::EmgRow&)>& sink);
 
-  double drive() const noexcept { return drive_; }
-  double torque_Nm() const noexcept { return torque_; }
-
  private:
   runtime::MuscleConfigPtr truth_;
   RandomStream rng_;

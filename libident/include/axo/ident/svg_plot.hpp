@@ -31,4 +31,13 @@ std::string render_svg_plot(const std::vector<double>& time_s, const std::vector
 /// True when gnuplot can be run.
 bool gnuplot_available();
 
+/// A single-quoted string for the shell and for gnuplot file names ('...' with ' escaped).
+std::string shell_quote(const std::string& s);
+
+/// Runs gnuplot on `script`, which writes `svg`; returns its <svg> element. Throws
+/// std::runtime_error naming `what` with gnuplot's own message (kept in `err`) when it fails or
+/// writes no SVG.
+std::string run_gnuplot_svg(const std::filesystem::path& script, const std::filesystem::path& svg,
+                            const std::filesystem::path& err, const std::string& what);
+
 }  // namespace axo::ident

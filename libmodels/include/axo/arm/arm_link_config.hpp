@@ -60,6 +60,10 @@ struct JointReading {
 };
 
 JointReading convert_counts(const JointWiring& w, const EsconChannelCounts& c, double gear_ratio);
+/// The inverse, for a simulated board: the counts (nearest, clipped to the ADC) that read as this
+/// joint angle [rad], motor-side velocity [rad/s] and current [A] through the wiring.
+EsconChannelCounts encode_counts(const JointWiring& w, long time_ms, double theta_rad,
+                                 double motor_velocity_rad_s, double current_A);
 
 /// The command for two joint currents [A] (index 0 shoulder): clamped to +-G(pwm_max - zero)/span,
 /// encoded with the nearest PWM; a current below half a PWM step is sent as PWM 0 (zero current).

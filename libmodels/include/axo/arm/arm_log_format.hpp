@@ -18,6 +18,8 @@
 #include <string_view>
 #include <vector>
 
+#include "axo/arm/arm_mode.hpp"
+
 namespace axo::arm {
 
 inline constexpr std::string_view kArmLogMagic = "# axo-arm-log 1";
@@ -31,19 +33,16 @@ struct ArmLogJoint {
   int pwm{}, dir{};
 };
 
-enum class ArmLogMode : std::uint8_t { hold, trajectory, admittance, torque };
-
 struct ArmLogRecord {
   double t_s{};
   std::int64_t tick{};
-  ArmLogMode mode{ArmLogMode::hold};
+  ArmMode mode{ArmMode::hold};
   std::uint8_t fault{};  ///< an arm::StopReason (arm_program.hpp), 0 = none
   bool enabled{}, stale_emg{};
   double human_torque_Nm{}, tick_us{};
   std::array<ArmLogJoint, 2> joint{};  ///< 0 shoulder, 1 elbow
 };
 
-const char* to_string(ArmLogMode m);
 /// Names of the fault codes as written in the log ("none", "silence", ...).
 const char* fault_name(std::uint8_t code);
 

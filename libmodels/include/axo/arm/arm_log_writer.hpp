@@ -37,9 +37,6 @@ class ArmLogWriter {
   /// Drains, flushes, fsyncs and closes; idempotent. Returns the number of records dropped.
   std::size_t close();
 
-  const std::string& path() const noexcept { return path_; }
-  std::size_t dropped() const noexcept { return dropped_.load(); }
-
  private:
   void run();
   void drain();

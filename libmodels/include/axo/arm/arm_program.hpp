@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "axo/arm/arm_link.hpp"
+#include "axo/arm/arm_mode.hpp"
 #include "axo/arm/emg_source.hpp"
 #include "axo/arm/stop_reason.hpp"
 #include "axo/arm/trajectory_file.hpp"
@@ -49,9 +50,6 @@ struct LoadedPacks {
 /// Reads, verifies (checksum, ranges and, with a trusted key, the signature) and loads the packs.
 /// Throws runtime::PackError naming the file and the field.
 LoadedPacks load_packs(const PackPaths& paths);
-
-enum class ArmMode : std::uint8_t { hold, trajectory, admittance, torque };
-const char* to_string(ArmMode m);
 
 struct ArmProgramOptions {
   ArmMode mode{ArmMode::hold};

@@ -42,13 +42,10 @@ class EmgSource {
   }
   std::size_t rows_read() const noexcept { return good_; }
   std::size_t rows_rejected() const noexcept { return bad_; }
-  bool ended() const noexcept { return ended_; }
-  const std::string& spec() const noexcept { return spec_; }
 
  private:
   void read_available();
   void finish_line();
-  std::string spec_;
   int fd_{-1};
   bool owns_fd_{true}, ended_{false}, regular_file_{false};
   int default_band_{0};

@@ -39,7 +39,6 @@ class JointTrajectory {
   double start_s() const noexcept { return time_.front(); }
   double end_s() const noexcept { return time_.back(); }
   std::array<double, 2> first() const noexcept { return theta_.front(); }
-  std::array<double, 2> last() const noexcept { return theta_.back(); }
 
  private:
   struct Spline;

@@ -5,7 +5,9 @@
 // through the gear at efficiency 0.8), and the drivers' current limits.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <numbers>
 
 namespace axo::runtime {
@@ -23,6 +25,17 @@ inline constexpr std::array<JointSafetyLimits, 2> kSafetyLimits{{
     {-60.0 * kDeg, 180.0 * kDeg, 12.76, 2.0},  // shoulder: min(49.5, 0.319 x 0.8 x 50)
     {0.0 * kDeg, 150.0 * kDeg, 5.36, 0.95},    // elbow: min(36.32, 0.134 x 0.8 x 50)
 }};
+
+/// Each joint's current clamped to its driver's limit; a non-finite one becomes zero. The last
+/// guard of every link, whatever the controller asked.
+inline std::array<double, 2> clamp_to_driver_limits(const std::array<double, 2>& current_A) {
+  std::array<double, 2> out{};
+  for (int j = 0; j < 2; ++j) {
+    const double lim = kSafetyLimits[j].max_current_A, i = current_A[j];
+    out[j] = !std::isfinite(i) ? 0.0 : std::clamp(i, -lim, lim);
+  }
+  return out;
+}
 
 /// The largest current command allowed for a joint with torque constant k_t and gear ratio N:
 /// the driver's limit, or the current that would exceed the output torque limit, if lower.
