@@ -1,23 +1,18 @@
 // axo-fit-muscle: calibrate Hill muscle models from a Kin-Com + Myo session.
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
-#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <thread>
 
 #include "axo/ident/atomic_file.hpp"
+#include "axo/ident/interrupt.hpp"
 #include "axo/ident/muscle_pack.hpp"
 #include "axo/ident/parameter_estimate.hpp"
 #include "axo/ident/provenance.hpp"
+#include "axo/ident/session_manifest.hpp"
+#include "cli_conventions.hpp"
 
 using namespace axo;
-
-namespace {
-std::atomic<bool> g_stop{false};
-void on_sigint(int) { g_stop = true; }
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -25,7 +20,8 @@ int main(int argc, char** argv) {
       "(causal mode) and calibrates the Hill muscle parameters (MODEL.md sections 4-6) with "
       "our CMA-ES polished by Ceres Levenberg-Marquardt (default), our PSO polished, the "
       "thesis's PSO multistart, or NLopt, writing a muscle pack. Interrupted runs resume from the "
-      "checkpoint with the same command."};
+      "checkpoint with the same command; a checkpoint of other data or settings is refused."};
+  app.footer(cli::exit_codes_footer());
   std::string session, model = "2-muscle", optimizer = "cmaes-lm", out, checkpoint;
   ident::CalibrationRunSettings s;
   // Defaults per optimizer (configs/README.md): pso and nlopt as the thesis (200 starts, 500
@@ -47,15 +43,15 @@ int main(int argc, char** argv) {
   app.add_option("--starts", starts,
                  "Multistart count (default: cmaes-lm and pso-lm 1; pso and nlopt 200, as the "
                  "thesis)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::count_from(1, 100000));
   app.add_option("--polish-iterations", s.polish_iterations,
                  "cmaes-lm, pso-lm: Levenberg-Marquardt iterations per start")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::count_from(1, 100000))
       ->capture_default_str();
   app.add_option("--seed", s.seed, "Seed of the whole run")->capture_default_str();
   app.add_option("--threads", s.threads,
                  "Threads evaluating the swarm (default: all cores; results do not depend on it)")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::count_from(1, 1024))
       ->capture_default_str();
   app.add_option("--particles", s.pso.particles, "PSO particles")
       ->check(CLI::Range(2, 10000))
@@ -67,8 +63,13 @@ int main(int argc, char** argv) {
   app.add_option("--evaluations", evaluations,
                  "Evaluations per start: cmaes-lm's CMA-ES (default 5000 for 2-muscle, 20000 "
                  "for 4-muscle) or NLopt (default 2000)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--checkpoint", checkpoint, "Checkpoint file (default: OUT.checkpoint.json)");
+      ->check(cli::count_from(1, 1000000000));
+  app.add_option("--checkpoint", checkpoint,
+                 "Checkpoint file (default: OUT.checkpoint.json), rewritten after each finished "
+                 "start and removed once the pack is written");
+  bool restart = false, quiet = false;
+  app.add_flag("--restart", restart, "Discard an existing checkpoint and start afresh");
+  app.add_flag("--quiet", quiet, "No progress lines");
   std::string config_path, emg_mode = "causal";
   app.add_option(
          "--emg-mode", emg_mode,
@@ -80,11 +81,14 @@ int main(int argc, char** argv) {
                  "JSON merged over configs/fit-muscle.json (channel map, bounds, alignment)")
       ->check(CLI::ExistingFile);
   app.add_option("--out", out, "Muscle pack to write (atomically)")->required();
-  CLI11_PARSE(app, argc, argv);
+  if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::quiet_solver_logging();
+  ident::install_interrupt_handlers("axo-fit-muscle");
   try {
+    // Everything that can be refused is checked before the alignment and the calibration: the
+    // output folder, the options, the configuration, the manifest and its files, the checkpoint.
     const std::filesystem::path parent = std::filesystem::path(out).parent_path();
-    ident::check_folder_writable(parent.empty() ? "." : parent.string());  // before hours of work
+    ident::check_folder_writable(parent.empty() ? "." : parent.string());
     s.optimizer = ident::parse_muscle_optimizer(optimizer);
     const ident::CalibrationRunSettings d = ident::default_calibration_settings(s.optimizer, model);
     s.starts = starts > 0 ? starts : d.starts;
@@ -95,9 +99,18 @@ int main(int argc, char** argv) {
       s.nlopt_evaluations = static_cast<int>(std::min<long>(evaluations, 1'000'000'000));
     }
     s.pso.neighbours = std::min(s.pso.neighbours, s.pso.particles - 1);
-    s.checkpoint = checkpoint.empty() ? out + ".checkpoint.json" : checkpoint;
     ident::MuscleFitConfig config = ident::load_muscle_fit_config(model, config_path);
     config.setup.thesis_emg_mode = emg_mode == "thesis";
+    std::vector<std::string> inputs = ident::session_files(ident::read_session_manifest(session));
+    if (!config_path.empty()) inputs.push_back(config_path);
+    const std::string checkpoint_path = checkpoint.empty() ? out + ".checkpoint.json" : checkpoint;
+    if (restart && std::filesystem::remove(checkpoint_path))
+      std::printf("restart: removed the checkpoint %s\n", checkpoint_path.c_str());
+    const ident::CalibrationCheckpoint resume = ident::read_calibration_checkpoint(
+        checkpoint_path,
+        ident::calibration_identity(s, model, config.setup.thesis_emg_mode, config.source,
+                                    ident::input_records(inputs)));
+    ident::throw_if_stop_requested();
     const ident::CalibrationData data =
         ident::load_calibration_data(session, config.setup, config.alignment);
     for (const auto& e : data.exercises)
@@ -107,26 +120,26 @@ int main(int argc, char** argv) {
                                          : ("found, peak " + std::to_string(e.alignment.peak) +
                                             ", margin " + std::to_string(e.alignment.margin))
                                                .c_str());
+    if (!resume.finished.empty())
+      std::printf("resumed: %zu finished starts read from %s\n", resume.finished.size(),
+                  checkpoint_path.c_str());
+    std::fflush(stdout);
     const ident::MuscleCalibrationProblem problem(data);
-    std::signal(SIGINT, on_sigint);
-    const bool tty = ::isatty(2);
     const ident::CalibrationRun run =
-        ident::run_calibration(problem, s, g_stop, [&](const std::string& line) {
-          if (tty) std::cerr << "\r\033[K" << line << std::flush;
-        });
-    if (tty) std::cerr << "\n";
-    if (run.resumed_from > 0)
-      std::printf("resumed: %d starts read from %s\n", run.resumed_from, s.checkpoint.c_str());
+        ident::run_calibration(problem, s, resume, ident::stop_flag(),
+                               ident::progress_mode_for(2, quiet));
     if (run.interrupted) {
-      std::fprintf(
-          stderr,
-          "axo-fit-muscle: interrupted after %zu of %d starts; the checkpoint %s keeps them: "
-          "run the same command to resume\n",
-          run.starts.size(), s.starts, s.checkpoint.c_str());
-      return 130;
+      if (run.starts.empty())
+        std::fprintf(stderr,
+                     "axo-fit-muscle: interrupted during the first start; no pack written, no "
+                     "start finished: the same command starts afresh\n");
+      else
+        std::fprintf(stderr,
+                     "axo-fit-muscle: interrupted after %zu of %d starts; no pack written; the "
+                     "checkpoint %s keeps the finished ones: run the same command to resume\n",
+                     run.starts.size(), s.starts, checkpoint_path.c_str());
+      return cli::kInterrupted;
     }
-    std::vector<std::string> inputs{session};
-    if (!config_path.empty()) inputs.push_back(config_path);
     // The recorded command leaves out --threads: the result does not depend on it, and two runs
     // that differ only there must give the same pack, checksum included.
     std::vector<const char*> args;
@@ -144,13 +157,17 @@ int main(int argc, char** argv) {
                            ident::iso_time_now(), inputs};
     const nlohmann::json pack = ident::muscle_pack(problem, run, s, prov);
     ident::write_file_atomically(out, pack.dump(2) + "\n");
+    std::filesystem::remove(checkpoint_path);  // the run is finished: a rerun computes afresh
     std::printf(
         "best objective %.5g N^2 m^2 (start %d); fit NMSE %s, validation NMSE %s\nwrote %s\n",
         run.starts[run.best].best.objective, run.starts[run.best].start,
         pack["fit"]["nmse"].dump().c_str(), pack["validation"]["nmse"].dump().c_str(), out.c_str());
+  } catch (const ident::Interrupted&) {
+    std::fprintf(stderr, "axo-fit-muscle: interrupted before the calibration; nothing written\n");
+    return cli::kInterrupted;
   } catch (const std::exception& e) {
     std::cerr << "axo-fit-muscle: " << e.what() << "\n";
-    return 1;
+    return cli::kBadInput;
   }
-  return 0;
+  return cli::kSuccess;
 }

@@ -12,6 +12,7 @@ target_compile_definitions(objective_bench PRIVATE AXO_BENCH_SOURCE_DIR="${AXO_S
 # linked into the tools; without it the command runs our optimizers only.
 add_executable(axo-bench axo_bench.cpp)
 target_link_libraries(axo-bench PRIVATE axo::ident CLI11::CLI11)
+target_include_directories(axo-bench PRIVATE ${AXO_SOURCE_DIR}/apps)
 find_package(Pagmo CONFIG QUIET)
 if(Pagmo_FOUND)
   target_link_libraries(axo-bench PRIVATE Pagmo::pagmo)

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "axo/ident/atomic_file.hpp"
+#include "axo/ident/interrupt.hpp"
 #include "axo/ident/muscle_calibration_run.hpp"
 #include "axo/ident/muscle_objective.hpp"
 #include "axo/ident/parameter_estimate.hpp"
@@ -21,6 +22,7 @@
 #include "axo/ident/synthetic_session.hpp"
 #include "axo/models/nmse.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
+#include "cli_conventions.hpp"
 
 #ifdef AXO_HAVE_PAGMO
 #include <pagmo/algorithms/cmaes.hpp>
@@ -94,6 +96,7 @@ double kernel_cost(const MuscleObjective& obj, const MuscleCalibrationProblem& p
 struct PagmoMuscleProblem {
   const MuscleCalibrationProblem* p{nullptr};
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    throw_if_stop_requested();  // PaGMO passes the exception on: Ctrl-C within one evaluation
     const Evaluation e = (*p)(x);
     return {e.violation > 0 ? 1e6 * (1 + e.violation) : e.objective};
   }
@@ -138,8 +141,10 @@ int main(int argc, char** argv) {
   cal->add_option("--work", work, "Folder for the generated sessions")->capture_default_str();
   cal->add_flag("--skip-pagmo", skip_pagmo, "Only our optimizers");
   app.require_subcommand(1);
-  CLI11_PARSE(app, argc, argv);
+  app.footer(axo::cli::exit_codes_footer());
+  if (const int code = axo::cli::parse(app, argc, argv); code >= 0) return code;
   quiet_solver_logging();
+  install_interrupt_handlers("axo-bench");
   try {
     std::vector<Case> cases;
     if (!session.empty()) {
@@ -220,7 +225,6 @@ int main(int argc, char** argv) {
         s.seed = seed;
         s.threads = threads;
         if (!is_default) s.starts = 1;
-        std::atomic<bool> stop{false};
         const auto t0 = Clock::now();
         std::optional<double> reached;
         std::vector<std::pair<double, double>> trace;
@@ -228,7 +232,8 @@ int main(int argc, char** argv) {
           trace.emplace_back(since(t0), best);
           if (pagmo_pso_final && !reached && best <= *pagmo_pso_final) reached = since(t0);
         };
-        const CalibrationRun run = run_calibration(problem, s, stop);
+        const CalibrationRun run = run_calibration(problem, s, {}, stop_flag());
+        if (run.interrupted) throw Interrupted();
         Row r;
         r.name = is_default ? "axo default (cmaes-lm)" : "axo pso (thesis settings)";
         r.is_default = is_default;
@@ -252,9 +257,9 @@ int main(int argc, char** argv) {
         CalibrationRunSettings s = default_calibration_settings(MuscleOptimizer::pso_lm, c.model);
         s.seed = seed;
         s.threads = threads;
-        std::atomic<bool> stop{false};
         const auto t0 = Clock::now();
-        const CalibrationRun run = run_calibration(problem, s, stop);
+        const CalibrationRun run = run_calibration(problem, s, {}, stop_flag());
+        if (run.interrupted) throw Interrupted();
         Row r;
         r.name = "axo pso-lm";
         r.wall_s = since(t0);
@@ -289,9 +294,12 @@ int main(int argc, char** argv) {
     std::printf("kernel: %s ns per (sample x muscle), one core\n",
                 report["ns_per_sample_muscle"].dump().c_str());
     if (!json_out.empty()) write_file_atomically(json_out, report.dump(2) + "\n");
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "axo-bench: interrupted; the rows above are complete, nothing written\n");
+    return axo::cli::kInterrupted;
   } catch (const std::exception& e) {
     std::cerr << "axo-bench: " << e.what() << "\n";
-    return 1;
+    return axo::cli::kBadInput;
   }
-  return 0;
+  return axo::cli::kSuccess;
 }

@@ -14,6 +14,7 @@ add_library(axo_ident
   src/fourier_resample.cpp
   src/input_error.cpp
   src/input_log.cpp
+  src/interrupt.cpp
   src/joint_simulation.cpp
   src/joint_motor_fit.cpp
   src/json_schema_check.cpp
@@ -33,6 +34,7 @@ add_library(axo_ident
   src/motor_fit_config.cpp
   src/motor_log.cpp
   src/myo_log.cpp
+  src/progress_meter.cpp
   src/provenance.cpp
   src/numeric_csv.cpp
   src/pack_validation.cpp

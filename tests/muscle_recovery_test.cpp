@@ -34,7 +34,7 @@ double recover(const std::string& manifest, const runtime::MuscleRuntimeConfig& 
   CalibrationRunSettings s = default_calibration_settings(MuscleOptimizer::cmaes_lm, model);
   s.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<bool> stop{false};
-  const CalibrationRun run = run_calibration(problem, s, stop);
+  const CalibrationRun run = run_calibration(problem, s, {}, stop);
   const StartResult& best = run.starts[run.best];
   EXPECT_EQ(best.best.violation, 0.0);
   std::vector<std::vector<double>> model_tau;

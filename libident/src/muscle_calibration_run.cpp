@@ -10,7 +10,10 @@
 #include <stdexcept>
 
 #include "axo/ident/atomic_file.hpp"
+#include "axo/ident/input_error.hpp"
+#include "axo/ident/interrupt.hpp"
 #include "axo/ident/muscle_polish.hpp"
+#include "axo/ident/numeric_csv.hpp"
 #include "axo/ident/random_stream.hpp"
 #include "axo/models/pack.hpp"
 
@@ -54,43 +57,116 @@ CalibrationRunSettings default_calibration_settings(MuscleOptimizer o, const std
   return s;
 }
 
-std::string calibration_fingerprint(const CalibrationRunSettings& s, const CalibrationData& d) {
-  nlohmann::json j = {{"optimizer", to_string(s.optimizer)},
-                      {"polish_iterations", s.polish_iterations},
-                      {"cmaes_population", s.cmaes.population},
-                      {"cmaes_initial_step", s.cmaes.initial_step},
-                      {"cmaes_evaluations", s.cmaes.max_evaluations},
-                      {"seed", s.seed},
-                      {"particles", s.pso.particles},
-                      {"generations", s.pso.generations},
-                      {"omega", s.pso.omega},
-                      {"eta1", s.pso.eta1},
-                      {"eta2", s.pso.eta2},
-                      {"max_velocity", s.pso.max_velocity},
-                      {"neighbours", s.pso.neighbours},
-                      {"nlopt_evaluations", s.nlopt_evaluations},
-                      {"model", d.setup.model},
-                      {"emg_rate_hz", d.emg_rate_Hz},
-                      {"lower", d.setup.lower},
-                      {"upper", d.setup.upper}};
-  for (const auto& e : d.exercises)
-    j["exercises"].push_back({{"name", e.name}, {"fit", e.fit}, {"samples", e.torque_Nm.size()}});
-  return models::sha256_hex(j.dump());
+nlohmann::json calibration_identity(const CalibrationRunSettings& s, const std::string& model,
+                                    bool thesis_emg_mode, const nlohmann::json& configuration,
+                                    const nlohmann::json& input_records) {
+  nlohmann::json inputs = nlohmann::json::object();
+  for (const auto& r : input_records) inputs[r.at("path").get<std::string>()] = r.at("sha256");
+  return {{"tool_version", AXO_VERSION},
+          {"model", model},
+          {"emg_mode", thesis_emg_mode ? "thesis" : "causal"},
+          {"configuration", configuration},
+          {"optimizer",
+           {{"name", to_string(s.optimizer)},
+            {"starts", s.starts},
+            {"seed", s.seed},
+            {"polish_iterations", s.polish_iterations},
+            {"cmaes_population", s.cmaes.population},
+            {"cmaes_initial_step", s.cmaes.initial_step},
+            {"cmaes_evaluations", s.cmaes.max_evaluations},
+            {"particles", s.pso.particles},
+            {"generations", s.pso.generations},
+            {"omega", s.pso.omega},
+            {"eta1", s.pso.eta1},
+            {"eta2", s.pso.eta2},
+            {"max_velocity", s.pso.max_velocity},
+            {"neighbours", s.pso.neighbours},
+            {"nlopt_evaluations", s.nlopt_evaluations}}},
+          {"inputs", inputs}};
+}
+
+std::vector<std::string> identity_differences(const nlohmann::json& before,
+                                              const nlohmann::json& now) {
+  std::vector<std::string> out;
+  auto get = [](const nlohmann::json& j, const char* k) {
+    return j.is_object() && j.contains(k) ? j[k] : nlohmann::json();
+  };
+  const auto in0 = get(before, "inputs"), in1 = get(now, "inputs");
+  if (in1.is_object())
+    for (const auto& [path, sha] : in1.items()) {
+      if (!in0.is_object() || !in0.contains(path))
+        out.push_back("input file " + path + " was not an input of the checkpointed run");
+      else if (in0[path] != sha)
+        out.push_back("input file " + path + " changed since the checkpoint (its SHA-256 differs)");
+    }
+  if (in0.is_object())
+    for (const auto& [path, sha] : in0.items())
+      if (!in1.is_object() || !in1.contains(path))
+        out.push_back("input file " + path + " of the checkpointed run is not an input now");
+  for (const char* k : {"tool_version", "model", "emg_mode"})
+    if (get(before, k) != get(now, k))
+      out.push_back(std::string(k == std::string("tool_version") ? "the tool's version"
+                                : k == std::string("model")      ? "--model"
+                                                                 : "--emg-mode") +
+                    ": " + get(before, k).dump() + " in the checkpoint, " + get(now, k).dump() +
+                    " now");
+  const auto o0 = get(before, "optimizer"), o1 = get(now, "optimizer");
+  if (o0 != o1) {
+    if (!o0.is_object() || !o1.is_object()) {
+      out.push_back("the optimizer settings differ");
+    } else {
+      for (const auto& [k, v] : o1.items())
+        if (!o0.contains(k) || o0[k] != v)
+          out.push_back("optimizer setting '" + k + "': " +
+                        (o0.contains(k) ? o0[k].dump() : std::string("absent")) +
+                        " in the checkpoint, " + v.dump() + " now");
+    }
+  }
+  const auto c0 = get(before, "configuration"), c1 = get(now, "configuration");
+  if (c0 != c1) {
+    std::string where;
+    for (const auto& op : nlohmann::json::diff(c0, c1)) {
+      if (!where.empty()) where += ", ";
+      where += op.value("path", "");
+    }
+    out.push_back("the configuration (configs/fit-muscle.json merged with --config) differs at " +
+                  (where.empty() ? std::string("its top level") : where));
+  }
+  return out;
 }
 
 namespace {
 
+/// What one start needs besides the problem: the stop flag and where its progress goes.
+struct StartContext {
+  const std::atomic<bool>& stop;
+  ProgressMode mode;
+  std::string label;  ///< "start 1/1"
+};
+
+std::string objective_text(const Evaluation& best) {
+  char b[96];
+  if (best.violation > 0)
+    std::snprintf(b, sizeof b, "no feasible point yet (violation %.3g)", best.violation);
+  else
+    std::snprintf(b, sizeof b, "best objective %.5g N^2 m^2", best.objective);
+  return b;
+}
+
 StartResult run_pso(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
-                    const CalibrationRunSettings& s, int start) {
+                    const CalibrationRunSettings& s, int start, const StartContext& c) {
   PsoSettings ps = s.pso;
   ps.seed = derive_seed(s.seed, "start " + std::to_string(start));
   ps.threads = s.threads;
+  ProgressMeter meter(c.label + ", PSO", ps.generations, "generations", c.mode);
   const PsoResult r =
       ParticleSwarm(ps).minimize([&](const double* const* x, std::size_t count,
                                      Evaluation* out) { fast.evaluate(x, count, out); },
                                  kObjectiveLanes, p.lower(), p.upper(),
-                                 [&](int, const Evaluation& best) {
+                                 [&](int gen, const Evaluation& best) {
                                    if (s.on_generation) s.on_generation(best.objective);
+                                   meter.update(gen + 1, objective_text(best));
+                                   if (c.stop) throw Interrupted();
                                  });
   StartResult out{start, r.x, r.best, r.evaluations, r.best_per_generation, {}};
   for (std::size_t g = 0; g < r.best_per_generation.size(); ++g)
@@ -100,8 +176,10 @@ StartResult run_pso(const MuscleCalibrationProblem& p, const MuscleObjective& fa
 }
 
 StartResult run_cmaes(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
-                      const CalibrationRunSettings& s, int start) {
+                      const CalibrationRunSettings& s, int start, const StartContext& c) {
   CmaEsSettings cs = s.cmaes;
+  ProgressMeter meter(c.label + ", CMA-ES", static_cast<double>(cs.max_evaluations), "evaluations",
+                      c.mode);
   std::vector<double> spent;
   cs.seed = derive_seed(s.seed, "start " + std::to_string(start));
   cs.threads = s.threads;
@@ -111,29 +189,26 @@ StartResult run_cmaes(const MuscleCalibrationProblem& p, const MuscleObjective& 
                                            [&](long evaluations, const Evaluation& best) {
                                              spent.push_back(static_cast<double>(evaluations));
                                              if (s.on_generation) s.on_generation(best.objective);
+                                             meter.update(static_cast<double>(evaluations),
+                                                          objective_text(best));
+                                             if (c.stop) throw Interrupted();
                                            });
   return {start, r.x, r.best, r.evaluations, r.best_per_generation, spent};
 }
 
 StartResult polish_start(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
-                         const CalibrationRunSettings& s, StartResult r);
-
-StartResult run_pso_lm(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
-                       const CalibrationRunSettings& s, int start) {
-  return polish_start(p, fast, s, run_pso(p, fast, s, start));
-}
-
-StartResult run_cmaes_lm(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
-                         const CalibrationRunSettings& s, int start) {
-  return polish_start(p, fast, s, run_cmaes(p, fast, s, start));
-}
-
-StartResult polish_start(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
-                         const CalibrationRunSettings& s, StartResult r) {
+                         const CalibrationRunSettings& s, StartResult r, const StartContext& c) {
   if (r.best.violation > 0) return r;  // nothing feasible to polish
   PolishSettings ps;
   ps.max_iterations = s.polish_iterations;
   ps.threads = s.threads;
+  ps.stop = &c.stop;
+  ProgressMeter meter(c.label + ", LM polish", s.polish_iterations, "iterations", c.mode);
+  ps.on_iteration = [&](int iteration, double mse) {
+    char b[64];
+    std::snprintf(b, sizeof b, "fit MSE %.5g N^2 m^2", mse);
+    meter.update(iteration, b);
+  };
   const PolishResult pr = polish_muscle_fit(fast, p.data().setup, r.x, ps);
   if (better(pr.best, r.best)) {
     r.x = pr.x;
@@ -151,6 +226,8 @@ StartResult polish_start(const MuscleCalibrationProblem& p, const MuscleObjectiv
 
 struct NloptData {
   const MuscleCalibrationProblem* p{nullptr};
+  const StartContext* c{nullptr};
+  ProgressMeter* meter{nullptr};
   long evaluations{0};
   double best{INFINITY};
   std::vector<double> history;
@@ -158,6 +235,7 @@ struct NloptData {
 
 double nlopt_objective(const std::vector<double>& x, std::vector<double>&, void* data) {
   auto* d = static_cast<NloptData*>(data);
+  if (d->c->stop) throw nlopt::forced_stop();
   ++d->evaluations;
   // COBYLA handles the pole rule as a constraint; a muscle with L_max <= L_CE0 + L_ts cannot be
   // simulated, so that point gets a large value instead.
@@ -176,7 +254,12 @@ double nlopt_objective(const std::vector<double>& x, std::vector<double>&, void*
   }
   const double f = se / static_cast<double>(n);
   if (f < d->best) d->best = f;
-  if (d->evaluations % 50 == 0) d->history.push_back(d->best);
+  if (d->evaluations % 50 == 0) {
+    d->history.push_back(d->best);
+    char b[64];
+    std::snprintf(b, sizeof b, "best objective %.5g N^2 m^2", d->best);
+    d->meter->update(static_cast<double>(d->evaluations), b);
+  }
   return f;
 }
 
@@ -189,7 +272,7 @@ double nlopt_constraint(const std::vector<double>& x, std::vector<double>&, void
 }
 
 StartResult run_nlopt(const MuscleCalibrationProblem& p, const CalibrationRunSettings& s,
-                      int start) {
+                      int start, const StartContext& c) {
   RandomStream rng(derive_seed(s.seed, "start " + std::to_string(start)));
   const auto lo = p.lower(), hi = p.upper();
   std::vector<double> x(lo.size());
@@ -197,8 +280,11 @@ StartResult run_nlopt(const MuscleCalibrationProblem& p, const CalibrationRunSet
   nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(x.size()));
   opt.set_lower_bounds(lo);
   opt.set_upper_bounds(hi);
+  ProgressMeter meter(c.label + ", NLopt COBYLA", s.nlopt_evaluations, "evaluations", c.mode);
   NloptData data;
   data.p = &p;
+  data.c = &c;
+  data.meter = &meter;
   opt.set_min_objective(nlopt_objective, &data);
   opt.add_inequality_constraint(nlopt_constraint, nullptr, 1e-9);
   opt.set_maxeval(s.nlopt_evaluations);
@@ -209,6 +295,7 @@ StartResult run_nlopt(const MuscleCalibrationProblem& p, const CalibrationRunSet
   } catch (const nlopt::roundoff_limited&) {
   } catch (const nlopt::forced_stop&) {
   }
+  if (c.stop) throw Interrupted();
   StartResult r{start, x, p(x), data.evaluations, data.history, {}};
   return r;
 }
@@ -245,50 +332,80 @@ StartResult from_json(const nlohmann::json& j) {
 
 }  // namespace
 
-CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const CalibrationRunSettings& s,
-                               const std::atomic<bool>& stop,
-                               const std::function<void(const std::string&)>& progress) {
-  CalibrationRun run;
-  const std::string fp = calibration_fingerprint(s, p.data());
-  const MuscleObjective fast(p.data());
-  if (!s.checkpoint.empty() && std::filesystem::exists(s.checkpoint)) {
-    std::ifstream in(s.checkpoint);
-    nlohmann::json c;
-    try {
-      in >> c;
-    } catch (const std::exception&) {
-      throw std::runtime_error(s.checkpoint +
-                               ": not a readable checkpoint (delete it to start over)");
-    }
-    if (c.value("fingerprint", "") != fp)
-      throw std::runtime_error(s.checkpoint +
-                               ": checkpoint of a different calibration (other data or settings); "
-                               "delete it or choose another --checkpoint");
-    for (const auto& r : c["starts"]) run.starts.push_back(from_json(r));
-    run.resumed_from = static_cast<int>(run.starts.size());
+CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
+                                                  const nlohmann::json& identity) {
+  CalibrationCheckpoint out{path, identity, {}};
+  if (path.empty() || !std::filesystem::exists(path)) return out;
+  const auto damaged = [&](const std::string& why) {
+    return InputError(path, 0,
+                      "not a readable calibration checkpoint (" + why +
+                          "); run with --restart to discard it and start afresh");
+  };
+  nlohmann::json c;
+  try {
+    c = nlohmann::json::parse(read_text_file(path));
+  } catch (const std::exception& e) {
+    throw damaged(e.what());
   }
+  if (!c.is_object() || c.value("format", "") != "axo-calibration-checkpoint")
+    throw damaged("field 'format': expected \"axo-calibration-checkpoint\"");
+  if (c.value("version", 0) != 2)
+    throw InputError(path, 0,
+                     "a checkpoint of an older axo-fit-muscle (it does not record what its "
+                     "result depends on); run with --restart to discard it and start afresh");
+  const auto changes = identity_differences(c.value("identity", nlohmann::json()), identity);
+  if (!changes.empty()) {
+    std::string text;
+    for (const auto& ch : changes) text += "\n  - " + ch;
+    throw InputError(path, 0,
+                     "this checkpoint belongs to a different calibration, so it is not resumed:" +
+                         text +
+                         "\nrun with --restart to discard it and start afresh, or choose "
+                         "another --checkpoint");
+  }
+  try {
+    for (const auto& r : c.at("starts")) out.finished.push_back(from_json(r));
+  } catch (const nlohmann::json::exception& e) {
+    throw damaged(e.what());
+  }
+  return out;
+}
+
+CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const CalibrationRunSettings& s,
+                               const CalibrationCheckpoint& checkpoint,
+                               const std::atomic<bool>& stop, ProgressMode progress) {
+  CalibrationRun run;
+  const MuscleObjective fast(p.data());
+  run.starts = checkpoint.finished;
+  if (static_cast<int>(run.starts.size()) > s.starts) run.starts.resize(s.starts);
+  run.resumed_from = static_cast<int>(run.starts.size());
   const auto t0 = std::chrono::steady_clock::now();
-  long evals = 0;
   for (int k = static_cast<int>(run.starts.size()); k < s.starts; ++k) {
     if (stop) {
       run.interrupted = true;
       break;
     }
-    switch (s.optimizer) {
-      case MuscleOptimizer::pso:
-        run.starts.push_back(run_pso(p, fast, s, k));
-        break;
-      case MuscleOptimizer::pso_lm:
-        run.starts.push_back(run_pso_lm(p, fast, s, k));
-        break;
-      case MuscleOptimizer::cmaes_lm:
-        run.starts.push_back(run_cmaes_lm(p, fast, s, k));
-        break;
-      case MuscleOptimizer::nlopt:
-        run.starts.push_back(run_nlopt(p, s, k));
-        break;
+    const StartContext c{stop, progress,
+                         "start " + std::to_string(k + 1) + "/" + std::to_string(s.starts)};
+    try {
+      switch (s.optimizer) {
+        case MuscleOptimizer::pso:
+          run.starts.push_back(run_pso(p, fast, s, k, c));
+          break;
+        case MuscleOptimizer::pso_lm:
+          run.starts.push_back(polish_start(p, fast, s, run_pso(p, fast, s, k, c), c));
+          break;
+        case MuscleOptimizer::cmaes_lm:
+          run.starts.push_back(polish_start(p, fast, s, run_cmaes(p, fast, s, k, c), c));
+          break;
+        case MuscleOptimizer::nlopt:
+          run.starts.push_back(run_nlopt(p, s, k, c));
+          break;
+      }
+    } catch (const Interrupted&) {
+      run.interrupted = true;  // the start under way is dropped; the finished ones are kept
+      break;
     }
-    evals += run.starts.back().evaluations;
     {
       std::size_t b = 0;
       for (std::size_t i = 1; i < run.starts.size(); ++i)
@@ -296,27 +413,17 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
       run.finished_at_s.push_back(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       run.best_after.push_back(run.starts[b].best.objective);
+      if (progress != ProgressMode::quiet && s.starts > 1)
+        std::fprintf(stderr, "start %d/%d done; best so far: %s\n", k + 1, s.starts,
+                     objective_text(run.starts[b].best).c_str());
     }
-    if (!s.checkpoint.empty()) {
+    if (!checkpoint.path.empty()) {
       nlohmann::json c = {{"format", "axo-calibration-checkpoint"},
-                          {"version", 1},
-                          {"fingerprint", fp},
+                          {"version", 2},
+                          {"identity", checkpoint.identity},
                           {"starts", nlohmann::json::array()}};
       for (const auto& r : run.starts) c["starts"].push_back(to_json(r));
-      write_file_atomically(s.checkpoint, c.dump() + "\n");
-    }
-    if (progress) {
-      std::size_t b = 0;
-      for (std::size_t i = 1; i < run.starts.size(); ++i)
-        if (better(run.starts[i].best, run.starts[b].best)) b = i;
-      const double secs =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      char line[200];
-      std::snprintf(line, sizeof line,
-                    "start %d/%d done, best objective %.5g N^2 m^2, %.0f evaluations/s", k + 1,
-                    s.starts, run.starts[b].best.objective,
-                    secs > 0 ? static_cast<double>(evals) / secs : 0.0);
-      progress(line);
+      write_file_atomically(checkpoint.path, c.dump() + "\n");
     }
   }
   for (std::size_t i = 1; i < run.starts.size(); ++i)

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "axo/ident/interrupt.hpp"
+
 namespace axo::ident {
 
 std::vector<std::string> muscle_parameter_names(const MuscleModelSetup& setup) {
@@ -105,15 +107,17 @@ class MuscleResiduals final : public ceres::DynamicCostFunction {
 
 class History final : public ceres::IterationCallback {
  public:
-  History(std::vector<double>& h, double n) : h_(h), n_(n) {}
+  History(std::vector<double>& h, double n, const PolishSettings& s) : h_(h), n_(n), s_(s) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     h_.push_back(2.0 * s.cost / n_);
-    return ceres::SOLVER_CONTINUE;
+    if (s_.on_iteration) s_.on_iteration(s.iteration, h_.back());
+    return s_.stop && s_.stop->load() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
   }
 
  private:
   std::vector<double>& h_;
   double n_;
+  const PolishSettings& s_;
 };
 
 }  // namespace
@@ -285,10 +289,11 @@ PolishResult polish_muscle_fit(const MuscleObjective& obj, const MuscleModelSetu
   opt.parameter_tolerance = 1e-12;
   opt.num_threads = 1;  // the cost function threads itself
   opt.logging_type = ceres::SILENT;
-  History history(out.history, static_cast<double>(obj.fit_samples()));
+  History history(out.history, static_cast<double>(obj.fit_samples()), s);
   opt.callbacks.push_back(&history);
   ceres::Solver::Summary summary;
   ceres::Solve(opt, pp.problem.get(), &summary);
+  if (s.stop && s.stop->load()) throw Interrupted();
   out.iterations = static_cast<int>(summary.iterations.size());
   out.termination = summary.message;
   out.best = obj(out.x);

@@ -123,4 +123,14 @@ SessionManifest read_session_manifest(const std::string& path) {
   return m;
 }
 
+std::vector<std::string> session_files(const SessionManifest& m) {
+  std::vector<std::string> out{m.path};
+  for (const auto& e : m.exercises) {
+    out.push_back(e.kincom_path);
+    for (const auto& [band, path] : e.emg_path) out.push_back(path);
+    for (const auto& [band, path] : e.imu_path) out.push_back(path);
+  }
+  return out;
+}
+
 }  // namespace axo::ident

@@ -1,7 +1,11 @@
 // Running a muscle calibration (issue 4): a multistart over seeds with our PSO or an NLopt local
 // search (COBYLA, which takes the inequality constraints itself) from seeded random points; a
-// checkpoint written atomically after every finished start, so an interrupted run resumes where it
-// stopped and produces the same result; a progress line on a terminal.
+// checkpoint written atomically after every finished start and bound to everything the result
+// depends on (the content of every input file, the effective configuration, the optimizer and its
+// settings, the seed, the tool's version), so an interrupted run resumes where it stopped and
+// produces the same result, and a checkpoint of other data or settings is refused, naming what
+// changed. Progress per start (progress_meter.hpp); a stop request (interrupt.hpp) is honoured
+// within one generation, LM iteration or batch of evaluations.
 #pragma once
 
 #include <atomic>
@@ -13,6 +17,7 @@
 #include "axo/ident/cma_es.hpp"
 #include "axo/ident/muscle_calibration.hpp"
 #include "axo/ident/muscle_objective.hpp"
+#include "axo/ident/progress_meter.hpp"
 
 namespace axo::ident {
 
@@ -33,7 +38,6 @@ struct CalibrationRunSettings {
   int polish_iterations{100};  ///< pso_lm, cmaes_lm: Levenberg-Marquardt iterations per start
   CmaEsSettings cmaes{};       ///< cmaes_lm; seed and threads are set per start
   int threads{1};
-  std::string checkpoint;  ///< path, or empty for none
   /// Optional, not part of the result: sees the best objective of the current start after every
   /// PSO generation (axo-bench's time-to-precision figures).
   std::function<void(double best_objective)> on_generation;
@@ -66,14 +70,42 @@ struct CalibrationRun {
 CalibrationRunSettings default_calibration_settings(MuscleOptimizer optimizer,
                                                     const std::string& model);
 
-/// A fingerprint of what determines the result (settings and data), stored in the checkpoint: a
-/// checkpoint of another run is refused rather than mixed in.
-std::string calibration_fingerprint(const CalibrationRunSettings& s, const CalibrationData& data);
+/// What a calibration's result depends on, one member per component, stored in its checkpoint:
+/// "tool_version", "model", "emg_mode", "configuration" (the effective configuration: the built-in
+/// configs/fit-muscle.json merged with --config), "optimizer" (name, starts, seed and every
+/// setting; not the thread count, which does not change the result) and "inputs" (path and
+/// SHA-256 of every input file, as input_records() gives them).
+nlohmann::json calibration_identity(const CalibrationRunSettings& s, const std::string& model,
+                                    bool thesis_emg_mode, const nlohmann::json& configuration,
+                                    const nlohmann::json& input_records);
 
-/// Runs (or resumes) the multistart. `stop` is polled between starts (SIGINT); `progress` gets a
-/// line to show. Throws std::runtime_error on a checkpoint that belongs to another run.
+/// A calibration's checkpoint: where it is written, what it is bound to, and the starts already
+/// finished (read back by read_calibration_checkpoint).
+struct CalibrationCheckpoint {
+  std::string path;  ///< empty: no checkpoint
+  nlohmann::json identity;
+  std::vector<StartResult> finished;
+};
+
+/// Reads the checkpoint at `path` for a run of `identity`: no finished starts when the file does
+/// not exist. Throws InputError naming the file when it is not a readable checkpoint, or, when it
+/// belongs to another calibration, naming each thing that changed (an input file's content, an
+/// option, the configuration, the tool's version) and how to start afresh (--restart).
+CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
+                                                  const nlohmann::json& identity);
+
+/// The differences between two identities in words, one per entry (empty when they agree).
+std::vector<std::string> identity_differences(const nlohmann::json& before,
+                                              const nlohmann::json& now);
+
+/// Runs (or resumes from `checkpoint.finished`) the multistart, rewriting the checkpoint after
+/// each finished start. `stop` is polled every generation, LM iteration or evaluation batch: the
+/// start under way is dropped and the run returns with `interrupted` set (its finished starts are
+/// in the checkpoint). Progress goes to stderr in `progress` mode.
 CalibrationRun run_calibration(const MuscleCalibrationProblem& problem,
-                               const CalibrationRunSettings& s, const std::atomic<bool>& stop,
-                               const std::function<void(const std::string&)>& progress = {});
+                               const CalibrationRunSettings& s,
+                               const CalibrationCheckpoint& checkpoint,
+                               const std::atomic<bool>& stop,
+                               ProgressMode progress = ProgressMode::quiet);
 
 }  // namespace axo::ident

@@ -12,6 +12,8 @@
 // the result stays feasible.
 #pragma once
 
+#include <atomic>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +28,10 @@ struct PolishSettings {
   int threads{1};
   double function_tolerance{
       1e-7};  ///< relative cost change; the last 1e-4 of the MSE is not worth 4x the time
+  /// Polled after every iteration: when set, the polish throws Interrupted (interrupt.hpp).
+  const std::atomic<bool>* stop{nullptr};
+  /// Optional: sees each finished iteration (1-based) and the fit MSE then.
+  std::function<void(int iteration, double mse)> on_iteration;
 };
 
 struct PolishResult {

@@ -37,4 +37,8 @@ const char* session_manifest_schema();
 
 SessionManifest read_session_manifest(const std::string& path);
 
+/// Every file a session consists of: the manifest, then per exercise its Kin-Com export and its
+/// EMG and IMU logs by band (what a pack's provenance and a checkpoint's identity hash).
+std::vector<std::string> session_files(const SessionManifest& m);
+
 }  // namespace axo::ident
