@@ -8,9 +8,11 @@
 #include "axo/arm/arm_program.hpp"
 #include "axo/ident/atomic_file.hpp"
 #include "axo/ident/controller_scenarios.hpp"
+#include "axo/ident/interrupt.hpp"
 #include "axo/ident/provenance.hpp"
 #include "axo/ident/synthetic_session.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
+#include "cli_conventions.hpp"
 
 using namespace axo;
 
@@ -22,8 +24,8 @@ int main(int argc, char** argv) {
       "Scenarios: trajectory (the thesis's bang-bang-jerk test, 0 -> 1.57 rad in 2 s on both "
       "joints), admittance (a simulated wearer flexes, holds and extends the elbow; the arm "
       "follows their EMG torque), load (the wearer lifts and holds a 560 g disc; the share of its "
-      "torque the arm carries).\n"
-      "Exit codes: 0 ran (the report says whether each check passed), 1 bad input."};
+      "torque the arm carries). Exit code 0 means it ran: the report says whether each check "
+      "passed."};
   app.set_version_flag("--version", std::string("axo-controller-sim ") + AXO_VERSION);
   std::string arm_pack, muscle_pack, wearer_pack, scenario = "trajectory", out;
   double mismatch = 0, load = 0.56;
@@ -50,19 +52,16 @@ int main(int argc, char** argv) {
   double lag = 0.036;
   app.add_option("--current-lag", lag,
                  "The drivers' current lag [s] (the data README measures 35-38 ms; 0 = ideal)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   bool raw_velocity = false;
   app.add_flag("--raw-velocity", raw_velocity,
                "Damp with the driver's filtered speed as read (do not undo its 5 Hz filter)");
   app.add_option("--seed", seed, "Seed of the wearer's EMG")->capture_default_str();
   app.add_option("--out", out, "Output folder (created)")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 1;
-  }
+  app.footer(cli::exit_codes_footer());
+  if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
+  ident::install_interrupt_handlers("axo-controller-sim");
   try {
     arm::PackPaths paths{arm_pack, muscle_pack, std::nullopt};
     arm::LoadedPacks packs = arm::load_packs(paths);
@@ -111,8 +110,11 @@ int main(int argc, char** argv) {
     if (r.estimator_nmse) std::printf("  estimated wearer torque NMSE %.3f\n", *r.estimator_nmse);
     std::printf("  report: %s/report.html\n", out.c_str());
     return 0;
+  } catch (const ident::Interrupted&) {
+    std::cerr << "axo-controller-sim: interrupted; no report written\n";
+    return cli::kInterrupted;
   } catch (const std::exception& e) {
     std::cerr << "axo-controller-sim: " << e.what() << "\n";
-    return 1;
+    return cli::kBadInput;
   }
 }

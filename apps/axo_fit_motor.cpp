@@ -6,10 +6,12 @@
 #include "axo/ident/arm_refit.hpp"
 #include "axo/ident/atomic_file.hpp"
 #include "axo/ident/input_error.hpp"
+#include "axo/ident/interrupt.hpp"
 #include "axo/ident/joint_motor_fit.hpp"
 #include "axo/ident/motor_pack.hpp"
 #include "axo/ident/parameter_estimate.hpp"
 #include "axo/ident/provenance.hpp"
+#include "cli_conventions.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo;
@@ -103,8 +105,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   arm->add_option("--out", out, "Pack to write (atomically)")->required();
 
-  CLI11_PARSE(app, argc, argv);
+  app.footer(cli::exit_codes_footer());
+  if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::quiet_solver_logging();
+  ident::install_interrupt_handlers("axo-fit-motor");
   try {
     const ident::MotorFitConfig config = ident::load_motor_fit_config(config_path);
     check_output(out);
@@ -145,9 +149,12 @@ int main(int argc, char** argv) {
     }
     ident::write_file_atomically(out, pack.dump(2) + "\n");
     std::cout << "wrote " << out << "\n";
+  } catch (const ident::Interrupted&) {
+    std::cerr << "axo-fit-motor: interrupted; no pack written\n";
+    return cli::kInterrupted;
   } catch (const std::exception& e) {
     std::cerr << "axo-fit-motor: " << e.what() << "\n";
-    return 1;
+    return cli::kBadInput;
   }
-  return 0;
+  return cli::kSuccess;
 }

@@ -18,6 +18,7 @@
 #include "axo/ident/provenance.hpp"
 #include "axo/ident/session_manifest.hpp"
 #include "axo/ident/value_checks.hpp"
+#include "cli_conventions.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo::ident;
@@ -95,7 +96,8 @@ int main(int argc, char** argv) {
   app.add_option("--angle-unit", unit, "Motor logs' angle unit: detect, degrees or radians")
       ->check(CLI::IsMember({"detect", "degrees", "radians"}))
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  app.footer(axo::cli::exit_codes_footer());
+  if (const int code = axo::cli::parse(app, argc, argv); code >= 0) return code;
   int failures = 0;
   for (const auto& f : files) {
     try {

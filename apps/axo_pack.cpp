@@ -9,6 +9,7 @@
 #include "axo/ident/provenance.hpp"
 #include "axo/models/pack.hpp"
 #include "axo/models/pack_signature.hpp"
+#include "cli_conventions.hpp"
 
 using namespace axo;
 namespace fs = std::filesystem;
@@ -38,7 +39,8 @@ int main(int argc, char** argv) {
   verify->add_option("pack", pack_path, "Pack to verify")->required()->check(CLI::ExistingFile);
   auto* inspect = app.add_subcommand("inspect", "Kind, checksum and signature of a pack");
   inspect->add_option("pack", pack_path, "Pack")->required()->check(CLI::ExistingFile);
-  CLI11_PARSE(app, argc, argv);
+  app.footer(cli::exit_codes_footer());
+  if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   try {
     if (keygen->parsed()) {
       const std::string pub = key_out + ".pub";

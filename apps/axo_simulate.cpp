@@ -23,6 +23,7 @@
 #include "axo/models/pack_parameters.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 #include "axo/runtime/reference_generators.hpp"
+#include "cli_conventions.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo;
@@ -147,7 +148,7 @@ int main(int argc, char** argv) {
       ->add_option(
           "--guard", guard,
           "Square pulses: beyond this many degrees from the start, the next pulse turns back")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(0.001, 360.0))
       ->capture_default_str();
   joint
       ->add_option("--name", name,
@@ -298,13 +299,14 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   replay->add_option("--speed", replay_speed, "Playback speed (1 = real time)")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
   replay->add_option("--skip", replay_skip, "Seconds of the recording to skip")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
 
-  CLI11_PARSE(app, argc, argv);
+  app.footer(cli::exit_codes_footer());
+  if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   try {
     if (replay->parsed()) {
       struct Row {

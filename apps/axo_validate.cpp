@@ -2,11 +2,15 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "axo/ident/atomic_file.hpp"
 #include "axo/ident/input_error.hpp"
+#include "axo/ident/interrupt.hpp"
 #include "axo/ident/pack_validation.hpp"
 #include "axo/ident/parameter_estimate.hpp"
 #include "axo/ident/provenance.hpp"
+#include "axo/ident/svg_plot.hpp"
 #include "axo/ident/validation_report.hpp"
+#include "cli_conventions.hpp"
 
 using namespace axo;
 
@@ -15,7 +19,9 @@ int main(int argc, char** argv) {
       "axo-validate: re-simulates held-out recordings with parameter packs (the same model "
       "code the fitters use), scores them by NMSE and RMS error against the thesis's "
       "requirements (mechanical model E >= 0.8, joint-torque estimate E >= 0.75), and "
-      "writes DIR/report.json and a self-contained DIR/report.html."};
+      "writes DIR/report.json and a self-contained DIR/report.html. Exits 3 when a verdict "
+      "fails: a pack's pooled score or any one record below its requirement."};
+  app.footer(cli::exit_codes_footer(true));
   std::vector<std::string> packs, motor_logs, arm_logs, sessions, compare;
   std::string out;
   bool all = false;
@@ -36,16 +42,27 @@ int main(int argc, char** argv) {
   (void)s;
   app.add_flag("--all-exercises", all, "Score every exercise, not only those with role 'validate'");
   app.add_option("--out", out, "Folder for report.json and report.html")->required();
-  CLI11_PARSE(app, argc, argv);
+  if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::quiet_solver_logging();
+  ident::install_interrupt_handlers("axo-validate");
+  std::vector<std::string> list = packs;
+  list.insert(list.end(), compare.begin(), compare.end());
+  if (list.empty() || (motor_logs.empty() && arm_logs.empty() && sessions.empty())) {
+    std::cerr << "axo-validate: "
+              << (list.empty() ? "give --pack PACK... or --compare PACK_A PACK_B"
+                               : "give the data: --motor-log, --arm-log or --session")
+              << " (see --help)\n";
+    return cli::kUsage;
+  }
   try {
-    std::vector<std::string> list = packs;
-    list.insert(list.end(), compare.begin(), compare.end());
-    if (list.empty()) throw std::invalid_argument("give --pack PACK... or --compare PACK_A PACK_B");
-    if (motor_logs.empty() && arm_logs.empty() && sessions.empty())
-      throw std::invalid_argument("give the data: --motor-log, --arm-log or --session");
+    // Before any scoring: the report can be written, and plotted.
+    ident::prepare_output_folder(out);
+    if (!ident::gnuplot_available())
+      throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
     std::vector<ident::PackValidation> results;
+    bool every_verdict_passes = true;
     for (const auto& p : list) {
+      ident::throw_if_stop_requested();
       const std::string kind = ident::read_pack_file(p).value("kind", "");
       const bool motor = kind == "joint-motor" || (kind != "arm" && kind != "muscle");
       if (motor && !motor_logs.empty())
@@ -61,21 +78,38 @@ int main(int argc, char** argv) {
       else
         results.push_back(ident::validate_muscle_pack(p, sessions, all));
       const auto& r = results.back();
+      const std::size_t failing = r.records_failing();
+      const std::string verdict = !r.pass()    ? "FAIL"
+                                  : failing == 0 ? "PASS"
+                                                 : "FAIL (pooled passes, " +
+                                                       std::to_string(failing) + " of " +
+                                                       std::to_string(r.records.size()) +
+                                                       " records fail)";
+      every_verdict_passes = every_verdict_passes && r.every_verdict_passes();
       std::printf(
           "%s (%s): pooled NMSE %.4f over %zu records, requirement %.2f: %s (margin %+.3f)\n",
           p.c_str(), r.kind.c_str(), r.pooled_nmse, r.records.size(), r.requirement,
-          r.pass() ? "PASS" : "FAIL", r.margin());
+          verdict.c_str(), r.margin());
       for (const auto& rec : r.records)
-        std::printf("    %-48s NMSE %7.4f  RMS %.3f %s\n", rec.name.c_str(), rec.nmse, rec.rms,
-                    rec.unit.c_str());
+        std::printf("    %-48s NMSE %7.4f  RMS %.3f %s%s\n", rec.name.c_str(), rec.nmse, rec.rms,
+                    rec.unit.c_str(), r.record_passes(rec) ? "" : "  FAIL (below the requirement)");
     }
     ident::ReportContext ctx{ident::iso_time_now(), ident::command_line(argc, argv),
-                             compare.size() == 2};
+                             compare.size() == 2, list};
+    for (const auto& f : ident::validation_data_files(motor_logs, arm_logs, sessions))
+      ctx.inputs.push_back(f);
     ident::write_report(out, results, ctx);
     std::cout << "report: " << out << "/report.html (open it in a browser; no network needed)\n";
+    if (!every_verdict_passes) {
+      std::cout << "verdict: FAIL (exit code 3)\n";
+      return cli::kVerdictFails;
+    }
+  } catch (const ident::Interrupted&) {
+    std::cerr << "axo-validate: interrupted; no report written\n";
+    return cli::kInterrupted;
   } catch (const std::exception& e) {
     std::cerr << "axo-validate: " << e.what() << "\n";
-    return 1;
+    return cli::kBadInput;
   }
-  return 0;
+  return cli::kSuccess;
 }

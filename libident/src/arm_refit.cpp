@@ -14,6 +14,8 @@
 #include "axo/models/nmse.hpp"
 #include "axo/models/pack.hpp"
 
+#include "ceres_stop.hpp"
+
 namespace axo::ident {
 
 namespace fs = std::filesystem;
@@ -220,8 +222,12 @@ ArmRefitResult refit_arm(const models::ArmParameters& start, const std::vector<A
   o.max_num_iterations = 100;
   o.function_tolerance = 1e-10;
   o.logging_type = ceres::SILENT;
+  StopOnRequest stop;
+  o.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
+  throw_if_stop_requested();
   ceres::Solve(o, &problem, &summary);
+  throw_if_stop_requested();
   if (!summary.IsSolutionUsable()) throw std::runtime_error("arm refit failed: " + summary.message);
   out.solver_report = summary.BriefReport();
   out.stats = parameter_statistics(problem, params, sizes);

@@ -78,4 +78,13 @@ void check_folder_writable(const std::string& folder) {
   ::unlink(tmpl.c_str());
 }
 
+void prepare_output_folder(const std::string& folder) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec)
+    throw std::runtime_error(folder + ": cannot create the output folder: " + ec.message() +
+                             " (choose another place with --out)");
+  check_folder_writable(folder);
+}
+
 }  // namespace axo::ident

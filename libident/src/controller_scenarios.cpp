@@ -16,6 +16,7 @@
 #include "axo/ident/sim_arm_link.hpp"
 #include "axo/ident/simulated_wearer.hpp"
 #include "axo/ident/svg_plot.hpp"
+#include "axo/ident/interrupt.hpp"
 #include "axo/models/nmse.hpp"
 #include "axo/runtime/reference_generators.hpp"
 
@@ -158,6 +159,7 @@ ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
   so.period_s = kTick_s;
   so.paced = false;
   so.human_torque = [&](double t, const ArmState& s) {
+    if (stop_requested()) arm::request_arm_stop();  // Ctrl-C: the loop ends within one tick
     t_true.push_back(t);
     th_true[0].push_back(s.theta_rad[0]);
     th_true[1].push_back(s.theta_rad[1]);
@@ -190,6 +192,7 @@ ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
     };
   arm::clear_arm_requests();
   res.run = arm::run_arm(link, arm::PackPaths{}, packs, ao);
+  throw_if_stop_requested();
 
   // The run's own log: references, estimated torque and currents per tick.
   std::ifstream in(fs::path(o.log_dir) / "arm.log");

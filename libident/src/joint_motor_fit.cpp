@@ -15,6 +15,8 @@
 #include "axo/models/driver_velocity_filter.hpp"
 #include "axo/models/nmse.hpp"
 
+#include "ceres_stop.hpp"
+
 namespace axo::ident {
 
 namespace {
@@ -38,7 +40,12 @@ std::string solve_bounded(ceres::Problem& problem, const std::vector<ScalarParam
                           const std::string& what) {
   apply_bounds(problem, params);
   ceres::Solver::Summary s;
-  ceres::Solve(solver_options(), &problem, &s);
+  ceres::Solver::Options o = solver_options();
+  StopOnRequest stop;
+  o.callbacks.push_back(&stop);
+  throw_if_stop_requested();
+  ceres::Solve(o, &problem, &s);
+  throw_if_stop_requested();
   if (!s.IsSolutionUsable() || s.termination_type == ceres::FAILURE)
     throw std::runtime_error(what + " failed: " + s.message);
   return s.BriefReport();

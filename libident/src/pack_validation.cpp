@@ -17,6 +17,12 @@
 
 namespace axo::ident {
 
+std::size_t PackValidation::records_failing() const {
+  std::size_t n = 0;
+  for (const auto& r : records) n += record_passes(r) ? 0 : 1;
+  return n;
+}
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -208,6 +214,21 @@ PackValidation validate_muscle_pack(const std::string& pack_path,
         "no exercise with role 'validate' in the sessions (use --all-exercises)");
   finish(v);
   return v;
+}
+
+std::vector<std::string> validation_data_files(const std::vector<std::string>& motor_logs,
+                                               const std::vector<std::string>& arm_pairs,
+                                               const std::vector<std::string>& sessions) {
+  std::vector<std::string> out;
+  for (const auto& l : motor_logs) out.push_back(parse_log_selection(l).path);
+  for (const auto& pair : arm_pairs) {
+    const auto colon = pair.find(':');
+    out.push_back(pair.substr(0, colon));
+    if (colon != std::string::npos) out.push_back(pair.substr(colon + 1));
+  }
+  for (const auto& m : sessions)
+    for (const auto& f : session_files(read_session_manifest(m))) out.push_back(f);
+  return out;
 }
 
 }  // namespace axo::ident

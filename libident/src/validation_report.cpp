@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "axo/ident/atomic_file.hpp"
+#include "axo/ident/provenance.hpp"
 #include "axo/ident/svg_plot.hpp"
 #include "axo/models/hill_muscle.hpp"
 
@@ -126,7 +127,7 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
                           {"nmse", r.nmse},
                           {"rms", r.rms},
                           {"samples", r.measured.size()},
-                          {"pass", r.nmse >= p.requirement},
+                          {"pass", p.record_passes(r)},
                           {"margin", r.nmse - p.requirement}};
       if (r.alignment) {
         j["alignment"] = {{"offset_s", r.alignment->offset_s},
@@ -147,10 +148,7 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
                      {"unit", p.records.front().unit},
                      {"pass", p.pass()},
                      {"margin", p.margin()},
-                     {"records_failing", std::count_if(p.records.begin(), p.records.end(),
-                                                       [&](const ValidatedRecord& r) {
-                                                         return r.nmse < p.requirement;
-                                                       })},
+                     {"records_failing", p.records_failing()},
                      {"records", recs},
                      {"parameters", p.pack.value("parameters", nlohmann::json::object())},
                      {"std_error", p.pack.value("std_error", nlohmann::json::object())},
@@ -161,6 +159,7 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
       {"version", 1},
       {"created", ctx.created},
       {"tool", {{"name", "axo-validate"}, {"version", AXO_VERSION}, {"command", ctx.command}}},
+      {"inputs", input_records(ctx.inputs)},
       {"requirements",
        {{"mechanical_model_nmse", kMechanicalRequirement},
         {"joint_torque_nmse", kTorqueRequirement}}},
@@ -185,8 +184,7 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
                   const ReportContext& ctx) {
   if (!gnuplot_available())
     throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
-  fs::create_directories(dir);
-  check_folder_writable(dir);
+  prepare_output_folder(dir);
   const fs::path work = fs::temp_directory_path() / ("axo-report-" + std::to_string(::getpid()));
   fs::create_directories(work);
   const nlohmann::json j = report_json(v, ctx);

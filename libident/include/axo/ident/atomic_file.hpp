@@ -14,4 +14,8 @@ void write_file_atomically(const std::string& path, const std::string& content,
 /// Throws std::runtime_error unless a file can be created in `folder` (checked before long work).
 void check_folder_writable(const std::string& folder);
 
+/// Creates `folder` (and its parents) if needed and checks that files can be written in it;
+/// throws std::runtime_error naming the folder and the reason in words ("permission denied").
+void prepare_output_folder(const std::string& folder);
+
 }  // namespace axo::ident

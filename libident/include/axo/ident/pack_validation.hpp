@@ -39,6 +39,10 @@ struct PackValidation {
   double pooled_nmse{}, pooled_rms{};
   bool pass() const { return pooled_nmse >= requirement; }
   double margin() const { return pooled_nmse - requirement; }
+  bool record_passes(const ValidatedRecord& r) const { return r.nmse >= requirement; }
+  std::size_t records_failing() const;
+  /// The verdict axo-validate's exit code follows: the pooled score and every record pass.
+  bool every_verdict_passes() const { return pass() && records_failing() == 0; }
 };
 
 /// Motor logs (FORMATS.md 1, PATH@START:END allowed) with a joint-motor pack.
@@ -50,5 +54,11 @@ PackValidation validate_arm_pack(const std::string& pack_path,
 /// Session manifests with a muscle pack; only `validate` exercises unless all_exercises.
 PackValidation validate_muscle_pack(const std::string& pack_path,
                                     const std::vector<std::string>& manifests, bool all_exercises);
+
+/// Every file a validation reads besides the packs: each motor log (without its @START:END), both
+/// logs of each arm pair, and each session's files (session_files()), in the order given.
+std::vector<std::string> validation_data_files(const std::vector<std::string>& motor_logs,
+                                               const std::vector<std::string>& arm_pairs,
+                                               const std::vector<std::string>& sessions);
 
 }  // namespace axo::ident

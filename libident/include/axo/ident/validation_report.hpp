@@ -17,6 +17,7 @@ namespace axo::ident {
 struct ReportContext {
   std::string created, command;
   bool compare{false};  ///< two packs on the same data, side by side
+  std::vector<std::string> inputs;  ///< every file scored (packs and data), hashed into "inputs"
 };
 
 nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportContext& ctx);
