@@ -107,9 +107,8 @@ int main(int argc, char** argv) {
     if (restart && std::filesystem::remove(checkpoint_path))
       std::printf("restart: removed the checkpoint %s\n", checkpoint_path.c_str());
     const ident::CalibrationCheckpoint resume = ident::read_calibration_checkpoint(
-        checkpoint_path,
-        ident::calibration_identity(s, model, config.setup.thesis_emg_mode, config.source,
-                                    ident::input_records(inputs)));
+        checkpoint_path, ident::calibration_identity(s, model, config.setup.thesis_emg_mode,
+                                                     config.source, ident::input_records(inputs)));
     ident::throw_if_stop_requested();
     const ident::CalibrationData data =
         ident::load_calibration_data(session, config.setup, config.alignment);
@@ -125,9 +124,8 @@ int main(int argc, char** argv) {
                   checkpoint_path.c_str());
     std::fflush(stdout);
     const ident::MuscleCalibrationProblem problem(data);
-    const ident::CalibrationRun run =
-        ident::run_calibration(problem, s, resume, ident::stop_flag(),
-                               ident::progress_mode_for(2, quiet));
+    const ident::CalibrationRun run = ident::run_calibration(problem, s, resume, ident::stop_flag(),
+                                                             ident::progress_mode_for(2, quiet));
     if (run.interrupted) {
       if (run.starts.empty())
         std::fprintf(stderr,

@@ -1,5 +1,6 @@
 // axo-validate: score parameter packs on held-out recordings and write a report.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
 #include "axo/ident/atomic_file.hpp"
@@ -54,6 +55,12 @@ int main(int argc, char** argv) {
               << " (see --help)\n";
     return cli::kUsage;
   }
+  // A folder this run creates is removed again when it fails: nothing half-written is left.
+  const bool created = !std::filesystem::exists(out);
+  const auto remove_created = [&] {
+    std::error_code ec;
+    if (created) std::filesystem::remove_all(out, ec);
+  };
   try {
     // Before any scoring: the report can be written, and plotted.
     ident::prepare_output_folder(out);
@@ -79,12 +86,11 @@ int main(int argc, char** argv) {
         results.push_back(ident::validate_muscle_pack(p, sessions, all));
       const auto& r = results.back();
       const std::size_t failing = r.records_failing();
-      const std::string verdict = !r.pass()    ? "FAIL"
-                                  : failing == 0 ? "PASS"
-                                                 : "FAIL (pooled passes, " +
-                                                       std::to_string(failing) + " of " +
-                                                       std::to_string(r.records.size()) +
-                                                       " records fail)";
+      const std::string verdict = !r.pass() ? "FAIL"
+                                  : failing == 0
+                                      ? "PASS"
+                                      : "FAIL (pooled passes, " + std::to_string(failing) + " of " +
+                                            std::to_string(r.records.size()) + " records fail)";
       every_verdict_passes = every_verdict_passes && r.every_verdict_passes();
       std::printf(
           "%s (%s): pooled NMSE %.4f over %zu records, requirement %.2f: %s (margin %+.3f)\n",
@@ -105,9 +111,11 @@ int main(int argc, char** argv) {
       return cli::kVerdictFails;
     }
   } catch (const ident::Interrupted&) {
+    remove_created();
     std::cerr << "axo-validate: interrupted; no report written\n";
     return cli::kInterrupted;
   } catch (const std::exception& e) {
+    remove_created();
     std::cerr << "axo-validate: " << e.what() << "\n";
     return cli::kBadInput;
   }

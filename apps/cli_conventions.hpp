@@ -25,8 +25,7 @@ constexpr int kInterrupted = 130;
 
 /// The exit-code text of each --help; `validate` adds code 3.
 inline std::string exit_codes_footer(bool validate = false) {
-  std::string s =
-      "\nExit codes: 0 success; 1 bad input or a failed fit; 2 usage error; ";
+  std::string s = "\nExit codes: 0 success; 1 bad input or a failed fit; 2 usage error; ";
   if (validate) s += "3 a verdict fails (pooled or any record); ";
   s += "130 interrupted (Ctrl-C or SIGTERM; finished work is kept, nothing half-written).";
   return s;

@@ -82,6 +82,7 @@ double kernel_cost(const MuscleObjective& obj, const MuscleCalibrationProblem& p
   int reps = 0;
   const auto t0 = Clock::now();
   while (since(t0) < 1.0 || reps < 3) {
+    throw_if_stop_requested();
     obj.evaluate(ptr.data(), ptr.size(), out);
     ++reps;
   }
@@ -164,6 +165,7 @@ int main(int argc, char** argv) {
           runtime::MuscleRuntimeConfig truth =
               wearer == "bundled" ? bundled_wearer_truth() : second_wearer_truth();
           if (m == "2-muscle") truth = two_muscle_truth(truth);
+          throw_if_stop_requested();
           const fs::path dir = fs::path(work) / (wearer + "-" + m);
           fs::create_directories(dir);
           const SyntheticSession s = simulate_session(
@@ -183,6 +185,7 @@ int main(int argc, char** argv) {
     std::printf("%-20s %-26s %8s %8s %12s %10s %8s %9s\n", "case", "optimizer", "wall_s", "evals",
                 "fit_mse", "/floor", "val_nmse", "t_to_pso");
     for (const Case& c : cases) {
+      throw_if_stop_requested();
       const MuscleModelSetup setup = thesis_muscle_model(c.model);
       const CalibrationData data = load_calibration_data(c.manifest, setup);
       const MuscleCalibrationProblem problem(data);

@@ -58,3 +58,11 @@ add_dependencies(arm_e2e_test axo-arm axo-simulate axo-pack)
 axo_test(controller_sim_test controller_sim_test.cpp)
 add_dependencies(controller_sim_test axo-controller-sim)
 add_subdirectory(runtime)
+# Ctrl-C within a second is a deadline: these run alone, not beside the CPU-heavy tests.
+set(AXO_TEST_PROPERTIES PROPERTIES RUN_SERIAL TRUE)
+axo_test(stop_and_resume_test stop_and_resume_test.cpp)
+unset(AXO_TEST_PROPERTIES)
+add_dependencies(stop_and_resume_test axo-fit-muscle axo-bench)
+axo_test(exit_codes_test exit_codes_test.cpp)
+add_dependencies(exit_codes_test axo-fit-muscle axo-fit-motor axo-validate axo-pack axo-inspect
+                 axo-simulate axo-controller-sim axo-bench axo-arm)

@@ -117,5 +117,5 @@ TEST(ControllerSim, CommandLineWritesTheReport) {
   test::Child bad({AXO_TEST_BINARY_DIR "/apps/axo-controller-sim", "--arm", kPack, "--scenario",
                    "juggling", "--out", d / "out2"},
                   d.path().string(), "bad");
-  EXPECT_EQ(bad.wait(), 1);
+  EXPECT_EQ(bad.wait(), 2);  // a usage error
 }

@@ -44,11 +44,20 @@ TEST(FitMuscleCli, WritesASealedPackAndResumesToTheSameResult) {
   EXPECT_EQ(pa["alignment"].size(), 4u);
   EXPECT_FALSE(pa["convergence"].empty());
   EXPECT_TRUE(pa["validation"]["nmse"].is_number());
-  // A run that did one start, then was rerun for three: the checkpoint carries the first start.
-  ASSERT_EQ(std::system(command(b, 1).c_str()), 0);
-  ASSERT_TRUE(fs::exists(b + ".checkpoint.json"));
-  ASSERT_EQ(std::system(command(b, 3).c_str()), 0);
-  EXPECT_EQ(axo::ident::read_pack_file(b)["parameters"], pa["parameters"]);
+  // A finished run removes its checkpoint: the same command again computes afresh (the same
+  // pack), never resuming from a finished run.
+  EXPECT_FALSE(fs::exists(a + ".checkpoint.json"));
+  const std::string again = kTool + " --session " + kWearer +
+                            "/session.json --starts 3 --evaluations 200 --polish-iterations 5 "
+                            "--seed 5 --out " +
+                            a + " 2>&1";
+  FILE* p = ::popen(again.c_str(), "r");
+  std::string log;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) log += buf;
+  ASSERT_EQ(::pclose(p), 0) << log;
+  EXPECT_EQ(log.find("resumed:"), std::string::npos) << log;
+  EXPECT_EQ(axo::ident::read_pack_file(a)["parameters"], pa["parameters"]);
 }
 
 TEST(FitMuscleCli, SigintStopsAfterSavingAndTheSameCommandResumes) {
@@ -105,8 +114,8 @@ TEST(FitMuscleCli, KilledAtRandomMomentsAndResumedGivesTheUninterruptedPack) {
   ASSERT_EQ(std::system(cmd(out).c_str()), 0);
   // The reference under the same name (the path is part of the recorded command).
   const auto resumed = axo::ident::read_pack_file(out);
+  EXPECT_FALSE(fs::exists(out + ".checkpoint.json"));
   fs::remove(out);
-  fs::remove(out + ".checkpoint.json");
   ASSERT_EQ(std::system(cmd(out).c_str()), 0);
   EXPECT_EQ(resumed["checksum"], axo::ident::read_pack_file(out)["checksum"]);
   EXPECT_EQ(resumed["parameters"], axo::ident::read_pack_file(out)["parameters"]);
@@ -121,7 +130,6 @@ TEST(FitMuscleCli, SameSeedDifferentThreadsGiveTheSamePack) {
       "/session.json --starts 2 --evaluations 150 --polish-iterations 5 --seed 9 --out " + out;
   ASSERT_EQ(std::system((base + " --threads 1 >/dev/null 2>&1").c_str()), 0);
   const auto first = axo::ident::read_pack_file(out)["checksum"];
-  fs::remove(out + ".checkpoint.json");  // compute again, do not resume
   ASSERT_EQ(std::system((base + " --threads 2 >/dev/null 2>&1").c_str()), 0);
   EXPECT_EQ(axo::ident::read_pack_file(out)["checksum"], first);
 }

@@ -13,7 +13,6 @@
 #include "axo/models/driver_velocity_filter.hpp"
 #include "axo/models/nmse.hpp"
 #include "axo/models/pack.hpp"
-
 #include "ceres_stop.hpp"
 
 namespace axo::ident {

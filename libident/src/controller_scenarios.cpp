@@ -13,10 +13,10 @@
 
 #include "axo/arm/arm_log_format.hpp"
 #include "axo/ident/atomic_file.hpp"
+#include "axo/ident/interrupt.hpp"
 #include "axo/ident/sim_arm_link.hpp"
 #include "axo/ident/simulated_wearer.hpp"
 #include "axo/ident/svg_plot.hpp"
-#include "axo/ident/interrupt.hpp"
 #include "axo/models/nmse.hpp"
 #include "axo/runtime/reference_generators.hpp"
 

@@ -14,7 +14,6 @@
 #include "axo/ident/joint_velocity_simulator.hpp"
 #include "axo/models/driver_velocity_filter.hpp"
 #include "axo/models/nmse.hpp"
-
 #include "ceres_stop.hpp"
 
 namespace axo::ident {

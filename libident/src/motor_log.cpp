@@ -24,20 +24,20 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-AngleUnit detect_angle_unit(const NumericTable& t, std::size_t col) {
+AngleUnit detect_angle_unit(const std::string& path, const std::vector<double>& angle) {
   double max_abs = 0.0;
   double min_step = INFINITY;
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    max_abs = std::max(max_abs, std::abs(t.at(r, col)));
+  for (std::size_t r = 0; r < angle.size(); ++r) {
+    max_abs = std::max(max_abs, std::abs(angle[r]));
     if (r > 0) {
-      const double d = std::abs(t.at(r, col) - t.at(r - 1, col));
+      const double d = std::abs(angle[r] - angle[r - 1]);
       if (d > 1e-9) min_step = std::min(min_step, d);
     }
   }
   if (max_abs > 2.0 * std::numbers::pi + 0.5) return AngleUnit::degrees;
   if (min_step < 0.05) return AngleUnit::radians;
   if (std::isfinite(min_step)) return AngleUnit::degrees;
-  throw InputError(t.path, 0,
+  throw InputError(path, 0,
                    "cannot tell whether the angle is in degrees or radians (it never moves and "
                    "stays within +-2 pi); give the unit explicitly");
 }
@@ -46,12 +46,26 @@ AngleUnit detect_angle_unit(const NumericTable& t, std::size_t col) {
 
 MotorLog read_motor_log(const std::string& path, AngleUnitChoice unit,
                         const MotorLogLimits& limits) {
-  const NumericTable t = read_numeric_csv(path, {"time", "angle", "velocity", "current"});
+  // Streamed row by row into the log's own columns (memory: what the log keeps, 40 bytes a row),
+  // in the file's units first: the angle's unit may have to be told from the whole column.
   MotorLog log;
   log.path = path;
-  log.line = t.line;
+  std::vector<double>& time_ms = log.time_s;         // milliseconds until scaled below
+  std::vector<double>& angle = log.angle_joint_rad;  // the file's unit until scaled below
+  for_each_numeric_row(path, {"time", "angle", "velocity", "current"}, {},
+                       [&](long line, const double* v) {
+                         check_range(path, line, "velocity", v[2], -limits.max_abs_velocity_rad_s,
+                                     limits.max_abs_velocity_rad_s, "rad/s");
+                         check_range(path, line, "current", v[3], -limits.max_abs_current_A,
+                                     limits.max_abs_current_A, "A");
+                         log.line.push_back(line);
+                         time_ms.push_back(v[0]);
+                         angle.push_back(v[1]);
+                         log.velocity_motor_rad_s.push_back(v[2]);
+                         log.current_A.push_back(v[3]);
+                       });
   log.angle_unit_detected = unit == AngleUnitChoice::detect;
-  log.angle_unit = unit == AngleUnitChoice::detect    ? detect_angle_unit(t, 1)
+  log.angle_unit = unit == AngleUnitChoice::detect    ? detect_angle_unit(path, angle)
                    : unit == AngleUnitChoice::degrees ? AngleUnit::degrees
                                                       : AngleUnit::radians;
   const double angle_scale = log.angle_unit == AngleUnit::degrees ? kDegToRad : 1.0;
@@ -59,26 +73,13 @@ MotorLog read_motor_log(const std::string& path, AngleUnitChoice unit,
                                    ? limits.max_abs_angle_deg
                                    : limits.max_abs_angle_deg * kDegToRad;
   const char* angle_unit_name = log.angle_unit == AngleUnit::degrees ? "deg" : "rad";
-
-  const std::size_t n = t.rows();
-  log.time_s.reserve(n);
-  log.angle_joint_rad.reserve(n);
-  log.velocity_motor_rad_s.reserve(n);
-  log.current_A.reserve(n);
-  std::vector<double> time_ms = t.column(0);
-  check_whole_milliseconds(path, t.line, time_ms, "time");
-  check_strictly_increasing(path, t.line, time_ms, "time", "ms");
-  for (std::size_t r = 0; r < n; ++r) {
-    const long line = t.line[r];
-    check_range(path, line, "angle", t.at(r, 1), -max_abs_angle, max_abs_angle, angle_unit_name);
-    check_range(path, line, "velocity", t.at(r, 2), -limits.max_abs_velocity_rad_s,
-                limits.max_abs_velocity_rad_s, "rad/s");
-    check_range(path, line, "current", t.at(r, 3), -limits.max_abs_current_A,
-                limits.max_abs_current_A, "A");
-    log.time_s.push_back(time_ms[r] * 1e-3);
-    log.angle_joint_rad.push_back(t.at(r, 1) * angle_scale);
-    log.velocity_motor_rad_s.push_back(t.at(r, 2));
-    log.current_A.push_back(t.at(r, 3));
+  check_whole_milliseconds(path, log.line, time_ms, "time");
+  check_strictly_increasing(path, log.line, time_ms, "time", "ms");
+  for (std::size_t r = 0; r < log.line.size(); ++r) {
+    check_range(path, log.line[r], "angle", angle[r], -max_abs_angle, max_abs_angle,
+                angle_unit_name);
+    time_ms[r] *= 1e-3;
+    angle[r] *= angle_scale;
   }
   return log;
 }

@@ -117,8 +117,8 @@ std::vector<std::string> identity_differences(const nlohmann::json& before,
     } else {
       for (const auto& [k, v] : o1.items())
         if (!o0.contains(k) || o0[k] != v)
-          out.push_back("optimizer setting '" + k + "': " +
-                        (o0.contains(k) ? o0[k].dump() : std::string("absent")) +
+          out.push_back("optimizer setting '" + k +
+                        "': " + (o0.contains(k) ? o0[k].dump() : std::string("absent")) +
                         " in the checkpoint, " + v.dump() + " now");
     }
   }
@@ -183,16 +183,16 @@ StartResult run_cmaes(const MuscleCalibrationProblem& p, const MuscleObjective& 
   std::vector<double> spent;
   cs.seed = derive_seed(s.seed, "start " + std::to_string(start));
   cs.threads = s.threads;
-  const CmaEsResult r = CmaEs(cs).minimize([&](const double* const* x, std::size_t count,
-                                               Evaluation* out) { fast.evaluate(x, count, out); },
-                                           kObjectiveLanes, p.lower(), p.upper(),
-                                           [&](long evaluations, const Evaluation& best) {
-                                             spent.push_back(static_cast<double>(evaluations));
-                                             if (s.on_generation) s.on_generation(best.objective);
-                                             meter.update(static_cast<double>(evaluations),
-                                                          objective_text(best));
-                                             if (c.stop) throw Interrupted();
-                                           });
+  const CmaEsResult r =
+      CmaEs(cs).minimize([&](const double* const* x, std::size_t count,
+                             Evaluation* out) { fast.evaluate(x, count, out); },
+                         kObjectiveLanes, p.lower(), p.upper(),
+                         [&](long evaluations, const Evaluation& best) {
+                           spent.push_back(static_cast<double>(evaluations));
+                           if (s.on_generation) s.on_generation(best.objective);
+                           meter.update(static_cast<double>(evaluations), objective_text(best));
+                           if (c.stop) throw Interrupted();
+                         });
   return {start, r.x, r.best, r.evaluations, r.best_per_generation, spent};
 }
 
@@ -271,8 +271,8 @@ double nlopt_constraint(const std::vector<double>& x, std::vector<double>&, void
   return v;
 }
 
-StartResult run_nlopt(const MuscleCalibrationProblem& p, const CalibrationRunSettings& s,
-                      int start, const StartContext& c) {
+StartResult run_nlopt(const MuscleCalibrationProblem& p, const CalibrationRunSettings& s, int start,
+                      const StartContext& c) {
   RandomStream rng(derive_seed(s.seed, "start " + std::to_string(start)));
   const auto lo = p.lower(), hi = p.upper();
   std::vector<double> x(lo.size());
@@ -357,11 +357,11 @@ CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
   if (!changes.empty()) {
     std::string text;
     for (const auto& ch : changes) text += "\n  - " + ch;
-    throw InputError(path, 0,
-                     "this checkpoint belongs to a different calibration, so it is not resumed:" +
-                         text +
-                         "\nrun with --restart to discard it and start afresh, or choose "
-                         "another --checkpoint");
+    throw InputError(
+        path, 0,
+        "this checkpoint belongs to a different calibration and is not used; what changed:" + text +
+            "\nrun with --restart to discard it and start afresh, or choose "
+            "another --checkpoint");
   }
   try {
     for (const auto& r : c.at("starts")) out.finished.push_back(from_json(r));

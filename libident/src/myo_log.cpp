@@ -14,24 +14,21 @@ constexpr double kMaxEpoch_s = 1e10;
 }  // namespace
 
 MyoEmgLog read_myo_emg(const std::string& path) {
+  // Streamed row by row (memory: what the log keeps, 48 bytes a row, whatever the file's size).
   const std::vector<std::string> cols{"time", "pod1", "pod2", "pod3", "pod4",
                                       "pod5", "pod6", "pod7", "pod8"};
-  const NumericTable t = read_numeric_csv(path, cols);
   MyoEmgLog log;
   log.path = path;
-  log.line = t.line;
-  log.time_s = t.column(0);
-  for (std::size_t r = 0; r < t.rows(); ++r)
-    check_range(path, t.line[r], "time", log.time_s[r], kMinEpoch_s, kMaxEpoch_s,
-                "s since the epoch");
-  check_non_decreasing(path, t.line, log.time_s, "time", "s");
-  log.pod.reserve(t.rows());
-  for (std::size_t r = 0; r < t.rows(); ++r) {
+  for_each_numeric_row(path, cols, {}, [&](long line, const double* v) {
+    check_range(path, line, "time", v[0], kMinEpoch_s, kMaxEpoch_s, "s since the epoch");
     std::array<int, 8> s{};
     for (std::size_t p = 0; p < 8; ++p)
-      s[p] = check_integer(path, t.line[r], cols[p + 1], t.at(r, p + 1), -128, 127);
+      s[p] = check_integer(path, line, cols[p + 1], v[p + 1], -128, 127);
+    log.line.push_back(line);
+    log.time_s.push_back(v[0]);
     log.pod.push_back(s);
-  }
+  });
+  check_non_decreasing(path, log.line, log.time_s, "time", "s");
   return log;
 }
 

@@ -8,12 +8,15 @@
 #include <libfccp/csv.h>
 #pragma GCC diagnostic pop
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <utility>
 
@@ -72,8 +75,14 @@ using Trim = io::trim_chars<' ', '\t'>;
 using Quote = io::no_quote_escape<','>;
 
 template <unsigned N>
-NumericTable parse_fixed(const std::string& path, const std::string& text,
-                         const std::vector<std::string>& columns, const NumericCsvOptions& opt) {
+using Reader = io::CSVReader<N, Trim, Quote, io::throw_on_overflow, io::empty_line_comment>;
+
+/// The header and every row of `in`, each row's values given to `sink` in the caller's column
+/// order; returns the number of rows.
+template <unsigned N>
+std::size_t read_rows(Reader<N>& in, const std::string& path,
+                      const std::vector<std::string>& columns, const NumericCsvOptions& opt,
+                      const NumericRowSink& sink) {
   const bool tagged = !opt.row_tag.empty();
   std::array<std::string, N> names;
   {
@@ -81,24 +90,7 @@ NumericTable parse_fixed(const std::string& path, const std::string& text,
     if (tagged) names[k++] = "tag";
     for (const auto& c : columns) names[k++] = c;
   }
-  // Skip the lines the caller already interpreted.
-  std::size_t offset = 0;
-  for (long l = 0; l < opt.skip_lines && offset < text.size(); ++l) {
-    const auto nl = text.find('\n', offset);
-    offset = nl == std::string::npos ? text.size() : nl + 1;
-  }
-  const char* data = text.data() + offset;
-  const char* data_end = text.data() + text.size();
-
-  io::CSVReader<N, Trim, Quote, io::throw_on_overflow, io::empty_line_comment> in(path, data,
-                                                                                  data_end);
-  in.set_file_line(static_cast<unsigned>(opt.skip_lines));
-
-  NumericTable table;
-  table.path = path;
-  table.columns = columns;
-  std::string header_text = join(columns);
-
+  const std::string header_text = join(columns);
   try {
     if (opt.header) {
       std::apply([&](const auto&... n) { in.read_header(io::ignore_no_column, n...); }, names);
@@ -128,7 +120,9 @@ NumericTable parse_fixed(const std::string& path, const std::string& text,
   }
 
   std::array<char*, N> field{};
+  std::array<double, N> values{};
   const std::size_t first = tagged ? 1 : 0;
+  std::size_t rows = 0;
   for (;;) {
     bool got = false;
     try {
@@ -156,40 +150,115 @@ NumericTable parse_fixed(const std::string& path, const std::string& text,
       if (all) throw InputError(path, line, "the header is repeated (two logs concatenated?)");
     }
     for (std::size_t c = 0; c < columns.size(); ++c)
-      table.values.push_back(parse_finite_number(path, line, columns[c], field[first + c]));
-    table.line.push_back(line);
+      values[c] = parse_finite_number(path, line, columns[c], field[first + c]);
+    sink(line, values.data());
+    ++rows;
   }
-  if (table.rows() == 0)
+  if (rows == 0)
     throw InputError(path, opt.header ? 2 : 1,
                      opt.header ? "no data rows after the header" : "empty file: no data rows");
-  return table;
+  return rows;
+}
+
+/// From text in memory (the caller already read and interpreted its first lines).
+template <unsigned N>
+void rows_of_text(const std::string& path, const std::string& text,
+                  const std::vector<std::string>& columns, const NumericCsvOptions& opt,
+                  const NumericRowSink& sink) {
+  std::size_t offset = 0;
+  for (long l = 0; l < opt.skip_lines && offset < text.size(); ++l) {
+    const auto nl = text.find('\n', offset);
+    offset = nl == std::string::npos ? text.size() : nl + 1;
+  }
+  Reader<N> in(path, text.data() + offset, text.data() + text.size());
+  in.set_file_line(static_cast<unsigned>(opt.skip_lines));
+  read_rows<N>(in, path, columns, opt, sink);
+}
+
+/// From the file, a block at a time: memory stays what the sink keeps, whatever the file's size.
+template <unsigned N>
+void rows_of_file(const std::string& path, const std::vector<std::string>& columns,
+                  const NumericCsvOptions& opt, const NumericRowSink& sink) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
+  Reader<N> in(path, f);  // takes the FILE* and closes it
+  for (long l = 0; l < opt.skip_lines; ++l)
+    if (!in.next_line()) break;
+  read_rows<N>(in, path, columns, opt, sink);
 }
 
 template <unsigned... Ns>
-NumericTable dispatch(std::integer_sequence<unsigned, Ns...>, unsigned n, const std::string& path,
-                      const std::string& text, const std::vector<std::string>& columns,
-                      const NumericCsvOptions& opt) {
-  NumericTable out;
+void dispatch(std::integer_sequence<unsigned, Ns...>, unsigned n, const std::string& path,
+              const std::string* text, const std::vector<std::string>& columns,
+              const NumericCsvOptions& opt, const NumericRowSink& sink) {
   bool done = false;
-  ((n == Ns ? (out = parse_fixed<Ns>(path, text, columns, opt), done = true) : false), ...);
+  ((n == Ns ? (text ? rows_of_text<Ns>(path, *text, columns, opt, sink)
+                    : rows_of_file<Ns>(path, columns, opt, sink),
+               done = true)
+            : false),
+   ...);
   if (!done) throw std::logic_error("read_numeric_csv: unsupported column count");
-  return out;
+}
+
+void rows(const std::string& path, const std::string* text, const std::vector<std::string>& columns,
+          const NumericCsvOptions& options, const NumericRowSink& sink) {
+  const unsigned n = static_cast<unsigned>(columns.size() + (options.row_tag.empty() ? 0 : 1));
+  dispatch(
+      std::integer_sequence<unsigned, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 20>{},
+      n, path, text, columns, options, sink);
+}
+
+NumericTable table_of(const std::string& path, const std::string* text,
+                      const std::vector<std::string>& columns, const NumericCsvOptions& options) {
+  NumericTable table;
+  table.path = path;
+  table.columns = columns;
+  const std::size_t width = columns.size();
+  rows(path, text, columns, options, [&](long line, const double* v) {
+    table.values.insert(table.values.end(), v, v + width);
+    table.line.push_back(line);
+  });
+  return table;
 }
 
 }  // namespace
 
+void check_text_file(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
+  std::vector<char> buf(1 << 20);
+  long line = 1;
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) {
+    const char* nul = static_cast<const char*>(std::memchr(buf.data(), '\0', n));
+    if (nul) {
+      line += static_cast<long>(std::count(static_cast<const char*>(buf.data()), nul, '\n'));
+      std::fclose(f);
+      throw InputError(path, line, "binary content (NUL byte): not a text log");
+    }
+    line += static_cast<long>(std::count(buf.data(), buf.data() + n, '\n'));
+  }
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) throw InputError(path, 0, "read failed");
+}
+
+void for_each_numeric_row(const std::string& path, const std::vector<std::string>& columns,
+                          const NumericCsvOptions& options, const NumericRowSink& sink) {
+  check_text_file(path);
+  rows(path, nullptr, columns, options, sink);
+}
+
 NumericTable parse_numeric_csv(const std::string& path, const std::string& text,
                                const std::vector<std::string>& columns,
                                const NumericCsvOptions& options) {
-  const unsigned n = static_cast<unsigned>(columns.size() + (options.row_tag.empty() ? 0 : 1));
-  return dispatch(
-      std::integer_sequence<unsigned, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 20>{},
-      n, path, text, columns, options);
+  return table_of(path, &text, columns, options);
 }
 
 NumericTable read_numeric_csv(const std::string& path, const std::vector<std::string>& columns,
                               const NumericCsvOptions& options) {
-  return parse_numeric_csv(path, read_text_file(path), columns, options);
+  check_text_file(path);
+  return table_of(path, nullptr, columns, options);
 }
 
 }  // namespace axo::ident

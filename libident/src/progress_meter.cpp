@@ -13,8 +13,8 @@ ProgressMode progress_mode_for(int fd, bool quiet) {
   return ::isatty(fd) ? ProgressMode::terminal : ProgressMode::plain;
 }
 
-ProgressMeter::ProgressMeter(std::string task, double budget, std::string units,
-                             ProgressMode mode, std::FILE* out)
+ProgressMeter::ProgressMeter(std::string task, double budget, std::string units, ProgressMode mode,
+                             std::FILE* out)
     : task_(std::move(task)),
       units_(std::move(units)),
       budget_(budget),

@@ -7,6 +7,7 @@
 // naming the file, the line and the column. Nothing is dropped or guessed.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,18 @@ struct NumericCsvOptions {
   /// A literal every row's first field must equal (the controller log's "S"); it is not returned.
   std::string row_tag{};
 };
+
+/// Gets each row: its 1-based file line and its values in the caller's column order.
+using NumericRowSink = std::function<void(long line, const double* values)>;
+
+/// Streams the file at `path` a block at a time (memory does not grow with the file), checking
+/// as read_numeric_csv does and giving each row to `sink`.
+void for_each_numeric_row(const std::string& path, const std::vector<std::string>& columns,
+                          const NumericCsvOptions& options, const NumericRowSink& sink);
+
+/// Throws InputError unless the file can be read and holds no NUL byte (binary content), read
+/// a block at a time.
+void check_text_file(const std::string& path);
 
 /// Reads the file at `path`. The columns asked for must be exactly the file's columns.
 NumericTable read_numeric_csv(const std::string& path, const std::vector<std::string>& columns,

@@ -16,7 +16,7 @@ namespace axo::ident {
 
 struct ReportContext {
   std::string created, command;
-  bool compare{false};  ///< two packs on the same data, side by side
+  bool compare{false};              ///< two packs on the same data, side by side
   std::vector<std::string> inputs;  ///< every file scored (packs and data), hashed into "inputs"
 };
 

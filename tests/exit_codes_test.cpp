@@ -1,0 +1,157 @@
+// Exit codes mean something (issue 15): every command lists them in its --help; 0 success, 1 bad
+// input, 2 usage (an unknown option or command, a count out of range refused in words), 3 a
+// failing verdict of axo-validate, whose console marks each failing record; 130 is tested in
+// stop_and_resume_test. axo-validate refuses an unusable --out before it scores anything.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "axo/ident/pack_validation.hpp"
+#include "support/process.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using axo::test::Child;
+using axo::test::TempDir;
+
+namespace {
+
+const std::string kApps = std::string(AXO_TEST_BINARY_DIR) + "/apps/";
+const std::string kData = (axo::test::source_dir() / "datasets/synthetic").string();
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+Outcome run(std::vector<std::string> argv, const TempDir& t) {
+  static int n = 0;
+  Child c(argv, t.path().string(), "run" + std::to_string(n++));
+  const int code = c.wait();
+  return {code, c.out(), c.err()};
+}
+
+const std::vector<std::string> kTools = {
+    kApps + "axo-simulate",       kApps + "axo-inspect",
+    kApps + "axo-fit-motor",      kApps + "axo-fit-muscle",
+    kApps + "axo-validate",       kApps + "axo-pack",
+    kApps + "axo-controller-sim", std::string(AXO_TEST_BINARY_DIR) + "/bench/axo-bench"};
+
+/// A joint-motor pack of the bundled elbow, fitted once for the tests below.
+std::string elbow_pack(const TempDir& t) {
+  const std::string out = t / "elbow.json";
+  const auto r = run(
+      {kApps + "axo-fit-motor", "joint", "--joint", "elbow", "--fit",
+       kData + "/elbow/motor1_rs_60_0.1.log", kData + "/elbow/motor1_sw_60_0.2.log", "--out", out},
+      t);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return out;
+}
+
+}  // namespace
+
+TEST(ExitCodes, EveryHelpListsThemAndExitsZero) {
+  TempDir t("help");
+  for (const auto& tool : kTools) {
+    const auto r = run({tool, "--help"}, t);
+    EXPECT_EQ(r.code, 0) << tool;
+    EXPECT_NE(r.out.find("Exit codes: 0 success; 1 bad input"), std::string::npos) << tool;
+    EXPECT_NE(r.out.find("130 interrupted"), std::string::npos) << tool;
+  }
+  EXPECT_NE(run({kApps + "axo-validate", "--help"}, t).out.find("3 a verdict fails"),
+            std::string::npos);
+  // axo-arm keeps the on-arm program's codes (2 is a safety stop there), and says so.
+  const auto arm = run({kApps + "axo-arm", "--help"}, t);
+  EXPECT_EQ(arm.code, 0);
+  EXPECT_NE(arm.out.find("Exit codes: 0 finished"), std::string::npos);
+}
+
+TEST(ExitCodes, UsageErrorsAreTwo) {
+  TempDir t("usage");
+  for (const auto& tool : kTools) {
+    const auto r = run({tool, "--no-such-option"}, t);
+    EXPECT_EQ(r.code, 2) << tool << ": " << r.err;
+  }
+  const auto pack = run({kApps + "axo-pack", "frobnicate"}, t);
+  EXPECT_EQ(pack.code, 2);
+  EXPECT_NE(pack.err.find("unknown command 'frobnicate'; the commands are keygen, sign, verify"),
+            std::string::npos)
+      << pack.err;
+  const auto threads = run({kApps + "axo-fit-muscle", "--session", kData + "/wearer/session.json",
+                            "--threads", "0", "--out", t / "x.json"},
+                           t);
+  EXPECT_EQ(threads.code, 2);
+  EXPECT_NE(threads.err.find("--threads: '0': must be a whole number from 1 to 1024"),
+            std::string::npos)
+      << threads.err;
+  EXPECT_LT(threads.err.size(), 200u) << "a range of 300 digits again?";
+  const auto missing = run({kApps + "axo-validate", "--out", t / "r"}, t);
+  EXPECT_EQ(missing.code, 2) << missing.err;
+}
+
+TEST(ExitCodes, BadInputIsOne) {
+  TempDir t("bad");
+  std::ofstream(t / "garbage.log") << "time,angle,velocity,current\n0,1,2,x\n";
+  const auto r = run({kApps + "axo-fit-motor", "joint", "--joint", "elbow", "--fit",
+                      t / "garbage.log", "--out", t / "p.json"},
+                     t);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("garbage.log:2: column 'current': 'x' is not a number"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(t / "p.json"));
+}
+
+TEST(ExitCodes, AFailingVerdictIsThreeAndItsRecordIsMarked) {
+  TempDir t("verdict");
+  const std::string pack = elbow_pack(t);
+  // The elbow's pack scored on the elbow: passes, 0.
+  const auto pass = run({kApps + "axo-validate", "--pack", pack, "--motor-log",
+                         kData + "/elbow/motor1_rs_60_0.3.log", "--out", t / "pass"},
+                        t);
+  EXPECT_EQ(pass.code, 0) << pass.err;
+  // ... and on the shoulder's log beside it: that record fails, and so the run: 3.
+  const auto fail = run(
+      {kApps + "axo-validate", "--pack", pack, "--motor-log", kData + "/elbow/motor1_rs_60_0.3.log",
+       "--motor-log", kData + "/shoulder/motor1_rs_60_0.2.log", "--out", t / "fail"},
+      t);
+  EXPECT_EQ(fail.code, 3) << fail.err;
+  EXPECT_NE(fail.out.find("FAIL (below the requirement)"), std::string::npos) << fail.out;
+  EXPECT_NE(fail.out.find("verdict: FAIL (exit code 3)"), std::string::npos) << fail.out;
+  EXPECT_TRUE(fs::exists(t / "fail/report.html"));
+  // Every file scored is in report.json's provenance, with its hash.
+  const auto report = axo::test::read_json(t / "fail/report.json");
+  ASSERT_EQ(report["inputs"].size(), 3u);
+  EXPECT_EQ(report["inputs"][0]["path"], pack);
+  EXPECT_EQ(report["inputs"][2]["path"], kData + "/shoulder/motor1_rs_60_0.2.log");
+  EXPECT_EQ(report["inputs"][2]["sha256"].get<std::string>().size(), 64u);
+}
+
+TEST(ExitCodes, APooledPassWithAFailingRecordIsNotAPass) {
+  axo::ident::PackValidation v;
+  v.requirement = 0.75;
+  v.pooled_nmse = 0.9;
+  v.records.resize(2);
+  v.records[0].nmse = 0.95;
+  v.records[1].nmse = 0.18;
+  EXPECT_TRUE(v.pass());
+  EXPECT_EQ(v.records_failing(), 1u);
+  EXPECT_FALSE(v.every_verdict_passes());
+  v.records[1].nmse = 0.75;
+  EXPECT_TRUE(v.every_verdict_passes());
+}
+
+TEST(ExitCodes, AnUnusableReportFolderIsRefusedBeforeAnyScoring) {
+  TempDir t("out");
+  const std::string pack = elbow_pack(t);
+  std::ofstream(t / "a-file") << "not a folder\n";
+  const auto r = run({kApps + "axo-validate", "--pack", pack, "--motor-log",
+                      kData + "/elbow/motor1_rs_60_0.3.log", "--out", t / "a-file/report"},
+                     t);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("a-file/report: cannot create the output folder: Not a directory"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out.find("pooled NMSE"), std::string::npos) << "it scored first";
+  EXPECT_EQ(r.err.find("filesystem error"), std::string::npos) << r.err;
+}
