@@ -13,6 +13,7 @@
 #include "axo/ident/kincom_export.hpp"
 #include "axo/ident/motor_log.hpp"
 #include "axo/ident/myo_log.hpp"
+#include "axo/ident/numeric_csv.hpp"
 #include "axo/ident/session_manifest.hpp"
 
 namespace fs = std::filesystem;
@@ -418,4 +419,43 @@ TEST(SessionManifestReader, RefusesWithTheFieldNamed) {
   bad_band.replace(bad_band.find("{\"0\":\"e0.csv\"}"), 14, "{\"1\":\"e0.csv\"}");
   EXPECT_EQ(error_of(d, [&] { read_session_manifest(d.write("s/g.json", bad_band)); }),
             "<dir>/s/g.json: field 'exercises[0].emg.1': band 1 is not declared in 'bands'");
+}
+
+// The readers stream large logs a block at a time (issue 15): the streamed rows are the rows the
+// in-memory parser gives, lines are counted across block boundaries, and a NUL byte deep in a
+// file is found with its line.
+TEST(StreamingReader, GivesTheRowsTheInMemoryParserGives) {
+  TempDir d;
+  std::string text = "velocity, time ,angle,current\r\n\r\n";
+  for (int k = 0; k < 60000; ++k)  // about 1.7 MB: more than one of the reader's 1 MiB blocks
+    text += std::to_string(0.5 * (k % 100)) + "," + std::to_string(k) + ",1.25e1,-0.0" +
+            std::to_string(k % 10) + "\r\n";
+  const std::string p = d.write("big.log", text);
+  const std::vector<std::string> cols{"time", "angle", "velocity", "current"};
+  const NumericTable table = parse_numeric_csv(p, text, cols);
+  std::size_t row = 0;
+  bool same = true;
+  for_each_numeric_row(p, cols, {}, [&](long line, const double* v) {
+    for (std::size_t c = 0; c < cols.size(); ++c) same = same && v[c] == table.at(row, c);
+    same = same && line == table.line[row];
+    ++row;
+  });
+  EXPECT_TRUE(same);
+  EXPECT_EQ(row, 60000u);
+  EXPECT_EQ(table.line.back(), 60002);
+  EXPECT_EQ(read_motor_log(p).size(), 60000u);
+}
+
+TEST(StreamingReader, FindsANulByteDeepInTheFileWithItsLine) {
+  TempDir d;
+  std::string text = kMotorHeader;
+  for (int k = 0; k < 50000; ++k) text += std::to_string(k) + ",10.0,0.5,0.01\n";
+  text += "50000,10.0,0.5";
+  text += '\0';
+  text += "1\n";
+  const std::string p = d.write("nul.log", text);
+  EXPECT_EQ(error_of(d, [&] { read_motor_log(p); }),
+            "<dir>/nul.log:50002: binary content (NUL byte): not a text log");
+  EXPECT_EQ(error_of(d, [&] { read_myo_emg(p); }),
+            "<dir>/nul.log:50002: binary content (NUL byte): not a text log");
 }

@@ -34,27 +34,24 @@ MyoEmgLog read_myo_emg(const std::string& path) {
 
 MyoImuLog read_myo_imu(const std::string& path) {
   const std::vector<std::string> cols{"time", "ax", "ay", "az", "gx", "gy", "gz"};
-  const NumericTable t = read_numeric_csv(path, cols);
+  constexpr double kDegToRad = std::numbers::pi / 180.0;
   MyoImuLog log;
   log.path = path;
-  log.line = t.line;
-  log.time_s = t.column(0);
-  for (std::size_t r = 0; r < t.rows(); ++r)
-    check_range(path, t.line[r], "time", log.time_s[r], kMinEpoch_s, kMaxEpoch_s,
-                "s since the epoch");
-  check_strictly_increasing(path, t.line, log.time_s, "time", "s");
-  constexpr double kDegToRad = std::numbers::pi / 180.0;
-  for (std::size_t r = 0; r < t.rows(); ++r) {
+  for_each_numeric_row(path, cols, {}, [&](long line, const double* v) {
+    check_range(path, line, "time", v[0], kMinEpoch_s, kMaxEpoch_s, "s since the epoch");
     std::array<double, 3> a{}, g{};
     for (std::size_t k = 0; k < 3; ++k) {
-      check_range(path, t.line[r], cols[1 + k], t.at(r, 1 + k), -16.0, 16.0, "g");
-      check_range(path, t.line[r], cols[4 + k], t.at(r, 4 + k), -2000.0, 2000.0, "deg/s");
-      a[k] = t.at(r, 1 + k) * kStandardGravity_m_s2;
-      g[k] = t.at(r, 4 + k) * kDegToRad;
+      check_range(path, line, cols[1 + k], v[1 + k], -16.0, 16.0, "g");
+      check_range(path, line, cols[4 + k], v[4 + k], -2000.0, 2000.0, "deg/s");
+      a[k] = v[1 + k] * kStandardGravity_m_s2;
+      g[k] = v[4 + k] * kDegToRad;
     }
+    log.line.push_back(line);
+    log.time_s.push_back(v[0]);
     log.accel_m_s2.push_back(a);
     log.gyro_rad_s.push_back(g);
-  }
+  });
+  check_strictly_increasing(path, log.line, log.time_s, "time", "s");
   return log;
 }
 
