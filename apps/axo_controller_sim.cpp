@@ -73,8 +73,7 @@ int main(int argc, char** argv) {
     o.current_lag_s = lag;
     o.undo_velocity_filter = !raw_velocity;
     o.log_dir = out;
-    std::filesystem::create_directories(out);
-    ident::check_folder_writable(out);
+    ident::prepare_output_folder(out);
     if (o.scenario != ident::ControllerScenario::trajectory) {
       o.wearer =
           wearer_pack.empty()

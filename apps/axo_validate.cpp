@@ -66,11 +66,14 @@ int main(int argc, char** argv) {
     ident::prepare_output_folder(out);
     if (!ident::gnuplot_available())
       throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
+    std::vector<std::string> kinds;  // every pack read (checksum, version) before any scoring
+    for (const auto& p : list) kinds.push_back(ident::read_pack_file(p).value("kind", ""));
     std::vector<ident::PackValidation> results;
     bool every_verdict_passes = true;
-    for (const auto& p : list) {
+    for (std::size_t k = 0; k < list.size(); ++k) {
       ident::throw_if_stop_requested();
-      const std::string kind = ident::read_pack_file(p).value("kind", "");
+      const std::string& p = list[k];
+      const std::string& kind = kinds[k];
       const bool motor = kind == "joint-motor" || (kind != "arm" && kind != "muscle");
       if (motor && !motor_logs.empty())
         results.push_back(ident::validate_joint_motor_pack(p, motor_logs));

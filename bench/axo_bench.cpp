@@ -147,6 +147,10 @@ int main(int argc, char** argv) {
   quiet_solver_logging();
   install_interrupt_handlers("axo-bench");
   try {
+    if (!json_out.empty()) {  // before minutes of work
+      const fs::path parent = fs::path(json_out).parent_path();
+      check_folder_writable(parent.empty() ? "." : parent.string());
+    }
     std::vector<Case> cases;
     if (!session.empty()) {
       const fs::path truth_path = fs::path(session).parent_path() / "truth.pack.json";
