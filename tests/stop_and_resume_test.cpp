@@ -129,6 +129,23 @@ TEST(StopAndResume, AxoBenchStopsWithinASecond) {
   }
 }
 
+TEST(StopAndResume, AMotorFitStopsWithinASecondAndWritesNoPack) {
+  TempDir t("motor");
+  const std::string d = (axo::test::source_dir() / "datasets/synthetic/shoulder").string();
+  std::vector<std::string> argv{std::string(AXO_TEST_BINARY_DIR) + "/apps/axo-fit-motor", "joint",
+                                "--joint", "shoulder", "--fit"};
+  for (const char* f : {"rs_60_0.1", "rs_60_0.3", "rs_60_0.5", "sw_60_0.3", "sw_60_0.5"})
+    argv.push_back(d + "/motor1_" + f + ".log");
+  argv.insert(argv.end(), {"--validate", d + "/motor1_rs_60_0.2.log", "--out", t / "p.json"});
+  Child c(argv, t.path().string(), "fit");
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));  // the fit takes about 2 s
+  ASSERT_TRUE(c.running());
+  c.signal(SIGINT);
+  EXPECT_EQ(c.wait_for(1.0), 130) << c.err();
+  EXPECT_NE(c.err().find("interrupted; no pack written"), std::string::npos) << c.err();
+  EXPECT_FALSE(fs::exists(t / "p.json"));
+}
+
 TEST(StopAndResume, AnEditedKinComValueAnEditedEmgFileOrAChangedOptionRefuseTheResume) {
   TempDir t("stale");
   const std::string session = copy_wearer(t), out = t / "pack.json";

@@ -52,6 +52,9 @@ MotorLog read_motor_log(const std::string& path, AngleUnitChoice unit,
   log.path = path;
   std::vector<double>& time_ms = log.time_s;         // milliseconds until scaled below
   std::vector<double>& angle = log.angle_joint_rad;  // the file's unit until scaled below
+  const std::size_t rows = estimated_line_count(path);
+  for (auto* v : {&time_ms, &angle, &log.velocity_motor_rad_s, &log.current_A}) v->reserve(rows);
+  log.line.reserve(rows);
   for_each_numeric_row(path, {"time", "angle", "velocity", "current"}, {},
                        [&](long line, const double* v) {
                          check_range(path, line, "velocity", v[2], -limits.max_abs_velocity_rad_s,

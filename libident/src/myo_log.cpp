@@ -19,6 +19,10 @@ MyoEmgLog read_myo_emg(const std::string& path) {
                                       "pod5", "pod6", "pod7", "pod8"};
   MyoEmgLog log;
   log.path = path;
+  const std::size_t rows = estimated_line_count(path);
+  log.line.reserve(rows);
+  log.time_s.reserve(rows);
+  log.pod.reserve(rows);
   for_each_numeric_row(path, cols, {}, [&](long line, const double* v) {
     check_range(path, line, "time", v[0], kMinEpoch_s, kMaxEpoch_s, "s since the epoch");
     std::array<int, 8> s{};
@@ -37,6 +41,11 @@ MyoImuLog read_myo_imu(const std::string& path) {
   constexpr double kDegToRad = std::numbers::pi / 180.0;
   MyoImuLog log;
   log.path = path;
+  const std::size_t rows = estimated_line_count(path);
+  log.line.reserve(rows);
+  log.time_s.reserve(rows);
+  log.accel_m_s2.reserve(rows);
+  log.gyro_rad_s.reserve(rows);
   for_each_numeric_row(path, cols, {}, [&](long line, const double* v) {
     check_range(path, line, "time", v[0], kMinEpoch_s, kMaxEpoch_s, "s since the epoch");
     std::array<double, 3> a{}, g{};

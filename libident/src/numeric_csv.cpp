@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -222,6 +223,23 @@ NumericTable table_of(const std::string& path, const std::string* text,
 }
 
 }  // namespace
+
+std::size_t estimated_line_count(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size == 0) return 0;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return 0;
+  std::vector<char> head(1 << 16);
+  const std::size_t n = std::fread(head.data(), 1, head.size(), f);
+  std::fclose(f);
+  const auto lines = static_cast<std::size_t>(std::count(head.begin(), head.begin() + n, '\n'));
+  if (lines == 0) return 1;
+  // 2 % more than the estimate: a later line a little longer than the first costs no regrowth.
+  return static_cast<std::size_t>(static_cast<double>(size) / static_cast<double>(n) *
+                                  static_cast<double>(lines) * 1.02) +
+         1;
+}
 
 void check_text_file(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");

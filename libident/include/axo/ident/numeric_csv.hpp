@@ -44,6 +44,10 @@ using NumericRowSink = std::function<void(long line, const double* values)>;
 void for_each_numeric_row(const std::string& path, const std::vector<std::string>& columns,
                           const NumericCsvOptions& options, const NumericRowSink& sink);
 
+/// About how many lines the file holds, from its size and the length of its first lines (for
+/// reserving what a streamed reader keeps; 0 when the file cannot be read).
+std::size_t estimated_line_count(const std::string& path);
+
 /// Throws InputError unless the file can be read and holds no NUL byte (binary content), read
 /// a block at a time.
 void check_text_file(const std::string& path);
