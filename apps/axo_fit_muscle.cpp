@@ -119,23 +119,22 @@ int main(int argc, char** argv) {
                                          : ("found, peak " + std::to_string(e.alignment.peak) +
                                             ", margin " + std::to_string(e.alignment.margin))
                                                .c_str());
-    if (!resume.finished.empty())
-      std::printf("resumed: %zu finished starts read from %s\n", resume.finished.size(),
-                  checkpoint_path.c_str());
+    if (const std::string kept = ident::checkpoint_summary(resume); !kept.empty())
+      std::printf("resumed: %s, read from %s\n", kept.c_str(), checkpoint_path.c_str());
     std::fflush(stdout);
     const ident::MuscleCalibrationProblem problem(data);
     const ident::CalibrationRun run = ident::run_calibration(problem, s, resume, ident::stop_flag(),
                                                              ident::progress_mode_for(2, quiet));
     if (run.interrupted) {
-      if (run.starts.empty())
-        std::fprintf(stderr,
-                     "axo-fit-muscle: interrupted during the first start; no pack written, no "
-                     "start finished: the same command starts afresh\n");
+      const bool kept = !run.starts.empty() || !run.interrupted_partial.empty();
+      std::fprintf(stderr, "axo-fit-muscle: interrupted after %zu of %d starts%s; no pack written",
+                   run.starts.size(), s.starts,
+                   run.interrupted_partial.empty() ? "" : (", " + run.interrupted_partial).c_str());
+      if (kept)
+        std::fprintf(stderr, "; the checkpoint %s keeps it: run the same command to resume\n",
+                     checkpoint_path.c_str());
       else
-        std::fprintf(stderr,
-                     "axo-fit-muscle: interrupted after %zu of %d starts; no pack written; the "
-                     "checkpoint %s keeps the finished ones: run the same command to resume\n",
-                     run.starts.size(), s.starts, checkpoint_path.c_str());
+        std::fprintf(stderr, "; nothing had finished: the same command starts afresh\n");
       return cli::kInterrupted;
     }
     // The recorded command leaves out --threads: the result does not depend on it, and two runs

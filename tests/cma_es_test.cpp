@@ -95,3 +95,35 @@ TEST(CmaEs, RefusesBadSettingsNamingThem) {
   EXPECT_NE(msg(s).find("max_evaluations"), std::string::npos);
   EXPECT_THROW(CmaEs(CmaEsSettings{}).minimize(ellipsoid, 4, {0.0}, {0.0}), std::invalid_argument);
 }
+
+TEST(CmaEs, AStoppedRunResumedFromItsStateEndsExactlyLikeAnUninterruptedOne) {
+  // Small populations and an early step collapse so that the budget spans several IPOP restarts:
+  // the stops fall inside the first restart, inside a later one, and at the very first generation.
+  CmaEsSettings s;
+  s.max_evaluations = 3000;
+  s.population = 8;
+  s.stall_generations = 15;
+  s.min_step = 1e-3;  // the step collapses early: a restart every few hundred evaluations
+  s.seed = 11;
+  const std::vector<double> lo(6, -2.0), hi(6, 2.0);
+  const CmaEsResult whole = CmaEs(s).minimize(ellipsoid, 4, lo, hi);
+  ASSERT_GE(whole.restarts, 1);
+  for (const long stop_after : {0L, 400L, 2000L}) {
+    std::atomic<bool> stop{false};
+    const CmaEsResult first = CmaEs(s).minimize(ellipsoid, 4, lo, hi,
+                                                [&](long evaluations, const Evaluation&) {
+                                                  if (evaluations >= stop_after) stop = true;
+                                                },
+                                                {&stop, nullptr});
+    ASSERT_TRUE(first.interrupted);
+    EXPECT_LT(first.evaluations, whole.evaluations);
+    const nlohmann::json state = nlohmann::json::parse(first.state.dump());  // as from a file
+    const CmaEsResult rest = CmaEs(s).minimize(ellipsoid, 4, lo, hi, {}, {nullptr, &state});
+    EXPECT_FALSE(rest.interrupted);
+    EXPECT_EQ(rest.x, whole.x) << "stopped after " << stop_after;
+    EXPECT_EQ(rest.best.objective, whole.best.objective);
+    EXPECT_EQ(rest.evaluations, whole.evaluations);
+    EXPECT_EQ(rest.restarts, whole.restarts);
+    EXPECT_EQ(rest.best_per_generation, whole.best_per_generation);
+  }
+}

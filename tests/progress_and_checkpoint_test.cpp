@@ -128,7 +128,7 @@ TEST(StopFlag, EndsACalibrationWithinOneGenerationKeepingFinishedStarts) {
   first.starts = 1;
   const CalibrationRun one = run_calibration(problem, first, {}, stop);
   ASSERT_EQ(one.starts.size(), 1u);
-  CalibrationCheckpoint resume{"", nlohmann::json::object(), one.starts};
+  CalibrationCheckpoint resume{"", nlohmann::json::object(), one.starts, nullptr};
   int calls = 0, generations_after_stop = 0;
   s.on_generation = [&](double) {
     if (stop) ++generations_after_stop;

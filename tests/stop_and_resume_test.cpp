@@ -1,6 +1,7 @@
 // Stopping and resuming as a user meets it (issue 15), through the command line: Ctrl-C at any
 // moment of a default calibration ends it within a second with exit code 130 and no pack, and the
-// rerun ends with the uninterrupted run's pack, checksum included; a second Ctrl-C quits at once;
+// rerun continues the start where it stood and ends with the uninterrupted run's pack, checksum
+// included; a second Ctrl-C quits at once;
 // SIGTERM stops like the first Ctrl-C; axo-bench stops too. A checkpoint is bound to the data and
 // the settings: an edited Kin-Com value, an edited EMG file or a changed option refuses the resume,
 // naming the change; a corrupt checkpoint is refused before the alignment runs; a muscle pack's
@@ -91,6 +92,8 @@ TEST(StopAndResume, CtrlCAtOneThreeAndSixSecondsStopsWithinASecondAndTheRerunGiv
   }
   const auto [again, again_log] = run(default_run(session, out), t, "rerun");
   ASSERT_EQ(again, 0) << again_log;
+  // It continued where the last interrupt left the start (mid-CMA-ES or at the polish).
+  EXPECT_NE(again_log.find("resumed: start 1 at "), std::string::npos) << again_log;
   EXPECT_EQ(axo::ident::read_pack_file(out)["checksum"], reference);
   ::unsetenv("SOURCE_DATE_EPOCH");
 }

@@ -26,9 +26,33 @@ CmaEs::CmaEs(const CmaEsSettings& s) : s_(s) {
   if (s.threads < 1) bad("threads must be at least 1, got " + std::to_string(s.threads));
 }
 
+namespace {
+
+/// JSON has no infinity: nlohmann writes it as null, and null reads back as infinity.
+double number_or_inf(const nlohmann::json& j) { return j.is_null() ? INFINITY : j.get<double>(); }
+
+nlohmann::json to_json(const Eigen::MatrixXd& m) {
+  return std::vector<double>(m.data(), m.data() + m.size());
+}
+
+void from_json(const nlohmann::json& j, Eigen::MatrixXd& m) {
+  const auto v = j.get<std::vector<double>>();
+  if (v.size() != static_cast<std::size_t>(m.size()))
+    throw std::invalid_argument("CmaEs::minimize: a resume state of another dimension");
+  std::copy(v.begin(), v.end(), m.data());
+}
+
+nlohmann::json to_json(const Evaluation& e) { return {e.objective, e.violation}; }
+Evaluation evaluation_of(const nlohmann::json& j) {
+  return {number_or_inf(j.at(0)), number_or_inf(j.at(1))};
+}
+
+}  // namespace
+
 CmaEsResult CmaEs::minimize(const BatchBlackBox& f, std::size_t batch,
                             const std::vector<double>& lo, const std::vector<double>& hi,
-                            const std::function<void(long, const Evaluation&)>& on_gen) const {
+                            const std::function<void(long, const Evaluation&)>& on_gen,
+                            const CmaEsControl& control) const {
   if (lo.empty() || lo.size() != hi.size())
     throw std::invalid_argument("CmaEs::minimize: bounds empty or of different sizes");
   for (std::size_t d = 0; d < lo.size(); ++d)
@@ -50,7 +74,19 @@ CmaEsResult CmaEs::minimize(const BatchBlackBox& f, std::size_t batch,
     x.resize(D);
     for (int d = 0; d < D; ++d) x[d] = lo[d] + std::clamp(z[d], 0.0, 1.0) * (hi[d] - lo[d]);
   };
-  for (int restart = 0; out.evaluations < s_.max_evaluations; ++restart) {
+  const nlohmann::json* resume = control.resume;
+  int first_restart = 0;
+  if (resume) {
+    const nlohmann::json& r = *resume;
+    first_restart = r.at("restart");
+    out.best = evaluation_of(r.at("best"));
+    out.x = r.at("x").get<std::vector<double>>();
+    out.evaluations = r.at("evaluations");
+    out.restarts = r.at("restarts");
+    for (const auto& v : r.at("best_per_generation"))
+      out.best_per_generation.push_back(number_or_inf(v));
+  }
+  for (int restart = first_restart; out.evaluations < s_.max_evaluations; ++restart) {
     const int lambda = lambda0 << std::min(restart, 6);
     const int mu = lambda / 2;
     VectorXd w(mu);
@@ -78,7 +114,49 @@ CmaEsResult CmaEs::minimize(const BatchBlackBox& f, std::size_t batch,
     std::vector<std::vector<double>> xs(lambda);
     std::vector<Evaluation> fx(lambda);
     std::vector<double> pen(lambda);
+    if (resume) {  // the restart's constants are recomputed; its state comes from the snapshot
+      const nlohmann::json& r = *resume;
+      gen = r.at("generation");
+      since_improvement = r.at("since_improvement");
+      sigma = r.at("sigma");
+      run_best = evaluation_of(r.at("run_best"));
+      MatrixXd m(D, 1);
+      from_json(r.at("mean"), m);
+      mean = m;
+      from_json(r.at("pc"), m);
+      pc = m;
+      from_json(r.at("ps"), m);
+      ps = m;
+      from_json(r.at("Dg"), m);
+      Dg = m;
+      from_json(r.at("C"), C);
+      from_json(r.at("B"), B);
+      rng.restore(r.at("rng"));
+      resume = nullptr;
+    }
     while (out.evaluations < s_.max_evaluations) {
+      if (control.stop && control.stop->load()) {
+        out.interrupted = true;
+        out.restarts = restart;
+        out.state = {{"restart", restart},
+                     {"generation", gen},
+                     {"since_improvement", since_improvement},
+                     {"sigma", sigma},
+                     {"run_best", to_json(run_best)},
+                     {"mean", to_json(mean)},
+                     {"pc", to_json(pc)},
+                     {"ps", to_json(ps)},
+                     {"Dg", to_json(Dg)},
+                     {"C", to_json(C)},
+                     {"B", to_json(B)},
+                     {"rng", rng.state()},
+                     {"best", to_json(out.best)},
+                     {"x", out.x},
+                     {"evaluations", out.evaluations},
+                     {"restarts", out.restarts},
+                     {"best_per_generation", out.best_per_generation}};
+        return out;
+      }
       for (int k = 0; k < lambda; ++k) {
         VectorXd n(D);
         for (int d = 0; d < D; ++d) n[d] = rng.normal();

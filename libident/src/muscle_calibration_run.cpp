@@ -175,14 +175,25 @@ StartResult run_pso(const MuscleCalibrationProblem& p, const MuscleObjective& fa
   return out;
 }
 
-StartResult run_cmaes(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
-                      const CalibrationRunSettings& s, int start, const StartContext& c) {
+/// A CMA-ES phase: finished (`result`), or interrupted between two generations (`partial`: the
+/// strategy's state and the evaluations spent after each generation so far, to continue from).
+struct CmaEsPhase {
+  StartResult result;
+  bool interrupted{false};
+  nlohmann::json partial;
+};
+
+CmaEsPhase run_cmaes(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
+                     const CalibrationRunSettings& s, int start, const StartContext& c,
+                     const nlohmann::json* resume) {
   CmaEsSettings cs = s.cmaes;
   ProgressMeter meter(c.label + ", CMA-ES", static_cast<double>(cs.max_evaluations), "evaluations",
                       c.mode);
   std::vector<double> spent;
+  if (resume) spent = resume->at("spent").get<std::vector<double>>();
   cs.seed = derive_seed(s.seed, "start " + std::to_string(start));
   cs.threads = s.threads;
+  CmaEsControl control{&c.stop, resume ? &resume->at("state") : nullptr};
   const CmaEsResult r =
       CmaEs(cs).minimize([&](const double* const* x, std::size_t count,
                              Evaluation* out) { fast.evaluate(x, count, out); },
@@ -191,9 +202,14 @@ StartResult run_cmaes(const MuscleCalibrationProblem& p, const MuscleObjective& 
                            spent.push_back(static_cast<double>(evaluations));
                            if (s.on_generation) s.on_generation(best.objective);
                            meter.update(static_cast<double>(evaluations), objective_text(best));
-                           if (c.stop) throw Interrupted();
-                         });
-  return {start, r.x, r.best, r.evaluations, r.best_per_generation, spent};
+                         },
+                         control);
+  CmaEsPhase out;
+  out.result = {start, r.x, r.best, r.evaluations, r.best_per_generation, spent};
+  out.interrupted = r.interrupted;
+  if (r.interrupted)
+    out.partial = {{"start", start}, {"phase", "cmaes"}, {"state", r.state}, {"spent", spent}};
+  return out;
 }
 
 StartResult polish_start(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
@@ -334,7 +350,7 @@ StartResult from_json(const nlohmann::json& j) {
 
 CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
                                                   const nlohmann::json& identity) {
-  CalibrationCheckpoint out{path, identity, {}};
+  CalibrationCheckpoint out{path, identity, {}, nullptr};
   if (path.empty() || !std::filesystem::exists(path)) return out;
   const auto damaged = [&](const std::string& why) {
     return InputError(path, 0,
@@ -365,9 +381,53 @@ CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
   }
   try {
     for (const auto& r : c.at("starts")) out.finished.push_back(from_json(r));
+    if (c.contains("partial")) {
+      const nlohmann::json& part = c["partial"];
+      const std::string phase = part.at("phase");
+      (void)part.at("start").get<int>();
+      if (phase == "polish")
+        (void)from_json(part.at("result"));
+      else if (phase != "cmaes" || !part.at("state").is_object() || !part.at("spent").is_array())
+        throw damaged("field 'partial': not a start under way");
+      out.partial = part;
+    }
   } catch (const nlohmann::json::exception& e) {
     throw damaged(e.what());
   }
+  return out;
+}
+
+namespace {
+
+void write_checkpoint(const CalibrationCheckpoint& checkpoint,
+                      const std::vector<StartResult>& starts, const nlohmann::json& partial) {
+  if (checkpoint.path.empty()) return;
+  nlohmann::json c = {{"format", "axo-calibration-checkpoint"},
+                      {"version", 2},
+                      {"identity", checkpoint.identity},
+                      {"starts", nlohmann::json::array()}};
+  for (const auto& r : starts) c["starts"].push_back(to_json(r));
+  if (!partial.is_null()) c["partial"] = partial;
+  write_file_atomically(checkpoint.path, c.dump() + "\n");
+}
+
+std::string partial_text(const nlohmann::json& partial) {
+  if (partial.is_null()) return "";
+  const int start = partial.at("start");
+  if (partial.at("phase") == "polish")
+    return "start " + std::to_string(start + 1) + " at its LM polish";
+  return "start " + std::to_string(start + 1) + " at CMA-ES evaluation " +
+         std::to_string(partial.at("state").at("evaluations").get<long>());
+}
+
+}  // namespace
+
+std::string checkpoint_summary(const CalibrationCheckpoint& c) {
+  std::string out;
+  if (!c.finished.empty())
+    out =
+        std::to_string(c.finished.size()) + " finished start" + (c.finished.size() == 1 ? "" : "s");
+  if (c.partial.is_object()) out += (out.empty() ? "" : " and ") + partial_text(c.partial);
   return out;
 }
 
@@ -379,31 +439,59 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
   run.starts = checkpoint.finished;
   if (static_cast<int>(run.starts.size()) > s.starts) run.starts.resize(s.starts);
   run.resumed_from = static_cast<int>(run.starts.size());
+  // The start under way when the checkpoint was written, if it is the next one.
+  nlohmann::json partial;
+  if (checkpoint.partial.is_object() &&
+      checkpoint.partial.value("start", -1) == static_cast<int>(run.starts.size()) &&
+      s.optimizer != MuscleOptimizer::pso && s.optimizer != MuscleOptimizer::nlopt) {
+    partial = checkpoint.partial;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = static_cast<int>(run.starts.size()); k < s.starts; ++k) {
     if (stop) {
       run.interrupted = true;
+      write_checkpoint(checkpoint, run.starts, partial);  // what was read is kept as it was
       break;
     }
     const StartContext c{stop, progress,
                          "start " + std::to_string(k + 1) + "/" + std::to_string(s.starts)};
+    // pso-lm and cmaes-lm: a search, then the polish; an interrupted CMA-ES keeps its state, an
+    // interrupted polish the search's result, so the rerun continues where this one stopped.
+    nlohmann::json now;  // the partial start to save if this one is interrupted
     try {
       switch (s.optimizer) {
         case MuscleOptimizer::pso:
           run.starts.push_back(run_pso(p, fast, s, k, c));
           break;
-        case MuscleOptimizer::pso_lm:
-          run.starts.push_back(polish_start(p, fast, s, run_pso(p, fast, s, k, c), c));
-          break;
-        case MuscleOptimizer::cmaes_lm:
-          run.starts.push_back(polish_start(p, fast, s, run_cmaes(p, fast, s, k, c), c));
-          break;
         case MuscleOptimizer::nlopt:
           run.starts.push_back(run_nlopt(p, s, k, c));
           break;
+        case MuscleOptimizer::pso_lm:
+        case MuscleOptimizer::cmaes_lm: {
+          StartResult searched;
+          if (!partial.is_null() && partial.at("phase") == "polish") {
+            searched = from_json(partial.at("result"));
+          } else if (s.optimizer == MuscleOptimizer::pso_lm) {
+            searched = run_pso(p, fast, s, k, c);
+          } else {
+            const bool cont = !partial.is_null() && partial.at("phase") == "cmaes";
+            CmaEsPhase phase = run_cmaes(p, fast, s, k, c, cont ? &partial : nullptr);
+            if (phase.interrupted) {
+              now = phase.partial;
+              throw Interrupted();
+            }
+            searched = std::move(phase.result);
+          }
+          now = {{"start", k}, {"phase", "polish"}, {"result", to_json(searched)}};
+          run.starts.push_back(polish_start(p, fast, s, std::move(searched), c));
+          break;
+        }
       }
+      partial = nullptr;
     } catch (const Interrupted&) {
-      run.interrupted = true;  // the start under way is dropped; the finished ones are kept
+      run.interrupted = true;  // the finished starts are kept, and where this one stood
+      write_checkpoint(checkpoint, run.starts, now);
+      run.interrupted_partial = partial_text(now);
       break;
     }
     {
@@ -417,14 +505,7 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
         std::fprintf(stderr, "start %d/%d done; best so far: %s\n", k + 1, s.starts,
                      objective_text(run.starts[b].best).c_str());
     }
-    if (!checkpoint.path.empty()) {
-      nlohmann::json c = {{"format", "axo-calibration-checkpoint"},
-                          {"version", 2},
-                          {"identity", checkpoint.identity},
-                          {"starts", nlohmann::json::array()}};
-      for (const auto& r : run.starts) c["starts"].push_back(to_json(r));
-      write_file_atomically(checkpoint.path, c.dump() + "\n");
-    }
+    write_checkpoint(checkpoint, run.starts, nullptr);
   }
   for (std::size_t i = 1; i < run.starts.size(); ++i)
     if (better(run.starts[i].best, run.starts[run.best].best)) run.best = i;

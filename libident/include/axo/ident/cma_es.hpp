@@ -12,11 +12,15 @@
 // random mean with twice the population (IPOP), until the evaluation budget is spent.
 //
 // The population is evaluated `batch` at a time on `threads` threads; all random numbers are
-// drawn serially from the seed, so the result is the same for any thread count.
+// drawn serially from the seed, so the result is the same for any thread count. A run stopped on
+// request returns its state between two generations; given back, it continues to the very result
+// an uninterrupted run gives.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "axo/ident/particle_swarm.hpp"
@@ -40,6 +44,17 @@ struct CmaEsResult {
   long evaluations{};
   int restarts{};
   std::vector<double> best_per_generation;
+  bool interrupted{false};  ///< stopped on request before the budget was spent
+  /// When interrupted: the strategy between two generations (mean, step, paths, covariance, the
+  /// random stream, the best so far), to continue exactly where it stopped.
+  nlohmann::json state;
+};
+
+/// Stopping and continuing a run: `stop` is polled before each generation; `resume` is the
+/// `state` of an interrupted run with the same settings, bounds and objective.
+struct CmaEsControl {
+  const std::atomic<bool>* stop{nullptr};
+  const nlohmann::json* resume{nullptr};
 };
 
 class CmaEs {
@@ -47,10 +62,10 @@ class CmaEs {
   /// Throws std::invalid_argument naming the first setting out of range.
   explicit CmaEs(const CmaEsSettings& settings);
   /// `on_generation` (optional) sees the evaluations so far and the best.
-  CmaEsResult minimize(
-      const BatchBlackBox& f, std::size_t batch, const std::vector<double>& lower,
-      const std::vector<double>& upper,
-      const std::function<void(long, const Evaluation&)>& on_generation = {}) const;
+  CmaEsResult minimize(const BatchBlackBox& f, std::size_t batch, const std::vector<double>& lower,
+                       const std::vector<double>& upper,
+                       const std::function<void(long, const Evaluation&)>& on_generation = {},
+                       const CmaEsControl& control = {}) const;
   const CmaEsSettings& settings() const { return s_; }
 
  private:

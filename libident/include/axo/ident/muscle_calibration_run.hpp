@@ -56,7 +56,8 @@ struct CalibrationRun {
   std::vector<StartResult> starts;  ///< in start order
   std::size_t best{};               ///< index into starts (Deb's rules)
   bool interrupted{false};
-  int resumed_from{0};  ///< starts read back from the checkpoint
+  int resumed_from{0};              ///< starts read back from the checkpoint
+  std::string interrupted_partial;  ///< where the interrupted start stands, in words, or ""
   /// Seconds from the call to the end of each start run in it (not those read back), and the best
   /// objective then: for time-to-precision figures.
   std::vector<double> finished_at_s, best_after;
@@ -85,6 +86,9 @@ struct CalibrationCheckpoint {
   std::string path;  ///< empty: no checkpoint
   nlohmann::json identity;
   std::vector<StartResult> finished;
+  /// The start under way when it was written (cmaes-lm: the CMA-ES state between two
+  /// generations, or the search's result before the polish; pso-lm: the latter), or null.
+  nlohmann::json partial;
 };
 
 /// Reads the checkpoint at `path` for a run of `identity`: no finished starts when the file does
@@ -94,14 +98,20 @@ struct CalibrationCheckpoint {
 CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
                                                   const nlohmann::json& identity);
 
+/// What a checkpoint holds, in words ("1 finished start and start 2 at CMA-ES evaluation 4008"),
+/// or "" when it holds nothing.
+std::string checkpoint_summary(const CalibrationCheckpoint& c);
+
 /// The differences between two identities in words, one per entry (empty when they agree).
 std::vector<std::string> identity_differences(const nlohmann::json& before,
                                               const nlohmann::json& now);
 
-/// Runs (or resumes from `checkpoint.finished`) the multistart, rewriting the checkpoint after
-/// each finished start. `stop` is polled every generation, LM iteration or evaluation batch: the
-/// start under way is dropped and the run returns with `interrupted` set (its finished starts are
-/// in the checkpoint). Progress goes to stderr in `progress` mode.
+/// Runs (or resumes from `checkpoint.finished` and `checkpoint.partial`) the multistart,
+/// rewriting the checkpoint after each finished start. `stop` is polled every generation, LM
+/// iteration or evaluation batch: the run returns with `interrupted` set, its finished starts in
+/// the checkpoint and, for cmaes-lm and pso-lm, where the start under way stood, so that the same
+/// command continues it to the result an uninterrupted run gives. Progress goes to stderr in
+/// `progress` mode.
 CalibrationRun run_calibration(const MuscleCalibrationProblem& problem,
                                const CalibrationRunSettings& s,
                                const CalibrationCheckpoint& checkpoint,

@@ -8,8 +8,12 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <numbers>
 #include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 
 namespace axo::ident {
@@ -49,6 +53,21 @@ class RandomStream {
     spare_ = r * std::sin(2.0 * std::numbers::pi * u2);
     has_spare_ = true;
     return r * std::cos(2.0 * std::numbers::pi * u2);
+  }
+
+  /// The whole state as text (the engine's standard text form and the spare normal), and back:
+  /// a stream restored from state() continues with exactly the numbers the original would draw.
+  std::string state() const {
+    std::ostringstream out;
+    out << engine_ << ' ' << has_spare_ << ' ' << std::hexfloat << spare_;
+    return out.str();
+  }
+  void restore(const std::string& text) {
+    std::istringstream in(text);
+    std::string spare;
+    in >> engine_ >> has_spare_ >> spare;
+    if (!in) throw std::invalid_argument("RandomStream::restore: not a stream state");
+    spare_ = std::strtod(spare.c_str(), nullptr);
   }
 
  private:
