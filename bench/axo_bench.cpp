@@ -138,7 +138,9 @@ int main(int argc, char** argv) {
   cal->add_option("--model", models_wanted, "Models to run")->capture_default_str();
   cal->add_option("--json", json_out, "Write the table as JSON");
   cal->add_option("--seed", seed, "Seed of every optimizer")->capture_default_str();
-  cal->add_option("--threads", threads, "Threads for our calibration")->capture_default_str();
+  cal->add_option("--threads", threads, "Threads for our calibration")
+      ->check(axo::cli::count_from(1, 1024))
+      ->capture_default_str();
   cal->add_option("--work", work, "Folder for the generated sessions")->capture_default_str();
   cal->add_flag("--skip-pagmo", skip_pagmo, "Only our optimizers");
   app.require_subcommand(1);

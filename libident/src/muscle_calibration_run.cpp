@@ -194,16 +194,18 @@ CmaEsPhase run_cmaes(const MuscleCalibrationProblem& p, const MuscleObjective& f
   cs.seed = derive_seed(s.seed, "start " + std::to_string(start));
   cs.threads = s.threads;
   CmaEsControl control{&c.stop, resume ? &resume->at("state") : nullptr};
-  const CmaEsResult r =
-      CmaEs(cs).minimize([&](const double* const* x, std::size_t count,
-                             Evaluation* out) { fast.evaluate(x, count, out); },
-                         kObjectiveLanes, p.lower(), p.upper(),
-                         [&](long evaluations, const Evaluation& best) {
-                           spent.push_back(static_cast<double>(evaluations));
-                           if (s.on_generation) s.on_generation(best.objective);
-                           meter.update(static_cast<double>(evaluations), objective_text(best));
-                         },
-                         control);
+  const CmaEsResult r = CmaEs(cs).minimize(
+      [&](const double* const* x, std::size_t count, Evaluation* out) {
+        fast.evaluate(x, count, out);
+      },
+      kObjectiveLanes, p.lower(), p.upper(),
+      [&](long evaluations, const Evaluation& best) {
+        spent.push_back(static_cast<double>(evaluations));
+        if (s.on_generation) s.on_generation(best.objective);
+        meter.update(static_cast<double>(evaluations),
+                     "generation " + std::to_string(spent.size()) + ", " + objective_text(best));
+      },
+      control);
   CmaEsPhase out;
   out.result = {start, r.x, r.best, r.evaluations, r.best_per_generation, spent};
   out.interrupted = r.interrupted;
