@@ -81,6 +81,7 @@ add_subdirectory(libmodels)
 add_subdirectory(libident)
 add_subdirectory(apps)
 add_subdirectory(bench)
+add_subdirectory(docs)
 
 include(CTest)
 if(BUILD_TESTING)

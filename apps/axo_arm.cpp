@@ -27,8 +27,8 @@ int main(int argc, char** argv) {
       "pack, the EMG torque estimator) once per measurement of the link, with the compiled-in\n"
       "safety limits. Any fault commands zero current at once and exits 2; SIGINT/SIGTERM command\n"
       "zero current and exit 0; SIGHUP reloads the packs (a pack that fails verification is\n"
-      "refused and the running one stays). The link protocols and the log format: docs in the\n"
-      "README, section \"Deploying to the arm\".\n"
+      "refused and the running one stays). The link protocols and the log format:\n"
+      "docs/reference/arm-link.md; a walkthrough: docs/guides/deploy-to-the-arm.md.\n"
       "Exit codes: 0 finished or stopped by a signal, 1 refused before anything moved (pack,\n"
       "trajectory, configuration, device, options), 2 a fault while running."};
   app.set_version_flag("--version", std::string("axo-arm ") + AXO_VERSION);
@@ -67,17 +67,18 @@ int main(int argc, char** argv) {
       "--torque", torque,
       "Elbow: K_tau x the wearer's EMG torque added to the feed-forward; shoulder holds");
   mode->require_option(1);
-  app.add_option(
-      "--emg", emg,
-      "EMG source(s) for --admittance/--torque: - (stdin), a FIFO, a UNIX socket or a "
-      "growing file, carrying Myo EMG rows (README, \"Deploying to the arm\"), band-prefixed "
-      "(band,time,pod1..pod8) or one source per band (first = band 0)");
+  app.add_option("--emg", emg,
+                 "EMG source(s) for --admittance/--torque: - (stdin), a FIFO, a UNIX socket or a "
+                 "growing file, carrying Myo EMG rows "
+                 "(docs/reference/arm-link.md#modes-emg-safety-signals), band-prefixed "
+                 "(band,time,pod1..pod8) or one source per band (first = band 0)");
   app.add_option("--duration", duration,
                  "Stop after S seconds (default: trajectory end + 1 s; other modes run until a "
                  "signal)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--log", log_dir,
-                 "Folder for arm.log (every tick, lossless; format in the README)")
+                 "Folder for arm.log (every tick, lossless; format: "
+                 "docs/reference/arm-link.md#the-controller-log)")
       ->required();
   app.add_flag("--e3-log", e3_log, "Also write arm.e3.log in the thesis's 19-integer rows");
   app.add_flag("--realtime", realtime,

@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   app.add_option("--load-kg", load, "The disc of the load scenario [kg]")->capture_default_str();
   double lag = 0.036;
   app.add_option("--current-lag", lag,
-                 "The drivers' current lag [s] (the data README measures 35-38 ms; 0 = ideal)")
+                 "The drivers' current lag [s] (35-38 ms measured on the thesis's logs; 0 = ideal)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   bool raw_velocity = false;

@@ -42,8 +42,10 @@ void check_output(const std::string& out) {
 int main(int argc, char** argv) {
   CLI::App app{
       "axo-fit-motor: identifies the AXO-arm's motor and friction parameters from ESCON "
-      "motor logs (FORMATS.md section 1) with Ceres, scores them by NMSE of the velocity "
-      "re-simulated with SUNDIALS CVODES, and writes a parameter pack (FORMATS.md section 5)."};
+      "motor logs (docs/reference/formats.md#motor-logs) with Ceres, scores them by NMSE of the "
+      "velocity "
+      "re-simulated with SUNDIALS CVODES, and writes a parameter pack "
+      "(docs/reference/formats.md#packs)."};
   app.require_subcommand(1);
   std::string config_path, out;
 
@@ -67,7 +69,7 @@ int main(int argc, char** argv) {
                     "Held-out motor logs to score (PATH@START:END as --fit)");
   joint
       ->add_option("--config", config_path,
-                   "JSON merged over configs/fit-motor.json (see configs/README.md)")
+                   "JSON merged over configs/fit-motor.json (docs/reference/configuration.md)")
       ->check(CLI::ExistingFile);
   std::string method = "one-stage";
   joint

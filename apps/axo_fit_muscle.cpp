@@ -17,7 +17,8 @@ using namespace axo;
 int main(int argc, char** argv) {
   CLI::App app{
       "axo-fit-muscle: aligns each Kin-Com exercise to the Myo clock, runs the EMG chain "
-      "(causal mode) and calibrates the Hill muscle parameters (MODEL.md sections 4-6) with "
+      "(causal mode) and calibrates the Hill muscle parameters "
+      "(docs/reference/model.md#emg-to-muscle-activation) with "
       "our CMA-ES polished by Ceres Levenberg-Marquardt (default), our PSO polished, the "
       "thesis's PSO multistart, or NLopt, writing a muscle pack. Interrupted runs resume from the "
       "checkpoint with the same command; a checkpoint of other data or settings is refused."};
@@ -28,7 +29,8 @@ int main(int argc, char** argv) {
   // generations); pso-lm a few short swarms, each polished.
   int starts = 0, generations = 0;
   s.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  app.add_option("--session", session, "Session manifest (FORMATS.md section 6)")
+  app.add_option("--session", session,
+                 "Session manifest (docs/reference/formats.md#session-manifests)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--model", model, "2-muscle or 4-muscle (thesis channel map)")

@@ -64,7 +64,9 @@ std::string inspect(const std::string& path, AngleUnitChoice unit) {
   if (thesis_controller || head.rfind("# axo-arm-log", 0) == 0) {
     const ControllerLog c = read_controller_log(path);
     return name + ": controller log (" +
-           (c.format == ControllerLogFormat::axo_arm ? "axo-arm" : "thesis, FORMATS.md section 2") +
+           (c.format == ControllerLogFormat::axo_arm
+                ? "axo-arm"
+                : "thesis, docs/reference/formats.md#controller-logs") +
            "), " + std::to_string(c.size()) + " rows over " +
            format_number(c.time_s.back() - c.time_s.front()) + " s";
   }

@@ -40,7 +40,7 @@ Truth load_truth(const std::string& pack_path) {
   Truth t;
   if (pack_path.empty()) {
     t.params = ident::reference_truth();
-    t.source = "reference values (MODEL.md section 9)";
+    t.source = "reference values (docs/reference/model.md#reference-values)";
     return t;
   }
   const nlohmann::json pack = ident::read_pack_file(pack_path);
@@ -83,9 +83,11 @@ void write_test(const std::string& out, const ident::SyntheticTest& t) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "axo-simulate: writes synthetic AXO-arm lab logs (FORMATS.md section 1) from a parameter "
+      "axo-simulate: writes synthetic AXO-arm lab logs (docs/reference/formats.md#motor-logs) from "
+      "a parameter "
       "pack "
-      "or from the reference values of MODEL.md section 9, with the real logger's measurement "
+      "or from the reference values of docs/reference/model.md#reference-values, with the real "
+      "logger's measurement "
       "effects (jittered 10 ms clock, ADC quantisation, noise, driver current lag, 5 Hz velocity "
       "filter, an unconnected second channel on the bench). Seeded and deterministic."};
   app.require_subcommand(1);
@@ -93,9 +95,9 @@ int main(int argc, char** argv) {
   std::uint64_t seed = ident::kBundledDatasetSeed;
   ident::MeasurementModel meas;
   auto common = [&](CLI::App* sub) {
-    sub->add_option(
-           "--pack", pack_path,
-           "Ground-truth parameter pack (arm or joint-motor); default: MODEL.md section 9 values")
+    sub->add_option("--pack", pack_path,
+                    "Ground-truth parameter pack (arm or joint-motor); default: "
+                    "docs/reference/model.md#reference-values values")
         ->check(CLI::ExistingFile);
     sub->add_option("--seed", seed, "Random seed (clock jitter, noise, pulse widths)")
         ->capture_default_str();
@@ -276,7 +278,8 @@ int main(int argc, char** argv) {
   auto* traj = app.add_subcommand(
       "trajectory",
       "A trajectory file (time_s,shoulder_rad,elbow_rad) for axo-arm --trajectory: the thesis's "
-      "bang-bang-jerk test trajectory (MODEL.md section 7) from start to end angles");
+      "bang-bang-jerk test trajectory (docs/reference/model.md#the-on-arm-controller) from start "
+      "to end angles");
   traj->add_option("--shoulder", traj_shoulder, "Start and end [rad]")
       ->expected(2)
       ->capture_default_str();

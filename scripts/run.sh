@@ -35,13 +35,21 @@ rm -f "$out/wearer-2muscle.pack.json.checkpoint.json"  # a fresh calibration eve
 ./build/apps/axo-fit-muscle --session $d/wearer/session.json --model 2-muscle --seed 1 \
   --out "$out/wearer-2muscle.pack.json"
 echo "== axo-validate: the packs on held-out data (elbow logs, two-joint logs, the wearer's validation exercises)"
+# Exit code 3 means the run went through and a verdict fails: the report says which (the 2-muscle
+# pack fails one of the wearer's held-out exercises). Anything else is an error.
+verdict=0
 ./build/apps/axo-validate --pack "$out/elbow.pack.json" "$out/arm.pack.json" \
   "$out/wearer-2muscle.pack.json" $d/wearer/truth.pack.json \
   --motor-log $d/elbow/motor1_rs_60_0.15.log $d/elbow/motor1_sw_60_0.25.log \
   --arm-log $d/both/motor2_both_square_2.log:$d/both/motor1_both_square_2.log \
             $d/both/motor2_both_sine_2.log:$d/both/motor1_both_sine_2.log \
   --session $d/wearer/session.json \
-  --out "$out/report"
+  --out "$out/report" || verdict=$?
+if [ "$verdict" -eq 3 ]; then
+  echo "(a verdict fails: the FAIL lines above and the report say which; the job itself succeeded)"
+elif [ "$verdict" -ne 0 ]; then
+  exit "$verdict"
+fi
 echo "== Regenerating the dataset from its ground truth (must match the committed files)"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

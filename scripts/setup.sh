@@ -12,6 +12,7 @@ packages=(
   clang-format
   clang libclang-rt-14-dev          # the fuzz targets (scripts/fuzz.sh): libFuzzer, ASan, UBSan
   gnuplot-nox                       # axo-validate's plots (SVG)
+  mkdocs doxygen python3            # the documentation site and its tests (docs/)
   chromium fonts-dejavu-core        # the report test opens report.html headless
   crossbuild-essential-armhf qemu-user file   # the runtime for the arm's board (scripts/runtime_only.sh)
   libsodium-dev:armhf libgtest-dev:armhf

@@ -67,3 +67,28 @@ axo_test(exit_codes_test exit_codes_test.cpp)
 axo_test(progress_and_checkpoint_test progress_and_checkpoint_test.cpp)
 add_dependencies(exit_codes_test axo-fit-muscle axo-fit-motor axo-validate axo-pack axo-inspect
                  axo-simulate axo-controller-sim axo-bench axo-arm)
+axo_test(docs_tables_test docs_tables_test.cpp)
+
+# The documentation cannot point nowhere, and its guides run (issue 18).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(AXO_DOCS_TESTS ${AXO_SOURCE_DIR}/tests/docs)
+  add_test(NAME docs_links COMMAND ${Python3_EXECUTABLE} ${AXO_DOCS_TESTS}/check_docs.py links
+                                   ${AXO_SOURCE_DIR})
+  add_test(NAME docs_help_references
+           COMMAND ${Python3_EXECUTABLE} ${AXO_DOCS_TESTS}/check_docs.py help ${AXO_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR})
+  if(TARGET docs)
+    add_test(NAME docs_site
+             COMMAND sh -c "\"${CMAKE_COMMAND}\" --build \"${CMAKE_BINARY_DIR}\" --target docs && \"${Python3_EXECUTABLE}\" \"${AXO_DOCS_TESTS}/check_docs.py\" site \"${AXO_SITE_DIR}\"")
+  endif()
+  file(GLOB AXO_GUIDES CONFIGURE_DEPENDS ${AXO_SOURCE_DIR}/docs/guides/*.md)
+  foreach(guide ${AXO_GUIDES})
+    get_filename_component(name ${guide} NAME_WE)
+    add_test(NAME docs_guide_${name}
+             COMMAND ${Python3_EXECUTABLE} ${AXO_DOCS_TESTS}/run_guide.py ${guide} ${AXO_SOURCE_DIR}
+                     ${CMAKE_BINARY_DIR})
+    # The guides drive real deadlines (the arm at 200 Hz, Ctrl-C) and heavy calibrations: alone.
+    set_tests_properties(docs_guide_${name} PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
+  endforeach()
+endif()

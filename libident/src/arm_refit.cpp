@@ -273,10 +273,12 @@ nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
   nlohmann::json notes = {
       "full-arm refit (thesis 7.4): k_t and b of both joints fixed from the joint packs; tau_c and "
       "sigma refitted by simulation error of the motor-side velocities of both joints",
-      "friction evaluated at the motor speed N dtheta and reflected by N (MODEL.md section 3; the "
+      "friction evaluated at the motor speed N dtheta and reflected by N "
+      "(docs/reference/model.md#the-two-joint-arm; the "
       "authors' code used the joint speed, erratum 10.1)",
       "k_t is identified relative to J; gamma = tau_c / k_f with k_f kept from the joint pack",
-      "link parameters from the configuration (MODEL.md section 9), not fitted"};
+      "link parameters from the configuration (docs/reference/model.md#reference-values), not "
+      "fitted"};
   if (!ab.empty())
     notes.push_back(
         "some parameters sit on a bound (see at_bound): their values are limits, not "

@@ -198,7 +198,8 @@ std::vector<std::string> write_bundled_dataset(const std::string& folder,
       options.truth_source +
       "). Do not edit by hand: `tests/dataset_regeneration_test` regenerates this folder and "
       "compares it byte for byte.\n\n"
-      "Same layout and formats as the real thesis logs (FORMATS.md section 1): one folder per "
+      "Same layout and formats as the real thesis logs (docs/reference/formats.md#motor-logs): one "
+      "folder per "
       "setup; per test `motor1_<test>.log`, `motor2_<test>.log`, `input_<test>.log`. On the bench "
       "(`elbow/`, `shoulder/`) the tested joint is motor1 and motor2 is an unconnected input; in "
       "`both/` motor1 is the elbow and motor2 the shoulder. Angles are in degrees everywhere.\n\n"
@@ -209,11 +210,13 @@ std::vector<std::string> write_bundled_dataset(const std::string& folder,
       "in `both/` motor1 (elbow) G = 1 A and motor2 (shoulder) G = 3 A, no offset.\n\n"
       "| test | role | command | true angle range |\n|---|---|---|---|\n" +
       table +
-      "\n`wearer/`: a muscle-calibration session (FORMATS.md sections 3, 4, 6): `session.json`, "
+      "\n`wearer/`: a muscle-calibration session (docs/reference/formats.md#myo-emg-and-imu-logs): "
+      "`session.json`, "
       "per "
       "exercise a Kin-Com export and the EMG and IMU logs of both Myo bands, and "
       "`truth.pack.json`, "
-      "the muscle pack behind them (the thesis's 4-muscle values, MODEL.md section 9; its "
+      "the muscle pack behind them (the thesis's 4-muscle values, "
+      "docs/reference/model.md#reference-values; its "
       "`alignment_truth` gives each Kin-Com start on the Myo clock). The manifest leaves "
       "`offset_s` "
       "null: finding it is the alignment's job. Exercises: flexion-1, extension-1 (fit), "

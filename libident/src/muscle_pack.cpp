@@ -118,7 +118,8 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
             "parameters on a bound are held"
           : "no standard errors: the optimizer gives none; spread_over_starts is the standard "
             "deviation of each parameter over the feasible starts",
-      "bounds and constraints of MODEL.md section 6 (the authors' search bounds, not physiology)"};
+      "bounds and constraints of docs/reference/model.md#calibration-bounds-and-constraints (the "
+      "authors' search bounds, not physiology)"};
   if (!correlated.empty())
     notes.push_back(
         "strongly_correlated lists parameter pairs correlated beyond +-0.99: only a "

@@ -202,7 +202,8 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
     << "<h1>axo-validate report</h1>\n<p>Created " << html_escape(ctx.created) << " by <code>"
     << html_escape(ctx.command)
     << "</code>. NMSE fitness E = 1 - |x - x&#770;|&sup2; / |x - mean(x)|&sup2; "
-    << "(MODEL.md section 8); requirements: mechanical model E &ge; 0.8 (thesis 3.2.2), "
+    << "(docs/reference/model.md#fit-metric); requirements: mechanical model E &ge; 0.8 (thesis "
+       "3.2.2), "
        "joint-torque "
        "estimate E &ge; 0.75 (3.2.3).</p>\n<h2>Verdict</h2>\n<table><tr><th class=l>pack</th><th "
        "class=l>kind</th>"

@@ -93,7 +93,11 @@ void ArmLogWriter::drain() {
   auto flush_notes_up_to = [&](std::size_t pos) {
     std::lock_guard<std::mutex> lock(notes_->mutex);
     while (!notes_->pending.empty() && notes_->pending.front().first == pos) {
-      line_buf_ += "# " + notes_->pending.front().second + "\n";
+      // Appended piece by piece into the reserved buffer: no temporary string, so a drain that
+      // comes late (a starved writer thread) allocates nothing either.
+      line_buf_.append("# ");
+      line_buf_.append(notes_->pending.front().second);
+      line_buf_.push_back('\n');
       notes_->pending.pop_front();
     }
   };

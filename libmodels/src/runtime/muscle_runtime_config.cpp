@@ -113,7 +113,8 @@ MuscleConfigPtr load_muscle_pack_body(const nlohmann::json& pack, const std::str
       if (v[b] < kBounds[b].lo || v[b] > kBounds[b].hi)
         refuse(source, f,
                std::to_string(v[b]) + " is outside the bounds [" + std::to_string(kBounds[b].lo) +
-                   ", " + std::to_string(kBounds[b].hi) + "] of MODEL.md section 6");
+                   ", " + std::to_string(kBounds[b].hi) +
+                   "] of docs/reference/model.md#calibration-bounds-and-constraints");
     }
     ch.spec.hill = {v[0], v[1], v[2], v[3],  v[4],  v[5], v[6],
                     v[7], v[8], v[9], v[10], v[11], v[12]};

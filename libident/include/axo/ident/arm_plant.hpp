@@ -1,6 +1,6 @@
-// The simulated AXO-arm as a controller sees it: the two-joint dynamics of MODEL.md section 3
-// (libmodels' arm_dynamics.hpp, integrated with CVODES) with what lies between the controller and
-// the arm on the real machine:
+// The simulated AXO-arm as a controller sees it: the two-joint dynamics of
+// `docs/reference/model.md#the-two-joint-arm` (libmodels' arm_dynamics.hpp, integrated with CVODES)
+// with what lies between the controller and the arm on the real machine:
 //
 // - the drivers' current: a first-order lag of the command (time constant `current_lag_s`; the
 //   data README measures about 35 ms between command and logged current, 0 = ideal);

@@ -1,8 +1,8 @@
-// The full-arm refit (MODEL.md section 3, thesis 7.4): with k_t and b of both joints fixed from the
-// single-joint packs, refit the Coulomb level tau_c and the steepness sigma of both joints so that
-// the velocities simulated on the assembled arm (friction at motor speed) match the two-joint logs.
-// Derivatives by automatic differentiation through the templated RK4 arm simulator; scores from the
-// CVODES simulation, before and after the refit.
+// The full-arm refit (`docs/reference/model.md#the-two-joint-arm`, thesis 7.4): with k_t and b of
+// both joints fixed from the single-joint packs, refit the Coulomb level tau_c and the steepness
+// sigma of both joints so that the velocities simulated on the assembled arm (friction at motor
+// speed) match the two-joint logs. Derivatives by automatic differentiation through the templated
+// RK4 arm simulator; scores from the CVODES simulation, before and after the refit.
 #pragma once
 
 #include <array>

@@ -1,5 +1,6 @@
-// Simulation of the assembled two-joint arm (MODEL.md section 3) driven by sampled currents, or in
-// closed loop with a controller that is asked for new currents at every controller tick.
+// Simulation of the assembled two-joint arm (`docs/reference/model.md#the-two-joint-arm`) driven by
+// sampled currents, or in closed loop with a controller that is asked for new currents at every
+// controller tick.
 //
 // The equations are libmodels' arm_dynamics.hpp; this file integrates them with CVODES or with the
 // thesis's forward Euler (thesis 7.7) at the sample step.

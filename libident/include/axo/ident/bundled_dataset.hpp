@@ -29,7 +29,8 @@ struct DatasetEntry {
 std::vector<DatasetEntry> bundled_dataset_plan(const models::ArmParameters& truth,
                                                std::uint64_t seed);
 
-/// The ground truth: MODEL.md section 9 values, k_f = tau_c / gamma (as the golden vectors).
+/// The ground truth: `docs/reference/model.md#reference-values` values, k_f = tau_c / gamma (as the
+/// golden vectors).
 models::ArmParameters reference_truth();
 
 struct DatasetWriteOptions {
@@ -37,8 +38,9 @@ struct DatasetWriteOptions {
   MeasurementModel measurement{};
   std::string created;       ///< ISO time for the truth pack
   std::string command;       ///< the command line, for the pack's provenance
-  std::string truth_source;  ///< "reference values (MODEL.md section 9)" or a pack path
-  std::string truth_sha256;  ///< of the source pack when one was given
+  std::string truth_source;  ///< "reference values (`docs/reference/model.md#reference-values`)" or
+                             ///< a pack path
+  std::string truth_sha256;                          ///< of the source pack when one was given
   std::function<void(const std::string&)> progress;  ///< one line per file written
 };
 

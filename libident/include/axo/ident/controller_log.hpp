@@ -1,6 +1,7 @@
 // Controller logs, in either of the two formats a controller of the AXO-arm writes:
 //
-// - the thesis's (FORMATS.md section 2, appendix E.3): one measurement answer per row, the 19
+// - the thesis's (`docs/reference/formats.md#controller-logs`, appendix E.3): one measurement
+// answer per row, the 19
 //   integers `<time ms>, [<id>,<theta_d>,<dtheta_d>,<int e>,<theta>,<dtheta>,<i>,<pwm>,<dir>] x 2`
 //   (shoulder id 0, then elbow id 1; angles rad, velocities rad/s (joint side), current A, each
 //   x100 and truncated), with or without the `$,` prefix of the serial answer (or the thesis text's

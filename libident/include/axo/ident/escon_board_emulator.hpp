@@ -1,6 +1,6 @@
 // The simulated ESCON logger board (axo-simulate board --pty): a pseudo-terminal that speaks the
-// board's side of FORMATS.md section 7 against the simulated arm (arm_plant.hpp), so axo-arm can be
-// run end to end through its real serial path without the arm.
+// board's side of `docs/reference/formats.md#the-escon-logger-board-link` against the simulated arm
+// (arm_plant.hpp), so axo-arm can be run end to end through its real serial path without the arm.
 //
 // Every 10 ms on its own CLOCK_MONOTONIC timer it advances the plant with the currents the last
 // command encodes (arm_link_config.hpp: PWM below 25 is zero; the driver's current lag), and writes

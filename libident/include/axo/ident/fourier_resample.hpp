@@ -1,8 +1,9 @@
-// The `thesis` EMG mode's resampling (MODEL.md section 4): scipy.signal.resample for a real
-// signal, reproduced step by step (real DFT, the spectrum cut or zero-padded to the new length with
-// scipy's Nyquist split/join, inverse real DFT, scaled by num / N). Like scipy it treats the
-// samples as equally spaced, so on the Myo's irregular stream the time base drifts: the flaw this
-// mode exists to reproduce. Offline only (the runtime refuses packs calibrated this way).
+// The `thesis` EMG mode's resampling (`docs/reference/model.md#emg-to-muscle-activation`):
+// scipy.signal.resample for a real signal, reproduced step by step (real DFT, the spectrum cut or
+// zero-padded to the new length with scipy's Nyquist split/join, inverse real DFT, scaled by num /
+// N). Like scipy it treats the samples as equally spaced, so on the Myo's irregular stream the time
+// base drifts: the flaw this mode exists to reproduce. Offline only (the runtime refuses packs
+// calibrated this way).
 //
 // A direct O(N num) transform: the records are a few thousand samples, and no FFT library is
 // needed for that (FFTW would be the choice for longer ones).

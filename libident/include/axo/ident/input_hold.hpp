@@ -2,7 +2,8 @@
 //
 // zero_order: held at the sample's value until the next sample (the thesis's simulation); it delays
 //             a continuous current by about half a sample.
-// first_order: linear between consecutive samples (the real current is continuous; MODEL.md 2).
+// first_order: linear between consecutive samples (the real current is continuous;
+// `docs/reference/model.md#one-joint-motor-gear-and-friction`).
 #pragma once
 
 #include <stdexcept>

@@ -1,5 +1,5 @@
-// Input logs of the joint-identification logger (FORMATS.md section 1): the commands sent to the
-// two ESCON drivers, one row per command period:
+// Input logs of the joint-identification logger (`docs/reference/formats.md#motor-logs`): the
+// commands sent to the two ESCON drivers, one row per command period:
 //
 //   on1,dir1,pwm1,on2,dir2,pwm2        enable (0/1), direction (0/1), PWM duty on an 8-bit scale
 //
@@ -29,7 +29,8 @@ struct InputLog {
 InputLog read_input_log(const std::string& path);
 
 /// i_ref = +-(offset + gain (pwm - 25) / 205) for pwm >= 25 (the driver's 10-90 % set-value band is
-/// PWM 25..230), sign from dir, zero below 25 or when disabled (data README, FORMATS.md 1).
+/// PWM 25..230), sign from dir, zero below 25 or when disabled (data README,
+/// `docs/reference/formats.md#motor-logs`).
 struct CurrentCommandMapping {
   double gain_A{1.0};
   double offset_A{0.0};

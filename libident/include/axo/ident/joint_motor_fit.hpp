@@ -1,5 +1,6 @@
-// Identification of one joint's motor and friction from bench logs (MODEL.md section 2, thesis
-// ch. 6), the thesis's two-stage procedure plus a one-stage alternative:
+// Identification of one joint's motor and friction from bench logs
+// (`docs/reference/model.md#one-joint-motor-gear-and-friction`, thesis ch. 6), the thesis's
+// two-stage procedure plus a one-stage alternative:
 //
 // 1. steady-state friction: i = beta w + gamma sgm(w, sigma) on the near-zero-acceleration samples
 //    of the smoothed velocity (bounded least squares, Ceres);

@@ -1,4 +1,5 @@
-// Simulation of one joint on the bench (MODEL.md section 2) driven by a sampled current.
+// Simulation of one joint on the bench
+// (`docs/reference/model.md#one-joint-motor-gear-and-friction`) driven by a sampled current.
 //
 // The model equations come from libmodels (joint_motor.hpp, driver_velocity_filter.hpp); this file
 // only integrates them: with CVODES (accurate) or with the thesis's forward Euler at the log's own

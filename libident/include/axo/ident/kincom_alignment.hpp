@@ -1,4 +1,5 @@
-// Finding a Kin-Com record's start on the Myo clock (FORMATS.md sections 4 and 6, issue 4).
+// Finding a Kin-Com record's start on the Myo clock (`docs/reference/formats.md#kin-com-exports`,
+// issue 4).
 //
 // The forearm band's accelerometer reads gravity in the forearm's frame, so it follows the elbow
 // angle the Kin-Com logs. The band's roll about the forearm is unknown, so only roll-free features
@@ -41,8 +42,8 @@ class AlignmentError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// reference_s: band 0's first EMG sample (FORMATS.md section 6). Throws AlignmentError when the
-/// match is ambiguous or the IMU record cannot contain the Kin-Com record.
+/// reference_s: band 0's first EMG sample (`docs/reference/formats.md#session-manifests`). Throws
+/// AlignmentError when the match is ambiguous or the IMU record cannot contain the Kin-Com record.
 Alignment align_kincom_to_imu(const KinComExport& kincom, const MyoImuLog& forearm_imu,
                               double reference_s, const std::string& exercise,
                               const AlignmentOptions& options = {});

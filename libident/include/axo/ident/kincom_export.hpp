@@ -1,5 +1,5 @@
-// Kin-Com isokinetic dynamometer exports (FORMATS.md section 4): a "# key: value" metadata block,
-// then angle_deg,velocity_deg_s,force_n at a fixed rate with no time column.
+// Kin-Com isokinetic dynamometer exports (`docs/reference/formats.md#kin-com-exports`): a "# key:
+// value" metadata block, then angle_deg,velocity_deg_s,force_n at a fixed rate with no time column.
 //
 // Read into SI: elbow angle [rad], velocity [rad/s], pad force [N], and the signed elbow torque
 // force x lever arm (positive for flexion, negative for extension).

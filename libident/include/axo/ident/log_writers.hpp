@@ -1,5 +1,6 @@
-// Writing lab logs in exactly the FORMATS.md section 1 formats (the simulator's output). Numbers
-// are printed in their shortest round-trip form, as the real logger's Python side did.
+// Writing lab logs in exactly the `docs/reference/formats.md#motor-logs` formats (the simulator's
+// output). Numbers are printed in their shortest round-trip form, as the real logger's Python side
+// did.
 #pragma once
 
 #include <array>

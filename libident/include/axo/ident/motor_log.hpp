@@ -1,4 +1,4 @@
-// Motor logs of the lab's joint-identification logger (FORMATS.md section 1):
+// Motor logs of the lab's joint-identification logger (`docs/reference/formats.md#motor-logs`):
 //
 //   time,angle,velocity,current        ms, joint degree (or radian), motor-side rad/s, A
 //

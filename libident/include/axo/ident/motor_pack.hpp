@@ -1,6 +1,6 @@
-// Turning motor fits into parameter packs (FORMATS.md section 5) and into the short human summary
-// the fitter prints. Parameters at a bound are listed in `at_bound` and carry a null standard
-// error; `notes` say what is and is not identifiable.
+// Turning motor fits into parameter packs (`docs/reference/formats.md#packs`) and into the short
+// human summary the fitter prints. Parameters at a bound are listed in `at_bound` and carry a null
+// standard error; `notes` say what is and is not identifiable.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
-// The muscle calibration problem (MODEL.md section 6, thesis ch. 10): the 13 parameters of each
-// muscle, bounded, under the constraints of section 6 (admissible excitation poles, and
-// L_max > L_CE0 + L_ts), minimising the mean squared torque error over the Kin-Com windows of all
-// fit exercises pooled.
+// The muscle calibration problem (`docs/reference/model.md#calibration-bounds-and-constraints`,
+// thesis ch. 10): the 13 parameters of each muscle, bounded, under the constraints of section 6
+// (admissible excitation poles, and L_max > L_CE0 + L_ts), minimising the mean squared torque error
+// over the Kin-Com windows of all fit exercises pooled.
 //
 // Everything that does not depend on the parameters is done once when the data are loaded: the
 // alignment, the EMG envelopes (at the effective rate pooled over the fit records) and their
@@ -20,11 +20,13 @@
 
 namespace axo::ident {
 
-/// Which muscles, on which channels (MODEL.md section 5: the map is configuration).
+/// Which muscles, on which channels (`docs/reference/model.md#the-hill-muscle`: the map is
+/// configuration).
 struct MuscleModelSetup {
   std::string model;  ///< "2-muscle" or "4-muscle"
   /// `causal` (default, what the runtime runs) or `thesis`: the raw EMG between the Kin-Com's start
-  /// and end Fourier-resampled to the Kin-Com's sample count, then filtered at 100 Hz (MODEL.md 4).
+  /// and end Fourier-resampled to the Kin-Com's sample count, then filtered at 100 Hz
+  /// (`docs/reference/model.md#emg-to-muscle-activation`).
   bool thesis_emg_mode{false};
   std::vector<models::Muscle> muscles;
   std::vector<std::pair<int, int>> channel;  ///< (band, pod) per muscle
@@ -46,8 +48,9 @@ struct MuscleFitConfig {
 /// InputError naming the field on a bad value.
 MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::string& user_path = "");
 
-/// The thesis's 2- and 4-muscle models on its channel map, MODEL.md section 6 default bounds
-/// (the compiled-in configuration).
+/// The thesis's 2- and 4-muscle models on its channel map,
+/// `docs/reference/model.md#calibration-bounds-and-constraints` default bounds (the compiled-in
+/// configuration).
 MuscleModelSetup thesis_muscle_model(const std::string& model);
 
 struct CalibrationExercise {

@@ -1,8 +1,9 @@
-// The offline muscle model of one exercise (MODEL.md sections 4-6, `causal` mode): the EMG chain
-// over the whole Myo record from zero state, then the 100 Hz grid of the Kin-Com samples extended
-// back over the Myo lead-in, each grid instant taking the latest envelope at or before it
-// (zero-order hold) into libmodels' MuscleTorqueModel. Before the Kin-Com's first sample the elbow
-// angle is held at that sample's. Only the Kin-Com window is returned (and scored).
+// The offline muscle model of one exercise (`docs/reference/model.md#emg-to-muscle-activation`,
+// `causal` mode): the EMG chain over the whole Myo record from zero state, then the 100 Hz grid of
+// the Kin-Com samples extended back over the Myo lead-in, each grid instant taking the latest
+// envelope at or before it (zero-order hold) into libmodels' MuscleTorqueModel. Before the
+// Kin-Com's first sample the elbow angle is held at that sample's. Only the Kin-Com window is
+// returned (and scored).
 //
 // The on-arm TorqueEstimator runs the same steps in the same order on the stream; a test checks
 // the two agree to 1e-12.

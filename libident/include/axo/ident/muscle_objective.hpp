@@ -1,7 +1,7 @@
 // The calibration objective, fast (issue 8): the same psi -> torque model as
 // MuscleCalibrationProblem (libmodels' ExcitationFilter, muscle_activation, HillMuscle and the
-// Pigeon geometry, MODEL.md sections 4-6), evaluated for up to kObjectiveLanes candidate parameter
-// sets at once.
+// Pigeon geometry, `docs/reference/model.md#emg-to-muscle-activation`), evaluated for up to
+// kObjectiveLanes candidate parameter sets at once.
 //
 // What depends only on the recording is computed once, when the objective is built: per exercise
 // and muscle the envelope psi on the grid (padded with zeros in front for the delay), the length

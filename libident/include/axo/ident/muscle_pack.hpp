@@ -1,6 +1,7 @@
-// The `muscle` pack a calibration writes (FORMATS.md section 5): the best start's parameters, which
-// of them sit on a bound, the alignment used per exercise, fit and validation NMSE per exercise and
-// pooled, the optimizer's convergence history, the spread of the starts, and provenance.
+// The `muscle` pack a calibration writes (`docs/reference/formats.md#packs`): the best start's
+// parameters, which of them sit on a bound, the alignment used per exercise, fit and validation
+// NMSE per exercise and pooled, the optimizer's convergence history, the spread of the starts, and
+// provenance.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -8,8 +8,9 @@
 // evaluations. Steps are 1e-7 of each parameter's range, taken inward at an upper bound or where
 // the forward point would break a constraint. The delays d are integers of grid samples
 // (d_s = round(d / T_s)), so the objective is flat in them: they are held at the start's values.
-// A trial point that breaks a constraint of MODEL.md section 6 is refused as a failed step, so
-// the result stays feasible.
+// A trial point that breaks a constraint of
+// `docs/reference/model.md#calibration-bounds-and-constraints` is refused as a failed step, so the
+// result stays feasible.
 #pragma once
 
 #include <atomic>

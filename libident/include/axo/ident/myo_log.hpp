@@ -1,4 +1,5 @@
-// Myo armband logs (FORMATS.md section 3), both stamped by the PC clock (s since the epoch):
+// Myo armband logs (`docs/reference/formats.md#myo-emg-and-imu-logs`), both stamped by the PC clock
+// (s since the epoch):
 //
 //   time,pod1,...,pod8        <name>_emg<band>.csv   signed 8-bit samples, ~80 Hz irregular
 //   time,ax,ay,az,gx,gy,gz    <name>_imu<band>.csv   accelerometer in g, gyroscope in deg/s, ~50 Hz

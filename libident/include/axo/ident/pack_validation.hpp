@@ -1,7 +1,7 @@
 // Scoring parameter packs on held-out recordings (issue 5): each record is re-simulated with the
-// pack through the same model code the fitters use, and scored by NMSE (MODEL.md section 8) and
-// the RMS error in physical units, against the thesis's requirements: mechanical model E >= 0.8
-// (3.2.2), joint-torque estimate E >= 0.75 (3.2.3).
+// pack through the same model code the fitters use, and scored by NMSE
+// (`docs/reference/model.md#fit-metric`) and the RMS error in physical units, against the thesis's
+// requirements: mechanical model E >= 0.8 (3.2.2), joint-torque estimate E >= 0.75 (3.2.3).
 //
 // A pack whose checksum does not match, whose version is unknown or whose kind does not fit the
 // data is refused (InputError naming the pack and the field).
@@ -45,7 +45,7 @@ struct PackValidation {
   bool every_verdict_passes() const { return pass() && records_failing() == 0; }
 };
 
-/// Motor logs (FORMATS.md 1, PATH@START:END allowed) with a joint-motor pack.
+/// Motor logs (`docs/reference/formats.md`, `PATH@START:END` allowed) with a joint-motor pack.
 PackValidation validate_joint_motor_pack(const std::string& pack_path,
                                          const std::vector<std::string>& logs);
 /// SHOULDER_LOG:ELBOW_LOG pairs with an arm pack.
@@ -55,7 +55,7 @@ PackValidation validate_arm_pack(const std::string& pack_path,
 PackValidation validate_muscle_pack(const std::string& pack_path,
                                     const std::vector<std::string>& manifests, bool all_exercises);
 
-/// Every file a validation reads besides the packs: each motor log (without its @START:END), both
+/// Every file a validation reads besides the packs: each motor log (without its `@START:END`), both
 /// logs of each arm pair, and each session's files (session_files()), in the order given.
 std::vector<std::string> validation_data_files(const std::vector<std::string>& motor_logs,
                                                const std::vector<std::string>& arm_pairs,

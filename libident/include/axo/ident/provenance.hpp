@@ -1,5 +1,5 @@
 // Where a result came from: the time, the exact command, and the SHA-256 of each input file, as
-// every pack records them (FORMATS.md section 5).
+// every pack records them (`docs/reference/formats.md#packs`).
 #pragma once
 
 #include <nlohmann/json.hpp>

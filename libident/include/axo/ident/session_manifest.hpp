@@ -1,7 +1,8 @@
-// Recording-session manifests (FORMATS.md section 6): the JSON file that ties a wearer's Kin-Com
-// exercises to their Myo EMG and IMU logs. The structure is checked against a JSON Schema with
-// valijson (Debian: libvalijson-dev); the meaning (roles, bands, files that exist inside the
-// manifest's folder) is checked here. Every refusal names the manifest and the field.
+// Recording-session manifests (`docs/reference/formats.md#session-manifests`): the JSON file that
+// ties a wearer's Kin-Com exercises to their Myo EMG and IMU logs. The structure is checked against
+// a JSON Schema with valijson (Debian: libvalijson-dev); the meaning (roles, bands, files that
+// exist inside the manifest's folder) is checked here. Every refusal names the manifest and the
+// field.
 #pragma once
 
 #include <map>

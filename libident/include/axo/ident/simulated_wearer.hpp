@@ -7,10 +7,10 @@
 // triceps max(-u, 0), every pod a 3 % background. The EMG is made as in the simulated calibration
 // session (synthetic_session.hpp): per pod zero-mean noise whose amplitude follows the drive, int8
 // with saturation, two samples per Bluetooth packet every 20-30 ms. The torque their muscles put on
-// the elbow is what the muscle model (MODEL.md sections 4-5) makes of that EMG with the wearer's
-// true parameters, through the same streaming chain as the on-arm estimator (torque_estimator.hpp),
-// so an estimator running the same pack sees exactly the truth and one running a calibrated pack
-// sees the calibration error.
+// the elbow is what the muscle model (`docs/reference/model.md#emg-to-muscle-activation`) makes of
+// that EMG with the wearer's true parameters, through the same streaming chain as the on-arm
+// estimator (torque_estimator.hpp), so an estimator running the same pack sees exactly the truth
+// and one running a calibrated pack sees the calibration error.
 #pragma once
 
 #include <array>

@@ -22,7 +22,7 @@ struct PlotPanel {
 };
 
 /// Renders the panels over `time_s` (at most ~2000 points a line are drawn) using `work` for the
-/// scratch files; returns the <svg> element. Throws std::runtime_error when gnuplot fails or is
+/// scratch files; returns the `<svg>` element. Throws std::runtime_error when gnuplot fails or is
 /// missing.
 std::string render_svg_plot(const std::vector<double>& time_s, const std::vector<PlotPanel>& panels,
                             const std::filesystem::path& work, const std::string& tag,
@@ -34,7 +34,7 @@ bool gnuplot_available();
 /// A single-quoted string for the shell and for gnuplot file names ('...' with ' escaped).
 std::string shell_quote(const std::string& s);
 
-/// Runs gnuplot on `script`, which writes `svg`; returns its <svg> element. Throws
+/// Runs gnuplot on `script`, which writes `svg`; returns its `<svg>` element. Throws
 /// std::runtime_error naming `what` with gnuplot's own message (kept in `err`) when it fails or
 /// writes no SVG.
 std::string run_gnuplot_svg(const std::filesystem::path& script, const std::filesystem::path& svg,

@@ -1,6 +1,6 @@
 // The simulated laboratory: runs an identification experiment on a model with known parameters
-// and writes what the lab's logger would have written (FORMATS.md section 1), with the measurement
-// effects of MeasurementModel.
+// and writes what the lab's logger would have written (`docs/reference/formats.md#motor-logs`),
+// with the measurement effects of MeasurementModel.
 //
 // The plant is the libmodels physics plus the two effects the identification model leaves out on
 // purpose: the driver's current lag (the logged current is a first-order lag of the command) and

@@ -1,6 +1,7 @@
 // The simulated muscle-calibration session: a wearer with known muscle parameters does isokinetic
-// Kin-Com exercises while two Myo bands record; the files are written in the FORMATS.md sections
-// 3, 4 and 6 formats (Kin-Com export, Myo EMG and IMU logs, session manifest).
+// Kin-Com exercises while two Myo bands record; the files are written in the
+// `docs/reference/formats.md` 3, 4 and 6 formats (Kin-Com export, Myo EMG and IMU logs, session
+// manifest).
 //
 // EMG: per pod, zero-mean noise whose amplitude follows each muscle's drive (agonists active in
 // the exercise's effort, a little co-contraction), int8 with saturation, delivered two samples per
@@ -39,21 +40,24 @@ struct SyntheticSession {
 };
 
 /// `truth` gives the muscles, channels, geometry; its emg_rate_Hz is replaced by the effective
-/// rate of the generated fit records (MODEL.md section 4). With `true_offsets` the manifest gives
-/// each exercise's true offset_s (the data are the same): a calibration then sees no alignment
-/// error, and the fit MSE at the truth is the noise floor of the torque measurement alone.
+/// rate of the generated fit records (`docs/reference/model.md#emg-to-muscle-activation`). With
+/// `true_offsets` the manifest gives each exercise's true offset_s (the data are the same): a
+/// calibration then sees no alignment error, and the fit MSE at the truth is the noise floor of the
+/// torque measurement alone.
 SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth,
                                   const std::vector<SessionExerciseSpec>& exercises,
                                   std::uint64_t seed, const std::string& subject = "S-SYN",
                                   bool true_offsets = false);
 
-/// The bundled wearer: the thesis's 4-muscle values (MODEL.md section 9, all admissible) on the
-/// thesis channel map; 2 flexion and 2 extension exercises, one of each for validation.
+/// The bundled wearer: the thesis's 4-muscle values (`docs/reference/model.md#reference-values`,
+/// all admissible) on the thesis channel map; 2 flexion and 2 extension exercises, one of each for
+/// validation.
 runtime::MuscleRuntimeConfig bundled_wearer_truth();
 std::vector<SessionExerciseSpec> bundled_wearer_exercises();
 
-/// A second wearer, for recovery and speed studies: other admissible values inside the MODEL.md
-/// section 6 bounds (a stronger, slower subject: larger forces, longer delays, other poles).
+/// A second wearer, for recovery and speed studies: other admissible values inside the
+/// `docs/reference/model.md` section 6 bounds (a stronger, slower subject: larger forces, longer
+/// delays, other poles).
 runtime::MuscleRuntimeConfig second_wearer_truth();
 
 /// A wearer whose torque a 2-muscle model generates: the biceps (carrying all of the flexion: its

@@ -1,7 +1,7 @@
 // What axo-arm's control loop talks to: the arm's I/O, one measurement in and one command out per
-// tick. Three implementations: the lab's ESCON logger board (escon_link.hpp, FORMATS.md section 7),
-// the thesis's real-time core (e3_link.hpp, section 2) and, in libident, the SUNDIALS arm plant
-// in-process (sim_arm_link.hpp).
+// tick. Three implementations: the lab's ESCON logger board (escon_link.hpp,
+// `docs/reference/formats.md#the-escon-logger-board-link`), the thesis's real-time core
+// (e3_link.hpp, section 2) and, in libident, the SUNDIALS arm plant in-process (sim_arm_link.hpp).
 //
 // The loop is timed by the link: wait() returns when the next measurement is there (the board's
 // 10 ms timer) or, for the simulation, at the next absolute deadline. Every link must be able to

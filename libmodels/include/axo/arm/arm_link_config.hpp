@@ -1,4 +1,5 @@
-// How the ESCON logger board is wired to the arm (configs/arm-link.json, FORMATS.md section 7).
+// How the ESCON logger board is wired to the arm (configs/arm-link.json,
+// `docs/reference/formats.md#the-escon-logger-board-link`).
 //
 // The board speaks channels, ADC counts and PWM; the controller speaks joints and SI units. This
 // configuration is the one place that joins them: which channel drives which joint, the current

@@ -1,8 +1,8 @@
-// ArmLink to the thesis's real-time core (FORMATS.md section 2, thesis appendix E.3): every 10 ms
-// a measurement request `M` and its answer line, then the references `R...,E`; `S` stops the
-// drivers. The core runs its own computed torque with its own compiled-in model, so through this
-// link only axo-arm's task and high levels run (references, admittance, the estimator): the arm
-// pack's parameters cannot reach that core, and axo-arm says so when it starts.
+// ArmLink to the thesis's real-time core (`docs/reference/formats.md#controller-logs`, thesis
+// appendix E.3): every 10 ms a measurement request `M` and its answer line, then the references
+// `R...,E`; `S` stops the drivers. The core runs its own computed torque with its own compiled-in
+// model, so through this link only axo-arm's task and high levels run (references, admittance, the
+// estimator): the arm pack's parameters cannot reach that core, and axo-arm says so when it starts.
 #pragma once
 
 #include <time.h>

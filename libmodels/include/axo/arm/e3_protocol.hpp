@@ -1,6 +1,7 @@
-// The reference link of the thesis's two-core controller (FORMATS.md section 2, thesis appendix
-// E.3): the Linux core sends references to the real-time core, which runs the computed torque at
-// 200 Hz with its own, compiled-in model and polls nothing back unless asked.
+// The reference link of the thesis's two-core controller
+// (`docs/reference/formats.md#controller-logs`, thesis appendix E.3): the Linux core sends
+// references to the real-time core, which runs the computed torque at 200 Hz with its own,
+// compiled-in model and polls nothing back unless asked.
 //
 //   reference   "R<th1d>,<th2d>,<dth1d>,<dth2d>,E"   x100, truncated, at least 3 digits
 //               (a negative value is "-" and three digits: -0.57 rad -> "-057")

@@ -1,5 +1,6 @@
-// Live EMG for axo-arm's admittance and torque modes: FORMATS.md section 3 EMG rows as a Myo
-// bridge streams them, read without blocking the control loop.
+// Live EMG for axo-arm's admittance and torque modes:
+// `docs/reference/formats.md#myo-emg-and-imu-logs` EMG rows as a Myo bridge streams them, read
+// without blocking the control loop.
 //
 // A source is `-` (standard input), a FIFO, a UNIX stream socket (connected to), or a regular file
 // (read as it grows, like `tail -f`). A row is either band-prefixed, `<band>,<time>,<pod1>..<pod8>`

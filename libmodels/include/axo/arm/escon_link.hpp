@@ -1,7 +1,8 @@
-// ArmLink over the ESCON logger board (FORMATS.md section 7): measurement blocks in, `$dppp dppp`
-// commands out, through a serial device in raw mode and the wiring of arm_link_config.hpp. Every
-// current is clamped to the drivers' limits (safety_limits.hpp) before it is encoded, whatever the
-// controller asked; a zero command is PWM 0 on both channels.
+// ArmLink over the ESCON logger board (`docs/reference/formats.md#the-escon-logger-board-link`):
+// measurement blocks in, `$dppp dppp` commands out, through a serial device in raw mode and the
+// wiring of arm_link_config.hpp. Every current is clamped to the drivers' limits
+// (safety_limits.hpp) before it is encoded, whatever the controller asked; a zero command is PWM 0
+// on both channels.
 #pragma once
 
 #include <array>

@@ -1,5 +1,5 @@
-// The ESCON logger board link (FORMATS.md section 7): the lab's microcontroller board wired to both
-// ESCON drivers, spoken over a serial line.
+// The ESCON logger board link (`docs/reference/formats.md#the-escon-logger-board-link`): the lab's
+// microcontroller board wired to both ESCON drivers, spoken over a serial line.
 //
 //   computer -> board   "$<dir1><pwm1><dir2><pwm2>"   exactly 8 digits after '$', nothing else
 //   board -> computer   every 10 ms, per channel: "$\r\n" then ",<ch>,<time
@@ -45,7 +45,7 @@ inline constexpr int kEsconPwmZeroBand = 25;  ///< PWM below this commands zero 
 inline constexpr int kEsconPwmTop = 230;      ///< top of the driver's 10-90 % set-value band
 inline constexpr std::size_t kEsconCommandLength = 9;  ///< '$' and 8 digits
 
-// ADC counts to the units of FORMATS.md section 1.
+// ADC counts to the units of `docs/reference/formats.md#motor-logs`.
 inline constexpr double escon_angle_deg(int k) { return 204.0 - 0.296 * k; }
 inline constexpr double escon_velocity_rad_s(int k) { return (k - 511.5) * 0.6141814; }
 inline constexpr double escon_current_A(int k) { return (k - 512) * 0.005865; }

@@ -6,9 +6,9 @@
 // no finite differences of the samples. Before the first waypoint the reference is the first one,
 // after the last it holds the last one at rest.
 //
-// Strict like every reader (FORMATS.md preamble): a missing column, a non-number, a non-finite
-// value, time not increasing, fewer than two rows, or a waypoint outside the joint's range of
-// motion (safety_limits.hpp) is refused with the file, the line and the problem.
+// Strict like every reader (`docs/reference/formats.md` preamble): a missing column, a non-number,
+// a non-finite value, time not increasing, fewer than two rows, or a waypoint outside the joint's
+// range of motion (safety_limits.hpp) is refused with the file, the line and the problem.
 #pragma once
 
 #include <array>

@@ -1,5 +1,5 @@
 // The two-joint AXO-arm: a planar two-link manipulator with motors behind harmonic drives
-// (MODEL.md section 3, thesis ch. 4-5 and 7, eq. 5.41-5.42).
+// (`docs/reference/model.md#the-two-joint-arm`, thesis ch. 4-5 and 7, eq. 5.41-5.42).
 //
 //   B(theta) theta'' = N tau_m - n(theta, theta'),   tau_m = k_t i_a
 //   B(theta)          = J_m N^2 + M(theta)
@@ -7,8 +7,8 @@
 //
 // Index 0 is the shoulder, 1 the elbow. Gravity acts along the base x axis, which points down, so
 // theta = 0 is the arm hanging. Friction is evaluated at the MOTOR speed N theta' and reflected by
-// N (MODEL.md section 10, erratum 1: the authors' simulation used the joint speed; that variant is
-// offered only to reproduce their figures).
+// N (`docs/reference/model.md#thesis-inconsistencies`, erratum 1: the authors' simulation used the
+// joint speed; that variant is offered only to reproduce their figures).
 //
 // Every function is templated on the scalar so Ceres' Jet types can flow through a fit.
 #pragma once
@@ -36,9 +36,9 @@ struct ArmLinks {
 
 /// Where the friction of each motor is evaluated.
 enum class FrictionSpeed {
-  motor,          ///< N theta' (MODEL.md section 3, thesis 5.41): the model
-  joint_erratum,  ///< theta' (the authors' simulation code, MODEL.md section 10.1): for contrast
-                  ///< only
+  motor,  ///< N theta' (`docs/reference/model.md#the-two-joint-arm`, thesis 5.41): the model
+  joint_erratum,  ///< theta' (the authors' simulation code,
+                  ///< `docs/reference/model.md#thesis-inconsistencies`.1): for contrast only
 };
 
 template <class T = double>

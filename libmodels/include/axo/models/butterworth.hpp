@@ -1,4 +1,5 @@
-// Butterworth filter design and a causal IIR filter (MODEL.md section 4, steps 2 and 4).
+// Butterworth filter design and a causal IIR filter
+// (`docs/reference/model.md#emg-to-muscle-activation`, steps 2 and 4).
 //
 // The design follows scipy.signal.butter for digital filters exactly: the analog prototype's
 // poles, the cut-off pre-warped with tan, lp2lp / lp2hp, the bilinear transform, then the

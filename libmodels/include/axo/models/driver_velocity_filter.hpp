@@ -1,5 +1,6 @@
 // The ESCON driver's "averaged speed" output: a first-order low-pass at 5 Hz applied inside the
-// driver before the velocity is logged (MODEL.md section 2).
+// driver before the velocity is logged
+// (`docs/reference/model.md#one-joint-motor-gear-and-friction`).
 //
 //   tau dy/dt = w - y,   tau = 1 / (2 pi f_c),  f_c = 5 Hz
 //

@@ -1,5 +1,5 @@
-// The EMG chain from raw Myo samples to muscle activation (MODEL.md section 4,
-// thesis 9.2.1, 10.4.1).
+// The EMG chain from raw Myo samples to muscle activation
+// (`docs/reference/model.md#emg-to-muscle-activation`, thesis 9.2.1, 10.4.1).
 //
 //   raw int8 -> high-pass 4th-order Butterworth 30 Hz -> |.| -> low-pass 4th-order 6 Hz -> / 128
 //   = psi  -> excitation filter with delay d (poles -C1, -C2, unit DC gain) = v

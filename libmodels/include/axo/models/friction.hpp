@@ -1,4 +1,4 @@
-// Motor friction (MODEL.md section 2, thesis 6.4-6.12).
+// Motor friction (`docs/reference/model.md#one-joint-motor-gear-and-friction`, thesis 6.4-6.12).
 //
 // The thesis writes the friction as a current, i_f(w) = beta w + gamma sgm(w, sigma), scaled by a
 // separate constant k_f into a torque on the motor side:
@@ -6,7 +6,8 @@
 //   tau_f,m(w) = k_f i_f(w) = b w + tau_c sgm(w, sigma),   b = k_f beta,  tau_c = k_f gamma.
 //
 // w is always the MOTOR-side speed [rad/s]. Only (b, tau_c, sigma) enter the dynamics; (k_f, beta,
-// gamma) are not separately identifiable (MODEL.md section 2, point 3).
+// gamma) are not separately identifiable
+// (`docs/reference/model.md#one-joint-motor-gear-and-friction`, point 3).
 #pragma once
 
 #include "axo/models/sigmoid.hpp"

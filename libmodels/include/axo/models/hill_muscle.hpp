@@ -1,5 +1,6 @@
-// The Hill-type muscle of the thesis (MODEL.md section 5, thesis 9.2-9.4): a contractile element
-// CE in parallel with a passive element PE, in series with a tendon SE. Lengths in mm, forces in N.
+// The Hill-type muscle of the thesis (`docs/reference/model.md#the-hill-muscle`, thesis 9.2-9.4): a
+// contractile element CE in parallel with a passive element PE, in series with a tendon SE. Lengths
+// in mm, forces in N.
 //
 //   F_PE = F_PEmax / (e^S_PE - 1) (e^(S_PE dl_PE / dL_PEmax) - 1),  F_PEmax = 0.05 F_CEmax,
 //          dL_PEmax = L_max - (L_CE0 + L_ts)
@@ -23,7 +24,7 @@
 // The equations and the iteration are written once, templated on the arithmetic (`Math`), so the
 // calibration's batched kernel (libident muscle_objective) runs the very same steps on several
 // candidate parameter sets at once; only the exponential's implementation differs.
-// Muscle force F = F_PE + F_CE (MODEL.md section 5).
+// Muscle force F = F_PE + F_CE (`docs/reference/model.md#the-hill-muscle`).
 #pragma once
 
 #include <algorithm>
@@ -39,7 +40,8 @@ inline constexpr std::array<const char*, 13> kHillParameterNames{
     "C1",      "C2", "A",    "d",    "L_max_mm", "L_CE0_mm", "L_ts_mm",
     "F_CEmax", "xi", "S_PE", "S_SE", "phi_m",    "phi_v"};
 
-/// The 13 parameters of one muscle (thesis Table 10.1, MODEL.md names), in that order.
+/// The 13 parameters of one muscle (thesis Table 10.1, `docs/reference/model.md` names), in that
+/// order.
 struct HillParameters {
   double C1{}, C2{}, A{}, d_s{};  ///< excitation/activation (d in seconds)
   double L_max_mm{}, L_CE0_mm{}, L_ts_mm{};

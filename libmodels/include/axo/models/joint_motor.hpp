@@ -1,5 +1,5 @@
 // One joint on the bench: motor, harmonic drive and friction, in a horizontal plane
-// (MODEL.md section 2, thesis eq. 6.12):
+// (`docs/reference/model.md#one-joint-motor-gear-and-friction`, thesis eq. 6.12):
 //
 //   J dw/dt = k_t i_a - tau_f,m(w)
 //

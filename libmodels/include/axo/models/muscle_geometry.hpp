@@ -1,4 +1,4 @@
-// Elbow muscle geometry (MODEL.md section 5; Pigeon, Yahia & Feldman 1996).
+// Elbow muscle geometry (`docs/reference/model.md#the-hill-muscle`; Pigeon, Yahia & Feldman 1996).
 //
 // Moment arm r(theta_e) [mm], a polynomial in the elbow angle in DEGREES, signed (flexors
 // positive, triceps negative); two-joint muscles add a constant shoulder moment arm r_s [mm].

@@ -1,6 +1,6 @@
-// Elbow torque from muscle excitations (MODEL.md sections 4-5): per muscle the excitation filter
-// with delay, the activation, the Hill element and the Pigeon geometry; the torque is
-// sum_muscles F r(theta_e) / 1000 [N m] with signed moment arms.
+// Elbow torque from muscle excitations (`docs/reference/model.md#emg-to-muscle-activation`): per
+// muscle the excitation filter with delay, the activation, the Hill element and the Pigeon
+// geometry; the torque is sum_muscles F r(theta_e) / 1000 [N m] with signed moment arms.
 //
 // This is the one implementation of psi -> torque: the offline calibration and the on-arm
 // estimator both step it once per 100 Hz sample from zero state. step() allocates nothing and

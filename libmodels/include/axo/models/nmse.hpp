@@ -1,4 +1,5 @@
-// Goodness of fit (MODEL.md section 8, thesis 3.1): MATLAB goodnessOfFit 'NMSE' in its fitness form
+// Goodness of fit (`docs/reference/model.md#fit-metric`, thesis 3.1): MATLAB goodnessOfFit 'NMSE'
+// in its fitness form
 //
 //   E = 1 - ||x - x_hat||^2 / ||x - mean(x)||^2
 //

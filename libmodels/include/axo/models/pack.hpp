@@ -1,5 +1,5 @@
-// Parameter packs (FORMATS.md section 5): the JSON documents the fitters write, axo-validate
-// scores and the runtime loads.
+// Parameter packs (`docs/reference/formats.md#packs`): the JSON documents the fitters write,
+// axo-validate scores and the runtime loads.
 //
 // This header holds what every side agrees on: the canonical serialisation (keys sorted, no
 // whitespace, the `checksum` field removed), its SHA-256 (libsodium), and sealing a pack (adding

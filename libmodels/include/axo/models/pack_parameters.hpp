@@ -1,8 +1,10 @@
-// The `parameters` object of joint-motor and arm packs (FORMATS.md section 5), to and from the
-// model types. Field names follow FORMATS.md; values are SI, motor side unless named otherwise.
+// The `parameters` object of joint-motor and arm packs (`docs/reference/formats.md#packs`), to and
+// from the model types. Field names follow `docs/reference/formats.md`; values are SI, motor side
+// unless named otherwise.
 //
 // Reading checks presence, type and finiteness of every field and throws FieldError naming the
-// field; physical range checks against MODEL.md belong to the runtime's pack loader.
+// field; physical range checks against `docs/reference/model.md` belong to the runtime's pack
+// loader.
 #pragma once
 
 #include <array>

@@ -1,4 +1,5 @@
-// The AXO-arm's reference parameters (MODEL.md section 9: thesis Tables 4.1, 6.2, 6.3, 7.2, 7.3).
+// The AXO-arm's reference parameters (`docs/reference/model.md#reference-values`: thesis
+// Tables 4.1, 6.2, 6.3, 7.2, 7.3).
 //
 // These are what the simulator uses when no pack is given and what tests compare identified values
 // against. Motor-side values; J = I_m leaves the reflected link inertia out, as the thesis did.

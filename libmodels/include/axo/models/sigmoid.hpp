@@ -1,4 +1,5 @@
-// The smooth sign function of the friction model (thesis eq. 6.4, MODEL.md section 2).
+// The smooth sign function of the friction model (thesis eq. 6.4,
+// `docs/reference/model.md#one-joint-motor-gear-and-friction`).
 //
 //   sgm(w, sigma) = 2 / (1 + exp(-sigma w)) - 1 = tanh(sigma w / 2)
 //

@@ -1,4 +1,4 @@
-// Loading parameter packs into the on-arm runtime (FORMATS.md section 5, issue 6).
+// Loading parameter packs into the on-arm runtime (`docs/reference/formats.md#packs`, issue 6).
 //
 // A loaded configuration is an immutable value: the controller holds a shared pointer to a const
 // config and swaps it only between ticks. Loading verifies format, version, kind, checksum and
@@ -49,7 +49,7 @@ using ConfigPtr = std::shared_ptr<const ArmRuntimeConfig>;
 ConfigPtr load_arm_pack(const nlohmann::json& pack, const std::string& source,
                         const PackTrust& trust = {});
 
-/// Two `joint-motor` packs and the link values (e.g. MODEL.md section 9).
+/// Two `joint-motor` packs and the link values (e.g. `docs/reference/model.md#reference-values`).
 ConfigPtr load_joint_motor_packs(const nlohmann::json& shoulder, const nlohmann::json& elbow,
                                  const models::ArmLinks& links, const std::string& source,
                                  const PackTrust& trust = {});

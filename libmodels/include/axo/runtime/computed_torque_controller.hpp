@@ -1,5 +1,6 @@
-// The low-level controller of the AXO-arm (MODEL.md section 7, thesis ch. 12): computed-torque PID
-// with feedback linearisation from the pack's model, run at 200 Hz, behind the safety layer.
+// The low-level controller of the AXO-arm (`docs/reference/model.md#the-on-arm-controller`, thesis
+// ch. 12): computed-torque PID with feedback linearisation from the pack's model, run at 200 Hz,
+// behind the safety layer.
 //
 //   e = theta_d - theta,  y = K_i int(e) + K_p e + K_v de/dt + theta_d''
 //   tau = B^(theta) y + n^(theta, theta'),  i = tau / (N k_t)

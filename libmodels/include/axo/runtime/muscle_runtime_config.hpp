@@ -1,8 +1,9 @@
-// Loading `muscle` packs into the runtime (FORMATS.md section 5). Refused, naming the field: an
-// unknown format, version or kind, a bad checksum, an `emg_mode` other than `causal` (the thesis
-// mode resamples whole records and cannot run online), a rate the EMG filters cannot run at, a
-// parameter outside the search bounds of MODEL.md section 6, L_max <= L_CE0 + L_ts, or excitation
-// poles outside the admissible set of thesis 9.2.1.
+// Loading `muscle` packs into the runtime (`docs/reference/formats.md#packs`). Refused, naming the
+// field: an unknown format, version or kind, a bad checksum, an `emg_mode` other than `causal` (the
+// thesis mode resamples whole records and cannot run online), a rate the EMG filters cannot run at,
+// a parameter outside the search bounds of
+// `docs/reference/model.md#calibration-bounds-and-constraints`, L_max <= L_CE0 + L_ts, or
+// excitation poles outside the admissible set of thesis 9.2.1.
 #pragma once
 
 #include <memory>

@@ -1,4 +1,4 @@
-// Reference generators of the on-arm controller (MODEL.md section 7,
+// Reference generators of the on-arm controller (`docs/reference/model.md#the-on-arm-controller`,
 // thesis 12.26-12.27, 14.4-14.5).
 //
 // - BangBangJerkTrajectory: the test trajectory, jerk +J on [0, T/4], -J on [T/4, 3T/4], +J on

@@ -1,4 +1,5 @@
-// The safety limits of the AXO-arm (MODEL.md section 7, thesis 3.2.5 and 15.2), compiled in.
+// The safety limits of the AXO-arm (`docs/reference/model.md#the-on-arm-controller`, thesis 3.2.5
+// and 15.2), compiled in.
 //
 // They do not come from a pack and no pack can raise them: joint ranges of motion, the output
 // torque limits (the lower of the ISO/TS 15066 contact limit and the motor's continuous torque

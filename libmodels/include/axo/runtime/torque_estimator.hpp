@@ -1,4 +1,5 @@
-// The on-arm EMG -> elbow torque estimator (issue 6, MODEL.md sections 4-5, `causal` mode).
+// The on-arm EMG -> elbow torque estimator (issue 6,
+// `docs/reference/model.md#emg-to-muscle-activation`, `causal` mode).
 //
 // EMG samples arrive with their timestamps at irregular times (Myo over Bluetooth); each one runs
 // through the envelope filters of the muscles on its band, designed at the pack's effective rate.

@@ -1,0 +1,161 @@
+#!/usr/bin/env python3
+"""Checks that the documentation cannot point nowhere (issue 18).
+
+  check_docs.py links SOURCE_DIR             every link of docs/*.md: the page exists, and so does
+                                             the heading its #anchor names
+  check_docs.py help SOURCE_DIR BUILD_DIR    every command's --help (and each subcommand's), and
+                                             every string literal of the sources: each *.md file
+                                             named exists in the repository, with its #anchor
+  check_docs.py site SITE_DIR                the built site: every page of the navigation, the C++
+                                             API, and nothing fetched from the network
+"""
+import glob
+import os
+import re
+import subprocess
+import sys
+import unicodedata
+
+LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
+REF = re.compile(r"((?:docs/)?[\w./-]*\w\.md)(#[\w-]+)?")
+
+
+def slug(heading):
+    """Python-Markdown's toc slug, as MkDocs makes the anchors."""
+    value = unicodedata.normalize("NFKD", heading).encode("ascii", "ignore").decode("ascii")
+    value = re.sub(r"[^\w\s-]", "", value).strip().lower()
+    return re.sub(r"[-\s]+", "-", value)
+
+
+def anchors(path):
+    out, fence = set(), False
+    for line in open(path, encoding="utf-8"):
+        if line.startswith("```"):
+            fence = not fence
+        elif not fence and re.match(r"#{1,6} ", line):
+            out.add(slug(line.lstrip("#").strip()))
+    return out
+
+
+def check_ref(source, base, target, anchor, where, problems):
+    path = os.path.normpath(os.path.join(base, target))
+    if not os.path.isfile(path):
+        problems.append(f"{where}: {target} does not exist ({os.path.relpath(path, source)})")
+    elif anchor and anchor[1:] not in anchors(path):
+        problems.append(f"{where}: {target} has no heading for {anchor}")
+
+
+def links(source):
+    problems = []
+    for page in sorted(glob.glob(os.path.join(source, "docs", "**", "*.md"), recursive=True)):
+        fence = False
+        for n, line in enumerate(open(page, encoding="utf-8"), 1):
+            if line.startswith("```"):
+                fence = not fence
+            if fence:
+                continue
+            for target in LINK.findall(line):
+                if re.match(r"[a-z]+:", target):
+                    problems.append(f"{page}:{n}: a link off the site: {target}")
+                    continue
+                file, _, anchor = target.partition("#")
+                where = f"{os.path.relpath(page, source)}:{n}"
+                if not file:
+                    if anchor not in anchors(page):
+                        problems.append(f"{where}: no heading for #{anchor}")
+                    continue
+                check_ref(source, os.path.dirname(page), file, "#" + anchor if anchor else "",
+                          where, problems)
+    return problems
+
+
+def helps(build):
+    tools = sorted(glob.glob(os.path.join(build, "apps", "axo-*"))) + [
+        os.path.join(build, "bench", "axo-bench")]
+    texts = {}
+    for tool in tools:
+        if not os.access(tool, os.X_OK) or os.path.isdir(tool):
+            continue
+        out = subprocess.run([tool, "--help"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             text=True).stdout
+        texts[os.path.basename(tool)] = out
+        subs = re.search(r"\nSubcommands:\n(.*?)(\n\n|\Z)", out, re.S)
+        if subs:
+            for name in re.findall(r"^  (\S+)", subs.group(1), re.M):
+                texts[f"{os.path.basename(tool)} {name}"] = subprocess.run(
+                    [tool, name, "--help"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                    text=True).stdout
+    return texts
+
+
+def help_refs(source, build):
+    problems = []
+    texts = helps(build)
+    if len(texts) < 9:
+        problems.append(f"only {len(texts)} help texts found under {build}")
+    for name, text in texts.items():
+        for target, anchor in REF.findall(text):
+            check_ref(source, source, target, anchor, f"{name} --help", problems)
+    # Every string literal of the sources (error messages, notes written into packs and reports).
+    for path in sorted(glob.glob(os.path.join(source, "apps", "*.cpp")) +
+                       glob.glob(os.path.join(source, "bench", "*.cpp")) +
+                       glob.glob(os.path.join(source, "lib*", "src", "**", "*.cpp"), recursive=True) +
+                       glob.glob(os.path.join(source, "lib*", "src", "**", "*.in"), recursive=True)):
+        for n, line in enumerate(open(path, encoding="utf-8"), 1):
+            if line.lstrip().startswith("//"):
+                continue
+            for literal in re.findall(r'"((?:[^"\\]|\\.)*)"', line):
+                for target, anchor in REF.findall(literal):
+                    if target in ("README.md",):  # the file the dataset writer itself writes
+                        continue
+                    check_ref(source, source, target, anchor,
+                              f"{os.path.relpath(path, source)}:{n}", problems)
+    return problems
+
+
+def site(site_dir):
+    problems = []
+    pages = sorted(glob.glob(os.path.join(site_dir, "**", "*.html"), recursive=True))
+    index = os.path.join(site_dir, "index.html")
+    if not os.path.isfile(index):
+        return [f"{index} missing"]
+    if not os.path.isfile(os.path.join(site_dir, "api", "index.html")):
+        problems.append("the C++ API (api/index.html) is missing")
+    if 'href="api/index.html"' not in open(index, encoding="utf-8").read():
+        problems.append("the index does not link the C++ API")
+    external = re.compile(r"<(?:script|img|iframe)[^>]*\ssrc=\"(https?:[^\"]+)\"|"
+                          r"<link[^>]*\shref=\"(https?:[^\"]+)\"")
+    for page in pages:
+        if f"{os.sep}api{os.sep}" in page:
+            continue
+        text = open(page, encoding="utf-8", errors="replace").read()
+        for m in external.finditer(text):
+            problems.append(f"{os.path.relpath(page, site_dir)} fetches {m.group(1) or m.group(2)}")
+    nav = re.findall(r'href="([\w/.-]+\.html)"', open(index, encoding="utf-8").read())
+    for target in nav:
+        if not os.path.isfile(os.path.join(site_dir, target)):
+            problems.append(f"the index links {target}, which the site lacks")
+    if len([p for p in pages if f"{os.sep}api{os.sep}" not in p]) < 20:
+        problems.append(f"only {len(pages)} pages built")
+    return problems
+
+
+def main():
+    mode = sys.argv[1]
+    if mode == "links":
+        problems = links(sys.argv[2])
+    elif mode == "help":
+        problems = help_refs(sys.argv[2], sys.argv[3])
+    elif mode == "site":
+        problems = site(sys.argv[2])
+    else:
+        print(__doc__)
+        return 2
+    for p in problems:
+        print(p)
+    print(f"{mode}: {len(problems)} problem(s)")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
