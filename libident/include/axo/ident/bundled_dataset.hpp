@@ -40,7 +40,7 @@ struct DatasetWriteOptions {
   std::string command;       ///< the command line, for the pack's provenance
   std::string truth_source;  ///< "reference values (`docs/reference/model.md#reference-values`)" or
                              ///< a pack path
-  std::string truth_sha256;                          ///< of the source pack when one was given
+  std::string truth_sha256;  ///< of the source pack when one was given
   std::function<void(const std::string&)> progress;  ///< one line per file written
 };
 
