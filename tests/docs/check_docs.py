@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Checks that the documentation cannot point nowhere (issue 18).
 
-  check_docs.py links SOURCE_DIR             every link of docs/*.md: the page exists, and so does
-                                             the heading its #anchor names
+  check_docs.py links SOURCE_DIR             every link of docs/*.md and the READMEs: the page
+                                             exists, and so does the heading its #anchor names
   check_docs.py help SOURCE_DIR BUILD_DIR    every command's --help (and each subcommand's), and
                                              every string literal of the sources: each *.md file
                                              named exists in the repository, with its #anchor
@@ -47,7 +47,8 @@ def check_ref(source, base, target, anchor, where, problems):
 
 def links(source):
     problems = []
-    for page in sorted(glob.glob(os.path.join(source, "docs", "**", "*.md"), recursive=True)):
+    pages = sorted(glob.glob(os.path.join(source, "docs", "**", "*.md"), recursive=True))
+    for page in pages + [os.path.join(source, "README.md"), os.path.join(source, "configs", "README.md")]:
         fence = False
         for n, line in enumerate(open(page, encoding="utf-8"), 1):
             if line.startswith("```"):
