@@ -40,7 +40,7 @@ Truth load_truth(const std::string& pack_path) {
   Truth t;
   if (pack_path.empty()) {
     t.params = ident::reference_truth();
-    t.source = "reference values (docs/reference/model.md#reference-values)";
+    t.source = ident::kReferenceValuesSource;
     return t;
   }
   const nlohmann::json pack = ident::read_pack_file(pack_path);

@@ -32,7 +32,7 @@ TEST(BundledDataset, RegeneratesByteForByte) {
   const fs::path tmp = fs::temp_directory_path() / ("axo-dataset-" + std::to_string(::getpid()));
   fs::remove_all(tmp);
   DatasetWriteOptions opt;
-  opt.truth_source = "reference values (MODEL.md section 9)";
+  opt.truth_source = axo::ident::kReferenceValuesSource;
   const auto files = write_bundled_dataset(tmp.string(), reference_truth(), opt);
   ASSERT_GT(files.size(), 50u);
   for (const auto& rel : files) {

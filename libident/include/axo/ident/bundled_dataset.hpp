@@ -17,6 +17,11 @@ namespace axo::ident {
 inline constexpr std::uint64_t kBundledDatasetSeed =
     20170214;  ///< the date of the authors' test plan
 
+/// Where the bundled dataset's truth comes from when no pack is given (its README and its
+/// truth pack say so): the model reference's values.
+inline constexpr const char* kReferenceValuesSource =
+    "reference values (docs/reference/model.md#reference-values)";
+
 /// Role of a test in the fits that use the dataset.
 struct DatasetEntry {
   std::string folder;   ///< "elbow", "shoulder" or "both"
