@@ -1,6 +1,8 @@
 // The documentation's tables of facts agree with the code (issue 18): the Hill parameters' names,
 // units and calibration bounds in docs/reference/model.md are the ones the calibration uses (the
-// built-in configuration) and the defaults of MuscleModelSetup. A change to either fails here.
+// built-in configuration) and the defaults of MuscleModelSetup; the joint-motor parameters'
+// ranges in docs/reference/formats.md are where the runtime's pack loader draws the line. A change
+// to either side fails here.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -9,6 +11,8 @@
 
 #include "axo/ident/muscle_calibration.hpp"
 #include "axo/models/hill_muscle.hpp"
+#include "axo/models/pack.hpp"
+#include "axo/runtime/arm_runtime_config.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -56,5 +60,59 @@ TEST(DocsTables, HillBoundsAreTheCalibrationsOwn) {
                              : n == "F_CEmax"                                ? "N"
                                                                              : "–";
     EXPECT_EQ(rows[k].unit, unit) << n;
+  }
+}
+
+namespace {
+
+struct RangeRow {
+  std::string name;
+  double lo, hi;
+};
+
+/// The "runtime range" column of the joint-motor parameter table in the formats reference.
+std::vector<RangeRow> documented_joint_ranges() {
+  std::ifstream in(axo::test::source_dir() / "docs/reference/formats.md");
+  std::string line;
+  bool in_section = false;
+  std::vector<RangeRow> rows;
+  const std::regex row(R"(^\| `(\w+)` \| [^|]* \| [^|]* \| ([-+\d.e]+)–([-+\d.e]+) \|$)");
+  while (std::getline(in, line)) {
+    if (line.rfind("### joint-motor packs", 0) == 0) in_section = true;
+    if (in_section && line.rfind("### arm packs", 0) == 0) break;
+    std::smatch m;
+    if (in_section && std::regex_match(line, m, row))
+      rows.push_back({m[1], std::stod(m[2]), std::stod(m[3])});
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST(DocsTables, JointMotorRangesAreTheRuntimesOwn) {
+  // Each documented range is where the runtime's loader draws the line: a pack at either end of
+  // it loads, a pack just outside is refused naming the field.
+  const auto rows = documented_joint_ranges();
+  ASSERT_EQ(rows.size(), 6u);  // gear_ratio, inertia, k_t, sigma, viscous, coulomb
+  const nlohmann::json truth =
+      axo::test::read_json(axo::test::source_dir() / "datasets/synthetic/truth.pack.json");
+  auto load_with = [&](const std::string& name, double v) {
+    nlohmann::json p = truth;
+    p.erase("checksum");
+    p["parameters"]["joints"]["shoulder"][name] = v;
+    return axo::runtime::load_arm_pack(axo::models::seal_pack(p), "test");
+  };
+  for (const auto& r : rows) {
+    EXPECT_NO_THROW(load_with(r.name, r.lo)) << r.name << " at " << r.lo;
+    EXPECT_NO_THROW(load_with(r.name, r.hi)) << r.name << " at " << r.hi;
+    const double below = r.lo == 0 ? -1e-9 : r.lo * 0.99;
+    for (const double v : {below, r.hi * 1.01}) {
+      try {
+        load_with(r.name, v);
+        ADD_FAILURE() << r.name << " = " << v << " loaded";
+      } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find("shoulder." + r.name), std::string::npos) << e.what();
+      }
+    }
   }
 }
