@@ -7,7 +7,6 @@
 
 #include <fstream>
 #include <regex>
-#include <sstream>
 
 #include "axo/ident/muscle_calibration.hpp"
 #include "axo/models/hill_muscle.hpp"
@@ -17,27 +16,38 @@
 
 namespace {
 
+/// The captured groups of each line of a docs page that matches `row`, between the first line
+/// containing `from` and the next line containing `to`.
+std::vector<std::vector<std::string>> table_rows(const std::string& page, const std::string& from,
+                                                 const std::string& to, const std::regex& row) {
+  std::ifstream in(axo::test::source_dir() / page);
+  std::string line;
+  bool inside = false;
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    if (!inside) {
+      inside = line.find(from) != std::string::npos;
+      continue;
+    }
+    if (line.find(to) != std::string::npos) break;
+    std::smatch m;
+    if (std::regex_match(line, m, row)) rows.emplace_back(m.begin() + 1, m.end());
+  }
+  return rows;
+}
+
 struct Row {
   std::string name, unit;
   double lower, upper;
 };
 
-/// The table after the "hill-bounds" marker of the model reference.
+/// The calibration-bounds table of the model reference (after its "hill-bounds" marker).
 std::vector<Row> documented_bounds() {
-  std::ifstream in(axo::test::source_dir() / "docs/reference/model.md");
-  std::string line;
-  bool after_marker = false;
   std::vector<Row> rows;
-  const std::regex row(R"(^\| (\w+) \| (\S+) \| (-?[\d.]+) \| (-?[\d.]+) \|$)");
-  while (std::getline(in, line)) {
-    if (line.find("<!-- hill-bounds") != std::string::npos) after_marker = true;
-    if (!after_marker) continue;
-    std::smatch m;
-    if (std::regex_match(line, m, row))
-      rows.push_back({m[1], m[2], std::stod(m[3]), std::stod(m[4])});
-    else if (!rows.empty() && line.rfind("|", 0) != 0)
-      break;
-  }
+  for (const auto& r : table_rows(
+           "docs/reference/model.md", "<!-- hill-bounds",
+           "Constraints:", std::regex(R"(^\| (\w+) \| (\S+) \| (-?[\d.]+) \| (-?[\d.]+) \|$)")))
+    rows.push_back({r[0], r[1], std::stod(r[2]), std::stod(r[3])});
   return rows;
 }
 
@@ -72,18 +82,11 @@ struct RangeRow {
 
 /// The "runtime range" column of the joint-motor parameter table in the formats reference.
 std::vector<RangeRow> documented_joint_ranges() {
-  std::ifstream in(axo::test::source_dir() / "docs/reference/formats.md");
-  std::string line;
-  bool in_section = false;
   std::vector<RangeRow> rows;
-  const std::regex row(R"(^\| `(\w+)` \| [^|]* \| [^|]* \| ([-+\d.e]+)–([-+\d.e]+) \|$)");
-  while (std::getline(in, line)) {
-    if (line.rfind("### joint-motor packs", 0) == 0) in_section = true;
-    if (in_section && line.rfind("### arm packs", 0) == 0) break;
-    std::smatch m;
-    if (in_section && std::regex_match(line, m, row))
-      rows.push_back({m[1], std::stod(m[2]), std::stod(m[3])});
-  }
+  for (const auto& r :
+       table_rows("docs/reference/formats.md", "### joint-motor packs", "### arm packs",
+                  std::regex(R"(^\| `(\w+)` \| [^|]* \| [^|]* \| ([-+\d.e]+)–([-+\d.e]+) \|$)")))
+    rows.push_back({r[0], std::stod(r[1]), std::stod(r[2])});
   return rows;
 }
 

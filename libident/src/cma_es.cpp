@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "axo/ident/json_infinity.hpp"
 #include "axo/ident/random_stream.hpp"
 
 namespace axo::ident {
@@ -28,9 +29,6 @@ CmaEs::CmaEs(const CmaEsSettings& s) : s_(s) {
 
 namespace {
 
-/// JSON has no infinity: nlohmann writes it as null, and null reads back as infinity.
-double number_or_inf(const nlohmann::json& j) { return j.is_null() ? INFINITY : j.get<double>(); }
-
 nlohmann::json to_json(const Eigen::MatrixXd& m) {
   return std::vector<double>(m.data(), m.data() + m.size());
 }
@@ -44,7 +42,7 @@ void from_json(const nlohmann::json& j, Eigen::MatrixXd& m) {
 
 nlohmann::json to_json(const Evaluation& e) { return {e.objective, e.violation}; }
 Evaluation evaluation_of(const nlohmann::json& j) {
-  return {number_or_inf(j.at(0)), number_or_inf(j.at(1))};
+  return {number_or_infinity(j.at(0)), number_or_infinity(j.at(1))};
 }
 
 }  // namespace
@@ -83,8 +81,7 @@ CmaEsResult CmaEs::minimize(const BatchBlackBox& f, std::size_t batch,
     out.x = r.at("x").get<std::vector<double>>();
     out.evaluations = r.at("evaluations");
     out.restarts = r.at("restarts");
-    for (const auto& v : r.at("best_per_generation"))
-      out.best_per_generation.push_back(number_or_inf(v));
+    out.best_per_generation = numbers_or_infinity(r.at("best_per_generation"));
   }
   for (int restart = first_restart; out.evaluations < s_.max_evaluations; ++restart) {
     const int lambda = lambda0 << std::min(restart, 6);

@@ -12,6 +12,7 @@
 #include "axo/ident/atomic_file.hpp"
 #include "axo/ident/input_error.hpp"
 #include "axo/ident/interrupt.hpp"
+#include "axo/ident/json_infinity.hpp"
 #include "axo/ident/muscle_polish.hpp"
 #include "axo/ident/numeric_csv.hpp"
 #include "axo/ident/random_stream.hpp"
@@ -328,23 +329,15 @@ nlohmann::json to_json(const StartResult& r) {
           {"convergence_evaluations", r.convergence_evaluations}};
 }
 
-/// JSON has no infinity: nlohmann writes it as null (e.g. the best of a generation with no
-/// feasible point), and null reads back as infinity.
-std::vector<double> numbers_or_inf(const nlohmann::json& a) {
-  std::vector<double> v;
-  for (const auto& e : a) v.push_back(e.is_null() ? INFINITY : e.get<double>());
-  return v;
-}
-
 StartResult from_json(const nlohmann::json& j) {
   StartResult r;
   r.start = j["start"];
   r.x = j["x"].get<std::vector<double>>();
-  r.best = {j["objective"].is_null() ? INFINITY : j["objective"].get<double>(), j["violation"]};
+  r.best = {number_or_infinity(j["objective"]), j["violation"]};
   r.evaluations = j["evaluations"];
-  r.convergence = numbers_or_inf(j["convergence"]);
+  r.convergence = numbers_or_infinity(j["convergence"]);
   if (j.contains("convergence_evaluations"))
-    r.convergence_evaluations = numbers_or_inf(j["convergence_evaluations"]);
+    r.convergence_evaluations = numbers_or_infinity(j["convergence_evaluations"]);
   return r;
 }
 

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <sstream>
 #include <utility>
 
@@ -176,13 +177,39 @@ void rows_of_text(const std::string& path, const std::string& text,
   read_rows<N>(in, path, columns, opt, sink);
 }
 
+/// The file for the CSV reader, a block at a time, each block checked for a NUL byte (binary
+/// content; the reader would cut a field at it silently) as it is read: one pass checks and parses.
+class TextFileSource final : public io::ByteSourceBase {
+ public:
+  TextFileSource(std::string path, std::FILE* file) : path_(std::move(path)), file_(file) {}
+  ~TextFileSource() override { std::fclose(file_); }
+  TextFileSource(const TextFileSource&) = delete;
+  TextFileSource& operator=(const TextFileSource&) = delete;
+
+  int read(char* buffer, int size) override {
+    const std::size_t n = std::fread(buffer, 1, static_cast<std::size_t>(size), file_);
+    if (std::ferror(file_)) throw InputError(path_, 0, "read failed");
+    const char* end = buffer + n;
+    if (const char* nul = static_cast<const char*>(std::memchr(buffer, '\0', n)))
+      throw InputError(path_, line_ + std::count(static_cast<const char*>(buffer), nul, '\n'),
+                       "binary content (NUL byte): not a text log");
+    line_ += std::count(static_cast<const char*>(buffer), end, '\n');
+    return static_cast<int>(n);
+  }
+
+ private:
+  std::string path_;
+  std::FILE* file_;
+  long line_{1};  ///< the line the next block starts on
+};
+
 /// From the file, a block at a time: memory stays what the sink keeps, whatever the file's size.
 template <unsigned N>
 void rows_of_file(const std::string& path, const std::vector<std::string>& columns,
                   const NumericCsvOptions& opt, const NumericRowSink& sink) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
-  Reader<N> in(path, f);  // takes the FILE* and closes it
+  Reader<N> in(path, std::unique_ptr<io::ByteSourceBase>(new TextFileSource(path, f)));
   for (long l = 0; l < opt.skip_lines; ++l)
     if (!in.next_line()) break;
   read_rows<N>(in, path, columns, opt, sink);
@@ -241,29 +268,8 @@ std::size_t estimated_line_count(const std::string& path) {
          1;
 }
 
-void check_text_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
-  std::vector<char> buf(1 << 20);
-  long line = 1;
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) {
-    const char* nul = static_cast<const char*>(std::memchr(buf.data(), '\0', n));
-    if (nul) {
-      line += static_cast<long>(std::count(static_cast<const char*>(buf.data()), nul, '\n'));
-      std::fclose(f);
-      throw InputError(path, line, "binary content (NUL byte): not a text log");
-    }
-    line += static_cast<long>(std::count(buf.data(), buf.data() + n, '\n'));
-  }
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) throw InputError(path, 0, "read failed");
-}
-
 void for_each_numeric_row(const std::string& path, const std::vector<std::string>& columns,
                           const NumericCsvOptions& options, const NumericRowSink& sink) {
-  check_text_file(path);
   rows(path, nullptr, columns, options, sink);
 }
 
@@ -275,7 +281,6 @@ NumericTable parse_numeric_csv(const std::string& path, const std::string& text,
 
 NumericTable read_numeric_csv(const std::string& path, const std::vector<std::string>& columns,
                               const NumericCsvOptions& options) {
-  check_text_file(path);
   return table_of(path, nullptr, columns, options);
 }
 

@@ -40,17 +40,14 @@ struct NumericCsvOptions {
 using NumericRowSink = std::function<void(long line, const double* values)>;
 
 /// Streams the file at `path` a block at a time (memory does not grow with the file), checking
-/// as read_numeric_csv does and giving each row to `sink`.
+/// as read_numeric_csv does (a NUL byte anywhere refuses the file as binary) and giving each row
+/// to `sink`.
 void for_each_numeric_row(const std::string& path, const std::vector<std::string>& columns,
                           const NumericCsvOptions& options, const NumericRowSink& sink);
 
 /// About how many lines the file holds, from its size and the length of its first lines (for
 /// reserving what a streamed reader keeps; 0 when the file cannot be read).
 std::size_t estimated_line_count(const std::string& path);
-
-/// Throws InputError unless the file can be read and holds no NUL byte (binary content), read
-/// a block at a time.
-void check_text_file(const std::string& path);
 
 /// Reads the file at `path`. The columns asked for must be exactly the file's columns.
 NumericTable read_numeric_csv(const std::string& path, const std::vector<std::string>& columns,
