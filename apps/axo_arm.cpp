@@ -16,8 +16,8 @@
 #include "axo/arm/trajectory_file.hpp"
 #include "axo/models/pack_signature.hpp"
 #ifdef AXO_ARM_HAVE_SIM
-#include "axo/ident/arm_plant.hpp"
-#include "axo/ident/sim_arm_link.hpp"
+#include "axo/ident/sim/arm_plant.hpp"
+#include "axo/ident/sim/sim_arm_link.hpp"
 #endif
 
 int main(int argc, char** argv) {

@@ -6,11 +6,11 @@
 #include <iostream>
 
 #include "axo/arm/arm_program.hpp"
-#include "axo/ident/atomic_file.hpp"
-#include "axo/ident/controller_scenarios.hpp"
-#include "axo/ident/interrupt.hpp"
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/synthetic_session.hpp"
+#include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/run/interrupt.hpp"
+#include "axo/ident/sim/controller_scenarios.hpp"
+#include "axo/ident/synth/synthetic_session.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
 #include "cli_conventions.hpp"
 

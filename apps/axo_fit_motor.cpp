@@ -3,14 +3,14 @@
 #include <filesystem>
 #include <iostream>
 
-#include "axo/ident/arm_refit.hpp"
-#include "axo/ident/atomic_file.hpp"
-#include "axo/ident/input_error.hpp"
-#include "axo/ident/interrupt.hpp"
-#include "axo/ident/joint_motor_fit.hpp"
-#include "axo/ident/motor_pack.hpp"
-#include "axo/ident/parameter_estimate.hpp"
-#include "axo/ident/provenance.hpp"
+#include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/motor/arm_refit.hpp"
+#include "axo/ident/motor/joint_motor_fit.hpp"
+#include "axo/ident/motor/motor_pack.hpp"
+#include "axo/ident/motor/parameter_estimate.hpp"
+#include "axo/ident/run/interrupt.hpp"
 #include "cli_conventions.hpp"
 
 namespace fs = std::filesystem;

@@ -4,12 +4,12 @@
 #include <iostream>
 #include <thread>
 
-#include "axo/ident/atomic_file.hpp"
-#include "axo/ident/interrupt.hpp"
-#include "axo/ident/muscle_pack.hpp"
-#include "axo/ident/parameter_estimate.hpp"
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/session_manifest.hpp"
+#include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/io/session_manifest.hpp"
+#include "axo/ident/motor/parameter_estimate.hpp"
+#include "axo/ident/muscle/muscle_pack.hpp"
+#include "axo/ident/run/interrupt.hpp"
 #include "cli_conventions.hpp"
 
 using namespace axo;

@@ -7,17 +7,17 @@
 #include <fstream>
 #include <iostream>
 
-#include "axo/ident/controller_log.hpp"
-#include "axo/ident/input_error.hpp"
-#include "axo/ident/input_log.hpp"
-#include "axo/ident/kincom_export.hpp"
-#include "axo/ident/log_summary.hpp"
-#include "axo/ident/motor_log.hpp"
-#include "axo/ident/myo_log.hpp"
-#include "axo/ident/numeric_csv.hpp"
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/session_manifest.hpp"
-#include "axo/ident/value_checks.hpp"
+#include "axo/ident/io/controller_log.hpp"
+#include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/input_log.hpp"
+#include "axo/ident/io/kincom_export.hpp"
+#include "axo/ident/io/log_summary.hpp"
+#include "axo/ident/io/motor_log.hpp"
+#include "axo/ident/io/myo_log.hpp"
+#include "axo/ident/io/numeric_csv.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/io/session_manifest.hpp"
+#include "axo/ident/io/value_checks.hpp"
 #include "cli_conventions.hpp"
 
 namespace fs = std::filesystem;

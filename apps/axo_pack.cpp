@@ -3,10 +3,10 @@
 #include <filesystem>
 #include <iostream>
 
-#include "axo/ident/atomic_file.hpp"
-#include "axo/ident/json_schema_check.hpp"
-#include "axo/ident/numeric_csv.hpp"
-#include "axo/ident/provenance.hpp"
+#include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/json_schema_check.hpp"
+#include "axo/ident/io/numeric_csv.hpp"
+#include "axo/ident/io/provenance.hpp"
 #include "axo/models/pack.hpp"
 #include "axo/models/pack_signature.hpp"
 #include "cli_conventions.hpp"

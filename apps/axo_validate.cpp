@@ -3,14 +3,14 @@
 #include <filesystem>
 #include <iostream>
 
-#include "axo/ident/atomic_file.hpp"
-#include "axo/ident/input_error.hpp"
-#include "axo/ident/interrupt.hpp"
-#include "axo/ident/pack_validation.hpp"
-#include "axo/ident/parameter_estimate.hpp"
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/svg_plot.hpp"
-#include "axo/ident/validation_report.hpp"
+#include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/motor/parameter_estimate.hpp"
+#include "axo/ident/run/interrupt.hpp"
+#include "axo/ident/validate/pack_validation.hpp"
+#include "axo/ident/validate/svg_plot.hpp"
+#include "axo/ident/validate/validation_report.hpp"
 #include "cli_conventions.hpp"
 
 using namespace axo;

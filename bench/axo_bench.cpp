@@ -12,14 +12,14 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "axo/ident/atomic_file.hpp"
-#include "axo/ident/interrupt.hpp"
-#include "axo/ident/muscle_calibration_run.hpp"
-#include "axo/ident/muscle_objective.hpp"
-#include "axo/ident/parameter_estimate.hpp"
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/random_stream.hpp"
-#include "axo/ident/synthetic_session.hpp"
+#include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/motor/parameter_estimate.hpp"
+#include "axo/ident/muscle/muscle_calibration_run.hpp"
+#include "axo/ident/muscle/muscle_objective.hpp"
+#include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/run/interrupt.hpp"
+#include "axo/ident/synth/synthetic_session.hpp"
 #include "axo/models/nmse.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 #include "cli_conventions.hpp"

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "axo/ident/arm_refit.hpp"
-#include "axo/ident/bundled_dataset.hpp"
-#include "axo/ident/joint_motor_fit.hpp"
-#include "axo/ident/joint_simulation.hpp"
+#include "axo/ident/motor/arm_refit.hpp"
+#include "axo/ident/motor/joint_motor_fit.hpp"
+#include "axo/ident/sim/joint_simulation.hpp"
+#include "axo/ident/synth/bundled_dataset.hpp"
 
 using namespace axo::ident;
 

@@ -2,9 +2,9 @@
 // batched kernel, on the bundled wearer (issue 8).
 #include <benchmark/benchmark.h>
 
-#include "axo/ident/muscle_objective.hpp"
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/random_stream.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/muscle/muscle_objective.hpp"
+#include "axo/ident/optim/random_stream.hpp"
 
 using namespace axo::ident;
 

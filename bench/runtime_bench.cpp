@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "axo/ident/bundled_dataset.hpp"
+#include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/models/pack.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/torque_estimator.hpp"

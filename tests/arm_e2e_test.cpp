@@ -15,7 +15,7 @@
 
 #include "axo/arm/arm_log_format.hpp"
 #include "axo/arm/e3_protocol.hpp"
-#include "axo/ident/controller_log.hpp"
+#include "axo/ident/io/controller_log.hpp"
 #include "support/process.hpp"
 
 using axo::test::Child;

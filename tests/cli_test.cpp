@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "axo/ident/provenance.hpp"
+#include "axo/ident/io/provenance.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

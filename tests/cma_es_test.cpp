@@ -1,7 +1,7 @@
 // Our CMA-ES: finds known minima (shifted ellipsoid, Rosenbrock), honours bounds and constraints
 // by Deb's rules, refuses bad settings naming them, and is deterministic for a seed whatever the
 // thread count.
-#include "axo/ident/cma_es.hpp"
+#include "axo/ident/optim/cma_es.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "axo/ident/controller_scenarios.hpp"
-#include "axo/ident/synthetic_session.hpp"
+#include "axo/ident/sim/controller_scenarios.hpp"
+#include "axo/ident/synth/synthetic_session.hpp"
 #include "support/process.hpp"
 
 using namespace axo;

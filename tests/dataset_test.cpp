@@ -8,11 +8,11 @@
 #include <numbers>
 #include <sstream>
 
-#include "axo/ident/bundled_dataset.hpp"
-#include "axo/ident/input_log.hpp"
-#include "axo/ident/log_summary.hpp"
-#include "axo/ident/motor_log.hpp"
-#include "axo/ident/provenance.hpp"
+#include "axo/ident/io/input_log.hpp"
+#include "axo/ident/io/log_summary.hpp"
+#include "axo/ident/io/motor_log.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/synth/bundled_dataset.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <regex>
 
-#include "axo/ident/muscle_calibration.hpp"
+#include "axo/ident/muscle/muscle_calibration.hpp"
 #include "axo/models/hill_muscle.hpp"
 #include "axo/models/pack.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"

@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "allocation_counter.hpp"
-#include "axo/ident/arm_simulation.hpp"
-#include "axo/ident/bundled_dataset.hpp"
+#include "axo/ident/sim/arm_simulation.hpp"
+#include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/models/muscle_torque_model.hpp"
 #include "axo/models/pack.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"

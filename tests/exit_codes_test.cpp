@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "axo/ident/pack_validation.hpp"
+#include "axo/ident/validate/pack_validation.hpp"
 #include "support/process.hpp"
 #include "test_support.hpp"
 

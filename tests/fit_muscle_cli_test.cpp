@@ -11,8 +11,8 @@
 #include <fstream>
 #include <thread>
 
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/random_stream.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/optim/random_stream.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

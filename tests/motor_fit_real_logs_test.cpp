@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "axo/ident/arm_refit.hpp"
-#include "axo/ident/joint_motor_fit.hpp"
+#include "axo/ident/motor/arm_refit.hpp"
+#include "axo/ident/motor/joint_motor_fit.hpp"
 #include "axo/models/reference_values.hpp"
 #include "test_support.hpp"
 

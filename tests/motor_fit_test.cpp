@@ -7,13 +7,13 @@
 #include <fstream>
 #include <iostream>
 
-#include "axo/ident/bundled_dataset.hpp"
-#include "axo/ident/joint_motor_fit.hpp"
-#include "axo/ident/joint_simulation.hpp"
-#include "axo/ident/joint_velocity_simulator.hpp"
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/random_stream.hpp"
-#include "axo/ident/synthetic_lab.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/motor/joint_motor_fit.hpp"
+#include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/sim/joint_simulation.hpp"
+#include "axo/ident/sim/joint_velocity_simulator.hpp"
+#include "axo/ident/synth/bundled_dataset.hpp"
+#include "axo/ident/synth/synthetic_lab.hpp"
 #include "axo/models/pack_parameters.hpp"
 #include "test_support.hpp"
 

@@ -1,11 +1,11 @@
 // The muscle calibration problem on the bundled wearer: the truth sits at the noise floor and is
 // feasible, the constraints of MODEL.md section 6 are measured right, and the PSO improves on a
 // random swarm deterministically.
-#include "axo/ident/muscle_calibration.hpp"
+#include "axo/ident/muscle/muscle_calibration.hpp"
 
 #include <gtest/gtest.h>
 
-#include "axo/ident/provenance.hpp"
+#include "axo/ident/io/provenance.hpp"
 #include "axo/models/nmse.hpp"
 #include "test_support.hpp"
 

@@ -206,7 +206,7 @@ TEST(EmgChain, ExcitationFilterHasUnitDcGain) {
   }
 }
 
-#include "axo/ident/fourier_resample.hpp"
+#include "axo/ident/muscle/fourier_resample.hpp"
 
 TEST(ThesisMode, FourierResampleAndEnvelopeMatchTheGridVector) {
   AXO_REQUIRE_SHARED("spec/vectors/emg_chain_grid.csv");

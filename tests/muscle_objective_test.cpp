@@ -1,13 +1,13 @@
 // The fast objective (issue 8) against the straightforward reference (MuscleCalibrationProblem,
 // which steps libmodels' MuscleTorqueModel): equal to a relative 1e-9 on random parameter sets
 // inside the bounds, for both models, whatever lane or batch a candidate runs in.
-#include "axo/ident/muscle_objective.hpp"
+#include "axo/ident/muscle/muscle_objective.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "axo/ident/random_stream.hpp"
+#include "axo/ident/optim/random_stream.hpp"
 #include "test_support.hpp"
 
 using namespace axo;

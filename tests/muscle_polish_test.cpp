@@ -2,14 +2,14 @@
 // every range the polish comes back to the truth's objective on a model-generated session with
 // the true offsets; marginal errors are never below conditional ones (a property of any
 // covariance); a parameter with no effect on the torque is flagged poorly identifiable.
-#include "axo/ident/muscle_polish.hpp"
+#include "axo/ident/muscle/muscle_polish.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "axo/ident/atomic_file.hpp"
-#include "axo/ident/synthetic_session.hpp"
+#include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/synth/synthetic_session.hpp"
 #include "test_support.hpp"
 
 using namespace axo;

@@ -10,12 +10,12 @@
 #include <filesystem>
 #include <thread>
 
-#include "axo/ident/atomic_file.hpp"
-#include "axo/ident/muscle_calibration_run.hpp"
-#include "axo/ident/muscle_objective.hpp"
-#include "axo/ident/muscle_polish.hpp"
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/synthetic_session.hpp"
+#include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/muscle/muscle_calibration_run.hpp"
+#include "axo/ident/muscle/muscle_objective.hpp"
+#include "axo/ident/muscle/muscle_polish.hpp"
+#include "axo/ident/synth/synthetic_session.hpp"
 #include "axo/models/nmse.hpp"
 #include "test_support.hpp"
 

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "axo/ident/input_error.hpp"
-#include "axo/ident/provenance.hpp"
+#include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/provenance.hpp"
 #include "axo/models/pack.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 #include "test_support.hpp"

@@ -1,6 +1,6 @@
 // Our PSO: finds known minima, honours bounds and constraints, refuses bad settings naming them,
 // and gives the same result for a seed whatever the thread count.
-#include "axo/ident/particle_swarm.hpp"
+#include "axo/ident/optim/particle_swarm.hpp"
 
 #include <gtest/gtest.h>
 

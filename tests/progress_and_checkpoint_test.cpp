@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <thread>
 
-#include "axo/ident/interrupt.hpp"
-#include "axo/ident/muscle_calibration_run.hpp"
-#include "axo/ident/progress_meter.hpp"
+#include "axo/ident/muscle/muscle_calibration_run.hpp"
+#include "axo/ident/run/interrupt.hpp"
+#include "axo/ident/run/progress_meter.hpp"
 #include "test_support.hpp"
 
 using namespace axo::ident;

@@ -7,14 +7,14 @@
 #include <numbers>
 
 #include "axo/arm/arm_log_format.hpp"
-#include "axo/ident/controller_log.hpp"
-#include "axo/ident/input_error.hpp"
-#include "axo/ident/input_log.hpp"
-#include "axo/ident/kincom_export.hpp"
-#include "axo/ident/motor_log.hpp"
-#include "axo/ident/myo_log.hpp"
-#include "axo/ident/numeric_csv.hpp"
-#include "axo/ident/session_manifest.hpp"
+#include "axo/ident/io/controller_log.hpp"
+#include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/input_log.hpp"
+#include "axo/ident/io/kincom_export.hpp"
+#include "axo/ident/io/motor_log.hpp"
+#include "axo/ident/io/myo_log.hpp"
+#include "axo/ident/io/numeric_csv.hpp"
+#include "axo/ident/io/session_manifest.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo::ident;

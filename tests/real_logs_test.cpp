@@ -6,10 +6,10 @@
 #include <iostream>
 #include <numbers>
 
-#include "axo/ident/controller_log.hpp"
-#include "axo/ident/input_log.hpp"
-#include "axo/ident/log_summary.hpp"
-#include "axo/ident/motor_log.hpp"
+#include "axo/ident/io/controller_log.hpp"
+#include "axo/ident/io/input_log.hpp"
+#include "axo/ident/io/log_summary.hpp"
+#include "axo/ident/io/motor_log.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

@@ -11,9 +11,9 @@
 #include <optional>
 
 #include "allocation_counter.hpp"
-#include "axo/ident/bundled_dataset.hpp"
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/random_stream.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/models/pack.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"

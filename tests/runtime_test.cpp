@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <new>
 
-#include "axo/ident/arm_plant.hpp"
-#include "axo/ident/arm_simulation.hpp"
-#include "axo/ident/bundled_dataset.hpp"
+#include "axo/ident/sim/arm_plant.hpp"
+#include "axo/ident/sim/arm_simulation.hpp"
+#include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/models/pack.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"

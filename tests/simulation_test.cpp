@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "axo/ident/arm_simulation.hpp"
-#include "axo/ident/joint_simulation.hpp"
+#include "axo/ident/sim/arm_simulation.hpp"
+#include "axo/ident/sim/joint_simulation.hpp"
 #include "axo/models/driver_velocity_filter.hpp"
 #include "axo/models/reference_values.hpp"
 #include "test_support.hpp"

@@ -13,8 +13,8 @@
 #include <fstream>
 #include <map>
 
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/session_manifest.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/io/session_manifest.hpp"
 #include "support/process.hpp"
 #include "test_support.hpp"
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "axo/ident/numeric_csv.hpp"
+#include "axo/ident/io/numeric_csv.hpp"
 
 namespace axo::test {
 

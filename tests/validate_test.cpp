@@ -9,10 +9,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "axo/ident/bundled_dataset.hpp"
-#include "axo/ident/joint_motor_fit.hpp"
-#include "axo/ident/joint_velocity_simulator.hpp"
-#include "axo/ident/provenance.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/motor/joint_motor_fit.hpp"
+#include "axo/ident/sim/joint_velocity_simulator.hpp"
+#include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/models/pack.hpp"
 #include "test_support.hpp"
 

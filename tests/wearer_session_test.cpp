@@ -6,11 +6,11 @@
 #include <cstdio>
 #include <numbers>
 
-#include "axo/ident/kincom_export.hpp"
-#include "axo/ident/muscle_exercise_model.hpp"
-#include "axo/ident/myo_log.hpp"
-#include "axo/ident/provenance.hpp"
-#include "axo/ident/session_manifest.hpp"
+#include "axo/ident/io/kincom_export.hpp"
+#include "axo/ident/io/myo_log.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/io/session_manifest.hpp"
+#include "axo/ident/muscle/muscle_exercise_model.hpp"
 #include "axo/models/nmse.hpp"
 #include "axo/runtime/torque_estimator.hpp"
 #include "test_support.hpp"
@@ -126,7 +126,7 @@ TEST(WearerSession, TheTruePackExplainsTheKinComTorque) {
   }
 }
 
-#include "axo/ident/kincom_alignment.hpp"
+#include "axo/ident/muscle/kincom_alignment.hpp"
 
 TEST(Alignment, FindsEveryKinComStartOnTheMyoClock) {
   const SessionManifest m = read_session_manifest(kWearer + "/session.json");

@@ -1,0 +1,104 @@
+// Identification of one joint's motor and friction from bench logs
+// (`docs/reference/model.md#one-joint-motor-gear-and-friction`, thesis ch. 6), the thesis's
+// two-stage procedure plus a one-stage alternative:
+//
+// 1. steady-state friction: i = beta w + gamma sgm(w, sigma) on the near-zero-acceleration samples
+//    of the smoothed velocity (bounded least squares, Ceres);
+// 2. dynamics: k_t, k_f by simulation error with beta, gamma, sigma fixed, each record simulated
+//    from its own first velocity (Ceres, derivatives by automatic differentiation through the
+//    templated RK4 simulator);
+// one stage: k_t, b, tau_c, sigma together by simulation error (k_f pinned to k_t: the split
+// k_f x (beta, gamma) is not identifiable).
+//
+// Scores are NMSE of the velocity re-simulated with CVODES, per record and pooled.
+#pragma once
+
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "axo/ident/io/motor_log.hpp"
+#include "axo/ident/motor/motor_fit_config.hpp"
+#include "axo/ident/motor/parameter_estimate.hpp"
+#include "axo/models/pack_parameters.hpp"
+
+namespace axo::ident {
+
+/// One log ready for fitting: rows after the idle start, velocity corrected for the zero offset.
+struct JointFitRecord {
+  std::string name;
+  std::string path;
+  std::vector<double> time_s;
+  std::vector<double> current_A;
+  std::vector<double> velocity_rad_s;
+};
+
+/// A log path with an optional time window: "PATH" or "PATH@START:END" (seconds from the log's
+/// first row; either end may be empty), to leave out an end-stop contact or a stall.
+struct LogSelection {
+  std::string path;
+  double start_s{0.0};
+  double end_s{INFINITY};
+};
+LogSelection parse_log_selection(const std::string& text);
+
+/// Refuses (InputError) an unconnected channel or a log too short to fit.
+JointFitRecord prepare_joint_record(const MotorLog& log, const MotorFitConfig& config,
+                                    double start_s = 0.0, double end_s = INFINITY);
+
+struct SteadyStateFit {
+  models::FrictionCurrent<double> friction{};
+  FitStatistics stats;
+  std::size_t samples{};        ///< near-zero-acceleration samples used
+  std::size_t total_samples{};  ///< all samples offered
+};
+
+SteadyStateFit fit_steady_state_friction(const std::vector<JointFitRecord>& records,
+                                         const MotorFitConfig& config);
+
+struct RecordScore {
+  std::string name;
+  double nmse{};
+  double rms_rad_s{};
+  std::size_t samples{};
+};
+
+struct Scores {
+  double pooled_nmse{};
+  std::vector<RecordScore> records;
+};
+
+/// CVODES re-simulation of each record from its first velocity, scored on the velocity (after the
+/// driver filter when `sim.driver_filter`).
+Scores score_joint(const models::JointMotor<double>& motor,
+                   const std::vector<JointFitRecord>& records, const JointVelocitySimulation& sim);
+
+struct JointFitResult {
+  models::JointId joint{};
+  SteadyStateFit steady;
+  FitStatistics dynamic;                ///< k_t, k_f
+  models::JointMotorParameters params;  ///< the two-stage result
+  Scores fit, validation;
+  std::string solver_report;
+};
+
+struct OneStageResult {
+  FitStatistics stats;  ///< k_t, viscous, coulomb, sigma (with between-log errors)
+  std::string solver_report;
+  models::JointMotorParameters params;  ///< k_f pinned to k_t
+  Scores fit, validation;
+};
+
+JointFitResult fit_joint_two_stage(models::JointId joint, const std::vector<JointFitRecord>& fit,
+                                   const std::vector<JointFitRecord>& validation,
+                                   const MotorFitConfig& config);
+
+/// Starts from `start` (e.g. the two-stage result) when given, else from the configuration.
+/// With three or more fit logs it also fits each log alone to estimate the between-log error.
+OneStageResult fit_joint_one_stage(models::JointId joint, const std::vector<JointFitRecord>& fit,
+                                   const std::vector<JointFitRecord>& validation,
+                                   const MotorFitConfig& config,
+                                   const models::JointMotor<double>* start = nullptr);
+
+}  // namespace axo::ident

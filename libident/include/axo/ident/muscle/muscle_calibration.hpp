@@ -1,0 +1,102 @@
+// The muscle calibration problem (`docs/reference/model.md#calibration-bounds-and-constraints`,
+// thesis ch. 10): the 13 parameters of each muscle, bounded, under the constraints of section 6
+// (admissible excitation poles, and L_max > L_CE0 + L_ts), minimising the mean squared torque error
+// over the Kin-Com windows of all fit exercises pooled.
+//
+// Everything that does not depend on the parameters is done once when the data are loaded: the
+// alignment, the EMG envelopes (at the effective rate pooled over the fit records) and their
+// zero-order hold onto the 100 Hz grid. An evaluation then only steps MuscleTorqueModel, the same
+// psi -> torque code the runtime runs. Evaluations are pure and thread-safe.
+#pragma once
+
+#include <array>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "axo/ident/muscle/kincom_alignment.hpp"
+#include "axo/ident/optim/particle_swarm.hpp"
+#include "axo/runtime/muscle_runtime_config.hpp"
+
+namespace axo::ident {
+
+/// Which muscles, on which channels (`docs/reference/model.md#the-hill-muscle`: the map is
+/// configuration).
+struct MuscleModelSetup {
+  std::string model;  ///< "2-muscle" or "4-muscle"
+  /// `causal` (default, what the runtime runs) or `thesis`: the raw EMG between the Kin-Com's start
+  /// and end Fourier-resampled to the Kin-Com's sample count, then filtered at 100 Hz
+  /// (`docs/reference/model.md#emg-to-muscle-activation`).
+  bool thesis_emg_mode{false};
+  std::vector<models::Muscle> muscles;
+  std::vector<std::pair<int, int>> channel;  ///< (band, pod) per muscle
+  models::MuscleGeometry geometry{models::MuscleGeometry::excursion};
+  std::array<double, 13> lower{-1, -1, 0.01, 0.01, 200, 100, 100, 500, 0.5, 1, 1, 0.1, 0.1};
+  std::array<double, 13> upper{1, 1, 1, 0.1, 900, 400, 400, 10000, 1, 20, 20, 1, 1};
+};
+
+/// The compiled-in defaults (configs/fit-muscle.json).
+const char* default_muscle_fit_config_text();
+
+struct MuscleFitConfig {
+  MuscleModelSetup setup;
+  AlignmentOptions alignment;
+  nlohmann::json source;
+};
+
+/// configs/fit-muscle.json merged with the user's file (JSON merge patch), for `model`; throws
+/// InputError naming the field on a bad value.
+MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::string& user_path = "");
+
+/// The thesis's 2- and 4-muscle models on its channel map,
+/// `docs/reference/model.md#calibration-bounds-and-constraints` default bounds (the compiled-in
+/// configuration).
+MuscleModelSetup thesis_muscle_model(const std::string& model);
+
+struct CalibrationExercise {
+  std::string name;
+  bool fit{true};
+  Alignment alignment;
+  bool offset_from_manifest{false};
+  std::vector<std::array<double, models::kMaxMuscles>> psi;  ///< on the grid, lead-in first
+  std::vector<double> elbow_deg;                             ///< on the grid
+  std::size_t window_start{};                                ///< first Kin-Com sample on the grid
+  std::vector<double> torque_Nm;                             ///< measured, Kin-Com window
+};
+
+struct CalibrationData {
+  MuscleModelSetup setup;
+  double emg_rate_Hz{};
+  std::vector<CalibrationExercise> exercises;
+};
+
+/// Reads a session, aligns each exercise (or takes its offset_s), runs the envelopes.
+CalibrationData load_calibration_data(const std::string& manifest, const MuscleModelSetup& setup,
+                                      const AlignmentOptions& alignment = {});
+
+/// Sum of the constraint violations of one muscle's (C1, C2, L_max, L_CE0, L_ts); 0 if feasible.
+double muscle_constraint_violation(double C1, double C2, double L_max, double L_CE0,
+                                   double L_ts) noexcept;
+
+class MuscleCalibrationProblem {
+ public:
+  explicit MuscleCalibrationProblem(const CalibrationData& data) : data_(data) {}
+  std::size_t dimension() const { return 13 * data_.setup.muscles.size(); }
+  std::vector<double> lower() const;
+  std::vector<double> upper() const;
+  /// MSE [N^2 m^2] over the fit exercises pooled, and the constraint violation.
+  Evaluation operator()(const std::vector<double>& x) const;
+  /// The modelled torque of one exercise's Kin-Com window.
+  std::vector<double> torque(const std::vector<double>& x, const CalibrationExercise& e) const;
+  /// The runtime configuration (a `muscle` pack's content) for x.
+  runtime::MuscleRuntimeConfig config(const std::vector<double>& x) const;
+  const CalibrationData& data() const { return data_; }
+
+ private:
+  const CalibrationData& data_;
+};
+
+/// x for a known configuration (e.g. a truth pack), muscles in the setup's order.
+std::vector<double> encode(const runtime::MuscleRuntimeConfig& c, const MuscleModelSetup& setup);
+
+}  // namespace axo::ident

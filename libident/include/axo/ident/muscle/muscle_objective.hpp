@@ -1,0 +1,80 @@
+// The calibration objective, fast (issue 8): the same psi -> torque model as
+// MuscleCalibrationProblem (libmodels' ExcitationFilter, muscle_activation, HillMuscle and the
+// Pigeon geometry, `docs/reference/model.md#emg-to-muscle-activation`), evaluated for up to
+// kObjectiveLanes candidate parameter sets at once.
+//
+// What depends only on the recording is computed once, when the objective is built: per exercise
+// and muscle the envelope psi on the grid (padded with zeros in front for the delay), the length
+// change dl_PE and the moment arm r / 1000 at every grid instant. An evaluation then steps, per
+// grid sample and muscle, the excitation filter, the activation and the Hill equilibrium (the
+// safeguarded Newton of hill_muscle.hpp, the same template) on one SIMD lane per candidate, and
+// accumulates the squared torque error in the Kin-Com window. Lanes are independent, so a
+// candidate's objective does not depend on which lane or batch it runs in, nor on the thread
+// count. Nothing is allocated during an evaluation.
+//
+// The only numerical difference from the reference path is the exponential (a branch-free
+// Cody-Waite/Taylor exp accurate to about 2 ulp, instead of std::exp) and floating-point
+// contraction; a test holds the two to a relative 1e-9 on random parameter sets inside the bounds.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "axo/ident/muscle/muscle_calibration.hpp"
+
+namespace axo::ident {
+
+inline constexpr std::size_t kObjectiveLanes = 8;
+
+/// One exercise prepared for the kernel (parameter-free).
+struct KernelExercise {
+  std::size_t samples{};       ///< grid length (lead-in and window)
+  std::size_t window_start{};  ///< first Kin-Com sample on the grid
+  std::array<std::vector<double>, models::kMaxMuscles>
+      psi_padded;                                              ///< kMaxDelaySamples zeros first
+  std::array<std::vector<double>, models::kMaxMuscles> dl_mm;  ///< length change per sample
+  std::array<std::vector<double>, models::kMaxMuscles> arm_m;  ///< moment arm / 1000 [m]
+  std::vector<double> torque_Nm;                               ///< measured, window
+  bool fit{true};
+};
+
+/// The kernel: the modelled torque of one exercise for `count` (1..kObjectiveLanes) candidates,
+/// each `13 * muscles` doubles, all assumed valid (see MuscleObjective). sink(n, tau) receives the
+/// torque of every window sample n (0-based in the window) with tau[lane].
+struct LaneTorqueSink {
+  virtual void operator()(std::size_t n, const double* tau) = 0;
+  virtual ~LaneTorqueSink() = default;
+};
+void run_kernel_exercise(const KernelExercise& e, std::size_t muscles, const double* const* x,
+                         std::size_t count, double sample_period_s, LaneTorqueSink& sink);
+
+class MuscleObjective {
+ public:
+  explicit MuscleObjective(const CalibrationData& data, double sample_period_s = 0.01);
+  std::size_t dimension() const { return 13 * muscles_; }
+  std::size_t muscles() const { return muscles_; }
+  /// Fit MSE [N^2 m^2] of `count` candidates (1..kObjectiveLanes) and their constraint violation,
+  /// as MuscleCalibrationProblem::operator() (infeasible or invalid: objective inf, no
+  /// simulation). Thread-safe.
+  void evaluate(const double* const* x, std::size_t count, Evaluation* out) const;
+  Evaluation operator()(const std::vector<double>& x) const;
+  /// The squared-error sum, not divided, per candidate, over the fit exercises.
+  std::size_t fit_samples() const { return fit_samples_; }
+  /// The modelled torque of exercise `exercise`'s window for one valid candidate.
+  std::vector<double> torque(const std::vector<double>& x, std::size_t exercise) const;
+  /// Residuals (model - measured) of all fit exercises' windows, for `count` valid candidates;
+  /// out[k] holds fit_samples() values.
+  void fit_residuals(const double* const* x, std::size_t count, double* const* out) const;
+  /// 0 when x is feasible and the model is defined there; otherwise the violation (> 0).
+  double violation(const double* x) const;
+  const std::vector<KernelExercise>& exercises() const { return exercises_; }
+
+ private:
+  std::size_t muscles_;
+  double Ts_;
+  std::vector<KernelExercise> exercises_;
+  std::size_t fit_samples_{0};
+};
+
+}  // namespace axo::ident

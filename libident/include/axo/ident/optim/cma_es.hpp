@@ -1,0 +1,75 @@
+// Covariance matrix adaptation evolution strategy, bounded and constrained (issue 8): the
+// (mu/mu_w, lambda)-CMA-ES of Hansen's tutorial (arXiv:1604.00772, Table 1 defaults: weighted
+// recombination, cumulative step-size adaptation, rank-one and rank-mu covariance updates), run in
+// coordinates normalised to [0, 1] per parameter so that ranges of different magnitude (a force
+// in newtons beside a fraction) get the same initial step.
+//
+// Bounds: a sample outside the box is evaluated at its projection onto the box, and ranks as if
+// its objective were increased by penalty x (squared distance to the box) x |f| (a standard
+// repair-and-penalise scheme; the penalty only orders samples, it never enters the result).
+// Constraints: Deb's feasibility rules order the samples (as in our PSO). Restarts: when the step
+// size collapses or the best stalls for `stall_generations`, the strategy restarts from a new
+// random mean with twice the population (IPOP), until the evaluation budget is spent.
+//
+// The population is evaluated `batch` at a time on `threads` threads; all random numbers are
+// drawn serially from the seed, so the result is the same for any thread count. A run stopped on
+// request returns its state between two generations; given back, it continues to the very result
+// an uninterrupted run gives.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "axo/ident/optim/particle_swarm.hpp"
+
+namespace axo::ident {
+
+struct CmaEsSettings {
+  int population{0};         ///< lambda; 0 = 4 + floor(3 ln D), rounded up to a multiple of `batch`
+  double initial_step{0.3};  ///< sigma_0 in normalised coordinates
+  long max_evaluations{20000};
+  int stall_generations{0};  ///< 0 = 10 + 30 D / lambda generations without 1e-6 improvement
+  double min_step{1e-9};
+  double penalty{1e3};
+  std::uint64_t seed{1};
+  int threads{1};
+};
+
+struct CmaEsResult {
+  std::vector<double> x;
+  Evaluation best;
+  long evaluations{};
+  int restarts{};
+  std::vector<double> best_per_generation;
+  bool interrupted{false};  ///< stopped on request before the budget was spent
+  /// When interrupted: the strategy between two generations (mean, step, paths, covariance, the
+  /// random stream, the best so far), to continue exactly where it stopped.
+  nlohmann::json state;
+};
+
+/// Stopping and continuing a run: `stop` is polled before each generation; `resume` is the
+/// `state` of an interrupted run with the same settings, bounds and objective.
+struct CmaEsControl {
+  const std::atomic<bool>* stop{nullptr};
+  const nlohmann::json* resume{nullptr};
+};
+
+class CmaEs {
+ public:
+  /// Throws std::invalid_argument naming the first setting out of range.
+  explicit CmaEs(const CmaEsSettings& settings);
+  /// `on_generation` (optional) sees the evaluations so far and the best.
+  CmaEsResult minimize(const BatchBlackBox& f, std::size_t batch, const std::vector<double>& lower,
+                       const std::vector<double>& upper,
+                       const std::function<void(long, const Evaluation&)>& on_generation = {},
+                       const CmaEsControl& control = {}) const;
+  const CmaEsSettings& settings() const { return s_; }
+
+ private:
+  CmaEsSettings s_;
+};
+
+}  // namespace axo::ident

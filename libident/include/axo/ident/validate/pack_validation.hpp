@@ -1,0 +1,64 @@
+// Scoring parameter packs on held-out recordings (issue 5): each record is re-simulated with the
+// pack through the same model code the fitters use, and scored by NMSE
+// (`docs/reference/model.md#fit-metric`) and the RMS error in physical units, against the thesis's
+// requirements: mechanical model E >= 0.8 (3.2.2), joint-torque estimate E >= 0.75 (3.2.3).
+//
+// A pack whose checksum does not match, whose version is unknown or whose kind does not fit the
+// data is refused (InputError naming the pack and the field).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "axo/ident/muscle/kincom_alignment.hpp"
+
+namespace axo::ident {
+
+inline constexpr double kMechanicalRequirement = 0.8;  ///< thesis 3.2.2
+inline constexpr double kTorqueRequirement = 0.75;     ///< thesis 3.2.3
+
+struct ValidatedRecord {
+  std::string name;
+  std::string signal;  ///< "velocity (motor side)" or "elbow torque"
+  std::string unit;    ///< "rad/s" or "N m"
+  double nmse{}, rms{};
+  std::vector<double> time_s, measured, modelled;
+  std::vector<std::string> muscles;             ///< exercises: activation per muscle
+  std::vector<std::vector<double>> activation;  ///< [muscle][sample]
+  std::optional<Alignment> alignment;           ///< exercises: found, or from the manifest
+  bool offset_from_manifest{false};
+};
+
+struct PackValidation {
+  std::string pack_path, kind;
+  nlohmann::json pack;  ///< as read (parameters, std_error, at_bound, notes ...)
+  double requirement{};
+  std::vector<ValidatedRecord> records;
+  double pooled_nmse{}, pooled_rms{};
+  bool pass() const { return pooled_nmse >= requirement; }
+  double margin() const { return pooled_nmse - requirement; }
+  bool record_passes(const ValidatedRecord& r) const { return r.nmse >= requirement; }
+  std::size_t records_failing() const;
+  /// The verdict axo-validate's exit code follows: the pooled score and every record pass.
+  bool every_verdict_passes() const { return pass() && records_failing() == 0; }
+};
+
+/// Motor logs (`docs/reference/formats.md`, `PATH@START:END` allowed) with a joint-motor pack.
+PackValidation validate_joint_motor_pack(const std::string& pack_path,
+                                         const std::vector<std::string>& logs);
+/// SHOULDER_LOG:ELBOW_LOG pairs with an arm pack.
+PackValidation validate_arm_pack(const std::string& pack_path,
+                                 const std::vector<std::string>& pairs);
+/// Session manifests with a muscle pack; only `validate` exercises unless all_exercises.
+PackValidation validate_muscle_pack(const std::string& pack_path,
+                                    const std::vector<std::string>& manifests, bool all_exercises);
+
+/// Every file a validation reads besides the packs: each motor log (without its `@START:END`), both
+/// logs of each arm pair, and each session's files (session_files()), in the order given.
+std::vector<std::string> validation_data_files(const std::vector<std::string>& motor_logs,
+                                               const std::vector<std::string>& arm_pairs,
+                                               const std::vector<std::string>& sessions);
+
+}  // namespace axo::ident

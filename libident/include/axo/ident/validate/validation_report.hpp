@@ -1,0 +1,30 @@
+// The validation report (issue 5): report.json (every figure, machine-readable; schema in the
+// README) and report.html, one self-contained page that opens from disk with no network: the
+// verdict table first, then per pack its parameters (standard errors, bound flags) and per record
+// a plot of measured against modelled signal with the residual below (and the activation of each
+// muscle under it for exercises), and the alignment used. Plots are SVG drawn by gnuplot
+// (Debian's gnuplot-nox), inlined into the page. Both files are written atomically.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "axo/ident/validate/pack_validation.hpp"
+
+namespace axo::ident {
+
+struct ReportContext {
+  std::string created, command;
+  bool compare{false};              ///< two packs on the same data, side by side
+  std::vector<std::string> inputs;  ///< every file scored (packs and data), hashed into "inputs"
+};
+
+nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportContext& ctx);
+
+/// Writes DIR/report.json and DIR/report.html (DIR is created). Throws std::runtime_error when
+/// gnuplot is missing or fails, before anything is written.
+void write_report(const std::string& dir, const std::vector<PackValidation>& v,
+                  const ReportContext& ctx);
+
+}  // namespace axo::ident

@@ -1,0 +1,86 @@
+#include "axo/ident/io/provenance.hpp"
+
+#include <cstdlib>
+#include <ctime>
+
+#include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/json_schema_check.hpp"
+#include "axo/ident/io/numeric_csv.hpp"
+#include "axo/models/pack.hpp"
+
+namespace axo::ident {
+
+std::string iso_time_now() {
+  std::time_t t = std::time(nullptr);
+  if (const char* sde = std::getenv("SOURCE_DATE_EPOCH"))
+    t = static_cast<std::time_t>(std::atoll(sde));
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string command_line(int argc, const char* const* argv) {
+  std::string out;
+  for (int k = 0; k < argc; ++k) {
+    std::string a = argv[k];
+    const bool plain = !a.empty() && a.find_first_not_of(
+                                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                         "0123456789-_./=:,+@%") == std::string::npos;
+    if (!out.empty()) out += ' ';
+    if (plain) {
+      out += a;
+    } else {
+      out += '\'';
+      for (char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+      out += '\'';
+    }
+  }
+  return out;
+}
+
+std::string file_sha256(const std::string& path) {
+  // read_text_file refuses NUL bytes, which a binary input may legitimately hold; read raw here.
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, 0, "cannot open for hashing");
+  std::string bytes;
+  char buf[65536];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) bytes.append(buf, n);
+  std::fclose(f);
+  return models::sha256_hex(bytes);
+}
+
+nlohmann::json checked_pack(const std::string& path, const nlohmann::json& pack);
+
+nlohmann::json input_records(const std::vector<std::string>& paths) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& p : paths) out.push_back({{"path", p}, {"sha256", file_sha256(p)}});
+  return out;
+}
+
+nlohmann::json read_pack_file(const std::string& path) {
+  const nlohmann::json pack = parse_json_text(path, read_text_file(path));
+  try {
+    return checked_pack(path, pack);
+  } catch (const nlohmann::json::exception& e) {  // a field of the wrong type, say
+    throw InputError(path, 0, std::string("malformed pack: ") + e.what());
+  }
+}
+
+nlohmann::json checked_pack(const std::string& path, const nlohmann::json& pack) {
+  if (!pack.is_object()) throw InputError(path, 0, "a pack must be a JSON object");
+  if (models::string_field(pack, "format") != models::kPackFormat)
+    throw InputError(path, 0, "field 'format': expected \"axo-pack\"");
+  if (!pack.contains("version") || pack["version"] != models::kPackVersion)
+    throw InputError(path, 0, "field 'version': this tool reads version 1 packs only");
+  if (!pack.contains("checksum"))
+    throw InputError(path, 0, "field 'checksum': missing (an unsealed pack is refused)");
+  if (!models::pack_checksum_matches(pack))
+    throw InputError(path, 0,
+                     "field 'checksum': does not match the pack's content (edited or damaged)");
+  return pack;
+}
+
+}  // namespace axo::ident

@@ -1,0 +1,262 @@
+#include "axo/ident/muscle/muscle_calibration.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/json_schema_check.hpp"
+#include "axo/ident/io/kincom_export.hpp"
+#include "axo/ident/io/myo_log.hpp"
+#include "axo/ident/io/numeric_csv.hpp"
+#include "axo/ident/io/session_manifest.hpp"
+#include "axo/ident/muscle/fourier_resample.hpp"
+#include "axo/ident/muscle/muscle_exercise_model.hpp"
+#include "axo/models/emg_chain.hpp"
+
+namespace axo::ident {
+
+MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::string& user_path) {
+  nlohmann::json j = nlohmann::json::parse(default_muscle_fit_config_text());
+  const std::string name = user_path.empty() ? "configs/fit-muscle.json (built in)" : user_path;
+  if (!user_path.empty()) {
+    const nlohmann::json patch = parse_json_text(user_path, read_text_file(user_path));
+    if (!patch.is_object()) throw InputError(user_path, 0, "a configuration must be a JSON object");
+    j.merge_patch(patch);
+  }
+  auto bad = [&](const std::string& field, const std::string& why) -> void {
+    throw InputError(name, 0, "field '" + field + "': " + why);
+  };
+  MuscleFitConfig c;
+  c.source = j;
+  c.setup.model = model;
+  if (!j.contains("models") || !j["models"].contains(model) || !j["models"][model].is_array() ||
+      j["models"][model].empty() || j["models"][model].size() > models::kMaxMuscles)
+    bad("models." + model, "expected a list of 1 to 4 muscles");
+  for (std::size_t k = 0; k < j["models"][model].size(); ++k) {
+    const auto& m = j["models"][model][k];
+    const std::string w = "models." + model + "[" + std::to_string(k) + "]";
+    try {
+      c.setup.muscles.push_back(models::parse_muscle(m.value("name", "")));
+    } catch (const std::invalid_argument& e) {
+      bad(w + ".name", e.what());
+    }
+    const int band = m.value("band", -1), pod = m.value("pod", -1);
+    if (band < 0 || band > 1) bad(w + ".band", "must be 0 or 1");
+    if (pod < 1 || pod > 8) bad(w + ".pod", "must be 1..8");
+    c.setup.channel.emplace_back(band, pod);
+  }
+  try {
+    c.setup.geometry = models::parse_muscle_geometry(j.value("geometry", ""));
+  } catch (const std::invalid_argument& e) {
+    bad("geometry", e.what());
+  }
+  for (int k = 0; k < 13; ++k) {
+    for (const char* side : {"lower", "upper"})
+      if (!j.contains(side) || !j[side].contains(models::kHillParameterNames[k]) ||
+          !j[side][models::kHillParameterNames[k]].is_number())
+        bad(std::string(side) + "." + models::kHillParameterNames[k], "expected a number");
+    c.setup.lower[k] = j["lower"][models::kHillParameterNames[k]];
+    c.setup.upper[k] = j["upper"][models::kHillParameterNames[k]];
+    if (!(c.setup.lower[k] < c.setup.upper[k]))
+      bad(std::string("lower.") + models::kHillParameterNames[k], "must be below upper");
+  }
+  const auto& al = j.value("alignment", nlohmann::json::object());
+  c.alignment.min_peak = al.value("min_peak", c.alignment.min_peak);
+  c.alignment.min_margin = al.value("min_margin", c.alignment.min_margin);
+  c.alignment.exclusion_s = al.value("exclusion_s", c.alignment.exclusion_s);
+  return c;
+}
+
+MuscleModelSetup thesis_muscle_model(const std::string& model) {
+  if (model != "2-muscle" && model != "4-muscle")
+    throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
+  return load_muscle_fit_config(model).setup;
+}
+
+double muscle_constraint_violation(double C1, double C2, double L_max, double L_CE0,
+                                   double L_ts) noexcept {
+  double v = std::max(0.0, L_CE0 + L_ts - L_max + 1e-9);
+  if (!(C1 < 0 && C2 < 0)) {
+    if (C1 >= 0 && C2 >= 0)
+      v += std::min(C1, C2) + 1e-9;  // one must turn negative
+    else if (std::abs(C1) <= std::abs(C2))
+      v += std::abs(C2) - std::abs(C1) + 1e-9;  // opposite signs
+  }
+  return v;
+}
+
+CalibrationData load_calibration_data(const std::string& manifest, const MuscleModelSetup& setup,
+                                      const AlignmentOptions& alignment) {
+  CalibrationData d;
+  d.setup = setup;
+  const SessionManifest m = read_session_manifest(manifest);
+  struct Raw {
+    std::array<std::vector<double>, 2> t;
+    std::array<std::vector<std::array<int, 8>>, 2> pod;
+    KinComExport kc;
+    const SessionExercise* ex;
+  };
+  std::vector<Raw> raw;
+  double samples = 0, span = 0;
+  for (const auto& ex : m.exercises) {
+    Raw r{{}, {}, read_kincom_export(ex.kincom_path), &ex};
+    for (const auto& [band, path] : ex.emg_path) {
+      const MyoEmgLog e = read_myo_emg(path);
+      r.t[band] = e.time_s;
+      r.pod[band] = e.pod;
+    }
+    for (const auto& [band, pod] : setup.channel)
+      if (r.t[band].empty())
+        throw InputError(manifest, 0,
+                         "exercise '" + ex.name + "': the model needs band " +
+                             std::to_string(band) + ", which has no EMG here");
+    if (ex.role == ExerciseRole::fit) {  // MODEL.md section 4: pooled over the fit records, band 0
+      samples += static_cast<double>(r.t[0].size() - 1);
+      span += r.t[0].back() - r.t[0].front();
+    }
+    raw.push_back(std::move(r));
+  }
+  if (!(span > 0))
+    throw InputError(manifest, 0, "no fit exercise with EMG: cannot define the EMG rate");
+  d.emg_rate_Hz = samples / span;
+  for (const Raw& r : raw) {
+    CalibrationExercise e;
+    e.name = r.ex->name;
+    e.fit = r.ex->role == ExerciseRole::fit;
+    if (r.ex->offset_s) {
+      e.alignment = Alignment{*r.ex->offset_s, NAN, NAN, NAN};
+      e.offset_from_manifest = true;
+    } else {
+      if (!r.ex->imu_path.count(1))
+        throw InputError(manifest, 0,
+                         "exercise '" + e.name + "': no forearm IMU to align with; set offset_s");
+      e.alignment = align_kincom_to_imu(r.kc, read_myo_imu(r.ex->imu_path.at(1)), r.t[0].front(),
+                                        e.name, alignment);
+    }
+    std::array<EmgStream, 2> bands;
+    for (int b = 0; b < 2; ++b) {
+      bands[b].time_s = r.t[b];
+      bands[b].pod = r.pod[b];
+    }
+    std::vector<double> elbow;
+    for (double a : r.kc.angle_rad) elbow.push_back(a * 180.0 / std::numbers::pi);
+    const double start = r.t[0].front() + e.alignment.offset_s;
+    if (setup.thesis_emg_mode) {
+      // The thesis: resample the raw EMG between the Kin-Com's start and end to its sample count
+      // (as if equally spaced), then the chain at 100 Hz; no lead-in.
+      const double end = start + static_cast<double>(r.kc.size()) / r.kc.sample_rate_Hz;
+      e.psi.assign(r.kc.size(), {});
+      for (std::size_t k = 0; k < setup.channel.size(); ++k) {
+        const auto [band, pod] = setup.channel[k];
+        std::vector<double> raw;
+        for (std::size_t s2 = 0; s2 < r.t[band].size(); ++s2)
+          if (r.t[band][s2] >= start && r.t[band][s2] < end)
+            raw.push_back(r.pod[band][s2][pod - 1]);
+        if (raw.size() < 10)
+          throw InputError(
+              manifest, 0,
+              "exercise '" + e.name + "': too few EMG samples inside the Kin-Com window");
+        const std::vector<double> res = fourier_resample(raw, r.kc.size());
+        models::EmgEnvelope env(r.kc.sample_rate_Hz);
+        for (std::size_t j2 = 0; j2 < res.size(); ++j2) e.psi[j2][k] = env.step(res[j2]);
+      }
+      e.elbow_deg = elbow;
+      e.window_start = 0;
+    } else {
+      ExerciseGrid g = exercise_grid(setup.channel, d.emg_rate_Hz, bands, start, elbow);
+      e.psi = std::move(g.psi);
+      e.elbow_deg = std::move(g.elbow_deg);
+      e.window_start = g.window_start;
+    }
+    e.torque_Nm = r.kc.torque_Nm;
+    d.exercises.push_back(std::move(e));
+  }
+  return d;
+}
+
+std::vector<double> MuscleCalibrationProblem::lower() const {
+  std::vector<double> v;
+  for (std::size_t m = 0; m < data_.setup.muscles.size(); ++m)
+    v.insert(v.end(), data_.setup.lower.begin(), data_.setup.lower.end());
+  return v;
+}
+std::vector<double> MuscleCalibrationProblem::upper() const {
+  std::vector<double> v;
+  for (std::size_t m = 0; m < data_.setup.muscles.size(); ++m)
+    v.insert(v.end(), data_.setup.upper.begin(), data_.setup.upper.end());
+  return v;
+}
+
+runtime::MuscleRuntimeConfig MuscleCalibrationProblem::config(const std::vector<double>& x) const {
+  runtime::MuscleRuntimeConfig c;
+  c.model = data_.setup.model;
+  c.emg_rate_Hz = data_.emg_rate_Hz;
+  c.geometry = data_.setup.geometry;
+  for (std::size_t m = 0; m < data_.setup.muscles.size(); ++m) {
+    const double* p = &x[13 * m];
+    runtime::MuscleChannel ch;
+    ch.spec.muscle = data_.setup.muscles[m];
+    ch.spec.hill = {p[0], p[1], p[2], p[3],  p[4],  p[5], p[6],
+                    p[7], p[8], p[9], p[10], p[11], p[12]};
+    ch.band = data_.setup.channel[m].first;
+    ch.pod = data_.setup.channel[m].second;
+    c.muscles.push_back(ch);
+  }
+  return c;
+}
+
+std::vector<double> MuscleCalibrationProblem::torque(const std::vector<double>& x,
+                                                     const CalibrationExercise& e) const {
+  const runtime::MuscleRuntimeConfig c = config(x);
+  std::vector<models::MuscleSpec> specs;
+  for (const auto& m : c.muscles) specs.push_back(m.spec);
+  models::MuscleTorqueModel model(specs, c.geometry, 0.01);
+  std::vector<double> out;
+  out.reserve(e.torque_Nm.size());
+  for (std::size_t j = 0; j < e.psi.size(); ++j) {
+    const double tau = model.step(e.psi[j], e.elbow_deg[j], 0.0);
+    if (j >= e.window_start) out.push_back(tau);
+  }
+  return out;
+}
+
+Evaluation MuscleCalibrationProblem::operator()(const std::vector<double>& x) const {
+  double violation = 0;
+  for (std::size_t m = 0; m < data_.setup.muscles.size(); ++m) {
+    const double* p = &x[13 * m];
+    violation += muscle_constraint_violation(p[0], p[1], p[4], p[5], p[6]);
+  }
+  if (violation > 0) return {INFINITY, violation};  // Deb's rules only compare violations here
+  double se = 0;
+  std::size_t n = 0;
+  for (const auto& e : data_.exercises) {
+    if (!e.fit) continue;
+    const std::vector<double> tau = torque(x, e);
+    for (std::size_t k = 0; k < tau.size(); ++k)
+      se += (tau[k] - e.torque_Nm[k]) * (tau[k] - e.torque_Nm[k]);
+    n += tau.size();
+  }
+  return {se / static_cast<double>(n), 0.0};
+}
+
+std::vector<double> encode(const runtime::MuscleRuntimeConfig& c, const MuscleModelSetup& setup) {
+  std::vector<double> x;
+  for (models::Muscle want : setup.muscles) {
+    bool found = false;
+    for (const auto& m : c.muscles)
+      if (m.spec.muscle == want) {
+        const auto& h = m.spec.hill;
+        x.insert(x.end(), {h.C1, h.C2, h.A, h.d_s, h.L_max_mm, h.L_CE0_mm, h.L_ts_mm, h.F_CEmax_N,
+                           h.xi, h.S_PE, h.S_SE, h.phi_m, h.phi_v});
+        found = true;
+        break;
+      }
+    if (!found)
+      throw std::invalid_argument(std::string("encode: no ") + models::to_string(want) +
+                                  " in the configuration");
+  }
+  return x;
+}
+
+}  // namespace axo::ident

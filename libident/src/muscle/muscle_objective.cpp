@@ -1,0 +1,147 @@
+#include "axo/ident/muscle/muscle_objective.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "axo/models/emg_chain.hpp"
+#include "axo/models/muscle_geometry.hpp"
+
+namespace axo::ident {
+
+MuscleObjective::MuscleObjective(const CalibrationData& data, double Ts)
+    : muscles_(data.setup.muscles.size()), Ts_(Ts) {
+  if (muscles_ == 0 || muscles_ > models::kMaxMuscles)
+    throw std::invalid_argument("MuscleObjective: need 1 to 4 muscles");
+  for (const CalibrationExercise& ce : data.exercises) {
+    KernelExercise e;
+    e.samples = ce.psi.size();
+    e.window_start = ce.window_start;
+    e.fit = ce.fit;
+    e.torque_Nm = ce.torque_Nm;
+    if (e.samples - e.window_start != e.torque_Nm.size())
+      throw std::invalid_argument("MuscleObjective: exercise '" + ce.name +
+                                  "': window and measured torque differ in length");
+    for (std::size_t m = 0; m < muscles_; ++m) {
+      const models::Muscle id = data.setup.muscles[m];
+      e.psi_padded[m].assign(models::kMaxDelaySamples, 0.0);
+      for (const auto& psi : ce.psi) e.psi_padded[m].push_back(psi[m]);
+      for (double th : ce.elbow_deg) {
+        e.dl_mm[m].push_back(models::length_change_mm(id, th, 0.0, data.setup.geometry));
+        e.arm_m[m].push_back(models::moment_arm_mm(id, th) / 1000.0);
+      }
+    }
+    if (e.fit) fit_samples_ += e.torque_Nm.size();
+    exercises_.push_back(std::move(e));
+  }
+  if (fit_samples_ == 0) throw std::invalid_argument("MuscleObjective: no fit exercise");
+}
+
+double MuscleObjective::violation(const double* x) const {
+  double v = 0;
+  for (std::size_t m = 0; m < muscles_; ++m) {
+    const double* p = x + 13 * m;
+    v += muscle_constraint_violation(p[0], p[1], p[4], p[5], p[6]);
+  }
+  if (v > 0) return v;
+  // Where the model is undefined (HillMuscle and ExcitationFilter refuse), count it infeasible.
+  for (std::size_t m = 0; m < muscles_; ++m) {
+    const double* p = x + 13 * m;
+    for (int k = 0; k < 13; ++k)
+      if (!std::isfinite(p[k])) return 1.0;
+    const bool ok = p[5] > 0 && p[6] > 0 && p[7] > 0 && p[12] > 0 && p[9] > 0 && p[10] > 0 &&
+                    p[3] >= 0 && std::round(p[3] / Ts_) <= models::kMaxDelaySamples;
+    if (!ok) return 1.0;
+  }
+  return 0.0;
+}
+
+namespace {
+
+struct SquaredError final : LaneTorqueSink {
+  const std::vector<double>* measured{};
+  double se[kObjectiveLanes]{};
+  void operator()(std::size_t n, const double* tau) override {
+    const double y = (*measured)[n];
+    for (std::size_t l = 0; l < kObjectiveLanes; ++l) se[l] += (tau[l] - y) * (tau[l] - y);
+  }
+};
+
+struct Residuals final : LaneTorqueSink {
+  const std::vector<double>* measured{};
+  double* const* out{};
+  std::size_t count{}, offset{};
+  void operator()(std::size_t n, const double* tau) override {
+    const double y = (*measured)[n];
+    for (std::size_t l = 0; l < count; ++l) out[l][offset + n] = tau[l] - y;
+  }
+};
+
+struct Torque final : LaneTorqueSink {
+  double* out{};
+  void operator()(std::size_t n, const double* tau) override { out[n] = tau[0]; }
+};
+
+}  // namespace
+
+void MuscleObjective::evaluate(const double* const* x, std::size_t count, Evaluation* out) const {
+  if (count == 0 || count > kObjectiveLanes)
+    throw std::invalid_argument("MuscleObjective::evaluate: count must be 1..8");
+  // Infeasible candidates are not simulated; their lanes run a copy of a feasible one.
+  const double* lanes[kObjectiveLanes];
+  std::size_t feasible = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double v = violation(x[k]);
+    out[k] = v > 0 ? Evaluation{INFINITY, v} : Evaluation{0.0, 0.0};
+    if (v <= 0) lanes[feasible++] = x[k];
+  }
+  if (feasible == 0) return;
+  SquaredError se;
+  for (const KernelExercise& e : exercises_) {
+    if (!e.fit) continue;
+    se.measured = &e.torque_Nm;
+    run_kernel_exercise(e, muscles_, lanes, feasible, Ts_, se);
+  }
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < count; ++k)
+    if (out[k].violation <= 0) out[k].objective = se.se[j++] / static_cast<double>(fit_samples_);
+}
+
+Evaluation MuscleObjective::operator()(const std::vector<double>& x) const {
+  if (x.size() != dimension())
+    throw std::invalid_argument("MuscleObjective: x has " + std::to_string(x.size()) +
+                                " values, expected " + std::to_string(dimension()));
+  const double* p = x.data();
+  Evaluation e;
+  evaluate(&p, 1, &e);
+  return e;
+}
+
+std::vector<double> MuscleObjective::torque(const std::vector<double>& x,
+                                            std::size_t exercise) const {
+  if (x.size() != dimension() || violation(x.data()) > 0)
+    throw std::invalid_argument("MuscleObjective::torque: x is not a valid candidate");
+  const KernelExercise& e = exercises_.at(exercise);
+  std::vector<double> out(e.torque_Nm.size());
+  Torque sink;
+  sink.out = out.data();
+  const double* p = x.data();
+  run_kernel_exercise(e, muscles_, &p, 1, Ts_, sink);
+  return out;
+}
+
+void MuscleObjective::fit_residuals(const double* const* x, std::size_t count,
+                                    double* const* out) const {
+  if (count == 0 || count > kObjectiveLanes)
+    throw std::invalid_argument("MuscleObjective::fit_residuals: count must be 1..8");
+  Residuals sink;
+  sink.out = out;
+  sink.count = count;
+  for (const KernelExercise& e : exercises_) {
+    if (!e.fit) continue;
+    sink.measured = &e.torque_Nm;
+    run_kernel_exercise(e, muscles_, x, count, Ts_, sink);
+    sink.offset += e.torque_Nm.size();
+  }
+}
+
+}  // namespace axo::ident

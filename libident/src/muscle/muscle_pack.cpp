@@ -1,0 +1,172 @@
+#include "axo/ident/muscle/muscle_pack.hpp"
+
+#include <cmath>
+
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/muscle/muscle_polish.hpp"
+#include "axo/models/nmse.hpp"
+#include "axo/models/pack.hpp"
+
+namespace axo::ident {
+
+nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const CalibrationRun& run,
+                           const CalibrationRunSettings& s, const Provenance& prov) {
+  const StartResult& best = run.starts.at(run.best);
+  const auto& setup = problem.data().setup;
+  const auto lo = problem.lower(), hi = problem.upper();
+  nlohmann::json muscles = nlohmann::json::array(), at_bound = nlohmann::json::array(),
+                 spread = nlohmann::json::object();
+  for (std::size_t m = 0; m < setup.muscles.size(); ++m) {
+    const std::string name = models::to_string(setup.muscles[m]);
+    nlohmann::json mj = {
+        {"name", name},
+        {"channel", {{"band", setup.channel[m].first}, {"pod", setup.channel[m].second}}}};
+    for (int k = 0; k < 13; ++k) {
+      const std::size_t i = 13 * m + static_cast<std::size_t>(k);
+      mj[models::kHillParameterNames[k]] = best.x[i];
+      const double tol = 1e-6 * (hi[i] - lo[i]);
+      if (best.x[i] - lo[i] <= tol || hi[i] - best.x[i] <= tol)
+        at_bound.push_back({{"name", name + "." + models::kHillParameterNames[k]},
+                            {"bound", best.x[i] - lo[i] <= tol ? "lower" : "upper"},
+                            {"value", best.x[i] - lo[i] <= tol ? lo[i] : hi[i]}});
+      // Spread over the feasible starts: how well the data pin each parameter down.
+      double mean = 0, var = 0;
+      int n = 0;
+      for (const auto& r : run.starts)
+        if (r.best.violation <= 0) {
+          mean += r.x[i];
+          ++n;
+        }
+      if (n >= 2) {
+        mean /= n;
+        for (const auto& r : run.starts)
+          if (r.best.violation <= 0) var += (r.x[i] - mean) * (r.x[i] - mean);
+        spread[name + "." + models::kHillParameterNames[k]] = std::sqrt(var / (n - 1));
+      }
+    }
+    muscles.push_back(mj);
+  }
+  auto scores = [&](bool fit) {
+    nlohmann::json recs = nlohmann::json::array();
+    std::vector<std::vector<double>> model;
+    std::vector<std::span<const double>> ms, hs;
+    for (const auto& e : problem.data().exercises)
+      if (e.fit == fit) model.push_back(problem.torque(best.x, e));
+    std::size_t k = 0;
+    for (const auto& e : problem.data().exercises) {
+      if (e.fit != fit) continue;
+      recs.push_back({{"name", e.name}, {"nmse", models::nmse_fitness(e.torque_Nm, model[k])}});
+      ms.emplace_back(e.torque_Nm);
+      hs.emplace_back(model[k]);
+      ++k;
+    }
+    return nlohmann::json{
+        {"nmse", recs.empty() ? nlohmann::json(nullptr)
+                              : nlohmann::json(models::nmse_fitness_pooled(ms, hs))},
+        {"records", recs}};
+  };
+  nlohmann::json alignment = nlohmann::json::object();
+  for (const auto& e : problem.data().exercises) {
+    alignment[e.name] = {{"offset_s", e.alignment.offset_s},
+                         {"source", e.offset_from_manifest ? "manifest" : "cross-correlation"}};
+    if (!e.offset_from_manifest) {
+      alignment[e.name]["peak"] = e.alignment.peak;
+      alignment[e.name]["margin"] = e.alignment.margin;
+    }
+  }
+  nlohmann::json convergence = nlohmann::json::array();
+  for (std::size_t g = 0; g < best.convergence.size(); ++g) {
+    if (!std::isfinite(best.convergence[g])) continue;  // no feasible point yet
+    const double evaluations = g < best.convergence_evaluations.size()
+                                   ? best.convergence_evaluations[g]
+                                   : 50.0 * static_cast<double>(g + 1);  // NLopt: blocks of 50
+    convergence.push_back({{"evaluations", evaluations}, {"best_objective", best.convergence[g]}});
+  }
+  // Uncertainty at the best point (pso-lm): marginal and conditional standard errors from the
+  // range-scaled Jacobian, and which parameters the data do not pin down (muscle_polish.hpp).
+  nlohmann::json std_error = nlohmann::json::object(), conditional = nlohmann::json::object(),
+                 correlated = nlohmann::json::array(), poorly = nlohmann::json::array();
+  bool have_errors = false;
+  const bool polished =
+      s.optimizer == MuscleOptimizer::pso_lm || s.optimizer == MuscleOptimizer::cmaes_lm;
+  if (polished && best.best.violation <= 0) {
+    const MuscleObjective fast(problem.data());
+    const MuscleUncertainty u = muscle_uncertainty(fast, setup, best.x, s.threads);
+    for (std::size_t j = 0; j < u.names.size(); ++j) {
+      if (u.conditional_se[j]) conditional[u.names[j]] = *u.conditional_se[j];
+      if (u.marginal_se[j] && u.identifiable[j]) {
+        std_error[u.names[j]] = *u.marginal_se[j];
+        have_errors = true;
+      }
+      if (u.marginal_se[j] && !u.identifiable[j]) poorly.push_back(u.names[j]);
+    }
+    for (const auto& [a, b] : u.strongly_correlated) correlated.push_back({a, b});
+  }
+  const char* method = s.optimizer == MuscleOptimizer::pso     ? "our PSO (PaGMO's default variant)"
+                       : s.optimizer == MuscleOptimizer::nlopt ? "NLopt COBYLA"
+                       : s.optimizer == MuscleOptimizer::pso_lm
+                           ? "our PSO, then Ceres LM polish"
+                           : "our CMA-ES, then Ceres LM polish";
+  nlohmann::json notes = {
+      std::string("calibrated with ") + method + ", " + std::to_string(run.starts.size()) +
+          " starts; the best start by Deb's rules",
+      have_errors
+          ? "std_error: marginal standard errors at the best point from the Jacobian (residual "
+            "variance inflated for lag-1 autocorrelation); conditional_std_error holds the others "
+            "fixed; poorly_identifiable lists parameters whose marginal error exceeds half their "
+            "search range (no std_error for them); the delays d (integers of grid samples) and "
+            "parameters on a bound are held"
+          : "no standard errors: the optimizer gives none; spread_over_starts is the standard "
+            "deviation of each parameter over the feasible starts",
+      "bounds and constraints of docs/reference/model.md#calibration-bounds-and-constraints (the "
+      "authors' search bounds, not physiology)"};
+  if (!correlated.empty())
+    notes.push_back(
+        "strongly_correlated lists parameter pairs correlated beyond +-0.99: only a "
+        "combination of each pair is determined by the data");
+  if (!at_bound.empty())
+    notes.push_back(
+        "some parameters sit on a bound (see at_bound): their values are limits, not estimates");
+  if (best.best.violation > 0)
+    notes.push_back("NO FEASIBLE START: the best point violates the constraints");
+  return models::seal_pack(
+      {{"format", models::kPackFormat},
+       {"version", models::kPackVersion},
+       {"kind", "muscle"},
+       {"created", prov.created},
+       {"tool", {{"name", prov.tool}, {"version", AXO_VERSION}, {"command", prov.command}}},
+       {"inputs", input_records(prov.inputs)},
+       {"parameters",
+        {{"model", setup.model},
+         {"emg_mode", setup.thesis_emg_mode ? "thesis" : "causal"},
+         {"emg_rate_hz", problem.data().emg_rate_Hz},
+         {"geometry",
+          setup.geometry == models::MuscleGeometry::excursion ? "excursion" : "pigeon-table"},
+         {"torque_rate_hz", 100},
+         {"muscles", muscles}}},
+       {"std_error", std_error},
+       {"conditional_std_error", conditional},
+       {"poorly_identifiable", poorly},
+       {"strongly_correlated", correlated},
+       {"spread_over_starts", spread},
+       {"at_bound", at_bound},
+       {"objective_mse_Nm2", best.best.objective},
+       {"fit", scores(true)},
+       {"validation", scores(false)},
+       {"alignment", alignment},
+       {"convergence", convergence},
+       {"optimizer",
+        {{"name", s.optimizer == MuscleOptimizer::nlopt ? "nlopt-cobyla" : to_string(s.optimizer)},
+         {"polish_iterations",
+          polished ? nlohmann::json(s.polish_iterations) : nlohmann::json(nullptr)},
+         {"cmaes_evaluations", s.optimizer == MuscleOptimizer::cmaes_lm
+                                   ? nlohmann::json(s.cmaes.max_evaluations)
+                                   : nlohmann::json(nullptr)},
+         {"starts", run.starts.size()},
+         {"seed", s.seed},
+         {"particles", s.pso.particles},
+         {"generations", s.pso.generations}}},
+       {"notes", notes}});
+}
+
+}  // namespace axo::ident

@@ -1,0 +1,234 @@
+#include "axo/ident/validate/pack_validation.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/myo_log.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/io/session_manifest.hpp"
+#include "axo/ident/motor/arm_refit.hpp"
+#include "axo/ident/motor/joint_motor_fit.hpp"
+#include "axo/ident/muscle/muscle_exercise_model.hpp"
+#include "axo/ident/sim/joint_simulation.hpp"
+#include "axo/models/nmse.hpp"
+#include "axo/runtime/muscle_runtime_config.hpp"
+
+namespace axo::ident {
+
+std::size_t PackValidation::records_failing() const {
+  std::size_t n = 0;
+  for (const auto& r : records) n += record_passes(r) ? 0 : 1;
+  return n;
+}
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json read_pack_of_kind(const std::string& path, const std::string& kind,
+                                 const std::string& data) {
+  const nlohmann::json pack = read_pack_file(path);  // format, version, checksum
+  if (pack.value("kind", "") != kind)
+    throw InputError(path, 0,
+                     "field 'kind': a '" + pack.value("kind", "") + "' pack does not fit " + data +
+                         " (expected '" + kind + "')");
+  return pack;
+}
+
+/// Reads the pack's `parameters` with `parse`, naming the field on failure.
+template <class Parse>
+auto parameters_of(const nlohmann::json& pack, const std::string& path, Parse parse) {
+  try {
+    return parse(pack.at("parameters"));
+  } catch (const models::FieldError& e) {
+    throw InputError(path, 0, "field '" + e.field() + "': " + e.problem());
+  }
+}
+
+JointVelocitySimulation simulation_of(const nlohmann::json& pack) {
+  // The pack records how it was fitted; re-simulate the same way.
+  JointVelocitySimulation sim;
+  const nlohmann::json proc = pack.value("procedure", nlohmann::json::object());
+  sim.hold = parse_input_hold(proc.value("hold", "foh"));
+  sim.driver_filter = proc.value("scored_after_driver_filter", true);
+  return sim;
+}
+
+void finish(PackValidation& v) {
+  std::vector<std::span<const double>> m, h;
+  double se = 0;
+  std::size_t n = 0;
+  for (auto& r : v.records) {
+    r.nmse = models::nmse_fitness(r.measured, r.modelled);
+    double e = 0;
+    for (std::size_t k = 0; k < r.measured.size(); ++k)
+      e += std::pow(r.measured[k] - r.modelled[k], 2);
+    r.rms = std::sqrt(e / static_cast<double>(r.measured.size()));
+    se += e;
+    n += r.measured.size();
+    m.emplace_back(r.measured);
+    h.emplace_back(r.modelled);
+  }
+  if (v.records.empty()) throw std::invalid_argument("validation: no records to score");
+  v.pooled_nmse = models::nmse_fitness_pooled(m, h);
+  v.pooled_rms = std::sqrt(se / static_cast<double>(n));
+}
+
+}  // namespace
+
+PackValidation validate_joint_motor_pack(const std::string& pack_path,
+                                         const std::vector<std::string>& logs) {
+  PackValidation v;
+  v.pack_path = pack_path;
+  v.kind = "joint-motor";
+  v.pack = read_pack_of_kind(pack_path, "joint-motor", "motor logs");
+  v.requirement = kMechanicalRequirement;
+  const models::JointMotorParameters p =
+      parameters_of(v.pack, pack_path,
+                    [](const nlohmann::json& j) { return models::joint_parameters_from_json(j); });
+  const JointVelocitySimulation sim = simulation_of(v.pack);
+  MotorFitConfig config = load_motor_fit_config();
+  if (v.pack.contains("procedure") && v.pack["procedure"].contains("velocity_zero_offset_rad_s"))
+    config.velocity_zero_offset_rad_s = v.pack["procedure"]["velocity_zero_offset_rad_s"];
+  for (const auto& arg : logs) {
+    const LogSelection sel = parse_log_selection(arg);
+    const JointFitRecord rec =
+        prepare_joint_record(read_motor_log(sel.path), config, sel.start_s, sel.end_s);
+    JointSimulationOptions opt;
+    opt.hold = sim.hold;
+    const JointTrajectory tr =
+        simulate_joint(p.motor, rec.time_s, rec.current_A, rec.velocity_rad_s[0], 0.0, opt);
+    ValidatedRecord r;
+    r.name = rec.name;
+    r.signal = "velocity (motor side)";
+    r.unit = "rad/s";
+    for (double t : rec.time_s) r.time_s.push_back(t - rec.time_s.front());
+    r.measured = rec.velocity_rad_s;
+    r.modelled = sim.driver_filter ? tr.omega_filtered_rad_s : tr.omega_motor_rad_s;
+    v.records.push_back(std::move(r));
+  }
+  finish(v);
+  return v;
+}
+
+PackValidation validate_arm_pack(const std::string& pack_path,
+                                 const std::vector<std::string>& pairs) {
+  PackValidation v;
+  v.pack_path = pack_path;
+  v.kind = "arm";
+  v.pack = read_pack_of_kind(pack_path, "arm", "two-joint logs");
+  v.requirement = kMechanicalRequirement;
+  const models::ArmParameters p = parameters_of(v.pack, pack_path, [](const nlohmann::json& j) {
+    return models::arm_parameters_from_json(j);
+  });
+  const JointVelocitySimulation sim = simulation_of(v.pack);
+  const MotorFitConfig config = load_motor_fit_config();
+  for (const auto& rec : load_arm_records(pairs, AngleUnitChoice::detect, config)) {
+    const auto w = simulate_arm_velocities(p.model(), rec, sim);
+    for (int j = 0; j < 2; ++j) {
+      ValidatedRecord r;
+      r.name = rec.name + (j == 0 ? " (shoulder)" : " (elbow)");
+      r.signal = "velocity (motor side)";
+      r.unit = "rad/s";
+      for (std::size_t k = 0; k < w.size(); ++k) {
+        r.time_s.push_back(rec.time_s[k] - rec.time_s.front());
+        r.measured.push_back(rec.velocity_motor_rad_s[k][j]);
+        r.modelled.push_back(w[k][j]);
+      }
+      v.records.push_back(std::move(r));
+    }
+  }
+  finish(v);
+  return v;
+}
+
+PackValidation validate_muscle_pack(const std::string& pack_path,
+                                    const std::vector<std::string>& manifests, bool all_exercises) {
+  PackValidation v;
+  v.pack_path = pack_path;
+  v.kind = "muscle";
+  v.pack = read_pack_of_kind(pack_path, "muscle", "session recordings");
+  v.requirement = kTorqueRequirement;
+  runtime::MuscleConfigPtr cfg;
+  try {
+    cfg = runtime::load_muscle_pack(v.pack, pack_path);
+  } catch (const runtime::PackError& e) {
+    throw InputError(pack_path, 0, std::string(e.what()).substr(pack_path.size() + 2));
+  }
+  for (const auto& mpath : manifests) {
+    const SessionManifest m = read_session_manifest(mpath);
+    for (const auto& ex : m.exercises) {
+      if (!all_exercises && ex.role != ExerciseRole::validate) continue;
+      const KinComExport kc = read_kincom_export(ex.kincom_path);
+      std::array<EmgStream, 2> bands;
+      for (const auto& [band, path] : ex.emg_path) {
+        const MyoEmgLog e = read_myo_emg(path);
+        bands[band].time_s = e.time_s;
+        bands[band].pod = e.pod;
+      }
+      for (const auto& mc : cfg->muscles)
+        if (bands[mc.band].time_s.empty())
+          throw InputError(mpath, 0,
+                           "exercise '" + ex.name + "': the pack's " +
+                               models::to_string(mc.spec.muscle) + " needs band " +
+                               std::to_string(mc.band) + ", which has no EMG here");
+      if (bands[0].time_s.empty())
+        throw InputError(mpath, 0,
+                         "exercise '" + ex.name + "': band 0 has no EMG (offsets refer to it)");
+      ValidatedRecord r;
+      if (ex.offset_s) {
+        r.alignment = Alignment{*ex.offset_s, NAN, NAN, NAN};
+        r.offset_from_manifest = true;
+      } else {
+        if (!ex.imu_path.count(1))
+          throw InputError(
+              mpath, 0,
+              "exercise '" + ex.name + "': no forearm IMU (band 1) to align with; set offset_s");
+        r.alignment = align_kincom_to_imu(kc, read_myo_imu(ex.imu_path.at(1)),
+                                          bands[0].time_s.front(), ex.name);
+      }
+      std::vector<double> elbow_deg;
+      for (double a : kc.angle_rad) elbow_deg.push_back(a * 180.0 / std::numbers::pi);
+      const ExerciseModelOutput out = simulate_exercise_torque(
+          *cfg, bands, bands[0].time_s.front() + r.alignment->offset_s, elbow_deg);
+      r.name = fs::path(mpath).parent_path().filename().string() + "/" + ex.name;
+      r.signal = "elbow torque";
+      r.unit = "N m";
+      for (std::size_t k = 0; k < kc.size(); ++k)
+        r.time_s.push_back(static_cast<double>(k) / kc.sample_rate_Hz);
+      r.measured = kc.torque_Nm;
+      r.modelled = out.torque_Nm;
+      for (std::size_t mm = 0; mm < cfg->muscles.size(); ++mm) {
+        r.muscles.push_back(models::to_string(cfg->muscles[mm].spec.muscle));
+        std::vector<double> a;
+        for (const auto& s : out.activation) a.push_back(s[mm]);
+        r.activation.push_back(std::move(a));
+      }
+      v.records.push_back(std::move(r));
+    }
+  }
+  if (v.records.empty())
+    throw std::invalid_argument(
+        "no exercise with role 'validate' in the sessions (use --all-exercises)");
+  finish(v);
+  return v;
+}
+
+std::vector<std::string> validation_data_files(const std::vector<std::string>& motor_logs,
+                                               const std::vector<std::string>& arm_pairs,
+                                               const std::vector<std::string>& sessions) {
+  std::vector<std::string> out;
+  for (const auto& l : motor_logs) out.push_back(parse_log_selection(l).path);
+  for (const auto& pair : arm_pairs) {
+    const auto colon = pair.find(':');
+    out.push_back(pair.substr(0, colon));
+    if (colon != std::string::npos) out.push_back(pair.substr(colon + 1));
+  }
+  for (const auto& m : sessions)
+    for (const auto& f : session_files(read_session_manifest(m))) out.push_back(f);
+  return out;
+}
+
+}  // namespace axo::ident

@@ -1,0 +1,358 @@
+#include "axo/ident/validate/validation_report.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/validate/svg_plot.hpp"
+#include "axo/models/hill_muscle.hpp"
+
+namespace axo::ident {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else if (c == '"')
+      o += "&quot;";
+    else
+      o += c;
+  }
+  return o;
+}
+
+std::string num(double v, int prec = 4) {
+  if (!std::isfinite(v)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", prec, v);
+  return b;
+}
+
+/// Renders one record's figure with gnuplot into an SVG string.
+std::string plot_svg(const ValidatedRecord& r, const fs::path& work, int index) {
+  const fs::path data = work / ("r" + std::to_string(index) + ".dat");
+  const fs::path script = work / ("r" + std::to_string(index) + ".gp");
+  const fs::path svg = work / ("r" + std::to_string(index) + ".svg");
+  const std::size_t n = r.measured.size();
+  const std::size_t stride = std::max<std::size_t>(1, n / 2000);  // at most ~2000 points a line
+  {
+    std::ofstream d(data);
+    for (std::size_t k = 0; k < n; k += stride) {
+      d << r.time_s[k] << ' ' << r.measured[k] << ' ' << r.modelled[k] << ' '
+        << r.measured[k] - r.modelled[k];
+      for (const auto& a : r.activation) d << ' ' << a[k];
+      d << '\n';
+    }
+  }
+  const bool acts = !r.activation.empty();
+  std::ostringstream g;
+  g << "set terminal svg size 960," << (acts ? 720 : 540)
+    << " font 'DejaVu Sans,11' background rgb 'white'\n"
+    << "set output " << shell_quote(svg.string()) << "\n"
+    << "set multiplot layout " << (acts ? 3 : 2) << ",1\n"
+    << "set grid\nset key outside right top\nset lmargin 12\nset rmargin 22\n"
+    << "set ylabel '" << r.signal << " [" << r.unit << "]'\n"
+    << "plot " << shell_quote(data.string())
+    << " using 1:2 with lines lw 1 lc rgb '#1f77b4' title 'measured', "
+    << "'' using 1:3 with lines lw 1 lc rgb '#d62728' title 'model'\n"
+    << "set ylabel 'residual [" << r.unit << "]'\n"
+    << (acts ? "" : "set xlabel 'time [s]'\n") << "plot " << shell_quote(data.string())
+    << " using 1:4 with lines lw 1 lc rgb '#555555' title 'measured - model'\n";
+  if (acts) {
+    g << "set xlabel 'time [s]'\nset ylabel 'activation'\nset yrange [0:1]\nplot ";
+    for (std::size_t m = 0; m < r.activation.size(); ++m)
+      g << (m ? ", " : "") << shell_quote(data.string()) << " using 1:" << 5 + m
+        << " with lines title '" << r.muscles[m] << "'";
+    g << "\n";
+  }
+  g << "unset multiplot\n";
+  std::ofstream(script) << g.str();
+  return run_gnuplot_svg(script, svg, work / "gnuplot.err", "the plot of '" + r.name + "'");
+}
+
+/// The optimizer's convergence history when the pack carries one: `convergence` as a list of
+/// numbers (best objective per generation) or of {"evaluations", "best_objective"} objects.
+std::string convergence_svg(const nlohmann::json& conv, const fs::path& work, int index) {
+  const fs::path data = work / ("c" + std::to_string(index) + ".dat");
+  const fs::path script = work / ("c" + std::to_string(index) + ".gp");
+  const fs::path svg = work / ("c" + std::to_string(index) + ".svg");
+  {
+    std::ofstream d(data);
+    std::size_t k = 0;
+    for (const auto& e : conv) {
+      if (e.is_number())
+        d << k << ' ' << e.get<double>() << '\n';
+      else if (e.is_object())
+        d << e.value("evaluations", static_cast<double>(k)) << ' ' << e.value("best_objective", NAN)
+          << '\n';
+      ++k;
+    }
+  }
+  std::ofstream(script)
+      << "set terminal svg size 960,360 font 'DejaVu Sans,11' background rgb 'white'\n"
+      << "set output " << shell_quote(svg.string()) << "\nset grid\nset logscale y\n"
+      << "set xlabel 'evaluations'\nset ylabel 'best objective'\n"
+      << "plot " << shell_quote(data.string())
+      << " using 1:2 with lines lw 2 title 'best so far'\n";
+  return run_gnuplot_svg(script, svg, work / "gnuplot.err", "the convergence plot");
+}
+
+}  // namespace
+
+nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportContext& ctx) {
+  nlohmann::json packs = nlohmann::json::array();
+  for (const auto& p : v) {
+    nlohmann::json recs = nlohmann::json::array();
+    for (const auto& r : p.records) {
+      nlohmann::json j = {{"name", r.name},
+                          {"signal", r.signal},
+                          {"unit", r.unit},
+                          {"nmse", r.nmse},
+                          {"rms", r.rms},
+                          {"samples", r.measured.size()},
+                          {"pass", p.record_passes(r)},
+                          {"margin", r.nmse - p.requirement}};
+      if (r.alignment) {
+        j["alignment"] = {{"offset_s", r.alignment->offset_s},
+                          {"source", r.offset_from_manifest ? "manifest" : "cross-correlation"}};
+        if (!r.offset_from_manifest) {
+          j["alignment"]["peak"] = r.alignment->peak;
+          j["alignment"]["margin"] = r.alignment->margin;
+        }
+      }
+      recs.push_back(j);
+    }
+    packs.push_back({{"path", p.pack_path},
+                     {"kind", p.kind},
+                     {"checksum", p.pack.value("checksum", "")},
+                     {"requirement", p.requirement},
+                     {"pooled_nmse", p.pooled_nmse},
+                     {"pooled_rms", p.pooled_rms},
+                     {"unit", p.records.front().unit},
+                     {"pass", p.pass()},
+                     {"margin", p.margin()},
+                     {"records_failing", p.records_failing()},
+                     {"records", recs},
+                     {"parameters", p.pack.value("parameters", nlohmann::json::object())},
+                     {"std_error", p.pack.value("std_error", nlohmann::json::object())},
+                     {"at_bound", p.pack.value("at_bound", nlohmann::json::array())}});
+  }
+  nlohmann::json out = {
+      {"format", "axo-report"},
+      {"version", 1},
+      {"created", ctx.created},
+      {"tool", {{"name", "axo-validate"}, {"version", AXO_VERSION}, {"command", ctx.command}}},
+      {"inputs", input_records(ctx.inputs)},
+      {"requirements",
+       {{"mechanical_model_nmse", kMechanicalRequirement},
+        {"joint_torque_nmse", kTorqueRequirement}}},
+      {"packs", packs}};
+  if (ctx.compare && v.size() == 2) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (std::size_t k = 0; k < std::min(v[0].records.size(), v[1].records.size()); ++k)
+      rows.push_back({{"name", v[0].records[k].name},
+                      {"nmse_a", v[0].records[k].nmse},
+                      {"nmse_b", v[1].records[k].nmse},
+                      {"better", v[0].records[k].nmse >= v[1].records[k].nmse ? "a" : "b"}});
+    out["comparison"] = {{"a", v[0].pack_path},
+                         {"b", v[1].pack_path},
+                         {"pooled_nmse_a", v[0].pooled_nmse},
+                         {"pooled_nmse_b", v[1].pooled_nmse},
+                         {"records", rows}};
+  }
+  return out;
+}
+
+void write_report(const std::string& dir, const std::vector<PackValidation>& v,
+                  const ReportContext& ctx) {
+  if (!gnuplot_available())
+    throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
+  prepare_output_folder(dir);
+  const fs::path work = fs::temp_directory_path() / ("axo-report-" + std::to_string(::getpid()));
+  fs::create_directories(work);
+  const nlohmann::json j = report_json(v, ctx);
+
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>axo-validate "
+       "report</title>\n"
+    << "<style>body{font-family:'DejaVu Sans',sans-serif;margin:2em;max-width:1100px}"
+       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.3em "
+       ".6em;text-align:right}"
+       "th{background:#eee}td.l,th.l{text-align:left}.pass{color:#0a0;font-weight:bold}.fail{color:"
+       "#c00;font-weight:bold}"
+       "figure{margin:1em "
+       "0}figcaption{font-size:90%;color:#333}.bound{color:#c60}</style></head><body>\n"
+    << "<h1>axo-validate report</h1>\n<p>Created " << html_escape(ctx.created) << " by <code>"
+    << html_escape(ctx.command)
+    << "</code>. NMSE fitness E = 1 - |x - x&#770;|&sup2; / |x - mean(x)|&sup2; "
+    << "(docs/reference/model.md#fit-metric); requirements: mechanical model E &ge; 0.8 (thesis "
+       "3.2.2), "
+       "joint-torque "
+       "estimate E &ge; 0.75 (3.2.3).</p>\n<h2>Verdict</h2>\n<table><tr><th class=l>pack</th><th "
+       "class=l>kind</th>"
+       "<th>records</th><th>pooled NMSE</th><th>requirement</th><th>margin</th><th>worst "
+       "record</th>"
+       "<th>RMS error</th><th>verdict</th></tr>\n";
+  for (const auto& p : v) {
+    // Pooled figures can hide a record that fails (a flexion/extension pair pools the sign of the
+    // exercise): the verdict says so.
+    const ValidatedRecord* worst = &p.records.front();
+    int failing = 0;
+    for (const auto& r : p.records) {
+      if (r.nmse < worst->nmse) worst = &r;
+      failing += r.nmse < p.requirement;
+    }
+    const std::string verdict = !p.pass() ? "fail>FAIL"
+                                : failing
+                                    ? "fail>PASS pooled, " + std::to_string(failing) + " of " +
+                                          std::to_string(p.records.size()) + " records fail"
+                                    : "pass>PASS";
+    h << "<tr><td class=l>" << html_escape(p.pack_path) << "</td><td class=l>" << p.kind
+      << "</td><td>" << p.records.size() << "</td><td>" << num(p.pooled_nmse) << "</td><td>"
+      << num(p.requirement, 3) << "</td><td>" << (p.margin() >= 0 ? "+" : "") << num(p.margin(), 3)
+      << "</td><td>" << html_escape(worst->name) << " " << num(worst->nmse) << "</td><td>"
+      << num(p.pooled_rms, 3) << " " << p.records.front().unit << "</td><td class=" << verdict
+      << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  if (j.contains("comparison")) {
+    h << "<h2>Comparison</h2><table><tr><th class=l>record</th><th>NMSE A</th><th>NMSE "
+         "B</th><th>better</th></tr>\n";
+    for (const auto& r : j["comparison"]["records"])
+      h << "<tr><td class=l>" << html_escape(r["name"]) << "</td><td>" << num(r["nmse_a"])
+        << "</td><td>" << num(r["nmse_b"]) << "</td><td>" << r["better"].get<std::string>()
+        << "</td></tr>\n";
+    h << "<tr><th class=l>pooled</th><th>" << num(j["comparison"]["pooled_nmse_a"]) << "</th><th>"
+      << num(j["comparison"]["pooled_nmse_b"])
+      << "</th><th></th></tr></table>\n<p>A = " << html_escape(v[0].pack_path)
+      << ", B = " << html_escape(v[1].pack_path) << "</p>\n";
+  }
+  int fig = 0;
+  for (const auto& p : v) {
+    h << "<h2>" << html_escape(p.pack_path) << " (" << p.kind << ")</h2>\n";
+    // Parameters with standard errors and bound flags, as the pack states them.
+    const nlohmann::json& params = p.pack.value("parameters", nlohmann::json::object());
+    const nlohmann::json& se = p.pack.value("std_error", nlohmann::json::object());
+    std::vector<std::string> bounds;
+    for (const auto& b : p.pack.value("at_bound", nlohmann::json::array()))
+      bounds.push_back(b.value("name", ""));
+    h << "<table><tr><th class=l>parameter</th><th>value</th><th>standard error</th><th "
+         "class=l>note</th></tr>\n";
+    std::function<void(const nlohmann::json&, const std::string&)> walk =
+        [&](const nlohmann::json& o, const std::string& pre) {
+          for (const auto& [k, val] : o.items()) {
+            const std::string name = pre.empty() ? k : pre + "." + k;
+            if (val.is_object()) {
+              walk(val, name);
+              continue;
+            }
+            if (val.is_array()) {
+              for (std::size_t i = 0; i < val.size(); ++i)
+                if (val[i].is_object()) walk(val[i], name + "[" + std::to_string(i) + "]");
+              continue;
+            }
+            std::string shown = val.is_number() ? num(val.get<double>(), 6) : val.dump();
+            std::string err = "-";
+            if (se.contains(k) && se[k].is_number()) err = num(se[k].get<double>(), 3);
+            const bool at = std::find(bounds.begin(), bounds.end(), k) != bounds.end();
+            h << "<tr><td class=l>" << html_escape(name) << "</td><td>" << html_escape(shown)
+              << "</td><td>" << err << "</td><td class=l>"
+              << (at ? "<span class=bound>at a bound: a limit, not an estimate</span>" : "")
+              << "</td></tr>\n";
+          }
+        };
+    if (p.kind == "muscle" && params.contains("muscles") && params["muscles"].is_array()) {
+      // One column per muscle: the 13 parameters side by side.
+      nlohmann::json top = params;
+      top.erase("muscles");
+      walk(top, "");
+      h << "</table>\n<table><tr><th class=l>muscle</th>";
+      for (const auto& mu : params["muscles"])
+        h << "<th>" << html_escape(mu.value("name", "?")) << " (band "
+          << mu["channel"].value("band", 0) << ", pod " << mu["channel"].value("pod", 0)
+          << ")</th>";
+      h << "</tr>\n";
+      for (const char* k : models::kHillParameterNames) {
+        h << "<tr><td class=l>" << k << "</td>";
+        for (const auto& mu : params["muscles"]) {
+          const std::string full = mu.value("name", "?") + "." + k;
+          h << "<td>" << (mu.contains(k) && mu[k].is_number() ? num(mu[k].get<double>(), 5) : "-");
+          if (se.contains(full) && se[full].is_number())
+            h << " &plusmn; " << num(se[full].get<double>(), 2);
+          if (std::find(bounds.begin(), bounds.end(), full) != bounds.end())
+            h << " <span class=bound>(at a bound)</span>";
+          for (const auto& q : p.pack.value("poorly_identifiable", nlohmann::json::array()))
+            if (q == full) h << " <span class=bound>(poorly identified)</span>";
+          h << "</td>";
+        }
+        h << "</tr>\n";
+      }
+      h << "</table>\n<p>&plusmn;: marginal standard error (local); <i>at a bound</i>: a limit, "
+           "not an estimate; <i>poorly identified</i>: the data do not place it within half its "
+           "search range (see the pack's notes)</p>\n<table>";
+    } else {
+      walk(params, "");
+    }
+    h << "</table>\n";
+    if (p.pack.contains("convergence") && p.pack["convergence"].is_array() &&
+        !p.pack["convergence"].empty())
+      h << "<figure class=plot data-record=\"convergence\">"
+        << convergence_svg(p.pack["convergence"], work, fig++)
+        << "<figcaption>The optimizer's convergence history, as the pack records "
+           "it.</figcaption></figure>\n";
+    for (const auto& note : p.pack.value("notes", nlohmann::json::array()))
+      if (note.is_string())
+        h << "<p class=note>" << html_escape(note.get<std::string>()) << "</p>\n";
+    for (const auto& r : p.records) {
+      h << "<h3>" << html_escape(r.name) << "</h3>\n<p>NMSE " << num(r.nmse) << " ("
+        << (r.nmse >= p.requirement ? "<span class=pass>pass</span>"
+                                    : "<span class=fail>fail</span>")
+        << " against " << num(p.requirement, 3) << "), RMS error " << num(r.rms, 3) << " " << r.unit
+        << ".";
+      if (r.alignment) {
+        if (r.offset_from_manifest)
+          h << " Kin-Com start " << num(r.alignment->offset_s, 5)
+            << " s after the first EMG sample (from the manifest).";
+        else
+          h << " Kin-Com start found at " << num(r.alignment->offset_s, 5)
+            << " s after the first EMG sample, peak " << num(r.alignment->peak)
+            << ", margin over the next peak " << num(r.alignment->margin, 3) << ".";
+      }
+      h << "</p>\n<figure class=plot data-record=\"" << html_escape(r.name) << "\">"
+        << plot_svg(r, work, fig++) << "<figcaption>" << html_escape(r.signal)
+        << ": measured and modelled, residual below"
+        << (r.activation.empty() ? "" : ", muscle activations at the bottom")
+        << ".</figcaption></figure>\n";
+    }
+  }
+  h << "<script>\n// Self-check for the headless test: every figure holds a drawn SVG.\n"
+       "window.addEventListener('load',function(){var "
+       "f=document.querySelectorAll('figure.plot'),ok=0;"
+       "f.forEach(function(x){var "
+       "s=x.querySelector('svg');if(s&&s.querySelectorAll('path').length>0&&"
+       "s.getBoundingClientRect().width>0)ok++;});document.body.setAttribute('data-plots',ok+'/"
+       "'+f.length);});\n"
+       "</script>\n</body></html>\n";
+  write_file_atomically((fs::path(dir) / "report.json").string(), j.dump(2) + "\n");
+  write_file_atomically((fs::path(dir) / "report.html").string(), h.str());
+  fs::remove_all(work);
+}
+
+}  // namespace axo::ident
