@@ -14,7 +14,7 @@
 #include "axo/arm/escon_link.hpp"
 #include "axo/arm/json_file.hpp"
 #include "axo/arm/trajectory_file.hpp"
-#include "axo/models/pack_signature.hpp"
+#include "axo/models/pack/pack_signature.hpp"
 #ifdef AXO_ARM_HAVE_SIM
 #include "axo/ident/sim/arm_plant.hpp"
 #include "axo/ident/sim/sim_arm_link.hpp"

@@ -7,6 +7,7 @@
 
 #include "axo/arm/arm_program.hpp"
 #include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/run/interrupt.hpp"
 #include "axo/ident/sim/controller_scenarios.hpp"

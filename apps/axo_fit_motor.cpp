@@ -5,6 +5,7 @@
 
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/arm_refit.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"

@@ -15,6 +15,7 @@
 #include "axo/ident/io/motor_log.hpp"
 #include "axo/ident/io/myo_log.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/io/session_manifest.hpp"
 #include "axo/ident/io/value_checks.hpp"

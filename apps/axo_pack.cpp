@@ -6,9 +6,10 @@
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/json_schema_check.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
-#include "axo/models/pack.hpp"
-#include "axo/models/pack_signature.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
+#include "axo/models/pack/pack_signature.hpp"
 #include "cli_conventions.hpp"
 
 using namespace axo;

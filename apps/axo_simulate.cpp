@@ -14,13 +14,14 @@
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/myo_log.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/ident/synth/escon_board_emulator.hpp"
 #include "axo/ident/synth/synthetic_lab.hpp"
 #include "axo/ident/synth/synthetic_session.hpp"
-#include "axo/models/pack_parameters.hpp"
+#include "axo/models/pack/motor_parameters.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 #include "axo/runtime/reference_generators.hpp"
 #include "cli_conventions.hpp"
@@ -44,22 +45,21 @@ Truth load_truth(const std::string& pack_path) {
     return t;
   }
   const nlohmann::json pack = ident::read_pack_file(pack_path);
-  const std::string kind = pack.value("kind", "");
-  try {
-    if (kind == "arm") {
+  const models::PackKind kind = ident::pack_kind(pack);
+  if (kind == models::PackKind::muscle)
+    throw ident::InputError(pack_path, 0,
+                            "field 'kind': axo-simulate needs an arm or joint-motor pack, not '" +
+                                std::string(models::to_string(kind)) + "'");
+  ident::reading_pack_file(pack_path, [&] {
+    if (kind == models::PackKind::arm) {
       t.params = models::arm_parameters_from_json(pack.at("parameters"));
-    } else if (kind == "joint-motor") {
+    } else {
       t.params = ident::reference_truth();
       const auto j = models::joint_parameters_from_json(pack.at("parameters"));
       t.params.joint[static_cast<int>(j.joint)] = j;
-    } else {
-      throw ident::InputError(
-          pack_path, 0,
-          "field 'kind': axo-simulate needs an arm or joint-motor pack, not '" + kind + "'");
     }
-  } catch (const models::FieldError& e) {
-    throw ident::InputError(pack_path, 0, "field '" + e.field() + "': " + e.problem());
-  }
+    return 0;
+  });
   t.source = pack_path;
   t.sha256 = ident::file_sha256(pack_path);
   return t;

@@ -5,6 +5,7 @@
 
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/parameter_estimate.hpp"
 #include "axo/ident/run/interrupt.hpp"

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "axo/ident/synth/bundled_dataset.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/torque_estimator.hpp"
 

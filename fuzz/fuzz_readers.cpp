@@ -20,6 +20,7 @@
 #include "axo/ident/io/kincom_export.hpp"
 #include "axo/ident/io/motor_log.hpp"
 #include "axo/ident/io/myo_log.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/io/session_manifest.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"

@@ -15,6 +15,7 @@ add_library(axo_ident
   src/io/motor_log.cpp
   src/io/myo_log.cpp
   src/io/numeric_csv.cpp
+  src/io/pack_file.cpp
   src/io/provenance.cpp
   src/io/session_manifest.cpp
   src/io/value_checks.cpp

@@ -6,9 +6,11 @@ add_library(axo_models
   src/muscle_geometry.cpp
   src/muscle_torque_model.cpp
   src/nmse.cpp
-  src/pack.cpp
-  src/pack_parameters.cpp
-  src/pack_signature.cpp
+  src/pack/muscle_parameters.cpp
+  src/pack/pack_checksum.cpp
+  src/pack/pack_envelope.cpp
+  src/pack/motor_parameters.cpp
+  src/pack/pack_signature.cpp
   src/runtime/arm_runtime_config.cpp
   src/runtime/computed_torque_controller.cpp
   src/runtime/muscle_runtime_config.cpp

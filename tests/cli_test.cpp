@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "test_support.hpp"
 

@@ -11,6 +11,7 @@
 #include "axo/ident/io/input_log.hpp"
 #include "axo/ident/io/log_summary.hpp"
 #include "axo/ident/io/motor_log.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
 #include "test_support.hpp"
@@ -37,7 +38,7 @@ TEST(BundledDataset, RegeneratesByteForByte) {
   ASSERT_GT(files.size(), 50u);
   for (const auto& rel : files) {
     ASSERT_TRUE(fs::exists(kDataset / rel)) << rel << " is not in datasets/synthetic";
-    if (rel == "truth.pack.json") {
+    if (rel.size() > 10 && rel.substr(rel.size() - 10) == ".pack.json") {
       // Provenance (time, command) differs between runs; the parameters must not.
       auto a = read_pack_file((kDataset / rel).string());
       auto b = read_pack_file((tmp / rel).string());

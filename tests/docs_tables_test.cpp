@@ -9,8 +9,9 @@
 #include <regex>
 
 #include "axo/ident/muscle/muscle_calibration.hpp"
-#include "axo/models/hill_muscle.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/hill_parameter_table.hpp"
+#include "axo/models/pack/motor_parameter_table.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
 #include "test_support.hpp"
 
@@ -54,22 +55,22 @@ std::vector<Row> documented_bounds() {
 }  // namespace
 
 TEST(DocsTables, HillBoundsAreTheCalibrationsOwn) {
+  // The documented table, the code's one table, the configuration's effective bounds and the
+  // calibration's defaults all agree.
   const auto rows = documented_bounds();
-  ASSERT_EQ(rows.size(), axo::models::kHillParameterNames.size());
+  ASSERT_EQ(rows.size(), axo::models::kHillParameterTable.size());
   const auto config = axo::ident::load_muscle_fit_config("2-muscle");  // configs/fit-muscle.json
   const axo::ident::MuscleModelSetup defaults;
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    EXPECT_EQ(rows[k].name, axo::models::kHillParameterNames[k]) << k;
+    const auto& f = axo::models::kHillParameterTable[k];
+    EXPECT_EQ(rows[k].name, f.name) << k;
+    EXPECT_EQ(rows[k].unit, f.unit) << f.name;
+    EXPECT_EQ(rows[k].lower, f.lower) << f.name;
+    EXPECT_EQ(rows[k].upper, f.upper) << f.name;
     EXPECT_EQ(rows[k].lower, config.setup.lower[k]) << rows[k].name;
     EXPECT_EQ(rows[k].upper, config.setup.upper[k]) << rows[k].name;
     EXPECT_EQ(rows[k].lower, defaults.lower[k]) << rows[k].name;
     EXPECT_EQ(rows[k].upper, defaults.upper[k]) << rows[k].name;
-    const std::string& n = rows[k].name;
-    const std::string unit = n.size() > 3 && n.substr(n.size() - 3) == "_mm" ? "mm"
-                             : n == "d"                                      ? "s"
-                             : n == "F_CEmax"                                ? "N"
-                                                                             : "–";
-    EXPECT_EQ(rows[k].unit, unit) << n;
   }
 }
 
@@ -91,6 +92,25 @@ std::vector<RangeRow> documented_joint_ranges() {
 }
 
 }  // namespace
+
+TEST(DocsTables, JointMotorFieldsAreTheCodecsTable) {
+  // Every documented field of a joint-motor pack's parameters, its unit, meaning and range, is the
+  // table the codec and the runtime's check read (motor_parameter_table.hpp), in its order.
+  std::vector<std::vector<std::string>> rows =
+      table_rows("docs/reference/formats.md", "### joint-motor packs", "### arm packs",
+                 std::regex(R"(^\| `(\w+)` \|\s*([^|]*?)\s*\|\s*([^|]*?)\s*\|\s*([^|]*?)\s*\|$)"));
+  ASSERT_FALSE(rows.empty());
+  ASSERT_EQ(rows.front()[0], "joint");
+  rows.erase(rows.begin());
+  ASSERT_EQ(rows.size(), axo::models::kJointMotorParameterTable.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto& f = axo::models::kJointMotorParameterTable[k];
+    EXPECT_EQ(rows[k][0], f.name);
+    EXPECT_EQ(rows[k][1], f.unit) << f.name;
+    EXPECT_EQ(rows[k][2], f.description) << f.name;
+    EXPECT_EQ(rows[k][3].empty(), !f.range_checked) << f.name;
+  }
+}
 
 TEST(DocsTables, JointMotorRangesAreTheRuntimesOwn) {
   // Each documented range is where the runtime's loader draws the line: a pack at either end of

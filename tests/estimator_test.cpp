@@ -10,7 +10,7 @@
 #include "axo/ident/sim/arm_simulation.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/models/muscle_torque_model.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 #include "axo/runtime/torque_estimator.hpp"
@@ -87,7 +87,8 @@ TEST(MusclePack, RefusesBadPacksNamingTheField) {
             "m.json: field 'parameters.muscles[0].channel.pod': must be 1..8");
   p = good;
   p["parameters"]["muscles"][0]["phi_v"] = 0.5;  // edited after sealing
-  EXPECT_EQ(refusal(p), "m.json: field 'checksum': does not match the content");
+  EXPECT_EQ(refusal(p),
+            "m.json: field 'checksum': does not match the pack's content (edited or damaged)");
 }
 
 TEST(TorqueEstimator, PsiOnTheGridMatchesTheCausalVector) {

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <thread>
 
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "test_support.hpp"

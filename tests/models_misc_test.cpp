@@ -7,7 +7,7 @@
 
 #include "axo/models/driver_velocity_filter.hpp"
 #include "axo/models/nmse.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 
 using namespace axo::models;
 

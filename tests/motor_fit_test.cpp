@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
 #include "axo/ident/optim/random_stream.hpp"
@@ -14,7 +15,7 @@
 #include "axo/ident/sim/joint_velocity_simulator.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/ident/synth/synthetic_lab.hpp"
-#include "axo/models/pack_parameters.hpp"
+#include "axo/models/pack/motor_parameters.hpp"
 #include "test_support.hpp"
 
 using namespace axo;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/models/nmse.hpp"
 #include "test_support.hpp"

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/muscle/muscle_calibration_run.hpp"
 #include "axo/ident/muscle/muscle_objective.hpp"

@@ -1,7 +1,7 @@
 // Signed packs (issue 7): the runtime with a trusted key refuses unsigned packs, packs signed by
 // another key and packs changed after signing (one byte, resealed or not); axo-pack keygen, sign,
 // verify and inspect as a user runs them.
-#include "axo/models/pack_signature.hpp"
+#include "axo/models/pack/pack_signature.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -11,8 +11,9 @@
 #include <fstream>
 
 #include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 #include "test_support.hpp"
 

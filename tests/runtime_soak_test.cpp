@@ -11,10 +11,11 @@
 #include <optional>
 
 #include "allocation_counter.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 #include "axo/runtime/safety_limits.hpp"

@@ -11,7 +11,7 @@
 #include "axo/ident/sim/arm_plant.hpp"
 #include "axo/ident/sim/arm_simulation.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/reference_generators.hpp"

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/io/session_manifest.hpp"
 #include "support/process.hpp"

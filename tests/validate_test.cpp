@@ -9,11 +9,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
 #include "axo/ident/sim/joint_velocity_simulator.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

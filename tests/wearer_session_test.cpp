@@ -8,6 +8,7 @@
 
 #include "axo/ident/io/kincom_export.hpp"
 #include "axo/ident/io/myo_log.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/io/session_manifest.hpp"
 #include "axo/ident/muscle/muscle_exercise_model.hpp"

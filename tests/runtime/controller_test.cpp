@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "../allocation_counter.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/reference_generators.hpp"
@@ -44,7 +44,8 @@ TEST(PackLoader, AcceptsAGoodArmPack) {
 TEST(PackLoader, RefusesBadPacksNamingTheField) {
   nlohmann::json p = truth_arm_pack();
   p["parameters"]["joints"]["elbow"]["k_t"] = 76.4;  // mN m/A slipped in: checksum now wrong
-  EXPECT_EQ(error_of(p), "p.json: field 'checksum': does not match the content");
+  EXPECT_EQ(error_of(p),
+            "p.json: field 'checksum': does not match the pack's content (edited or damaged)");
   EXPECT_EQ(error_of(models::seal_pack(p)).substr(0, 84),
             "p.json: field 'parameters.joints.elbow.k_t': 76.400000 is outside the physical range");
   nlohmann::json q = truth_arm_pack();
@@ -59,7 +60,7 @@ TEST(PackLoader, RefusesBadPacksNamingTheField) {
             "p.json: field 'parameters.joints.shoulder.sigma': missing");
   nlohmann::json t = truth_arm_pack();
   t.erase("checksum");
-  EXPECT_EQ(error_of(t), "p.json: field 'checksum': missing");
+  EXPECT_EQ(error_of(t), "p.json: field 'checksum': missing (an unsealed pack is refused)");
 }
 
 TEST(Trajectory, BangBangJerkIsRestToRestAndContinuous) {

@@ -4,9 +4,7 @@
 #include <ctime>
 
 #include "axo/ident/io/input_error.hpp"
-#include "axo/ident/io/json_schema_check.hpp"
-#include "axo/ident/io/numeric_csv.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 
 namespace axo::ident {
 
@@ -52,35 +50,19 @@ std::string file_sha256(const std::string& path) {
   return models::sha256_hex(bytes);
 }
 
-nlohmann::json checked_pack(const std::string& path, const nlohmann::json& pack);
-
 nlohmann::json input_records(const std::vector<std::string>& paths) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& p : paths) out.push_back({{"path", p}, {"sha256", file_sha256(p)}});
   return out;
 }
 
-nlohmann::json read_pack_file(const std::string& path) {
-  const nlohmann::json pack = parse_json_text(path, read_text_file(path));
-  try {
-    return checked_pack(path, pack);
-  } catch (const nlohmann::json::exception& e) {  // a field of the wrong type, say
-    throw InputError(path, 0, std::string("malformed pack: ") + e.what());
-  }
-}
-
-nlohmann::json checked_pack(const std::string& path, const nlohmann::json& pack) {
-  if (!pack.is_object()) throw InputError(path, 0, "a pack must be a JSON object");
-  if (models::string_field(pack, "format") != models::kPackFormat)
-    throw InputError(path, 0, "field 'format': expected \"axo-pack\"");
-  if (!pack.contains("version") || pack["version"] != models::kPackVersion)
-    throw InputError(path, 0, "field 'version': this tool reads version 1 packs only");
-  if (!pack.contains("checksum"))
-    throw InputError(path, 0, "field 'checksum': missing (an unsealed pack is refused)");
-  if (!models::pack_checksum_matches(pack))
-    throw InputError(path, 0,
-                     "field 'checksum': does not match the pack's content (edited or damaged)");
-  return pack;
+models::PackEnvelope pack_envelope(const Provenance& p, models::PackKind kind) {
+  models::PackEnvelope e;
+  e.kind = kind;
+  e.created = p.created;
+  e.tool = {p.tool, AXO_VERSION, p.command};
+  for (const auto& path : p.inputs) e.inputs.push_back({path, file_sha256(path)});
+  return e;
 }
 
 }  // namespace axo::ident

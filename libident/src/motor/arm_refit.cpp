@@ -7,12 +7,13 @@
 #include <filesystem>
 
 #include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/sim/arm_simulation.hpp"
 #include "axo/ident/sim/arm_velocity_simulator.hpp"
 #include "axo/models/driver_velocity_filter.hpp"
 #include "axo/models/nmse.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_envelope.hpp"
 #include "motor/ceres_statistics.hpp"
 #include "motor/ceres_stop.hpp"
 
@@ -74,15 +75,10 @@ models::ArmParameters arm_from_joint_packs(const nlohmann::json& shoulder,
   for (int j = 0; j < 2; ++j) {
     const auto& pack = *packs[j].first;
     const std::string& path = *packs[j].second;
-    if (pack.value("kind", "") != "joint-motor")
-      throw InputError(
-          path, 0,
-          "field 'kind': expected a joint-motor pack, found '" + pack.value("kind", "") + "'");
-    try {
-      p.joint[j] = models::joint_parameters_from_json(pack.at("parameters"));
-    } catch (const models::FieldError& e) {
-      throw InputError(path, 0, "field '" + e.field() + "': " + e.problem());
-    }
+    p.joint[j] = reading_pack_file(path, [&] {
+      models::read_envelope(pack, models::PackKind::joint_motor);
+      return models::joint_parameters_from_json(pack.at("parameters"));
+    });
     if (p.joint[j].joint != static_cast<models::JointId>(j))
       throw InputError(path, 0,
                        std::string("field 'parameters.joint': this is the ") +
@@ -289,25 +285,19 @@ nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
                     " are correlated beyond 0.99: the data determine only a "
                     "combination of them (for tau_c and sigma: the slope tau_c sigma / 2 near zero "
                     "speed, which acts like viscous friction)");
-  return models::seal_pack(
-      {{"format", models::kPackFormat},
-       {"version", models::kPackVersion},
-       {"kind", "arm"},
-       {"created", prov.created},
-       {"tool", {{"name", prov.tool}, {"version", AXO_VERSION}, {"command", prov.command}}},
-       {"inputs", input_records(prov.inputs)},
-       {"parameters", models::to_json(r.after)},
-       {"parameters_before_refit", models::to_json(r.before)},
-       {"std_error", se},
-       {"at_bound", ab},
-       {"fit", fit},
-       {"validation", val},
-       {"procedure",
-        {{"solver", r.solver_report},
-         {"hold", to_string(config.simulation.hold)},
-         {"scored_after_driver_filter", config.simulation.driver_filter}}},
-       {"config", config.source},
-       {"notes", notes}});
+  return models::seal(pack_envelope(prov, models::PackKind::arm),
+                      {{"parameters", models::to_json(r.after)},
+                       {"parameters_before_refit", models::to_json(r.before)},
+                       {"std_error", se},
+                       {"at_bound", ab},
+                       {"fit", fit},
+                       {"validation", val},
+                       {"procedure",
+                        {{"solver", r.solver_report},
+                         {"hold", to_string(config.simulation.hold)},
+                         {"scored_after_driver_filter", config.simulation.driver_filter}}},
+                       {"config", config.source},
+                       {"notes", notes}});
 }
 
 std::string arm_refit_summary(const ArmRefitResult& r) {

@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "axo/ident/io/provenance.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_envelope.hpp"
 #include "axo/models/reference_values.hpp"
 
 namespace axo::ident {
@@ -176,12 +176,6 @@ nlohmann::json joint_motor_pack(const JointFitResult& r, const std::optional<One
                     " are correlated beyond 0.99: the data determine only a combination of them");
 
   nlohmann::json pack = {
-      {"format", models::kPackFormat},
-      {"version", models::kPackVersion},
-      {"kind", "joint-motor"},
-      {"created", prov.created},
-      {"tool", {{"name", prov.tool}, {"version", AXO_VERSION}, {"command", prov.command}}},
-      {"inputs", input_records(prov.inputs)},
       {"method", chose_one ? "one-stage" : "two-stage"},
       {"parameters", models::to_json(params)},
       {"std_error", c["std_error"]},
@@ -208,7 +202,7 @@ nlohmann::json joint_motor_pack(const JointFitResult& r, const std::optional<One
           {"one_stage_validation_nmse", os->validation.pooled_nmse},
           {"one_stage_beats_two_stage", os->validation.pooled_nmse > r.validation.pooled_nmse}};
   }
-  return models::seal_pack(pack);
+  return models::seal(pack_envelope(prov, models::PackKind::joint_motor), pack);
 }
 
 std::string joint_fit_summary(const JointFitResult& r, const std::optional<OneStageResult>& os) {

@@ -1,5 +1,6 @@
 #include "axo/ident/muscle/muscle_calibration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -51,15 +52,26 @@ MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::stri
   } catch (const std::invalid_argument& e) {
     bad("geometry", e.what());
   }
-  for (int k = 0; k < 13; ++k) {
-    for (const char* side : {"lower", "upper"})
-      if (!j.contains(side) || !j[side].contains(models::kHillParameterNames[k]) ||
-          !j[side][models::kHillParameterNames[k]].is_number())
-        bad(std::string(side) + "." + models::kHillParameterNames[k], "expected a number");
-    c.setup.lower[k] = j["lower"][models::kHillParameterNames[k]];
-    c.setup.upper[k] = j["upper"][models::kHillParameterNames[k]];
+  // The bounds default to the table of hill_parameter_table.hpp; `lower` and `upper` may
+  // override any of them by name.
+  for (const char* side : {"lower", "upper"}) {
+    if (!j.contains(side)) continue;
+    if (!j[side].is_object()) bad(side, "expected an object of parameter names");
+    for (const auto& [name, value] : j[side].items()) {
+      const auto* f =
+          std::find_if(models::kHillParameterTable.begin(), models::kHillParameterTable.end(),
+                       [&](const models::HillParameterInfo& i) { return name == i.name; });
+      if (f == models::kHillParameterTable.end())
+        bad(std::string(side) + "." + name, "not a Hill parameter");
+      if (!value.is_number()) bad(std::string(side) + "." + name, "expected a number");
+      const auto k = static_cast<std::size_t>(f->id);
+      (side[0] == 'l' ? c.setup.lower : c.setup.upper)[k] = value.get<double>();
+    }
+  }
+  for (const models::HillParameterInfo& f : models::kHillParameterTable) {
+    const auto k = static_cast<std::size_t>(f.id);
     if (!(c.setup.lower[k] < c.setup.upper[k]))
-      bad(std::string("lower.") + models::kHillParameterNames[k], "must be below upper");
+      bad(std::string("lower.") + f.name, "must be below upper");
   }
   const auto& al = j.value("alignment", nlohmann::json::object());
   c.alignment.min_peak = al.value("min_peak", c.alignment.min_peak);
@@ -84,6 +96,15 @@ double muscle_constraint_violation(double C1, double C2, double L_max, double L_
       v += std::abs(C2) - std::abs(C1) + 1e-9;  // opposite signs
   }
   return v;
+}
+
+double muscle_constraint_violation(const double* p) noexcept {
+  using models::hill_value;
+  using models::HillParameter;
+  return muscle_constraint_violation(
+      hill_value(p, HillParameter::C1), hill_value(p, HillParameter::C2),
+      hill_value(p, HillParameter::L_max), hill_value(p, HillParameter::L_CE0),
+      hill_value(p, HillParameter::L_ts));
 }
 
 CalibrationData load_calibration_data(const std::string& manifest, const MuscleModelSetup& setup,
@@ -194,11 +215,10 @@ runtime::MuscleRuntimeConfig MuscleCalibrationProblem::config(const std::vector<
   c.emg_rate_Hz = data_.emg_rate_Hz;
   c.geometry = data_.setup.geometry;
   for (std::size_t m = 0; m < data_.setup.muscles.size(); ++m) {
-    const double* p = &x[13 * m];
     runtime::MuscleChannel ch;
     ch.spec.muscle = data_.setup.muscles[m];
-    ch.spec.hill = {p[0], p[1], p[2], p[3],  p[4],  p[5], p[6],
-                    p[7], p[8], p[9], p[10], p[11], p[12]};
+    ch.spec.hill =
+        models::hill_parameters_from(&x[models::hill_index(m, models::HillParameter::C1)]);
     ch.band = data_.setup.channel[m].first;
     ch.pod = data_.setup.channel[m].second;
     c.muscles.push_back(ch);
@@ -223,10 +243,8 @@ std::vector<double> MuscleCalibrationProblem::torque(const std::vector<double>& 
 
 Evaluation MuscleCalibrationProblem::operator()(const std::vector<double>& x) const {
   double violation = 0;
-  for (std::size_t m = 0; m < data_.setup.muscles.size(); ++m) {
-    const double* p = &x[13 * m];
-    violation += muscle_constraint_violation(p[0], p[1], p[4], p[5], p[6]);
-  }
+  for (std::size_t m = 0; m < data_.setup.muscles.size(); ++m)
+    violation += muscle_constraint_violation(&x[models::hill_index(m, models::HillParameter::C1)]);
   if (violation > 0) return {INFINITY, violation};  // Deb's rules only compare violations here
   double se = 0;
   std::size_t n = 0;

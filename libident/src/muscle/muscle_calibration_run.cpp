@@ -16,7 +16,7 @@
 #include "axo/ident/muscle/muscle_polish.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/run/interrupt.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 
 namespace axo::ident {
 
@@ -258,9 +258,14 @@ double nlopt_objective(const std::vector<double>& x, std::vector<double>&, void*
   ++d->evaluations;
   // COBYLA handles the pole rule as a constraint; a muscle with L_max <= L_CE0 + L_ts cannot be
   // simulated, so that point gets a large value instead.
+  using models::HillParameter;
   double lengths = 0;
-  for (std::size_t m = 0; m * 13 < x.size(); ++m)
-    lengths += std::max(0.0, x[13 * m + 5] + x[13 * m + 6] - x[13 * m + 4]);
+  for (std::size_t m = 0; m * models::kHillParameterCount < x.size(); ++m) {
+    const double* p = &x[models::hill_index(m, HillParameter::C1)];
+    lengths += std::max(0.0, models::hill_value(p, HillParameter::L_CE0) +
+                                 models::hill_value(p, HillParameter::L_ts) -
+                                 models::hill_value(p, HillParameter::L_max));
+  }
   if (lengths > 0) return 1e12 * (1 + lengths);
   double se = 0;
   std::size_t n = 0;
@@ -284,9 +289,8 @@ double nlopt_objective(const std::vector<double>& x, std::vector<double>&, void*
 
 double nlopt_constraint(const std::vector<double>& x, std::vector<double>&, void*) {
   double v = 0;
-  for (std::size_t m = 0; m * 13 < x.size(); ++m)
-    v += muscle_constraint_violation(x[13 * m], x[13 * m + 1], x[13 * m + 4], x[13 * m + 5],
-                                     x[13 * m + 6]);
+  for (std::size_t m = 0; m * models::kHillParameterCount < x.size(); ++m)
+    v += muscle_constraint_violation(&x[models::hill_index(m, models::HillParameter::C1)]);
   return v;
 }
 

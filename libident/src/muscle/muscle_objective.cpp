@@ -38,18 +38,21 @@ MuscleObjective::MuscleObjective(const CalibrationData& data, double Ts)
 
 double MuscleObjective::violation(const double* x) const {
   double v = 0;
-  for (std::size_t m = 0; m < muscles_; ++m) {
-    const double* p = x + 13 * m;
-    v += muscle_constraint_violation(p[0], p[1], p[4], p[5], p[6]);
-  }
+  for (std::size_t m = 0; m < muscles_; ++m)
+    v += muscle_constraint_violation(x + models::hill_index(m, models::HillParameter::C1));
   if (v > 0) return v;
   // Where the model is undefined (HillMuscle and ExcitationFilter refuse), count it infeasible.
+  using models::HillParameter;
   for (std::size_t m = 0; m < muscles_; ++m) {
-    const double* p = x + 13 * m;
-    for (int k = 0; k < 13; ++k)
+    const double* p = x + models::hill_index(m, HillParameter::C1);
+    for (std::size_t k = 0; k < models::kHillParameterCount; ++k)
       if (!std::isfinite(p[k])) return 1.0;
-    const bool ok = p[5] > 0 && p[6] > 0 && p[7] > 0 && p[12] > 0 && p[9] > 0 && p[10] > 0 &&
-                    p[3] >= 0 && std::round(p[3] / Ts_) <= models::kMaxDelaySamples;
+    const auto at = [p](HillParameter k) { return models::hill_value(p, k); };
+    const bool ok = at(HillParameter::L_CE0) > 0 && at(HillParameter::L_ts) > 0 &&
+                    at(HillParameter::F_CEmax) > 0 && at(HillParameter::phi_v) > 0 &&
+                    at(HillParameter::S_PE) > 0 && at(HillParameter::S_SE) > 0 &&
+                    at(HillParameter::d) >= 0 &&
+                    std::round(at(HillParameter::d) / Ts_) <= models::kMaxDelaySamples;
     if (!ok) return 1.0;
   }
   return 0.0;

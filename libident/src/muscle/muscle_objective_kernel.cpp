@@ -71,9 +71,8 @@ struct LaneMuscle {
 LaneMuscle lane_muscle(const double* const* x, std::size_t count, std::size_t m, double Ts) {
   LaneMuscle lm{};
   for (std::size_t l = 0; l < L; ++l) {
-    const double* p = x[l < count ? l : 0] + 13 * m;
-    const models::HillParameters hp{p[0], p[1], p[2], p[3],  p[4],  p[5], p[6],
-                                    p[7], p[8], p[9], p[10], p[11], p[12]};
+    const models::HillParameters hp = models::hill_parameters_from(
+        x[l < count ? l : 0] + models::hill_index(m, models::HillParameter::C1));
     const models::HillConstants c = models::hill_constants(hp);
     lm.c.L_CE0[l] = c.L_CE0;
     lm.c.phi_m[l] = c.phi_m;
@@ -86,13 +85,13 @@ LaneMuscle lane_muscle(const double* const* x, std::size_t count, std::size_t m,
     lm.c.pe_rate[l] = c.pe_rate;
     lm.c.bracket[l] = c.bracket;
     // ExcitationFilter and muscle_activation, lane by lane.
-    lm.beta1[l] = p[0] + p[1];
-    lm.beta2[l] = p[0] * p[1];
+    lm.beta1[l] = hp.C1 + hp.C2;
+    lm.beta2[l] = hp.C1 * hp.C2;
     lm.alpha[l] = 1.0 + lm.beta1[l] + lm.beta2[l];
-    lm.delay[l] = static_cast<std::size_t>(std::round(p[3] / Ts));
-    lm.A[l] = p[2];
-    lm.small_A[l] = std::abs(p[2]) < 1e-6 ? -1 : 0;
-    lm.inv_expm1_A[l] = 1.0 / std::expm1(p[2]);
+    lm.delay[l] = static_cast<std::size_t>(std::round(hp.d_s / Ts));
+    lm.A[l] = hp.A;
+    lm.small_A[l] = std::abs(hp.A) < 1e-6 ? -1 : 0;
+    lm.inv_expm1_A[l] = 1.0 / std::expm1(hp.A);
   }
   return lm;
 }

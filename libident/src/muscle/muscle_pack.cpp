@@ -4,8 +4,9 @@
 
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/muscle/muscle_polish.hpp"
+#include "axo/models/hill_parameter_table.hpp"
 #include "axo/models/nmse.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/muscle_parameters.hpp"
 
 namespace axo::ident {
 
@@ -14,19 +15,26 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
   const StartResult& best = run.starts.at(run.best);
   const auto& setup = problem.data().setup;
   const auto lo = problem.lower(), hi = problem.upper();
-  nlohmann::json muscles = nlohmann::json::array(), at_bound = nlohmann::json::array(),
-                 spread = nlohmann::json::object();
+  models::MuscleSetParameters parameters;
+  parameters.model = setup.model;
+  parameters.emg_mode = setup.thesis_emg_mode ? "thesis" : "causal";
+  parameters.emg_rate_Hz = problem.data().emg_rate_Hz;
+  parameters.geometry = setup.geometry;
+  nlohmann::json at_bound = nlohmann::json::array(), spread = nlohmann::json::object();
   for (std::size_t m = 0; m < setup.muscles.size(); ++m) {
     const std::string name = models::to_string(setup.muscles[m]);
-    nlohmann::json mj = {
-        {"name", name},
-        {"channel", {{"band", setup.channel[m].first}, {"pod", setup.channel[m].second}}}};
-    for (int k = 0; k < 13; ++k) {
-      const std::size_t i = 13 * m + static_cast<std::size_t>(k);
-      mj[models::kHillParameterNames[k]] = best.x[i];
+    models::MuscleChannel channel{
+        {setup.muscles[m],
+         models::hill_parameters_from(&best.x[models::hill_index(m, models::HillParameter::C1)])},
+        setup.channel[m].first,
+        setup.channel[m].second};
+    parameters.muscles.push_back(channel);
+    for (const models::HillParameterInfo& f : models::kHillParameterTable) {
+      const std::size_t i = models::hill_index(m, f.id);
+      const std::string qualified = name + "." + f.name;
       const double tol = 1e-6 * (hi[i] - lo[i]);
       if (best.x[i] - lo[i] <= tol || hi[i] - best.x[i] <= tol)
-        at_bound.push_back({{"name", name + "." + models::kHillParameterNames[k]},
+        at_bound.push_back({{"name", qualified},
                             {"bound", best.x[i] - lo[i] <= tol ? "lower" : "upper"},
                             {"value", best.x[i] - lo[i] <= tol ? lo[i] : hi[i]}});
       // Spread over the feasible starts: how well the data pin each parameter down.
@@ -41,10 +49,9 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
         mean /= n;
         for (const auto& r : run.starts)
           if (r.best.violation <= 0) var += (r.x[i] - mean) * (r.x[i] - mean);
-        spread[name + "." + models::kHillParameterNames[k]] = std::sqrt(var / (n - 1));
+        spread[qualified] = std::sqrt(var / (n - 1));
       }
     }
-    muscles.push_back(mj);
   }
   auto scores = [&](bool fit) {
     nlohmann::json recs = nlohmann::json::array();
@@ -129,21 +136,9 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
         "some parameters sit on a bound (see at_bound): their values are limits, not estimates");
   if (best.best.violation > 0)
     notes.push_back("NO FEASIBLE START: the best point violates the constraints");
-  return models::seal_pack(
-      {{"format", models::kPackFormat},
-       {"version", models::kPackVersion},
-       {"kind", "muscle"},
-       {"created", prov.created},
-       {"tool", {{"name", prov.tool}, {"version", AXO_VERSION}, {"command", prov.command}}},
-       {"inputs", input_records(prov.inputs)},
-       {"parameters",
-        {{"model", setup.model},
-         {"emg_mode", setup.thesis_emg_mode ? "thesis" : "causal"},
-         {"emg_rate_hz", problem.data().emg_rate_Hz},
-         {"geometry",
-          setup.geometry == models::MuscleGeometry::excursion ? "excursion" : "pigeon-table"},
-         {"torque_rate_hz", 100},
-         {"muscles", muscles}}},
+  return models::seal(
+      pack_envelope(prov, models::PackKind::muscle),
+      {{"parameters", models::to_json(parameters)},
        {"std_error", std_error},
        {"conditional_std_error", conditional},
        {"poorly_identifiable", poorly},

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "axo/ident/run/interrupt.hpp"
+#include "axo/models/hill_parameter_table.hpp"
 #include "motor/ceres_statistics.hpp"
 
 namespace axo::ident {
@@ -16,14 +17,17 @@ namespace axo::ident {
 std::vector<std::string> muscle_parameter_names(const MuscleModelSetup& setup) {
   std::vector<std::string> out;
   for (models::Muscle m : setup.muscles)
-    for (const char* n : models::kHillParameterNames)
-      out.push_back(std::string(models::to_string(m)) + "." + n);
+    for (const models::HillParameterInfo& f : models::kHillParameterTable)
+      out.push_back(std::string(models::to_string(m)) + "." + f.name);
   return out;
 }
 
 namespace {
 
-constexpr std::size_t kDelayIndex = 3;
+/// The delays d are integers of grid samples: the objective is flat between them, so they are held.
+bool is_delay(std::size_t j) {
+  return j % models::kHillParameterCount == models::hill_index(0, models::HillParameter::d);
+}
 
 class MuscleResiduals final : public ceres::DynamicCostFunction {
  public:
@@ -47,7 +51,7 @@ class MuscleResiduals final : public ceres::DynamicCostFunction {
     if (jacobians)
       for (std::size_t j = 0; j < D; ++j) {
         if (!jacobians[j]) continue;
-        if (j % 13 == kDelayIndex) {
+        if (is_delay(j)) {
           std::fill(jacobians[j], jacobians[j] + N, 0.0);
           continue;
         }
@@ -159,7 +163,7 @@ PolishProblem build_problem(const MuscleObjective& obj, const MuscleModelSetup& 
     pp.params.push_back({names[j], &x[j], pp.lo[j], pp.hi[j]});
     pp.problem->SetParameterLowerBound(&x[j], 0, pp.lo[j]);
     pp.problem->SetParameterUpperBound(&x[j], 0, pp.hi[j]);
-    if (j % 13 == kDelayIndex) pp.problem->SetParameterBlockConstant(&x[j]);
+    if (is_delay(j)) pp.problem->SetParameterBlockConstant(&x[j]);
   }
   for (const auto& e : obj.exercises())
     if (e.fit) pp.sizes.push_back(e.torque_Nm.size());
@@ -185,7 +189,7 @@ MuscleUncertainty muscle_uncertainty(const MuscleObjective& obj, const MuscleMod
     const double tol = 1e-6 * (pp.hi[j] - pp.lo[j]);
     if (x[j] - pp.lo[j] <= tol) u.at_bound[j] = "lower";
     if (pp.hi[j] - x[j] <= tol) u.at_bound[j] = "upper";
-    if (j % 13 != kDelayIndex && u.at_bound[j].empty()) free.push_back(j);
+    if (!is_delay(j) && u.at_bound[j].empty()) free.push_back(j);
   }
   // Residuals and the Jacobian columns of the free parameters.
   MuscleResiduals cost(obj, pp.lo, pp.hi, threads, evaluations);

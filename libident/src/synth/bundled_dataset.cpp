@@ -5,9 +5,10 @@
 #include <stdexcept>
 
 #include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/provenance.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/synth/synthetic_session.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_envelope.hpp"
 #include "axo/models/reference_values.hpp"
 
 namespace axo::ident {
@@ -161,7 +162,8 @@ std::vector<std::string> write_bundled_dataset(const std::string& folder,
   // The wearer: a muscle-calibration session (Kin-Com, two Myo bands) with known muscles.
   {
     const SyntheticSession session = simulate_session(
-        bundled_wearer_truth(), bundled_wearer_exercises(), derive_seed(options.seed, "wearer"));
+        bundled_wearer_truth(), bundled_wearer_exercises(), derive_seed(options.seed, "wearer"),
+        "S-SYN", false, Provenance{"axo-simulate", options.command, options.created, {}});
     fs::create_directories(fs::path(folder) / "wearer");
     for (const auto& [name, text] : session.files) {
       write_file_atomically((fs::path(folder) / "wearer" / name).string(), text);
@@ -173,22 +175,17 @@ std::vector<std::string> write_bundled_dataset(const std::string& folder,
     written.push_back("wearer/truth.pack.json");
   }
 
-  nlohmann::json pack = {
-      {"format", models::kPackFormat},
-      {"version", models::kPackVersion},
-      {"kind", "arm"},
-      {"created", options.created},
-      {"tool", {{"name", "axo-simulate"}, {"version", AXO_VERSION}, {"command", options.command}}},
-      {"inputs", nlohmann::json::array()},
-      {"parameters", models::to_json(truth)},
-      {"notes",
-       {"ground truth of the synthetic dataset: " + options.truth_source,
-        "k_f, beta, gamma are not separately identifiable; the truth "
-        "uses k_f = tau_c / gamma"}}};
+  models::PackEnvelope envelope =
+      pack_envelope({"axo-simulate", options.command, options.created, {}}, models::PackKind::arm);
   if (!options.truth_sha256.empty())
-    pack["inputs"].push_back({{"path", options.truth_source}, {"sha256", options.truth_sha256}});
+    envelope.inputs.push_back({options.truth_source, options.truth_sha256});
+  const nlohmann::json pack = {{"parameters", models::to_json(truth)},
+                               {"notes",
+                                {"ground truth of the synthetic dataset: " + options.truth_source,
+                                 "k_f, beta, gamma are not separately identifiable; the truth "
+                                 "uses k_f = tau_c / gamma"}}};
   write_file_atomically((fs::path(folder) / "truth.pack.json").string(),
-                        models::seal_pack(pack).dump(2) + "\n");
+                        models::seal(envelope, pack).dump(2) + "\n");
   written.push_back("truth.pack.json");
 
   const std::string readme =

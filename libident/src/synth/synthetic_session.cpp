@@ -8,7 +8,8 @@
 
 #include "axo/ident/muscle/muscle_exercise_model.hpp"
 #include "axo/ident/optim/random_stream.hpp"
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/muscle_parameters.hpp"
+#include "axo/models/pack/pack_envelope.hpp"
 
 namespace axo::ident {
 
@@ -35,25 +36,6 @@ std::vector<double> kincom_angles(const SessionExerciseSpec& e, double rate) {
     a[k] = std::round(deg * 100.0) / 100.0;  // the export's 0.01 deg resolution, seen by both
   }
   return a;
-}
-
-nlohmann::json muscle_json(const runtime::MuscleChannel& c) {
-  const auto& h = c.spec.hill;
-  return {{"name", models::to_string(c.spec.muscle)},
-          {"channel", {{"band", c.band}, {"pod", c.pod}}},
-          {"C1", h.C1},
-          {"C2", h.C2},
-          {"A", h.A},
-          {"d", h.d_s},
-          {"L_max_mm", h.L_max_mm},
-          {"L_CE0_mm", h.L_CE0_mm},
-          {"L_ts_mm", h.L_ts_mm},
-          {"F_CEmax", h.F_CEmax_N},
-          {"xi", h.xi},
-          {"S_PE", h.S_PE},
-          {"S_SE", h.S_SE},
-          {"phi_m", h.phi_m},
-          {"phi_v", h.phi_v}};
 }
 
 }  // namespace
@@ -142,8 +124,8 @@ std::vector<SessionExerciseSpec> thesis_protocol_exercises() {
 
 SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
                                   const std::vector<SessionExerciseSpec>& exercises,
-                                  std::uint64_t seed, const std::string& subject,
-                                  bool true_offsets) {
+                                  std::uint64_t seed, const std::string& subject, bool true_offsets,
+                                  const std::optional<Provenance>& provenance) {
   runtime::MuscleRuntimeConfig truth = truth_in;
   SyntheticSession out;
   // Both bands are always worn, whatever the model uses: the forearm band's IMU aligns the Kin-Com.
@@ -274,23 +256,13 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
   }
   out.files["session.json"] = manifest.dump(2) + "\n";
 
-  nlohmann::json muscles = nlohmann::json::array();
-  for (const auto& m : truth.muscles) muscles.push_back(muscle_json(m));
   nlohmann::json offsets = nlohmann::json::object();
   for (const auto& [n, o] : out.offset_s) offsets[n] = o;
-  out.truth_pack = models::seal_pack(
-      {{"format", "axo-pack"},
-       {"version", 1},
-       {"kind", "muscle"},
-       {"tool", {{"name", "axo-simulate"}, {"version", AXO_VERSION}}},
-       {"parameters",
-        {{"model", truth.model},
-         {"emg_mode", "causal"},
-         {"emg_rate_hz", truth.emg_rate_Hz},
-         {"geometry",
-          truth.geometry == models::MuscleGeometry::excursion ? "excursion" : "pigeon-table"},
-         {"torque_rate_hz", 100},
-         {"muscles", muscles}}},
+  truth.emg_mode = "causal";
+  out.truth_pack = models::seal(
+      pack_envelope(provenance.value_or(Provenance{"axo-simulate", "", iso_time_now(), {}}),
+                    models::PackKind::muscle),
+      {{"parameters", models::to_json(static_cast<const models::MuscleSetParameters&>(truth))},
        {"alignment_truth", offsets},
        {"notes",
         {"ground truth of the synthetic wearer session; offsets are the Kin-Com starts after "

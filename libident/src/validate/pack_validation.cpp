@@ -6,6 +6,7 @@
 
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/myo_log.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/io/session_manifest.hpp"
 #include "axo/ident/motor/arm_refit.hpp"
@@ -40,11 +41,7 @@ nlohmann::json read_pack_of_kind(const std::string& path, const std::string& kin
 /// Reads the pack's `parameters` with `parse`, naming the field on failure.
 template <class Parse>
 auto parameters_of(const nlohmann::json& pack, const std::string& path, Parse parse) {
-  try {
-    return parse(pack.at("parameters"));
-  } catch (const models::FieldError& e) {
-    throw InputError(path, 0, "field '" + e.field() + "': " + e.problem());
-  }
+  return reading_pack_file(path, [&] { return parse(pack.at("parameters")); });
 }
 
 JointVelocitySimulation simulation_of(const nlohmann::json& pack) {

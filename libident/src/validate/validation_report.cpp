@@ -14,6 +14,7 @@
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/validate/svg_plot.hpp"
 #include "axo/models/hill_muscle.hpp"
+#include "axo/models/hill_parameter_table.hpp"
 
 namespace axo::ident {
 
@@ -289,7 +290,8 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
           << mu["channel"].value("band", 0) << ", pod " << mu["channel"].value("pod", 0)
           << ")</th>";
       h << "</tr>\n";
-      for (const char* k : models::kHillParameterNames) {
+      for (const models::HillParameterInfo& f : models::kHillParameterTable) {
+        const char* k = f.name;
         h << "<tr><td class=l>" << k << "</td>";
         for (const auto& mu : params["muscles"]) {
           const std::string full = mu.value("name", "?") + "." + k;

@@ -30,7 +30,7 @@
 #include "axo/arm/emg_source.hpp"
 #include "axo/arm/stop_reason.hpp"
 #include "axo/arm/trajectory_file.hpp"
-#include "axo/models/pack_signature.hpp"
+#include "axo/models/pack/pack_signature.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"

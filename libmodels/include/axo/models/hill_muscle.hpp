@@ -35,13 +35,8 @@
 
 namespace axo::models {
 
-/// The names of the 13 parameters in their order (packs, configurations, reports).
-inline constexpr std::array<const char*, 13> kHillParameterNames{
-    "C1",      "C2", "A",    "d",    "L_max_mm", "L_CE0_mm", "L_ts_mm",
-    "F_CEmax", "xi", "S_PE", "S_SE", "phi_m",    "phi_v"};
-
-/// The 13 parameters of one muscle (thesis Table 10.1, `docs/reference/model.md` names), in that
-/// order.
+/// The 13 parameters of one muscle (thesis Table 10.1); their names, units, bounds and order are
+/// in hill_parameter_table.hpp.
 struct HillParameters {
   double C1{}, C2{}, A{}, d_s{};  ///< excitation/activation (d in seconds)
   double L_max_mm{}, L_CE0_mm{}, L_ts_mm{};

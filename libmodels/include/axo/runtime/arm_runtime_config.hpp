@@ -17,15 +17,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "axo/models/pack_parameters.hpp"
-#include "axo/models/pack_signature.hpp"
+#include "axo/models/pack/motor_parameters.hpp"
+#include "axo/models/pack/pack_signature.hpp"
+#include "axo/runtime/pack_error.hpp"
 
 namespace axo::runtime {
-
-class PackError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// Which packs the runtime accepts: any sealed pack (no key), or only packs signed by `key`.
 struct PackTrust {

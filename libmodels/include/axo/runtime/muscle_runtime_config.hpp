@@ -12,22 +12,16 @@
 #include <vector>
 
 #include "axo/models/muscle_torque_model.hpp"
+#include "axo/models/pack/muscle_parameters.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
 
 namespace axo::runtime {
 
-struct MuscleChannel {
-  models::MuscleSpec spec;
-  int band{0};
-  int pod{1};  ///< 1..8, the Myo's own numbering
-};
+using MuscleChannel = models::MuscleChannel;
 
-struct MuscleRuntimeConfig {
-  std::string model;
-  double emg_rate_Hz{};
-  double torque_rate_Hz{100.0};
-  models::MuscleGeometry geometry{models::MuscleGeometry::excursion};
-  std::vector<MuscleChannel> muscles;
+/// A muscle pack's parameters (muscle_parameters.hpp), checked for the runtime, and where they
+/// came from.
+struct MuscleRuntimeConfig : models::MuscleSetParameters {
   std::string source, checksum;
 };
 

@@ -1,10 +1,13 @@
 // Where a result came from: the time, the exact command, and the SHA-256 of each input file, as
-// every pack records them (`docs/reference/formats.md#packs`).
+// every pack records them in its envelope; packs themselves are read by io/pack_file.hpp
+// (`docs/reference/formats.md#packs`).
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "axo/models/pack/pack_envelope.hpp"
 
 namespace axo::ident {
 
@@ -21,7 +24,15 @@ std::string file_sha256(const std::string& path);
 /// [{"path": p, "sha256": h}, ...]
 nlohmann::json input_records(const std::vector<std::string>& paths);
 
-/// Reads a pack, refusing invalid JSON or a checksum that does not match its content.
-nlohmann::json read_pack_file(const std::string& path);
+/// Who made a pack, when, from what: the envelope's provenance before the inputs are hashed.
+struct Provenance {
+  std::string tool;
+  std::string command;
+  std::string created;
+  std::vector<std::string> inputs;  ///< hashed into `inputs`
+};
+
+/// The envelope of a pack of `kind` with this provenance (each input hashed).
+models::PackEnvelope pack_envelope(const Provenance& provenance, models::PackKind kind);
 
 }  // namespace axo::ident

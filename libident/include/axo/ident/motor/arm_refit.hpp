@@ -15,7 +15,7 @@
 #include "axo/ident/motor/motor_fit_config.hpp"
 #include "axo/ident/motor/motor_pack.hpp"
 #include "axo/ident/motor/parameter_estimate.hpp"
-#include "axo/models/pack_parameters.hpp"
+#include "axo/models/pack/motor_parameters.hpp"
 
 namespace axo::ident {
 

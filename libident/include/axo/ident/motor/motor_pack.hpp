@@ -8,16 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
 
 namespace axo::ident {
-
-struct Provenance {
-  std::string tool;
-  std::string command;
-  std::string created;
-  std::vector<std::string> inputs;  ///< hashed into `inputs`
-};
 
 nlohmann::json scores_json(const Scores& s);
 /// {"name": se or null}, and the names at a bound.

@@ -16,6 +16,7 @@
 
 #include "axo/ident/muscle/kincom_alignment.hpp"
 #include "axo/ident/optim/particle_swarm.hpp"
+#include "axo/models/hill_parameter_table.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 
 namespace axo::ident {
@@ -31,8 +32,9 @@ struct MuscleModelSetup {
   std::vector<models::Muscle> muscles;
   std::vector<std::pair<int, int>> channel;  ///< (band, pod) per muscle
   models::MuscleGeometry geometry{models::MuscleGeometry::excursion};
-  std::array<double, 13> lower{-1, -1, 0.01, 0.01, 200, 100, 100, 500, 0.5, 1, 1, 0.1, 0.1};
-  std::array<double, 13> upper{1, 1, 1, 0.1, 900, 400, 400, 10000, 1, 20, 20, 1, 1};
+  /// Per parameter, in the order of models::kHillParameterTable; by default the table's bounds.
+  std::array<double, models::kHillParameterCount> lower{models::hill_lower_bounds()};
+  std::array<double, models::kHillParameterCount> upper{models::hill_upper_bounds()};
 };
 
 /// The compiled-in defaults (configs/fit-muscle.json).
@@ -77,11 +79,13 @@ CalibrationData load_calibration_data(const std::string& manifest, const MuscleM
 /// Sum of the constraint violations of one muscle's (C1, C2, L_max, L_CE0, L_ts); 0 if feasible.
 double muscle_constraint_violation(double C1, double C2, double L_max, double L_CE0,
                                    double L_ts) noexcept;
+/// The same for one muscle's block of 13 values (models::kHillParameterTable order).
+double muscle_constraint_violation(const double* block) noexcept;
 
 class MuscleCalibrationProblem {
  public:
   explicit MuscleCalibrationProblem(const CalibrationData& data) : data_(data) {}
-  std::size_t dimension() const { return 13 * data_.setup.muscles.size(); }
+  std::size_t dimension() const { return models::kHillParameterCount * data_.setup.muscles.size(); }
   std::vector<double> lower() const;
   std::vector<double> upper() const;
   /// MSE [N^2 m^2] over the fit exercises pooled, and the constraint violation.

@@ -52,7 +52,7 @@ void run_kernel_exercise(const KernelExercise& e, std::size_t muscles, const dou
 class MuscleObjective {
  public:
   explicit MuscleObjective(const CalibrationData& data, double sample_period_s = 0.01);
-  std::size_t dimension() const { return 13 * muscles_; }
+  std::size_t dimension() const { return models::kHillParameterCount * muscles_; }
   std::size_t muscles() const { return muscles_; }
   /// Fit MSE [N^2 m^2] of `count` candidates (1..kObjectiveLanes) and their constraint violation,
   /// as MuscleCalibrationProblem::operator() (infeasible or invalid: objective inf, no

@@ -10,7 +10,7 @@
 
 #include "axo/ident/sim/measurement_model.hpp"
 #include "axo/ident/synth/synthetic_lab.hpp"
-#include "axo/models/pack_parameters.hpp"
+#include "axo/models/pack/motor_parameters.hpp"
 
 namespace axo::ident {
 

@@ -15,9 +15,11 @@
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "axo/ident/io/provenance.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 
 namespace axo::ident {
@@ -43,11 +45,13 @@ struct SyntheticSession {
 /// rate of the generated fit records (`docs/reference/model.md#emg-to-muscle-activation`). With
 /// `true_offsets` the manifest gives each exercise's true offset_s (the data are the same): a
 /// calibration then sees no alignment error, and the fit MSE at the truth is the noise floor of the
-/// torque measurement alone.
+/// torque measurement alone. The truth pack's envelope comes from `provenance` (by default
+/// axo-simulate, now, no command).
 SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth,
                                   const std::vector<SessionExerciseSpec>& exercises,
                                   std::uint64_t seed, const std::string& subject = "S-SYN",
-                                  bool true_offsets = false);
+                                  bool true_offsets = false,
+                                  const std::optional<Provenance>& provenance = std::nullopt);
 
 /// The bundled wearer: the thesis's 4-muscle values (`docs/reference/model.md#reference-values`,
 /// all admissible) on the thesis channel map; 2 flexion and 2 extension exercises, one of each for

@@ -1,7 +1,10 @@
-#include "axo/models/pack_parameters.hpp"
+#include "axo/models/pack/motor_parameters.hpp"
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "axo/models/pack/motor_parameter_table.hpp"
 
 namespace axo::models {
 
@@ -30,23 +33,18 @@ JointId parse_joint_id(const std::string& text) {
 }
 
 nlohmann::json to_json(const JointMotorParameters& p) {
-  return {{"joint", to_string(p.joint)},
-          {"gear_ratio", p.motor.gear_ratio},
-          {"inertia_motor_side", p.motor.inertia_motor_side_kg_m2},
-          {"k_t", p.motor.torque_constant_Nm_per_A},
-          {"k_f", p.k_f_Nm_per_A},
-          {"beta", p.friction_current.beta_A_s_per_rad},
-          {"gamma", p.friction_current.gamma_A},
-          {"sigma", p.motor.friction.sigma_s_per_rad},
-          {"viscous_motor_side", p.motor.friction.viscous_Nm_s_per_rad},
-          {"coulomb_motor_side", p.motor.friction.coulomb_Nm}};
+  nlohmann::json j = {{"joint", to_string(p.joint)}};
+  for (const MotorParameterInfo& f : kJointMotorParameterTable) j[f.name] = f.get(p);
+  return j;
 }
 
 nlohmann::json to_json(const ArmParameters& p) {
   nlohmann::json links = nlohmann::json::array();
-  for (const Link& l : p.links.link)
-    links.push_back(
-        {{"a", l.length_m}, {"m", l.mass_kg}, {"c", l.com_distance_m}, {"I", l.inertia_com_kg_m2}});
+  for (const Link& l : p.links.link) {
+    nlohmann::json lj = nlohmann::json::object();
+    for (const LinkParameterInfo& f : kLinkParameterTable) lj[f.name] = l.*f.member;
+    links.push_back(lj);
+  }
   return {{"joints", {{"shoulder", to_json(p.joint[0])}, {"elbow", to_json(p.joint[1])}}},
           {"links", links},
           {"gravity", p.links.gravity_m_s2}};
@@ -80,15 +78,7 @@ JointMotorParameters joint_parameters_from_json(const nlohmann::json& j, const s
   } catch (const std::invalid_argument& e) {
     throw FieldError(where + ".joint", e.what());
   }
-  p.motor.gear_ratio = number(j, where, "gear_ratio");
-  p.motor.inertia_motor_side_kg_m2 = number(j, where, "inertia_motor_side");
-  p.motor.torque_constant_Nm_per_A = number(j, where, "k_t");
-  p.k_f_Nm_per_A = number(j, where, "k_f");
-  p.friction_current.beta_A_s_per_rad = number(j, where, "beta");
-  p.friction_current.gamma_A = number(j, where, "gamma");
-  p.friction_current.sigma_s_per_rad = number(j, where, "sigma");
-  p.motor.friction = {number(j, where, "viscous_motor_side"),
-                      number(j, where, "coulomb_motor_side"), p.friction_current.sigma_s_per_rad};
+  for (const MotorParameterInfo& f : kJointMotorParameterTable) f.set(p, number(j, where, f.name));
   return p;
 }
 
@@ -108,11 +98,34 @@ ArmParameters arm_parameters_from_json(const nlohmann::json& j, const std::strin
     throw FieldError(where + ".links", "expected an array of two links");
   for (int k = 0; k < 2; ++k) {
     const std::string w = where + ".links[" + std::to_string(k) + "]";
-    p.links.link[k] = {number(links[k], w, "a"), number(links[k], w, "m"), number(links[k], w, "c"),
-                       number(links[k], w, "I")};
+    for (const LinkParameterInfo& f : kLinkParameterTable)
+      p.links.link[k].*f.member = number(links[k], w, f.name);
   }
   p.links.gravity_m_s2 = number(j, where, "gravity");
   return p;
+}
+
+namespace {
+
+void in_range(const std::string& field, double v, double lo, double hi) {
+  if (!std::isfinite(v) || v < lo || v > hi)
+    throw FieldError(field, std::to_string(v) + " is outside the physical range [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+}  // namespace
+
+void check_in_range(const JointMotorParameters& p, const std::string& where) {
+  for (const MotorParameterInfo& f : kJointMotorParameterTable)
+    if (f.range_checked) in_range(where + "." + f.name, f.get(p), f.lower, f.upper);
+}
+
+void check_in_range(const ArmLinks& links, const std::string& where) {
+  for (int k = 0; k < 2; ++k)
+    for (const LinkParameterInfo& f : kLinkParameterTable)
+      in_range(where + ".links[" + std::to_string(k) + "]." + f.name, links.link[k].*f.member,
+               f.lower, f.upper);
+  in_range(where + ".gravity", links.gravity_m_s2, kGravityLower, kGravityUpper);
 }
 
 }  // namespace axo::models

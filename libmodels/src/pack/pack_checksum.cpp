@@ -1,4 +1,4 @@
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 
 #include <sodium.h>
 

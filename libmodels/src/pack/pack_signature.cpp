@@ -1,10 +1,10 @@
-#include "axo/models/pack_signature.hpp"
+#include "axo/models/pack/pack_signature.hpp"
 
 #include <sodium.h>
 
 #include <stdexcept>
 
-#include "axo/models/pack.hpp"
+#include "axo/models/pack/pack_checksum.hpp"
 
 namespace axo::models {
 

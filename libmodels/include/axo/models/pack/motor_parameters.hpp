@@ -1,36 +1,22 @@
-// The `parameters` object of joint-motor and arm packs (`docs/reference/formats.md#packs`), to and
-// from the model types. Field names follow `docs/reference/formats.md`; values are SI, motor side
-// unless named otherwise.
+// The codecs of joint-motor and arm packs' `parameters` (`docs/reference/formats.md#packs`): the
+// model types to JSON and back. Field names, units and the runtime's physical ranges are the table
+// of motor_parameter_table.hpp; values are SI, motor side unless named otherwise.
 //
 // Reading checks presence, type and finiteness of every field and throws FieldError naming the
-// field; physical range checks against `docs/reference/model.md` belong to the runtime's pack
-// loader.
+// field; the physical ranges are checked by the runtime's pack loader (check_in_range below serves
+// it).
 #pragma once
 
 #include <array>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
 #include <string>
 
 #include "axo/models/arm_dynamics.hpp"
 #include "axo/models/friction.hpp"
 #include "axo/models/joint_motor.hpp"
+#include "axo/models/pack/field_error.hpp"
 
 namespace axo::models {
-
-/// A missing, mistyped or non-finite field: field() is its path ("parameters.joints.elbow.k_t").
-class FieldError : public std::invalid_argument {
- public:
-  FieldError(std::string field, std::string problem)
-      : std::invalid_argument(field + ": " + problem),
-        field_(std::move(field)),
-        problem_(std::move(problem)) {}
-  const std::string& field() const { return field_; }
-  const std::string& problem() const { return problem_; }
-
- private:
-  std::string field_, problem_;
-};
 
 /// Everything a joint-motor pack states about one joint: the dynamics (JointMotor) plus the
 /// thesis's non-identifiable split of the friction into k_f x (beta, gamma).
@@ -61,5 +47,10 @@ JointMotorParameters joint_parameters_from_json(const nlohmann::json& j,
                                                 const std::string& where = "parameters");
 ArmParameters arm_parameters_from_json(const nlohmann::json& j,
                                        const std::string& where = "parameters");
+
+/// Throws FieldError("<where>.<name>") for a parameter outside its table range
+/// (motor_parameter_table.hpp): a unit slip (mN m, g cm^2) or a sign error.
+void check_in_range(const JointMotorParameters& p, const std::string& where);
+void check_in_range(const ArmLinks& links, const std::string& where);
 
 }  // namespace axo::models

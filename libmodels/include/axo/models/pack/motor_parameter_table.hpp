@@ -1,0 +1,82 @@
+// The one table of a joint's motor parameters and of the arm's link parameters, as packs hold
+// them (`docs/reference/formats.md#joint-motor-packs`): name, unit, description, the range the
+// runtime accepts, and how each is read from and written to the model types.
+//
+// The pack codecs (motor_parameters.hpp) write and read exactly these fields, the runtime's loader
+// refuses a value outside its range, and the formats reference's table is checked against it by a
+// test. The ranges are wide enough for any plausible AXO-arm joint (`docs/reference/model.md`
+// sections on the joint and the arm), narrow enough to catch a unit slip or a sign error.
+#pragma once
+
+#include <array>
+#include <limits>
+
+#include "axo/models/pack/motor_parameters.hpp"
+
+namespace axo::models {
+
+struct MotorParameterInfo {
+  const char* name;  ///< the field of `parameters` (or of each joint of an arm pack)
+  const char* unit;
+  const char* description;
+  bool range_checked;  ///< false: derived or not separately identifiable, any finite value
+  double lower, upper;
+  double (*get)(const JointMotorParameters&);
+  void (*set)(JointMotorParameters&, double);
+};
+
+inline constexpr double kNoBound = std::numeric_limits<double>::infinity();
+
+inline constexpr std::array<MotorParameterInfo, 9> kJointMotorParameterTable{{
+    {"gear_ratio", "–", "N, harmonic drive", true, 1.0, 500.0,
+     [](const JointMotorParameters& p) { return p.motor.gear_ratio; },
+     [](JointMotorParameters& p, double v) { p.motor.gear_ratio = v; }},
+    {"inertia_motor_side", "kg m²",
+     "J, the reference inertia the fit is relative to (an input, not fitted)", true, 1e-7, 1e-2,
+     [](const JointMotorParameters& p) { return p.motor.inertia_motor_side_kg_m2; },
+     [](JointMotorParameters& p, double v) { p.motor.inertia_motor_side_kg_m2 = v; }},
+    {"k_t", "N m/A", "torque constant (identified relative to J)", true, 1e-3, 1.0,
+     [](const JointMotorParameters& p) { return p.motor.torque_constant_Nm_per_A; },
+     [](JointMotorParameters& p, double v) { p.motor.torque_constant_Nm_per_A = v; }},
+    {"k_f", "N m/A", "scale of the friction current", false, -kNoBound, kNoBound,
+     [](const JointMotorParameters& p) { return p.k_f_Nm_per_A; },
+     [](JointMotorParameters& p, double v) { p.k_f_Nm_per_A = v; }},
+    {"beta", "A/(rad/s)", "viscous friction current", false, -kNoBound, kNoBound,
+     [](const JointMotorParameters& p) { return p.friction_current.beta_A_s_per_rad; },
+     [](JointMotorParameters& p, double v) { p.friction_current.beta_A_s_per_rad = v; }},
+    {"gamma", "A", "Coulomb friction current", false, -kNoBound, kNoBound,
+     [](const JointMotorParameters& p) { return p.friction_current.gamma_A; },
+     [](JointMotorParameters& p, double v) { p.friction_current.gamma_A = v; }},
+    {"sigma", "s/rad", "slope of the smooth sign function", true, 1e-4, 100.0,
+     [](const JointMotorParameters& p) { return p.motor.friction.sigma_s_per_rad; },
+     [](JointMotorParameters& p, double v) {
+       p.motor.friction.sigma_s_per_rad = v;
+       p.friction_current.sigma_s_per_rad = v;
+     }},
+    {"viscous_motor_side", "N m s/rad", "b = k_f β", true, 0.0, 0.1,
+     [](const JointMotorParameters& p) { return p.motor.friction.viscous_Nm_s_per_rad; },
+     [](JointMotorParameters& p, double v) { p.motor.friction.viscous_Nm_s_per_rad = v; }},
+    {"coulomb_motor_side", "N m", "τ_c = k_f γ", true, 0.0, 5.0,
+     [](const JointMotorParameters& p) { return p.motor.friction.coulomb_Nm; },
+     [](JointMotorParameters& p, double v) { p.motor.friction.coulomb_Nm = v; }},
+}};
+
+struct LinkParameterInfo {
+  const char* name;  ///< the field of each entry of `parameters.links`
+  const char* unit;
+  const char* description;
+  double lower, upper;
+  double Link::*member;
+};
+
+inline constexpr std::array<LinkParameterInfo, 4> kLinkParameterTable{{
+    {"a", "m", "link length", 0.01, 1.0, &Link::length_m},
+    {"m", "kg", "link mass", 0.01, 20.0, &Link::mass_kg},
+    {"c", "m", "distance of the centre of mass from the joint", 0.0, 1.0, &Link::com_distance_m},
+    {"I", "kg m²", "inertia about the centre of mass", 0.0, 1.0, &Link::inertia_com_kg_m2},
+}};
+
+/// `parameters.gravity` [m/s^2] and its range.
+inline constexpr double kGravityLower = 9.7, kGravityUpper = 9.9;
+
+}  // namespace axo::models
