@@ -41,6 +41,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_package(Threads REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+set(AXO_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder with the shared specification, golden vectors and real logs (tests skip when absent)")
 if(AXO_RUNTIME_ONLY)
   add_subdirectory(libmodels)
   add_executable(axo-arm apps/axo_arm.cpp)
@@ -52,6 +54,7 @@ if(AXO_RUNTIME_ONLY)
     find_package(GTest REQUIRED)
     include(GoogleTest)
     add_subdirectory(tests/runtime)
+    add_subdirectory(tests/models)
   endif()
   return()
 endif()
@@ -67,8 +70,6 @@ find_package(SUNDIALS 6.4 REQUIRED)
 find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 
-set(AXO_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
-    "Folder with the shared specification, golden vectors and real logs (tests skip when absent)")
 
 # The fuzz build (scripts/fuzz.sh, clang): only the fuzz targets.
 option(AXO_FUZZ "Build the libFuzzer targets instead of the project (needs clang)" OFF)

@@ -24,11 +24,9 @@ int main(int argc, char** argv) {
       "checkpoint with the same command; a checkpoint of other data or settings is refused."};
   app.footer(cli::exit_codes_footer());
   std::string session, model = "2-muscle", optimizer = "cmaes-lm", out, checkpoint;
-  ident::CalibrationRunSettings s;
-  // Defaults per optimizer (configs/README.md): pso and nlopt as the thesis (200 starts, 500
-  // generations); pso-lm a few short swarms, each polished.
-  int starts = 0, generations = 0;
-  s.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // What the options give; the method's defaults fill the rest (ident::calibration_settings).
+  ident::CalibrationOverrides o;
+  o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   app.add_option("--session", session,
                  "Session manifest (docs/reference/formats.md#session-manifests)")
       ->required()
@@ -36,35 +34,38 @@ int main(int argc, char** argv) {
   app.add_option("--model", model, "2-muscle or 4-muscle (thesis channel map)")
       ->check(CLI::IsMember({"2-muscle", "4-muscle"}))
       ->capture_default_str();
-  app.add_option("--optimizer", optimizer,
-                 "cmaes-lm (our CMA-ES, polished by Ceres LM), pso-lm (our PSO, polished), pso "
-                 "(ours, PaGMO's defaults, the thesis) or nlopt (COBYLA from seeded random "
-                 "starts)")
-      ->check(CLI::IsMember({"cmaes-lm", "pso-lm", "pso", "nlopt"}))
+  std::string methods_help;
+  std::vector<std::string> method_names;
+  for (const auto& m : ident::optimization_methods()) {
+    methods_help += std::string(methods_help.empty() ? "" : "; ") + m.name + ": " + m.description;
+    method_names.push_back(m.name);
+  }
+  optimizer = method_names.front();
+  app.add_option("--optimizer", optimizer, methods_help)
+      ->check(CLI::IsMember(method_names))
       ->capture_default_str();
-  app.add_option("--starts", starts,
+  app.add_option("--starts", o.starts,
                  "Multistart count (default: cmaes-lm and pso-lm 1; pso and nlopt 200, as the "
                  "thesis)")
       ->check(cli::count_from(1, 100000));
-  app.add_option("--polish-iterations", s.polish_iterations,
+  app.add_option("--polish-iterations", o.polish_iterations,
                  "cmaes-lm, pso-lm: Levenberg-Marquardt iterations per start")
       ->check(cli::count_from(1, 100000))
       ->capture_default_str();
-  app.add_option("--seed", s.seed, "Seed of the whole run")->capture_default_str();
-  app.add_option("--threads", s.threads,
+  app.add_option("--seed", o.seed, "Seed of the whole run")->capture_default_str();
+  app.add_option("--threads", o.threads,
                  "Threads evaluating the swarm (default: all cores; results do not depend on it)")
       ->check(cli::count_from(1, 1024))
       ->capture_default_str();
-  app.add_option("--particles", s.pso.particles, "PSO particles")
+  app.add_option("--particles", o.particles, "PSO particles")
       ->check(CLI::Range(2, 10000))
       ->capture_default_str();
-  app.add_option("--generations", generations,
+  app.add_option("--generations", o.generations,
                  "PSO generations (default 500, PaGMO's and the thesis's)")
       ->check(CLI::Range(1, 1000000));
-  long evaluations = 0;
-  app.add_option("--evaluations", evaluations,
+  app.add_option("--evaluations", o.evaluations,
                  "Evaluations per start: cmaes-lm's CMA-ES (default 5000 for 2-muscle, 20000 "
-                 "for 4-muscle) or NLopt (default 2000)")
+                 "for 4-muscle) or the methods counted in evaluations, NLopt (default 2000)")
       ->check(cli::count_from(1, 1000000000));
   app.add_option("--checkpoint", checkpoint,
                  "Checkpoint file (default: OUT.checkpoint.json), rewritten after each finished "
@@ -91,16 +92,7 @@ int main(int argc, char** argv) {
     // output folder, the options, the configuration, the manifest and its files, the checkpoint.
     const std::filesystem::path parent = std::filesystem::path(out).parent_path();
     ident::check_folder_writable(parent.empty() ? "." : parent.string());
-    s.optimizer = ident::parse_muscle_optimizer(optimizer);
-    const ident::CalibrationRunSettings d = ident::default_calibration_settings(s.optimizer, model);
-    s.starts = starts > 0 ? starts : d.starts;
-    s.pso.generations = generations > 0 ? generations : d.pso.generations;
-    s.cmaes = d.cmaes;
-    if (evaluations > 0) {
-      s.cmaes.max_evaluations = evaluations;
-      s.nlopt_evaluations = static_cast<int>(std::min<long>(evaluations, 1'000'000'000));
-    }
-    s.pso.neighbours = std::min(s.pso.neighbours, s.pso.particles - 1);
+    const ident::CalibrationRunSettings s = ident::calibration_settings(optimizer, model, o);
     ident::MuscleFitConfig config = ident::load_muscle_fit_config(model, config_path);
     config.setup.thesis_emg_mode = emg_mode == "thesis";
     std::vector<std::string> inputs = ident::session_files(ident::read_session_manifest(session));
@@ -141,18 +133,7 @@ int main(int argc, char** argv) {
     }
     // The recorded command leaves out --threads: the result does not depend on it, and two runs
     // that differ only there must give the same pack, checksum included.
-    std::vector<const char*> args;
-    for (int k = 0; k < argc; ++k) {
-      const std::string a = argv[k];
-      if (a == "--threads") {
-        ++k;
-        continue;
-      }
-      if (a.rfind("--threads=", 0) == 0) continue;
-      args.push_back(argv[k]);
-    }
-    ident::Provenance prov{"axo-fit-muscle",
-                           ident::command_line(static_cast<int>(args.size()), args.data()),
+    ident::Provenance prov{"axo-fit-muscle", ident::command_line_without(argc, argv, "--threads"),
                            ident::iso_time_now(), inputs};
     const nlohmann::json pack = ident::muscle_pack(problem, run, s, prov);
     ident::write_file_atomically(out, pack.dump(2) + "\n");

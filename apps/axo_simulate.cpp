@@ -14,6 +14,7 @@
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/myo_log.hpp"
+#include "axo/ident/io/number_text.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/optim/random_stream.hpp"
@@ -30,40 +31,6 @@ namespace fs = std::filesystem;
 using namespace axo;
 
 namespace {
-
-struct Truth {
-  models::ArmParameters params;
-  std::string source;
-  std::string sha256;
-};
-
-Truth load_truth(const std::string& pack_path) {
-  Truth t;
-  if (pack_path.empty()) {
-    t.params = ident::reference_truth();
-    t.source = ident::kReferenceValuesSource;
-    return t;
-  }
-  const nlohmann::json pack = ident::read_pack_file(pack_path);
-  const models::PackKind kind = ident::pack_kind(pack);
-  if (kind == models::PackKind::muscle)
-    throw ident::InputError(pack_path, 0,
-                            "field 'kind': axo-simulate needs an arm or joint-motor pack, not '" +
-                                std::string(models::to_string(kind)) + "'");
-  ident::reading_pack_file(pack_path, [&] {
-    if (kind == models::PackKind::arm) {
-      t.params = models::arm_parameters_from_json(pack.at("parameters"));
-    } else {
-      t.params = ident::reference_truth();
-      const auto j = models::joint_parameters_from_json(pack.at("parameters"));
-      t.params.joint[static_cast<int>(j.joint)] = j;
-    }
-    return 0;
-  });
-  t.source = pack_path;
-  t.sha256 = ident::file_sha256(pack_path);
-  return t;
-}
 
 std::atomic<bool> g_board_stop{false};
 extern "C" void on_board_signal(int) { g_board_stop.store(true); }
@@ -133,8 +100,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"square", "sweep"}))
       ->capture_default_str();
   joint->add_option("--offset", offset,
-                    "Current offset added to the magnitude [A] (default: 0.4 elbow, 1.0 shoulder, "
-                    "as the thesis)");
+                    "Current offset added to the magnitude [A] (default: " +
+                        ident::shortest(ident::default_bench_offset_A(models::JointId::elbow)) +
+                        " elbow, " +
+                        ident::shortest(ident::default_bench_offset_A(models::JointId::shoulder)) +
+                        " shoulder, "
+                        "as the thesis)");
   joint->add_option("--amplitude", amplitude, "Amplitude above the offset [A]")
       ->capture_default_str();
   joint->add_option("--min-width", min_width, "Shortest pulse [s] (square)")->capture_default_str();
@@ -363,7 +334,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (board->parsed()) {
-      const Truth truth = load_truth(pack_path);
+      const ident::SimulationTruth truth = ident::simulation_truth(pack_path);
       ident::EsconBoardOptions o;
       o.truth = ident::with_mass_scale(ident::with_mismatch(truth.params.model(), board_mismatch),
                                        board_mass_scale);
@@ -417,7 +388,7 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << s.files.size() + 1 << " files into " << session_out << "\n";
       return 0;
     }
-    const Truth truth = load_truth(pack_path);
+    const ident::SimulationTruth truth = ident::simulation_truth(pack_path);
     if (dataset->parsed()) {
       fs::create_directories(dataset_out);
       ident::check_folder_writable(dataset_out);
@@ -437,7 +408,7 @@ int main(int argc, char** argv) {
     } else if (joint->parsed()) {
       const models::JointId j = models::parse_joint_id(joint_name);
       const int idx = static_cast<int>(j);
-      if (offset < 0) offset = j == models::JointId::elbow ? 0.4 : 1.0;
+      if (offset < 0) offset = ident::default_bench_offset_A(j);
       ident::BenchTestSpec spec;
       spec.name = name;
       spec.mapping = {1.0, offset};

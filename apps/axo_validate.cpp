@@ -67,27 +67,14 @@ int main(int argc, char** argv) {
     ident::prepare_output_folder(out);
     if (!ident::gnuplot_available())
       throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
-    std::vector<std::string> kinds;  // every pack read (checksum, version) before any scoring
-    for (const auto& p : list) kinds.push_back(ident::read_pack_file(p).value("kind", ""));
+    for (const auto& p : list) (void)ident::read_pack_file(p);  // every pack before any scoring
+    const ident::ValidationData data{motor_logs, arm_logs, sessions, all};
     std::vector<ident::PackValidation> results;
     bool every_verdict_passes = true;
     for (std::size_t k = 0; k < list.size(); ++k) {
       ident::throw_if_stop_requested();
       const std::string& p = list[k];
-      const std::string& kind = kinds[k];
-      const bool motor = kind == "joint-motor" || (kind != "arm" && kind != "muscle");
-      if (motor && !motor_logs.empty())
-        results.push_back(ident::validate_joint_motor_pack(p, motor_logs));
-      else if (kind == "arm" && !arm_logs.empty())
-        results.push_back(ident::validate_arm_pack(p, arm_logs));
-      else if (kind == "muscle" && !sessions.empty())
-        results.push_back(ident::validate_muscle_pack(p, sessions, all));
-      else if (!motor_logs.empty())
-        results.push_back(ident::validate_joint_motor_pack(p, motor_logs));  // refuses the kind
-      else if (!arm_logs.empty())
-        results.push_back(ident::validate_arm_pack(p, arm_logs));
-      else
-        results.push_back(ident::validate_muscle_pack(p, sessions, all));
+      results.push_back(ident::validate_pack(p, data));
       const auto& r = results.back();
       const std::size_t failing = r.records_failing();
       const std::string verdict = !r.pass() ? "FAIL"

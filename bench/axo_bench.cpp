@@ -230,8 +230,8 @@ int main(int argc, char** argv) {
       // Ours: the default calibration (axo-fit-muscle's defaults), then our PSO with the
       // thesis's settings (one start) for the like-for-like comparison.
       for (const bool is_default : {true, false}) {
-        CalibrationRunSettings s = default_calibration_settings(
-            is_default ? MuscleOptimizer::cmaes_lm : MuscleOptimizer::pso, c.model);
+        CalibrationRunSettings s =
+            default_calibration_settings(is_default ? "cmaes-lm" : "pso", c.model);
         s.seed = seed;
         s.threads = threads;
         if (!is_default) s.starts = 1;
@@ -264,7 +264,7 @@ int main(int argc, char** argv) {
         rows.push_back(r);
       }
       {  // pso-lm: our PSO with the thesis's settings, then the LM polish.
-        CalibrationRunSettings s = default_calibration_settings(MuscleOptimizer::pso_lm, c.model);
+        CalibrationRunSettings s = default_calibration_settings("pso-lm", c.model);
         s.seed = seed;
         s.threads = threads;
         const auto t0 = Clock::now();

@@ -6,12 +6,13 @@
 add_library(axo_ident
   src/io/atomic_file.cpp
   src/io/controller_log.cpp
+  src/io/file_summary.cpp
   src/io/input_error.cpp
   src/io/input_log.cpp
   src/io/json_schema_check.cpp
   src/io/kincom_export.cpp
   src/io/log_summary.cpp
-  src/io/log_writers.cpp
+  src/io/number_text.cpp
   src/io/motor_log.cpp
   src/io/myo_log.cpp
   src/io/numeric_csv.cpp
@@ -32,9 +33,15 @@ add_library(axo_ident
   src/muscle/muscle_objective.cpp
   src/muscle/muscle_objective_kernel.cpp
   src/muscle/muscle_pack.cpp
+  src/muscle/muscle_fit_problem.cpp
   src/muscle/muscle_polish.cpp
   src/optim/cma_es.cpp
+  src/optim/least_squares_polish.cpp
+  src/optim/methods.cpp
+  src/optim/nlopt_cobyla.cpp
+  src/optim/optimizer.cpp
   src/optim/particle_swarm.cpp
+  src/optim/problem.cpp
   src/run/interrupt.cpp
   src/run/progress_meter.cpp
   src/sim/arm_plant.cpp

@@ -9,7 +9,8 @@ function(axo_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${AXO_TEST_PROPERTIES})
 endfunction()
 
-axo_test(models_test models_friction_test.cpp models_arm_dynamics_test.cpp models_misc_test.cpp)
+add_subdirectory(models)
+axo_test(fourier_resample_test fourier_resample_test.cpp)
 axo_test(simulation_test simulation_test.cpp)
 axo_test(readers_test readers_test.cpp)
 axo_test(real_logs_test real_logs_test.cpp)
@@ -23,15 +24,14 @@ add_dependencies(cli_test axo-fit-motor axo-inspect axo-simulate)
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   file(GLOB_RECURSE AXO_FORMATTED_SOURCES CONFIGURE_DEPENDS
-       ${AXO_SOURCE_DIR}/apps/*.cpp ${AXO_SOURCE_DIR}/bench/*.cpp ${AXO_SOURCE_DIR}/tests/*.cpp
-       ${AXO_SOURCE_DIR}/tests/*.hpp ${AXO_SOURCE_DIR}/libident/*.cpp ${AXO_SOURCE_DIR}/libident/*.hpp
+       ${AXO_SOURCE_DIR}/apps/*.cpp ${AXO_SOURCE_DIR}/apps/*.hpp ${AXO_SOURCE_DIR}/bench/*.cpp
+       ${AXO_SOURCE_DIR}/fuzz/*.cpp ${AXO_SOURCE_DIR}/tests/*.cpp ${AXO_SOURCE_DIR}/tests/*.hpp ${AXO_SOURCE_DIR}/libident/*.cpp ${AXO_SOURCE_DIR}/libident/*.hpp
        ${AXO_SOURCE_DIR}/libmodels/*.cpp ${AXO_SOURCE_DIR}/libmodels/*.hpp)
   add_test(NAME clang_format
            COMMAND ${CLANG_FORMAT} --dry-run -Werror --style=file ${AXO_FORMATTED_SOURCES}
            WORKING_DIRECTORY ${AXO_SOURCE_DIR})
 endif()
 axo_test(runtime_test runtime_test.cpp)
-axo_test(muscle_models_test muscle_models_test.cpp)
 axo_test(estimator_test estimator_test.cpp allocation_counter.cpp)
 axo_test(wearer_session_test wearer_session_test.cpp)
 axo_test(validate_test validate_test.cpp)

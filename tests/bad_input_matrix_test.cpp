@@ -12,7 +12,8 @@
 #include <map>
 #include <sstream>
 
-#include "test_support.hpp"
+#include "support/golden.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 
@@ -20,25 +21,8 @@ namespace {
 
 const fs::path kData = axo::test::source_dir() / "datasets/synthetic";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-struct RunResult {
-  int status;
-  std::string output;
-};
-
-RunResult run(const std::string& cmd) {
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  RunResult r{0, ""};
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  r.status = ::pclose(p);
-  return r;
-}
+using axo::test::slurp;
+constexpr auto run = &axo::test::run_command;
 
 /// Lines, keeping comment lines (#) apart: header = first non-comment line.
 struct Table {
@@ -266,7 +250,7 @@ TEST(BadInputMatrix, EveryFormatAndDamageIsRefusedNamingFileAndLineAndWritesNoth
       const fs::path out = dir / "out.pack.json";
       const bool preexisting = cases % 2 == 0;
       if (preexisting) std::ofstream(out) << "previous\n";
-      const RunResult r = run(f.command(dir, file, out));
+      const auto r = run(f.command(dir, file, out));
       const bool refused = r.status != 0;
       // "<file>:<line>: ..." or "<file>: field '...'" (or the file named with its line elsewhere).
       const std::string name = file.string();
@@ -307,7 +291,7 @@ TEST(BadInputMatrix, EveryFormatAndDamageIsRefusedNamingFileAndLineAndWritesNoth
     text.replace(pos, from.size(), to);
     std::ofstream(dir / "session.json") << text;
     const fs::path out = dir / "out.pack.json";
-    const RunResult r = run(fit_muscle(dir, dir / "session.json", out));
+    const auto r = run(fit_muscle(dir, dir / "session.json", out));
     const bool ok = r.status != 0 &&
                     r.output.find((dir / "session.json").string() + ":") != std::string::npos &&
                     r.output.find("field '") != std::string::npos && !fs::exists(out);

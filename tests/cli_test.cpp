@@ -9,46 +9,19 @@
 
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int status;
-  std::string output;
-};
-
-RunResult run(const std::string& args) {
-  const std::string cmd = std::string(AXO_TEST_BINARY_DIR) + "/apps/" + args + " 2>&1";
-  RunResult r{0, ""};
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  r.status = ::pclose(p);
-  return r;
+/// One of our commands with its arguments ("axo-inspect FILE").
+axo::test::CommandResult run(const std::string& args) {
+  return axo::test::run_command(axo::test::app(args));
 }
 
-class Dir {
- public:
-  Dir()
-      : p_(fs::temp_directory_path() /
-           ("axo-cli-" + std::to_string(::getpid()) + "-" + std::to_string(n_++))) {
-    fs::create_directories(p_);
-  }
-  ~Dir() { fs::remove_all(p_); }
-  std::string file(const std::string& name, const std::string& text) const {
-    std::ofstream(p_ / name) << text;
-    return (p_ / name).string();
-  }
-  std::string path(const std::string& name) const { return (p_ / name).string(); }
-
- private:
-  fs::path p_;
-  static inline int n_ = 0;
-};
+using Dir = axo::test::TempDir;
 
 const std::string kData = (axo::test::source_dir() / "datasets/synthetic").string();
 
@@ -57,9 +30,9 @@ const std::string kData = (axo::test::source_dir() / "datasets/synthetic").strin
 TEST(FitMotorCli, BadLogNamesFileAndLineAndWritesNothing) {
   Dir d;
   const std::string good = kData + "/elbow/motor1_rs_60_0.1.log";
-  const std::string bad = d.file("bad.log", "time,angle,velocity,current\n0,1,2,3\n10,1,nan,3\n");
-  const std::string out = d.path("out.pack.json");
-  const RunResult r =
+  const std::string bad = d.write("bad.log", "time,angle,velocity,current\n0,1,2,3\n10,1,nan,3\n");
+  const std::string out = (d / "out.pack.json");
+  const auto r =
       run("axo-fit-motor joint --joint elbow --fit " + good + " " + bad + " --out " + out);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find(bad + ":3: column 'velocity': 'nan' is not finite"), std::string::npos)
@@ -69,9 +42,9 @@ TEST(FitMotorCli, BadLogNamesFileAndLineAndWritesNothing) {
 
 TEST(FitMotorCli, UnconnectedChannelIsRefused) {
   Dir d;
-  const std::string out = d.path("out.pack.json");
-  const RunResult r = run("axo-fit-motor joint --joint elbow --fit " + kData +
-                          "/elbow/motor2_rs_60_0.1.log --out " + out);
+  const std::string out = (d / "out.pack.json");
+  const auto r = run("axo-fit-motor joint --joint elbow --fit " + kData +
+                     "/elbow/motor2_rs_60_0.1.log --out " + out);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("looks unconnected"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
@@ -79,18 +52,18 @@ TEST(FitMotorCli, UnconnectedChannelIsRefused) {
 
 TEST(FitMotorCli, BadConfigValueNamesTheField) {
   Dir d;
-  const std::string cfg = d.file("c.json", R"({"dynamic": {"substeps": 0}})");
-  const std::string out = d.path("out.pack.json");
-  const RunResult r = run("axo-fit-motor joint --joint elbow --fit " + kData +
-                          "/elbow/motor1_rs_60_0.1.log --config " + cfg + " --out " + out);
+  const std::string cfg = d.write("c.json", R"({"dynamic": {"substeps": 0}})");
+  const std::string out = (d / "out.pack.json");
+  const auto r = run("axo-fit-motor joint --joint elbow --fit " + kData +
+                     "/elbow/motor1_rs_60_0.1.log --config " + cfg + " --out " + out);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("field 'dynamic.substeps'"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(FitMotorCli, UnwritableOutputFolderIsReportedBeforeTheFit) {
-  const RunResult r = run("axo-fit-motor joint --joint elbow --fit " + kData +
-                          "/elbow/motor1_rs_60_0.1.log --out /nonexistent-folder/out.pack.json");
+  const auto r = run("axo-fit-motor joint --joint elbow --fit " + kData +
+                     "/elbow/motor1_rs_60_0.1.log --out /nonexistent-folder/out.pack.json");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("/nonexistent-folder"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("two-stage fit"), std::string::npos) << "the fit ran before the check";
@@ -98,9 +71,9 @@ TEST(FitMotorCli, UnwritableOutputFolderIsReportedBeforeTheFit) {
 
 TEST(FitMotorCli, WritesASealedPackWithProvenance) {
   Dir d;
-  const std::string out = d.path("elbow.pack.json");
+  const std::string out = (d / "elbow.pack.json");
   const std::string log = kData + "/elbow/motor1_rs_60_0.2.log";
-  const RunResult r = run("axo-fit-motor joint --joint elbow --fit " + log + " --out " + out);
+  const auto r = run("axo-fit-motor joint --joint elbow --fit " + log + " --out " + out);
   ASSERT_EQ(r.status, 0) << r.output;
   const auto pack = axo::ident::read_pack_file(out);  // refuses a bad checksum
   EXPECT_EQ(pack["kind"], "joint-motor");
@@ -119,12 +92,12 @@ TEST(FitMotorCli, WritesASealedPackWithProvenance) {
 
 TEST(InspectCli, SummarisesGoodFilesAndFailsOnBadOnes) {
   Dir d;
-  const RunResult ok = run("axo-inspect " + kData + "/elbow/motor1_rs_60_0.1.log " + kData +
-                           "/elbow/motor2_rs_60_0.1.log");
+  const auto ok = run("axo-inspect " + kData + "/elbow/motor1_rs_60_0.1.log " + kData +
+                      "/elbow/motor2_rs_60_0.1.log");
   EXPECT_EQ(ok.status, 0) << ok.output;
   EXPECT_NE(ok.output.find("UNCONNECTED INPUT"), std::string::npos);
-  const std::string bad = d.file("short.log", "time,angle,velocity,current\n0,1,2\n");
-  const RunResult ko = run("axo-inspect " + bad);
+  const std::string bad = d.write("short.log", "time,angle,velocity,current\n0,1,2\n");
+  const auto ko = run("axo-inspect " + bad);
   EXPECT_NE(ko.status, 0);
   EXPECT_NE(ko.output.find(bad + ":2: row has fewer than the 4 fields"), std::string::npos)
       << ko.output;
@@ -132,11 +105,11 @@ TEST(InspectCli, SummarisesGoodFilesAndFailsOnBadOnes) {
 
 TEST(SimulateCli, SessionSubcommandWritesALoadableSessionFromAPack) {
   Dir d;
-  const std::string out = d.path("session");
-  const RunResult r = run("axo-simulate session --out " + out + " --seed 3 --muscle-pack " + kData +
-                          "/wearer/truth.pack.json");
+  const std::string out = (d / "session");
+  const auto r = run("axo-simulate session --out " + out + " --seed 3 --muscle-pack " + kData +
+                     "/wearer/truth.pack.json");
   ASSERT_EQ(r.status, 0) << r.output;
-  const RunResult i = run("axo-inspect " + out + "/session.json " + out + "/flexion-1_kincom.txt");
+  const auto i = run("axo-inspect " + out + "/session.json " + out + "/flexion-1_kincom.txt");
   EXPECT_EQ(i.status, 0) << i.output;
   EXPECT_NE(i.output.find("4 exercises, 2 band(s)"), std::string::npos) << i.output;
   // A different seed gives other recordings of the same wearer.

@@ -14,18 +14,14 @@
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo::ident;
 
 namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using axo::test::slurp;
 const fs::path kDataset = axo::test::source_dir() / "datasets/synthetic";
 }  // namespace
 

@@ -13,7 +13,7 @@
 #include "axo/models/pack/motor_parameter_table.hpp"
 #include "axo/models/pack/pack_checksum.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 namespace {
 

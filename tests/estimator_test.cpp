@@ -14,7 +14,7 @@
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 #include "axo/runtime/torque_estimator.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 using namespace axo;
 using namespace axo::runtime;

@@ -8,8 +8,8 @@
 #include <fstream>
 
 #include "axo/ident/validate/pack_validation.hpp"
+#include "support/golden.hpp"
 #include "support/process.hpp"
-#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using axo::test::Child;

@@ -14,7 +14,8 @@
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/optim/random_stream.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,11 +23,7 @@ namespace {
 const std::string kWearer = (axo::test::source_dir() / "datasets/synthetic/wearer").string();
 const std::string kTool = std::string(AXO_TEST_BINARY_DIR) + "/apps/axo-fit-muscle";
 
-struct TempDir {
-  fs::path p = fs::temp_directory_path() / ("axo-fit-muscle-" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(p); }
-  ~TempDir() { fs::remove_all(p); }
-};
+using axo::test::TempDir;
 
 std::string command(const std::string& out, int starts) {
   return kTool + " --session " + kWearer + "/session.json --starts " + std::to_string(starts) +
@@ -36,7 +33,7 @@ std::string command(const std::string& out, int starts) {
 
 TEST(FitMuscleCli, WritesASealedPackAndResumesToTheSameResult) {
   TempDir t;
-  const std::string a = (t.p / "a.json").string(), b = (t.p / "b.json").string();
+  const std::string a = (t.path() / "a.json").string(), b = (t.path() / "b.json").string();
   ASSERT_EQ(std::system(command(a, 3).c_str()), 0);
   const auto pa = axo::ident::read_pack_file(a);
   EXPECT_EQ(pa["kind"], "muscle");
@@ -52,18 +49,16 @@ TEST(FitMuscleCli, WritesASealedPackAndResumesToTheSameResult) {
                             "/session.json --starts 3 --evaluations 200 --polish-iterations 5 "
                             "--seed 5 --out " +
                             a + " 2>&1";
-  FILE* p = ::popen(again.c_str(), "r");
-  std::string log;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) log += buf;
-  ASSERT_EQ(::pclose(p), 0) << log;
+  const auto rerun = axo::test::run_command(again);
+  const std::string& log = rerun.output;
+  ASSERT_EQ(rerun.status, 0) << log;
   EXPECT_EQ(log.find("resumed:"), std::string::npos) << log;
   EXPECT_EQ(axo::ident::read_pack_file(a)["parameters"], pa["parameters"]);
 }
 
 TEST(FitMuscleCli, SigintStopsAfterSavingAndTheSameCommandResumes) {
   TempDir t;
-  const std::string out = (t.p / "c.json").string();
+  const std::string out = (t.path() / "c.json").string();
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::execl("/bin/sh", "sh", "-c", ("exec " + command(out, 6)).c_str(),
@@ -81,7 +76,7 @@ TEST(FitMuscleCli, SigintStopsAfterSavingAndTheSameCommandResumes) {
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_FALSE(fs::exists(out));  // no pack from an unfinished run
   ASSERT_EQ(std::system(command(out, 6).c_str()), 0);
-  const std::string ref = (t.p / "ref.json").string();
+  const std::string ref = (t.path() / "ref.json").string();
   ASSERT_EQ(std::system(command(ref, 6).c_str()), 0);
   EXPECT_EQ(axo::ident::read_pack_file(out)["parameters"],
             axo::ident::read_pack_file(ref)["parameters"]);
@@ -92,7 +87,7 @@ TEST(FitMuscleCli, KilledAtRandomMomentsAndResumedGivesTheUninterruptedPack) {
   // resumes from the last atomically written checkpoint; the final pack equals an uninterrupted
   // run's, checksum included (the creation time fixed by SOURCE_DATE_EPOCH).
   TempDir t;
-  const std::string out = (t.p / "k.json").string(), ref = (t.p / "ref.json").string();
+  const std::string out = (t.path() / "k.json").string(), ref = (t.path() / "ref.json").string();
   auto cmd = [&](const std::string& o) { return "SOURCE_DATE_EPOCH=1700000000 " + command(o, 8); };
   axo::ident::RandomStream rng(99);
   int killed = 0;
@@ -125,7 +120,8 @@ TEST(FitMuscleCli, KilledAtRandomMomentsAndResumedGivesTheUninterruptedPack) {
 
 TEST(FitMuscleCli, SameSeedDifferentThreadsGiveTheSamePack) {
   TempDir t;
-  const std::string out = (t.p / "same.json").string();  // same path: it is part of the command
+  const std::string out =
+      (t.path() / "same.json").string();  // same path: it is part of the command
   const std::string base =
       "SOURCE_DATE_EPOCH=1700000000 " + kTool + " --session " + kWearer +
       "/session.json --starts 2 --evaluations 150 --polish-iterations 5 --seed 9 --out " + out;
@@ -137,19 +133,14 @@ TEST(FitMuscleCli, SameSeedDifferentThreadsGiveTheSamePack) {
 
 TEST(FitMuscleCli, BadConfigurationNamesTheField) {
   TempDir t;
-  const std::string cfg = (t.p / "c.json").string();
+  const std::string cfg = (t.path() / "c.json").string();
   std::ofstream(cfg) << R"({"models": {"2-muscle": [{"name": "deltoid", "band": 0, "pod": 4}]}})";
-  const std::string out = (t.p / "x.json").string();
-  FILE* p = ::popen(
-      (kTool + " --session " + kWearer + "/session.json --starts 1 --evaluations 50 --config " +
-       cfg + " --out " + out + " 2>&1")
-          .c_str(),
-      "r");
-  std::string log;
-  char buf[512];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) log.append(buf, n);
-  EXPECT_NE(::pclose(p), 0);
+  const std::string out = (t.path() / "x.json").string();
+  const auto r = axo::test::run_command(kTool + " --session " + kWearer +
+                                        "/session.json --starts 1 --evaluations 50 --config " +
+                                        cfg + " --out " + out);
+  const std::string& log = r.output;
+  EXPECT_NE(r.status, 0);
   EXPECT_NE(log.find("field 'models.2-muscle[0].name'"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(out));
 }

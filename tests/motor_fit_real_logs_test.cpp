@@ -10,7 +10,7 @@
 #include "axo/ident/motor/arm_refit.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
 #include "axo/models/reference_values.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 using namespace axo;
 using namespace axo::ident;

@@ -16,7 +16,7 @@
 #include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/ident/synth/synthetic_lab.hpp"
 #include "axo/models/pack/motor_parameters.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 using namespace axo;
 using namespace axo::ident;

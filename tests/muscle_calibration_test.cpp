@@ -8,7 +8,7 @@
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/models/nmse.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 using namespace axo;
 using namespace axo::ident;

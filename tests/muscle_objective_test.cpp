@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "axo/ident/optim/random_stream.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 using namespace axo;
 using namespace axo::ident;

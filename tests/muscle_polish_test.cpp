@@ -10,7 +10,7 @@
 
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/synth/synthetic_session.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 using namespace axo;
 using namespace axo::ident;

@@ -18,7 +18,7 @@
 #include "axo/ident/muscle/muscle_polish.hpp"
 #include "axo/ident/synth/synthetic_session.hpp"
 #include "axo/models/nmse.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 using namespace axo;
 using namespace axo::ident;
@@ -32,7 +32,7 @@ double recover(const std::string& manifest, const runtime::MuscleRuntimeConfig& 
   const CalibrationData data = load_calibration_data(manifest, setup);
   const MuscleCalibrationProblem problem(data);
   const MuscleObjective obj(data);
-  CalibrationRunSettings s = default_calibration_settings(MuscleOptimizer::cmaes_lm, model);
+  CalibrationRunSettings s = default_calibration_settings("cmaes-lm", model);
   s.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<bool> stop{false};
   const CalibrationRun run = run_calibration(problem, s, {}, stop);

@@ -15,7 +15,8 @@
 #include "axo/ident/io/provenance.hpp"
 #include "axo/models/pack/pack_checksum.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
+#include "support/process.hpp"
 
 using namespace axo;
 namespace fs = std::filesystem;
@@ -35,15 +36,9 @@ std::string refusal(const nlohmann::json& pack, const runtime::PackTrust& trust)
 }
 
 int run(const std::string& args, std::string* out = nullptr) {
-  const std::string cmd = std::string(AXO_TEST_BINARY_DIR) + "/apps/axo-pack " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  std::string text;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, n);
-  const int status = ::pclose(p);
-  if (out) *out = text;
-  return status;
+  const auto r = axo::test::run_command(axo::test::app("axo-pack ") + args);
+  if (out) *out = r.output;
+  return r.status;
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include "axo/ident/muscle/muscle_calibration_run.hpp"
 #include "axo/ident/run/interrupt.hpp"
 #include "axo/ident/run/progress_meter.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 using namespace axo::ident;
 
@@ -29,7 +29,7 @@ std::string captured(F&& f) {
 }
 
 nlohmann::json identity(std::uint64_t seed, const std::string& kincom_hash) {
-  CalibrationRunSettings s = default_calibration_settings(MuscleOptimizer::cmaes_lm, "2-muscle");
+  CalibrationRunSettings s = default_calibration_settings("cmaes-lm", "2-muscle");
   s.seed = seed;
   return calibration_identity(
       s, "2-muscle", false, {{"alignment", {{"max_lag_s", 5}}}},
@@ -106,7 +106,7 @@ TEST(CheckpointIdentity, NamesEveryChangeInWords) {
 }
 
 TEST(CheckpointIdentity, ThreadsAreNotPartOfIt) {
-  CalibrationRunSettings a = default_calibration_settings(MuscleOptimizer::cmaes_lm, "2-muscle");
+  CalibrationRunSettings a = default_calibration_settings("cmaes-lm", "2-muscle");
   CalibrationRunSettings b = a;
   b.threads = a.threads + 3;
   EXPECT_EQ(calibration_identity(a, "2-muscle", false, {}, nlohmann::json::array()),
@@ -118,7 +118,7 @@ TEST(StopFlag, EndsACalibrationWithinOneGenerationKeepingFinishedStarts) {
       (axo::test::source_dir() / "datasets/synthetic/wearer/session.json").string();
   const CalibrationData data = load_calibration_data(manifest, thesis_muscle_model("2-muscle"));
   const MuscleCalibrationProblem problem(data);
-  CalibrationRunSettings s = default_calibration_settings(MuscleOptimizer::cmaes_lm, "2-muscle");
+  CalibrationRunSettings s = default_calibration_settings("cmaes-lm", "2-muscle");
   s.starts = 3;
   s.cmaes.max_evaluations = 400;
   s.polish_iterations = 2;

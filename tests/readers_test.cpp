@@ -15,32 +15,14 @@
 #include "axo/ident/io/myo_log.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
 #include "axo/ident/io/session_manifest.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo::ident;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("axo-readers-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-  static inline int counter_ = 0;
-};
+using axo::test::TempDir;
 
 /// Runs f and returns the InputError's message with the temp folder replaced by "<dir>".
 template <class F>

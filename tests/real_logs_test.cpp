@@ -10,7 +10,7 @@
 #include "axo/ident/io/input_log.hpp"
 #include "axo/ident/io/log_summary.hpp"
 #include "axo/ident/io/motor_log.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo::ident;

@@ -20,7 +20,7 @@
 #include "axo/runtime/muscle_runtime_config.hpp"
 #include "axo/runtime/safety_limits.hpp"
 #include "axo/runtime/torque_estimator.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 using namespace axo;
 using namespace axo::runtime;

@@ -8,7 +8,7 @@
 #include "axo/ident/sim/joint_simulation.hpp"
 #include "axo/models/driver_velocity_filter.hpp"
 #include "axo/models/reference_values.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 using namespace axo;
 using namespace axo::ident;

@@ -16,8 +16,8 @@
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/io/session_manifest.hpp"
+#include "support/golden.hpp"
 #include "support/process.hpp"
-#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using axo::test::Child;

@@ -15,7 +15,8 @@
 #include "axo/ident/sim/joint_velocity_simulator.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/models/pack/pack_checksum.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo::ident;
@@ -26,21 +27,12 @@ const std::string kData = (axo::test::source_dir() / "datasets/synthetic").strin
 const std::string kBin = std::string(AXO_TEST_BINARY_DIR) + "/apps/";
 
 int run(const std::string& cmd, std::string* output = nullptr) {
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  if (output) *output = out;
-  return ::pclose(p);
+  const auto r = axo::test::run_command(cmd);
+  if (output) *output = r.output;
+  return r.status;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using axo::test::slurp;
 
 /// The elbow pack written by a fit on the bundled fit logs (into a temp folder).
 std::string elbow_pack(const fs::path& dir) {
@@ -54,26 +46,22 @@ std::string elbow_pack(const fs::path& dir) {
   return out;
 }
 
-struct TempDir {
-  fs::path p = fs::temp_directory_path() / ("axo-validate-" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(p); }
-  ~TempDir() { fs::remove_all(p); }
-};
+using axo::test::TempDir;
 
 }  // namespace
 
 TEST(Validate, MotorReportFiguresMatchAnIndependentComputation) {
   TempDir t;
-  const std::string pack = elbow_pack(t.p);
+  const std::string pack = elbow_pack(t.path());
   const std::string v1 = kData + "/elbow/motor1_rs_60_0.15.log",
                     v2 = kData + "/elbow/motor1_sw_60_0.25.log";
   std::string log;
   ASSERT_EQ(run(kBin + "axo-validate --pack " + pack + " --motor-log " + v1 + " " + v2 + " --out " +
-                    (t.p / "rep").string(),
+                    (t.path() / "rep").string(),
                 &log),
             0)
       << log;
-  const auto report = nlohmann::json::parse(slurp(t.p / "rep/report.json"));
+  const auto report = nlohmann::json::parse(slurp(t.path() / "rep/report.json"));
   ASSERT_EQ(report["packs"].size(), 1u);
   const auto& pr = report["packs"][0];
   EXPECT_EQ(pr["kind"], "joint-motor");
@@ -114,11 +102,11 @@ TEST(Validate, MusclePackOnTheWearersHeldOutExercises) {
   TempDir t;
   std::string log;
   ASSERT_EQ(run(kBin + "axo-validate --pack " + kData + "/wearer/truth.pack.json --session " +
-                    kData + "/wearer/session.json --out " + (t.p / "rep").string(),
+                    kData + "/wearer/session.json --out " + (t.path() / "rep").string(),
                 &log),
             0)
       << log;
-  const auto report = nlohmann::json::parse(slurp(t.p / "rep/report.json"));
+  const auto report = nlohmann::json::parse(slurp(t.path() / "rep/report.json"));
   const auto& pr = report["packs"][0];
   ASSERT_EQ(pr["records"].size(), 2u);  // only the exercises with role validate
   const auto truth = read_pack_file(kData + "/wearer/truth.pack.json");
@@ -137,7 +125,7 @@ TEST(Validate, RefusesPacksThatDoNotFit) {
   std::string log;
   // A muscle pack on motor logs.
   EXPECT_NE(run(kBin + "axo-validate --pack " + kData + "/wearer/truth.pack.json --motor-log " +
-                    kData + "/elbow/motor1_rs_60_0.15.log --out " + (t.p / "a").string(),
+                    kData + "/elbow/motor1_rs_60_0.15.log --out " + (t.path() / "a").string(),
                 &log),
             0);
   EXPECT_NE(log.find("field 'kind': a 'muscle' pack does not fit motor logs"), std::string::npos)
@@ -145,48 +133,49 @@ TEST(Validate, RefusesPacksThatDoNotFit) {
   // A tampered pack.
   auto pack = read_pack_file(kData + "/truth.pack.json");
   pack["parameters"]["gravity"] = 9.7;
-  std::ofstream(t.p / "bad.json") << pack.dump();
-  EXPECT_NE(run(kBin + "axo-validate --pack " + (t.p / "bad.json").string() + " --arm-log " +
+  std::ofstream(t.path() / "bad.json") << pack.dump();
+  EXPECT_NE(run(kBin + "axo-validate --pack " + (t.path() / "bad.json").string() + " --arm-log " +
                     kData + "/both/motor2_both_sine_2.log:" + kData +
-                    "/both/motor1_both_sine_2.log --out " + (t.p / "b").string(),
+                    "/both/motor1_both_sine_2.log --out " + (t.path() / "b").string(),
                 &log),
             0);
   EXPECT_NE(log.find("field 'checksum': does not match"), std::string::npos) << log;
   pack["version"] = 7;
-  std::ofstream(t.p / "v7.json") << axo::models::seal_pack(pack).dump();
-  EXPECT_NE(run(kBin + "axo-validate --pack " + (t.p / "v7.json").string() + " --arm-log " + kData +
-                    "/both/motor2_both_sine_2.log:" + kData +
-                    "/both/motor1_both_sine_2.log --out " + (t.p / "c").string(),
+  std::ofstream(t.path() / "v7.json") << axo::models::seal_pack(pack).dump();
+  EXPECT_NE(run(kBin + "axo-validate --pack " + (t.path() / "v7.json").string() + " --arm-log " +
+                    kData + "/both/motor2_both_sine_2.log:" + kData +
+                    "/both/motor1_both_sine_2.log --out " + (t.path() / "c").string(),
                 &log),
             0);
   EXPECT_NE(log.find("field 'version'"), std::string::npos) << log;
-  EXPECT_FALSE(fs::exists(t.p / "a") || fs::exists(t.p / "b") || fs::exists(t.p / "c"));
+  EXPECT_FALSE(fs::exists(t.path() / "a") || fs::exists(t.path() / "b") ||
+               fs::exists(t.path() / "c"));
 }
 
 TEST(Validate, ReportOpensInHeadlessChromiumWithEveryPlotDrawn) {
   if (run("command -v chromium >/dev/null") != 0)
     GTEST_SKIP() << "chromium not installed (scripts/setup.sh installs it)";
   TempDir t;
-  const std::string pack = elbow_pack(t.p);
+  const std::string pack = elbow_pack(t.path());
   std::string log;
   // Two calibrations side by side: the one-stage pack against a two-stage one on the same log.
   const std::string e = kData + "/elbow/motor1_";
-  const std::string two = (t.p / "elbow-two-stage.pack.json").string();
+  const std::string two = (t.path() / "elbow-two-stage.pack.json").string();
   ASSERT_EQ(run(kBin + "axo-fit-motor joint --joint elbow --method two-stage --fit " + e +
                     "rs_60_0.1.log " + e + "sw_60_0.2.log --out " + two,
                 &log),
             0)
       << log;
   ASSERT_EQ(run(kBin + "axo-validate --compare " + pack + " " + two + " --motor-log " + e +
-                    "rs_60_0.15.log --out " + (t.p / "cmp").string(),
+                    "rs_60_0.15.log --out " + (t.path() / "cmp").string(),
                 &log),
             0)
       << log;
-  const auto cmp = nlohmann::json::parse(slurp(t.p / "cmp/report.json"));
+  const auto cmp = nlohmann::json::parse(slurp(t.path() / "cmp/report.json"));
   ASSERT_TRUE(cmp.contains("comparison"));
   EXPECT_EQ(cmp["comparison"]["records"].size(), 1u);
   ASSERT_EQ(run(kBin + "axo-validate --pack " + kData + "/wearer/truth.pack.json --session " +
-                    kData + "/wearer/session.json --out " + (t.p / "rep").string(),
+                    kData + "/wearer/session.json --out " + (t.path() / "rep").string(),
                 &log),
             0)
       << log;
@@ -197,9 +186,9 @@ TEST(Validate, ReportOpensInHeadlessChromiumWithEveryPlotDrawn) {
       "--disable-background-networking --disable-component-update --disable-sync "
       "--enable-logging=stderr "
       "--user-data-dir=" +
-      (t.p / "profile").string() + " --virtual-time-budget=5000 ";
+      (t.path() / "profile").string() + " --virtual-time-budget=5000 ";
   for (const auto& [report, plots] : {std::pair{"rep", "2/2"}, std::pair{"cmp", "2/2"}}) {
-    const std::string url = "file://" + (t.p / report / "report.html").string();
+    const std::string url = "file://" + (t.path() / report / "report.html").string();
     std::string dom;
     ASSERT_EQ(run("timeout 120 " + flags + "--dump-dom " + url, &dom), 0) << dom;
     EXPECT_NE(dom.find(std::string("data-plots=\"") + plots + "\""), std::string::npos)
@@ -207,7 +196,7 @@ TEST(Validate, ReportOpensInHeadlessChromiumWithEveryPlotDrawn) {
     EXPECT_EQ(dom.find("CONSOLE"), std::string::npos) << report << ": console messages";
     EXPECT_EQ(dom.find("Uncaught"), std::string::npos) << report;
   }
-  const std::string url = "file://" + (t.p / "rep/report.html").string();
+  const std::string url = "file://" + (t.path() / "rep/report.html").string();
   std::string shot;
   ASSERT_EQ(run("timeout 120 " + flags + "--window-size=1100,2400 --screenshot=" +
                     (artifacts / "report.png").string() + " " + url,
@@ -224,14 +213,14 @@ TEST(Validate, DrawsTheConvergenceHistoryWhenThePackCarriesOne) {
   for (int g = 0; g < 50; ++g)
     pack["convergence"].push_back(
         {{"evaluations", 25 * (g + 1)}, {"best_objective", 10.0 / (1 + g)}});
-  std::ofstream(t.p / "conv.json") << axo::models::seal_pack(pack).dump();
+  std::ofstream(t.path() / "conv.json") << axo::models::seal_pack(pack).dump();
   std::string log;
-  ASSERT_EQ(run(kBin + "axo-validate --pack " + (t.p / "conv.json").string() + " --session " +
-                    kData + "/wearer/session.json --out " + (t.p / "rep").string(),
+  ASSERT_EQ(run(kBin + "axo-validate --pack " + (t.path() / "conv.json").string() + " --session " +
+                    kData + "/wearer/session.json --out " + (t.path() / "rep").string(),
                 &log),
             0)
       << log;
-  const std::string html = slurp(t.p / "rep/report.html");
+  const std::string html = slurp(t.path() / "rep/report.html");
   const auto at = html.find("data-record=\"convergence\"><svg");
   ASSERT_NE(at, std::string::npos);
   EXPECT_NE(html.find("<path", at), std::string::npos);

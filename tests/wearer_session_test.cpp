@@ -14,7 +14,7 @@
 #include "axo/ident/muscle/muscle_exercise_model.hpp"
 #include "axo/models/nmse.hpp"
 #include "axo/runtime/torque_estimator.hpp"
-#include "test_support.hpp"
+#include "support/golden.hpp"
 
 using namespace axo;
 using namespace axo::ident;

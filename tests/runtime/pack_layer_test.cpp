@@ -127,7 +127,10 @@ TEST(PackEnvelope, EachRefusalNamesItsField) {
   EXPECT_EQ(refusal([&] { read_envelope(edited); }),
             "field 'checksum': does not match the pack's content (edited or damaged)");
   EXPECT_EQ(refused_field([&] { read_envelope(with("tool", "axo")); }), "tool");
-  EXPECT_EQ(refused_field([&] { read_envelope(with("inputs", {{"path", 3}})); }), "inputs[0].path");
+  EXPECT_EQ(refused_field([&] {
+              read_envelope(with("inputs", nlohmann::json::array({{{"path", 3}}})));
+            }),
+            "inputs[0].path");
   EXPECT_EQ(refused_field([&] { read_envelope(with("created", 5)); }), "created");
 }
 
@@ -260,16 +263,19 @@ TEST(MuscleCodec, EachRefusalNamesItsField) {
 
 TEST(HillParameterTable, NamesOrderBoundsAndMembersAreConsistent) {
   std::set<std::string> names;
-  std::set<double HillParameters::*> members;
+  std::vector<double HillParameters::*> members;
   for (std::size_t k = 0; k < kHillParameterCount; ++k) {
     const HillParameterInfo& f = kHillParameterTable[k];
     EXPECT_EQ(static_cast<std::size_t>(f.id), k) << f.name;
     EXPECT_LT(f.lower, f.upper) << f.name;
     names.insert(f.name);
-    members.insert(f.member);
+    for (auto* seen = members.data(); seen != members.data() + members.size(); ++seen)
+      EXPECT_NE(*seen, f.member) << f.name << " shares a member";
+    members.push_back(f.member);
   }
   EXPECT_EQ(names.size(), kHillParameterCount);
   EXPECT_EQ(members.size(), kHillParameterCount);  // each field of HillParameters exactly once
+  EXPECT_EQ(sizeof(HillParameters), kHillParameterCount * sizeof(double));
   EXPECT_EQ(hill_index(2, HillParameter::L_CE0), 2 * 13 + 5u);
   double block[13], back[13];
   for (std::size_t k = 0; k < 13; ++k) block[k] = 0.5 + static_cast<double>(k);

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -25,7 +26,7 @@ namespace axo::test {
 /// A folder under the system's temporary directory, removed with the object.
 class TempDir {
  public:
-  explicit TempDir(const std::string& tag) {
+  explicit TempDir(const std::string& tag = "test") {
     std::string tmpl =
         (std::filesystem::temp_directory_path() / ("axo-" + tag + "-XXXXXX")).string();
     if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
@@ -37,6 +38,13 @@ class TempDir {
   }
   const std::filesystem::path& path() const { return path_; }
   std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+  /// Writes `text` to `name` inside the folder (creating its parent folders); returns the path.
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::filesystem::path p = path_ / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
 
  private:
   std::filesystem::path path_;
@@ -48,6 +56,32 @@ inline std::string slurp(const std::filesystem::path& p) {
   ss << in.rdbuf();
   return ss.str();
 }
+
+/// A shell command's exit status (as pclose gives it: 0 for success) and its stdout and stderr.
+struct CommandResult {
+  int status{};
+  std::string output;
+  int exit_code() const { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
+};
+
+/// Runs `command` through the shell, stderr joined to stdout.
+inline CommandResult run_command(const std::string& command) {
+  CommandResult r;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) return {-1, "popen failed"};
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  r.status = ::pclose(p);
+  return r;
+}
+
+#ifdef AXO_TEST_BINARY_DIR
+/// The path of one of our commands in this build ("axo-fit-motor" -> build/apps/axo-fit-motor).
+inline std::string app(const std::string& name) {
+  return std::string(AXO_TEST_BINARY_DIR) + "/apps/" + name;
+}
+#endif
 
 /// A child process: argv[0] is the program's path; stdout and stderr go to files in `dir`.
 class Child {

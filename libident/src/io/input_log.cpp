@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "axo/ident/io/number_text.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
 #include "axo/ident/io/value_checks.hpp"
 
 namespace axo::ident {
 
 InputLog read_input_log(const std::string& path) {
-  const std::vector<std::string> cols{"on1", "dir1", "pwm1", "on2", "dir2", "pwm2"};
+  const std::vector<std::string> cols{kInputLogColumns.begin(), kInputLogColumns.end()};
   const NumericTable t = read_numeric_csv(path, cols);
   InputLog log;
   log.path = path;
@@ -44,6 +45,19 @@ DriverCommand encode_current_reference(double current_A, const CurrentCommandMap
   const double pwm = 25.0 + 205.0 * (magnitude - m.offset_A) / m.gain_A;
   c.pwm = std::clamp(std::round(pwm), 25.0, 230.0);
   return c;
+}
+
+std::string input_log_text(const std::vector<std::array<DriverCommand, 2>>& rows) {
+  std::string out = csv_header(kInputLogColumns);
+  for (const auto& r : rows) {
+    for (int ch = 0; ch < 2; ++ch) {
+      out += r[ch].enabled ? "1," : "0,";
+      out += r[ch].positive ? "1.0," : "0.0,";
+      out += shortest(r[ch].pwm);
+      out += ch == 0 ? ',' : '\n';
+    }
+  }
+  return out;
 }
 
 }  // namespace axo::ident

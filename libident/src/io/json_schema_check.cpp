@@ -11,6 +11,7 @@
 #include <valijson/validator.hpp>
 
 #include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/numeric_csv.hpp"
 
 namespace axo::ident {
 
@@ -86,6 +87,16 @@ void check_against_schema(const std::string& path, const nlohmann::json& documen
   while (results.popError(err))
     if (err.context.size() > best.context.size()) best = err;
   throw InputError(path, 0, "field '" + field_path(best.context) + "': " + best.description);
+}
+
+nlohmann::json configuration_with_patch(const char* defaults_text, const std::string& user_path) {
+  nlohmann::json j = nlohmann::json::parse(defaults_text);
+  if (!user_path.empty()) {
+    const nlohmann::json patch = parse_json_text(user_path, read_text_file(user_path));
+    if (!patch.is_object()) throw InputError(user_path, 0, "a configuration must be a JSON object");
+    j.merge_patch(patch);
+  }
+  return j;
 }
 
 }  // namespace axo::ident

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/number_text.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
 #include "axo/ident/io/value_checks.hpp"
 
@@ -45,9 +46,10 @@ KinComExport read_kincom_export(const std::string& path) {
     meta_lines = line_no;
     const std::string body = trim(l.substr(1));
     if (!magic) {
-      if (body != "kincom-export 1")
-        throw InputError(path, line_no,
-                         "expected the first line '# kincom-export 1', found '" + l + "'");
+      if ("# " + body != kKinComFirstLine)
+        throw InputError(
+            path, line_no,
+            std::string("expected the first line '") + kKinComFirstLine + "', found '" + l + "'");
       magic = true;
       continue;
     }
@@ -61,7 +63,9 @@ KinComExport read_kincom_export(const std::string& path) {
   }
   if (!magic)
     throw InputError(path, 1,
-                     text.empty() ? "empty file" : "expected the first line '# kincom-export 1'");
+                     text.empty()
+                         ? "empty file"
+                         : std::string("expected the first line '") + kKinComFirstLine + "'");
 
   static const char* known[] = {"subject",     "exercise",    "mode",
                                 "speed_deg_s", "lever_arm_m", "sample_rate_hz"};
@@ -114,6 +118,19 @@ KinComExport read_kincom_export(const std::string& path) {
     k.torque_Nm.push_back(sign * t.at(r, 2) * k.lever_arm_m);
   }
   return k;
+}
+
+std::string kincom_export_text(const KinComExportRows& r) {
+  std::string out = std::string(kKinComFirstLine) + "\n# subject: " + r.subject +
+                    "\n# exercise: " + to_string(r.exercise) + "\n# mode: " + r.mode +
+                    "\n# speed_deg_s: " + fixed(r.speed_deg_s, 0) +
+                    "\n# lever_arm_m: " + fixed_trimmed(r.lever_arm_m) +
+                    "\n# sample_rate_hz: " + fixed_trimmed(r.sample_rate_Hz) + "\n" +
+                    kKinComColumns + "\n";
+  for (std::size_t j = 0; j < r.angle_deg.size(); ++j)
+    out += fixed(r.angle_deg[j], 2) + "," + fixed(r.velocity_deg_s[j], 2) + "," +
+           fixed(r.force_N[j], 1) + "\n";
+  return out;
 }
 
 }  // namespace axo::ident

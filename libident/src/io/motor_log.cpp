@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/number_text.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
 #include "axo/ident/io/value_checks.hpp"
 
@@ -55,7 +56,7 @@ MotorLog read_motor_log(const std::string& path, AngleUnitChoice unit,
   const std::size_t rows = estimated_line_count(path);
   for (auto* v : {&time_ms, &angle, &log.velocity_motor_rad_s, &log.current_A}) v->reserve(rows);
   log.line.reserve(rows);
-  for_each_numeric_row(path, {"time", "angle", "velocity", "current"}, {},
+  for_each_numeric_row(path, {kMotorLogColumns.begin(), kMotorLogColumns.end()}, {},
                        [&](long line, const double* v) {
                          check_range(path, line, "velocity", v[2], -limits.max_abs_velocity_rad_s,
                                      limits.max_abs_velocity_rad_s, "rad/s");
@@ -96,6 +97,22 @@ bool looks_unconnected(const MotorLog& log) {
   // A connected joint cannot swing its motor by tens of rad/s (a joint speed of tens of deg/s)
   // while its angle stays within a few ADC steps (0.296 deg each).
   return (*amax - *amin) < 1.0 * kDegToRad && (*vmax - *vmin) > 30.0;
+}
+
+std::string motor_log_text(const MotorLogRows& rows) {
+  std::string out = csv_header(kMotorLogColumns);
+  out.reserve(rows.time_ms.size() * 32);
+  for (std::size_t k = 0; k < rows.time_ms.size(); ++k) {
+    out += std::to_string(rows.time_ms[k]);
+    out += ',';
+    out += shortest(rows.angle[k]);
+    out += ',';
+    out += shortest(rows.velocity_rad_s[k]);
+    out += ',';
+    out += shortest(rows.current_A[k]);
+    out += '\n';
+  }
+  return out;
 }
 
 }  // namespace axo::ident

@@ -2,6 +2,7 @@
 
 #include <numbers>
 
+#include "axo/ident/io/number_text.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
 #include "axo/ident/io/value_checks.hpp"
 
@@ -15,8 +16,7 @@ constexpr double kMaxEpoch_s = 1e10;
 
 MyoEmgLog read_myo_emg(const std::string& path) {
   // Streamed row by row (memory: what the log keeps, 48 bytes a row, whatever the file's size).
-  const std::vector<std::string> cols{"time", "pod1", "pod2", "pod3", "pod4",
-                                      "pod5", "pod6", "pod7", "pod8"};
+  const std::vector<std::string> cols{kMyoEmgColumns.begin(), kMyoEmgColumns.end()};
   MyoEmgLog log;
   log.path = path;
   const std::size_t rows = estimated_line_count(path);
@@ -37,7 +37,7 @@ MyoEmgLog read_myo_emg(const std::string& path) {
 }
 
 MyoImuLog read_myo_imu(const std::string& path) {
-  const std::vector<std::string> cols{"time", "ax", "ay", "az", "gx", "gy", "gz"};
+  const std::vector<std::string> cols{kMyoImuColumns.begin(), kMyoImuColumns.end()};
   constexpr double kDegToRad = std::numbers::pi / 180.0;
   MyoImuLog log;
   log.path = path;
@@ -62,6 +62,28 @@ MyoImuLog read_myo_imu(const std::string& path) {
   });
   check_strictly_increasing(path, log.line, log.time_s, "time", "s");
   return log;
+}
+
+std::string myo_emg_text(const std::vector<double>& time_s,
+                         const std::vector<std::array<int, 8>>& pods) {
+  std::string out = csv_header(kMyoEmgColumns);
+  for (std::size_t s = 0; s < time_s.size(); ++s) {
+    out += fixed(time_s[s], 6);
+    for (int p : pods[s]) out += "," + std::to_string(p);
+    out += "\n";
+  }
+  return out;
+}
+
+std::string myo_imu_text(const MyoImuRows& r) {
+  std::string out = csv_header(kMyoImuColumns);
+  for (std::size_t s = 0; s < r.time_s.size(); ++s) {
+    out += fixed(r.time_s[s], 6);
+    for (double a : r.accel_g[s]) out += "," + fixed(a, 4);
+    for (double g : r.gyro_deg_s[s]) out += "," + fixed(g, 2);
+    out += "\n";
+  }
+  return out;
 }
 
 }  // namespace axo::ident

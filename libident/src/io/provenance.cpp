@@ -38,6 +38,20 @@ std::string command_line(int argc, const char* const* argv) {
   return out;
 }
 
+std::string command_line_without(int argc, const char* const* argv, const std::string& option) {
+  std::vector<const char*> kept;
+  for (int k = 0; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == option) {
+      ++k;  // and its value
+      continue;
+    }
+    if (a.rfind(option + "=", 0) == 0) continue;
+    kept.push_back(argv[k]);
+  }
+  return command_line(static_cast<int>(kept.size()), kept.data());
+}
+
 std::string file_sha256(const std::string& path) {
   // read_text_file refuses NUL bytes, which a binary input may legitimately hold; read raw here.
   std::FILE* f = std::fopen(path.c_str(), "rb");

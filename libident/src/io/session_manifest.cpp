@@ -133,4 +133,26 @@ std::vector<std::string> session_files(const SessionManifest& m) {
   return out;
 }
 
+std::string session_manifest_text(const SessionManifest& m) {
+  nlohmann::json j = {{"format", kSessionManifestFormat},
+                      {"version", kSessionManifestVersion},
+                      {"subject", m.subject},
+                      {"lever_arm_m", m.lever_arm_m},
+                      {"bands", nlohmann::json::object()},
+                      {"exercises", nlohmann::json::array()}};
+  for (const auto& [band, where] : m.bands) j["bands"][std::to_string(band)] = where;
+  for (const SessionExercise& e : m.exercises) {
+    nlohmann::json ex = {{"name", e.name},
+                         {"role", to_string(e.role)},
+                         {"kincom", e.kincom_path},
+                         {"emg", nlohmann::json::object()},
+                         {"imu", nlohmann::json::object()},
+                         {"offset_s", e.offset_s ? nlohmann::json(*e.offset_s) : nullptr}};
+    for (const auto& [band, file] : e.emg_path) ex["emg"][std::to_string(band)] = file;
+    for (const auto& [band, file] : e.imu_path) ex["imu"][std::to_string(band)] = file;
+    j["exercises"].push_back(ex);
+  }
+  return j.dump(2) + "\n";
+}
+
 }  // namespace axo::ident

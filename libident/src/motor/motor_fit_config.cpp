@@ -82,13 +82,8 @@ Bounded3 bounded(const nlohmann::json& block, const char* key, const std::string
 }  // namespace
 
 MotorFitConfig load_motor_fit_config(const std::string& user_path) {
-  nlohmann::json j = nlohmann::json::parse(default_motor_fit_config_text());
+  nlohmann::json j = configuration_with_patch(default_motor_fit_config_text(), user_path);
   const std::string name = user_path.empty() ? "configs/fit-motor.json (built in)" : user_path;
-  if (!user_path.empty()) {
-    const nlohmann::json patch = parse_json_text(user_path, read_text_file(user_path));
-    if (!patch.is_object()) throw InputError(user_path, 0, "a configuration must be a JSON object");
-    j.merge_patch(patch);
-  }
   check_against_schema(name, j, kSchema);
 
   MotorFitConfig c;

@@ -18,13 +18,8 @@
 namespace axo::ident {
 
 MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::string& user_path) {
-  nlohmann::json j = nlohmann::json::parse(default_muscle_fit_config_text());
+  nlohmann::json j = configuration_with_patch(default_muscle_fit_config_text(), user_path);
   const std::string name = user_path.empty() ? "configs/fit-muscle.json (built in)" : user_path;
-  if (!user_path.empty()) {
-    const nlohmann::json patch = parse_json_text(user_path, read_text_file(user_path));
-    if (!patch.is_object()) throw InputError(user_path, 0, "a configuration must be a JSON object");
-    j.merge_patch(patch);
-  }
   auto bad = [&](const std::string& field, const std::string& why) -> void {
     throw InputError(name, 0, "field '" + field + "': " + why);
   };

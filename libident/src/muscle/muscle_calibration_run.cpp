@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <nlopt.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -13,41 +13,27 @@
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/json_infinity.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
-#include "axo/ident/muscle/muscle_polish.hpp"
+#include "axo/ident/muscle/muscle_fit_problem.hpp"
+#include "axo/ident/optim/least_squares_polish.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/run/interrupt.hpp"
 #include "axo/models/pack/pack_checksum.hpp"
 
 namespace axo::ident {
 
-const char* to_string(MuscleOptimizer o) {
-  switch (o) {
-    case MuscleOptimizer::pso:
-      return "pso";
-    case MuscleOptimizer::nlopt:
-      return "nlopt";
-    case MuscleOptimizer::pso_lm:
-      return "pso-lm";
-    case MuscleOptimizer::cmaes_lm:
-      return "cmaes-lm";
-  }
-  return "?";
-}
+namespace {
+/// The checkpoint format this tool writes and reads (3: a start under way is its algorithm's index,
+/// state and the result before it, whatever the method).
+constexpr int kCheckpointVersion = 3;
+}  // namespace
 
-MuscleOptimizer parse_muscle_optimizer(const std::string& name) {
-  if (name == "pso") return MuscleOptimizer::pso;
-  if (name == "nlopt") return MuscleOptimizer::nlopt;
-  if (name == "pso-lm") return MuscleOptimizer::pso_lm;
-  if (name == "cmaes-lm") return MuscleOptimizer::cmaes_lm;
-  throw std::invalid_argument("optimizer '" + name + "': expected cmaes-lm, pso-lm, pso or nlopt");
-}
-
-CalibrationRunSettings default_calibration_settings(MuscleOptimizer o, const std::string& model) {
+CalibrationRunSettings default_calibration_settings(const std::string& method,
+                                                    const std::string& model) {
   if (model != "2-muscle" && model != "4-muscle")
     throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
   CalibrationRunSettings s;
-  s.optimizer = o;
-  s.starts = o == MuscleOptimizer::pso_lm || o == MuscleOptimizer::cmaes_lm ? 1 : 200;
+  s.method = optimization_method(method).name;
+  s.starts = optimization_method(method).default_starts;
   s.cmaes.population = 24;
   s.cmaes.initial_step = 0.5;
   // Measured (README, "Calibration speed"): 5000 evaluations bring the 2-muscle model to its
@@ -56,6 +42,46 @@ CalibrationRunSettings default_calibration_settings(MuscleOptimizer o, const std
   s.pso.generations = 500;
   s.polish_iterations = 100;
   return s;
+}
+
+CalibrationRunSettings calibration_settings(const std::string& method, const std::string& model,
+                                            const CalibrationOverrides& o) {
+  CalibrationRunSettings s = default_calibration_settings(method, model);
+  if (o.starts > 0) s.starts = o.starts;
+  if (o.generations > 0) s.pso.generations = o.generations;
+  if (o.evaluations > 0) {
+    s.cmaes.max_evaluations = o.evaluations;
+    s.evaluations = o.evaluations;
+  }
+  s.pso.particles = o.particles;
+  s.pso.neighbours = std::min(s.pso.neighbours, s.pso.particles - 1);
+  s.polish_iterations = o.polish_iterations;
+  s.seed = o.seed;
+  s.threads = o.threads;
+  return s;
+}
+
+nlohmann::json optimizer_record(const CalibrationRunSettings& s) {
+  const OptimizationMethod& m = optimization_method(s.method);
+  nlohmann::json out = {{"name", m.name}, {"starts", s.starts}, {"seed", s.seed}};
+  nlohmann::json algorithms = nlohmann::json::array();
+  for (const auto& a : m.build(s)) {
+    algorithms.push_back(a->name());
+    const nlohmann::json settings = a->settings();  // items() of a temporary would dangle
+    for (const auto& [k, v] : settings.items()) out[k] = v;
+  }
+  out["algorithms"] = algorithms;
+  return out;
+}
+
+std::string method_description(const CalibrationRunSettings& s) {
+  return optimization_method(s.method).description;
+}
+
+bool method_polishes(const CalibrationRunSettings& s) {
+  for (const auto& a : optimization_method(s.method).build(s))
+    if (dynamic_cast<const LevenbergMarquardt*>(a.get())) return true;
+  return false;
 }
 
 nlohmann::json calibration_identity(const CalibrationRunSettings& s, const std::string& model,
@@ -67,22 +93,7 @@ nlohmann::json calibration_identity(const CalibrationRunSettings& s, const std::
           {"model", model},
           {"emg_mode", thesis_emg_mode ? "thesis" : "causal"},
           {"configuration", configuration},
-          {"optimizer",
-           {{"name", to_string(s.optimizer)},
-            {"starts", s.starts},
-            {"seed", s.seed},
-            {"polish_iterations", s.polish_iterations},
-            {"cmaes_population", s.cmaes.population},
-            {"cmaes_initial_step", s.cmaes.initial_step},
-            {"cmaes_evaluations", s.cmaes.max_evaluations},
-            {"particles", s.pso.particles},
-            {"generations", s.pso.generations},
-            {"omega", s.pso.omega},
-            {"eta1", s.pso.eta1},
-            {"eta2", s.pso.eta2},
-            {"max_velocity", s.pso.max_velocity},
-            {"neighbours", s.pso.neighbours},
-            {"nlopt_evaluations", s.nlopt_evaluations}}},
+          {"optimizer", optimizer_record(s)},
           {"inputs", inputs}};
 }
 
@@ -154,173 +165,73 @@ std::string objective_text(const Evaluation& best) {
   return b;
 }
 
-StartResult run_pso(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
-                    const CalibrationRunSettings& s, int start, const StartContext& c) {
-  PsoSettings ps = s.pso;
-  ps.seed = derive_seed(s.seed, "start " + std::to_string(start));
-  ps.threads = s.threads;
-  ProgressMeter meter(c.label + ", PSO", ps.generations, "generations", c.mode);
-  const PsoResult r =
-      ParticleSwarm(ps).minimize([&](const double* const* x, std::size_t count,
-                                     Evaluation* out) { fast.evaluate(x, count, out); },
-                                 kObjectiveLanes, p.lower(), p.upper(),
-                                 [&](int gen, const Evaluation& best) {
-                                   if (s.on_generation) s.on_generation(best.objective);
-                                   meter.update(gen + 1, objective_text(best));
-                                   if (c.stop) throw Interrupted();
-                                 });
-  StartResult out{start, r.x, r.best, r.evaluations, r.best_per_generation, {}};
-  for (std::size_t g = 0; g < r.best_per_generation.size(); ++g)
-    out.convergence_evaluations.push_back(static_cast<double>(ps.particles) *
-                                          static_cast<double>(g + 2));
-  return out;
-}
-
-/// A CMA-ES phase: finished (`result`), or interrupted between two generations (`partial`: the
-/// strategy's state and the evaluations spent after each generation so far, to continue from).
-struct CmaEsPhase {
-  StartResult result;
-  bool interrupted{false};
-  nlohmann::json partial;
+/// A start under way that stopped: the algorithm it stopped in, that algorithm's state (or null:
+/// it starts again), and the result of the algorithms before it (or null).
+struct StartPartial {
+  int start{};
+  std::size_t algorithm{};
+  nlohmann::json state, result;
 };
 
-CmaEsPhase run_cmaes(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
-                     const CalibrationRunSettings& s, int start, const StartContext& c,
-                     const nlohmann::json* resume) {
-  CmaEsSettings cs = s.cmaes;
-  ProgressMeter meter(c.label + ", CMA-ES", static_cast<double>(cs.max_evaluations), "evaluations",
-                      c.mode);
-  std::vector<double> spent;
-  if (resume) spent = resume->at("spent").get<std::vector<double>>();
-  cs.seed = derive_seed(s.seed, "start " + std::to_string(start));
-  cs.threads = s.threads;
-  CmaEsControl control{&c.stop, resume ? &resume->at("state") : nullptr};
-  const CmaEsResult r = CmaEs(cs).minimize(
-      [&](const double* const* x, std::size_t count, Evaluation* out) {
-        fast.evaluate(x, count, out);
-      },
-      kObjectiveLanes, p.lower(), p.upper(),
-      [&](long evaluations, const Evaluation& best) {
-        spent.push_back(static_cast<double>(evaluations));
-        if (s.on_generation) s.on_generation(best.objective);
-        meter.update(static_cast<double>(evaluations),
-                     "generation " + std::to_string(spent.size()) + ", " + objective_text(best));
-      },
-      control);
-  CmaEsPhase out;
-  out.result = {start, r.x, r.best, r.evaluations, r.best_per_generation, spent};
-  out.interrupted = r.interrupted;
-  if (r.interrupted)
-    out.partial = {{"start", start}, {"phase", "cmaes"}, {"state", r.state}, {"spent", spent}};
-  return out;
-}
+/// The algorithms of the method, one after another on one start, each from the previous one's
+/// best (a local method only from a feasible one); the result is the best seen, its convergence
+/// the algorithms' in turn. Returns the result, or sets `stopped` where the start stood.
+StartResult run_start(const MuscleFitProblem& problem, const CalibrationRunSettings& s,
+                      const OptimizerSequence& algorithms, int start, const StartContext& c,
+                      const StartPartial* resume, std::optional<StartPartial>& stopped);
 
-StartResult polish_start(const MuscleCalibrationProblem& p, const MuscleObjective& fast,
-                         const CalibrationRunSettings& s, StartResult r, const StartContext& c) {
-  if (r.best.violation > 0) return r;  // nothing feasible to polish
-  PolishSettings ps;
-  ps.max_iterations = s.polish_iterations;
-  ps.threads = s.threads;
-  ps.stop = &c.stop;
-  ProgressMeter meter(c.label + ", LM polish", s.polish_iterations, "iterations", c.mode);
-  ps.on_iteration = [&](int iteration, double mse) {
-    char b[64];
-    std::snprintf(b, sizeof b, "fit MSE %.5g N^2 m^2", mse);
-    meter.update(iteration, b);
-  };
-  const PolishResult pr = polish_muscle_fit(fast, p.data().setup, r.x, ps);
-  if (better(pr.best, r.best)) {
-    r.x = pr.x;
-    r.best = pr.best;
-  }
-  const double jacobian =
-      static_cast<double>(fast.dimension() - fast.muscles() + 1);  // about one per iteration
-  for (std::size_t k = 0; k < pr.history.size(); ++k)
-    r.convergence_evaluations.push_back(static_cast<double>(r.evaluations) +
-                                        jacobian * static_cast<double>(k + 1));
-  r.evaluations += pr.evaluations;
-  r.convergence.insert(r.convergence.end(), pr.history.begin(), pr.history.end());
-  return r;
-}
+nlohmann::json to_json(const StartResult& r);
+StartResult from_json(const nlohmann::json& j);
 
-struct NloptData {
-  const MuscleCalibrationProblem* p{nullptr};
-  const StartContext* c{nullptr};
-  ProgressMeter* meter{nullptr};
-  long evaluations{0};
-  double best{INFINITY};
-  std::vector<double> history;
-};
-
-double nlopt_objective(const std::vector<double>& x, std::vector<double>&, void* data) {
-  auto* d = static_cast<NloptData*>(data);
-  if (d->c->stop) throw nlopt::forced_stop();
-  ++d->evaluations;
-  // COBYLA handles the pole rule as a constraint; a muscle with L_max <= L_CE0 + L_ts cannot be
-  // simulated, so that point gets a large value instead.
-  using models::HillParameter;
-  double lengths = 0;
-  for (std::size_t m = 0; m * models::kHillParameterCount < x.size(); ++m) {
-    const double* p = &x[models::hill_index(m, HillParameter::C1)];
-    lengths += std::max(0.0, models::hill_value(p, HillParameter::L_CE0) +
-                                 models::hill_value(p, HillParameter::L_ts) -
-                                 models::hill_value(p, HillParameter::L_max));
+StartResult run_start(const MuscleFitProblem& problem, const CalibrationRunSettings& s,
+                      const OptimizerSequence& algorithms, int start, const StartContext& c,
+                      const StartPartial* resume, std::optional<StartPartial>& stopped) {
+  StartResult acc{start, {}, {}, 0, {}, {}};
+  bool have = false;
+  std::size_t first = 0;
+  if (resume) {
+    first = resume->algorithm;
+    if (!resume->result.is_null()) {
+      acc = from_json(resume->result);
+      have = true;
+    }
   }
-  if (lengths > 0) return 1e12 * (1 + lengths);
-  double se = 0;
-  std::size_t n = 0;
-  for (const auto& e : d->p->data().exercises) {
-    if (!e.fit) continue;
-    const auto tau = d->p->torque(x, e);
-    for (std::size_t k = 0; k < tau.size(); ++k)
-      se += (tau[k] - e.torque_Nm[k]) * (tau[k] - e.torque_Nm[k]);
-    n += tau.size();
+  for (std::size_t a = first; a < algorithms.size(); ++a) {
+    const Optimizer& algorithm = *algorithms[a];
+    if (have && acc.best.violation > 0) break;  // nothing feasible for a local method to polish
+    ProgressMeter meter(c.label + ", " + algorithm.label(), algorithm.budget(),
+                        algorithm.budget_unit(), c.mode);
+    OptimizerRun run;
+    run.seed = derive_seed(s.seed, "start " + std::to_string(start));
+    run.threads = s.threads;
+    run.stop = &c.stop;
+    run.start = have ? &acc.x : nullptr;
+    run.resume =
+        resume && a == resume->algorithm && !resume->state.is_null() ? &resume->state : nullptr;
+    run.on_progress = [&](double done, const Evaluation& best, const std::string& status) {
+      if (s.on_generation) s.on_generation(best.objective);
+      meter.update(done, (status.empty() ? "" : status + ", ") + objective_text(best));
+    };
+    const OptimizerResult r = algorithm.minimize(problem, run);
+    if (r.interrupted) {
+      stopped = StartPartial{start, a, r.state, have ? to_json(acc) : nlohmann::json()};
+      return acc;
+    }
+    if (!have) {
+      acc = {start, r.x, r.best, r.evaluations, r.convergence, r.convergence_evaluations};
+      have = true;
+      continue;
+    }
+    if (better(r.best, acc.best)) {
+      acc.x = r.x;
+      acc.best = r.best;
+    }
+    for (double e : r.convergence_evaluations)
+      acc.convergence_evaluations.push_back(static_cast<double>(acc.evaluations) + e);
+    acc.evaluations += r.evaluations;
+    acc.convergence.insert(acc.convergence.end(), r.convergence.begin(), r.convergence.end());
   }
-  const double f = se / static_cast<double>(n);
-  if (f < d->best) d->best = f;
-  if (d->evaluations % 50 == 0) {
-    d->history.push_back(d->best);
-    char b[64];
-    std::snprintf(b, sizeof b, "best objective %.5g N^2 m^2", d->best);
-    d->meter->update(static_cast<double>(d->evaluations), b);
-  }
-  return f;
-}
-
-double nlopt_constraint(const std::vector<double>& x, std::vector<double>&, void*) {
-  double v = 0;
-  for (std::size_t m = 0; m * models::kHillParameterCount < x.size(); ++m)
-    v += muscle_constraint_violation(&x[models::hill_index(m, models::HillParameter::C1)]);
-  return v;
-}
-
-StartResult run_nlopt(const MuscleCalibrationProblem& p, const CalibrationRunSettings& s, int start,
-                      const StartContext& c) {
-  RandomStream rng(derive_seed(s.seed, "start " + std::to_string(start)));
-  const auto lo = p.lower(), hi = p.upper();
-  std::vector<double> x(lo.size());
-  for (std::size_t k = 0; k < x.size(); ++k) x[k] = rng.uniform(lo[k], hi[k]);
-  nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(x.size()));
-  opt.set_lower_bounds(lo);
-  opt.set_upper_bounds(hi);
-  ProgressMeter meter(c.label + ", NLopt COBYLA", s.nlopt_evaluations, "evaluations", c.mode);
-  NloptData data;
-  data.p = &p;
-  data.c = &c;
-  data.meter = &meter;
-  opt.set_min_objective(nlopt_objective, &data);
-  opt.add_inequality_constraint(nlopt_constraint, nullptr, 1e-9);
-  opt.set_maxeval(s.nlopt_evaluations);
-  opt.set_xtol_rel(1e-6);
-  double f = 0;
-  try {
-    opt.optimize(x, f);
-  } catch (const nlopt::roundoff_limited&) {
-  } catch (const nlopt::forced_stop&) {
-  }
-  if (c.stop) throw Interrupted();
-  StartResult r{start, x, p(x), data.evaluations, data.history, {}};
-  return r;
+  return acc;
 }
 
 nlohmann::json to_json(const StartResult& r) {
@@ -364,10 +275,12 @@ CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
   }
   if (!c.is_object() || c.value("format", "") != "axo-calibration-checkpoint")
     throw damaged("field 'format': expected \"axo-calibration-checkpoint\"");
-  if (c.value("version", 0) != 2)
+  if (c.value("version", 0) != kCheckpointVersion)
     throw InputError(path, 0,
-                     "a checkpoint of an older axo-fit-muscle (it does not record what its "
-                     "result depends on); run with --restart to discard it and start afresh");
+                     "a checkpoint of another axo-fit-muscle (format version " +
+                         c.value("version", nlohmann::json(0)).dump() + ", this one writes " +
+                         std::to_string(kCheckpointVersion) +
+                         "); run with --restart to discard it and start afresh");
   const auto changes = identity_differences(c.value("identity", nlohmann::json()), identity);
   if (!changes.empty()) {
     std::string text;
@@ -382,12 +295,10 @@ CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
     for (const auto& r : c.at("starts")) out.finished.push_back(from_json(r));
     if (c.contains("partial")) {
       const nlohmann::json& part = c["partial"];
-      const std::string phase = part.at("phase");
       (void)part.at("start").get<int>();
-      if (phase == "polish")
-        (void)from_json(part.at("result"));
-      else if (phase != "cmaes" || !part.at("state").is_object() || !part.at("spent").is_array())
-        throw damaged("field 'partial': not a start under way");
+      (void)part.at("algorithm").get<std::size_t>();
+      if (!part.at("result").is_null()) (void)from_json(part.at("result"));
+      if (!part.contains("state")) throw damaged("field 'partial': not a start under way");
       out.partial = part;
     }
   } catch (const nlohmann::json::exception& e) {
@@ -402,7 +313,7 @@ void write_checkpoint(const CalibrationCheckpoint& checkpoint,
                       const std::vector<StartResult>& starts, const nlohmann::json& partial) {
   if (checkpoint.path.empty()) return;
   nlohmann::json c = {{"format", "axo-calibration-checkpoint"},
-                      {"version", 2},
+                      {"version", kCheckpointVersion},
                       {"identity", checkpoint.identity},
                       {"starts", nlohmann::json::array()}};
   for (const auto& r : starts) c["starts"].push_back(to_json(r));
@@ -410,13 +321,30 @@ void write_checkpoint(const CalibrationCheckpoint& checkpoint,
   write_file_atomically(checkpoint.path, c.dump() + "\n");
 }
 
-std::string partial_text(const nlohmann::json& partial) {
+nlohmann::json to_json(const StartPartial& p) {
+  return {{"start", p.start}, {"algorithm", p.algorithm}, {"state", p.state}, {"result", p.result}};
+}
+
+StartPartial partial_from_json(const nlohmann::json& j) {
+  return {j.at("start").get<int>(), j.at("algorithm").get<std::size_t>(), j.at("state"),
+          j.at("result")};
+}
+
+std::string partial_text(const nlohmann::json& partial, const CalibrationRunSettings* s) {
   if (partial.is_null()) return "";
-  const int start = partial.at("start");
-  if (partial.at("phase") == "polish")
-    return "start " + std::to_string(start + 1) + " at its LM polish";
-  return "start " + std::to_string(start + 1) + " at CMA-ES evaluation " +
-         std::to_string(partial.at("state").at("evaluations").get<long>());
+  const StartPartial p = partial_from_json(partial);
+  std::string where = "algorithm " + std::to_string(p.algorithm + 1);
+  if (s) {
+    const OptimizerSequence algorithms = optimization_method(s->method).build(*s);
+    if (p.algorithm < algorithms.size())
+      where = p.state.is_null() ? algorithms[p.algorithm]->label()
+                                : algorithms[p.algorithm]->describe_state(p.state);
+  } else if (p.state.is_object() && p.state.contains("state")) {
+    where = "CMA-ES evaluation " + std::to_string(p.state["state"].value("evaluations", 0L));
+  } else if (!p.result.is_null()) {
+    where = "its LM polish";
+  }
+  return "start " + std::to_string(p.start + 1) + " at " + where;
 }
 
 }  // namespace
@@ -426,7 +354,7 @@ std::string checkpoint_summary(const CalibrationCheckpoint& c) {
   if (!c.finished.empty())
     out =
         std::to_string(c.finished.size()) + " finished start" + (c.finished.size() == 1 ? "" : "s");
-  if (c.partial.is_object()) out += (out.empty() ? "" : " and ") + partial_text(c.partial);
+  if (c.partial.is_object()) out += (out.empty() ? "" : " and ") + partial_text(c.partial, nullptr);
   return out;
 }
 
@@ -435,16 +363,16 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
                                const std::atomic<bool>& stop, ProgressMode progress) {
   CalibrationRun run;
   const MuscleObjective fast(p.data());
+  const MuscleFitProblem problem(fast, p.data().setup);
+  const OptimizerSequence algorithms = optimization_method(s.method).build(s);
   run.starts = checkpoint.finished;
   if (static_cast<int>(run.starts.size()) > s.starts) run.starts.resize(s.starts);
   run.resumed_from = static_cast<int>(run.starts.size());
   // The start under way when the checkpoint was written, if it is the next one.
   nlohmann::json partial;
   if (checkpoint.partial.is_object() &&
-      checkpoint.partial.value("start", -1) == static_cast<int>(run.starts.size()) &&
-      s.optimizer != MuscleOptimizer::pso && s.optimizer != MuscleOptimizer::nlopt) {
+      checkpoint.partial.value("start", -1) == static_cast<int>(run.starts.size()))
     partial = checkpoint.partial;
-  }
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = static_cast<int>(run.starts.size()); k < s.starts; ++k) {
     if (stop) {
@@ -454,45 +382,21 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
     }
     const StartContext c{stop, progress,
                          "start " + std::to_string(k + 1) + "/" + std::to_string(s.starts)};
-    // pso-lm and cmaes-lm: a search, then the polish; an interrupted CMA-ES keeps its state, an
-    // interrupted polish the search's result, so the rerun continues where this one stopped.
-    nlohmann::json now;  // the partial start to save if this one is interrupted
-    try {
-      switch (s.optimizer) {
-        case MuscleOptimizer::pso:
-          run.starts.push_back(run_pso(p, fast, s, k, c));
-          break;
-        case MuscleOptimizer::nlopt:
-          run.starts.push_back(run_nlopt(p, s, k, c));
-          break;
-        case MuscleOptimizer::pso_lm:
-        case MuscleOptimizer::cmaes_lm: {
-          StartResult searched;
-          if (!partial.is_null() && partial.at("phase") == "polish") {
-            searched = from_json(partial.at("result"));
-          } else if (s.optimizer == MuscleOptimizer::pso_lm) {
-            searched = run_pso(p, fast, s, k, c);
-          } else {
-            const bool cont = !partial.is_null() && partial.at("phase") == "cmaes";
-            CmaEsPhase phase = run_cmaes(p, fast, s, k, c, cont ? &partial : nullptr);
-            if (phase.interrupted) {
-              now = phase.partial;
-              throw Interrupted();
-            }
-            searched = std::move(phase.result);
-          }
-          now = {{"start", k}, {"phase", "polish"}, {"result", to_json(searched)}};
-          run.starts.push_back(polish_start(p, fast, s, std::move(searched), c));
-          break;
-        }
-      }
-      partial = nullptr;
-    } catch (const Interrupted&) {
+    // An interrupted algorithm keeps its state (CMA-ES) or starts again (the others), after the
+    // results of the algorithms before it: the rerun continues where this one stopped.
+    const std::optional<StartPartial> resume =
+        partial.is_null() ? std::nullopt : std::optional<StartPartial>(partial_from_json(partial));
+    std::optional<StartPartial> stopped;
+    StartResult r = run_start(problem, s, algorithms, k, c, resume ? &*resume : nullptr, stopped);
+    if (stopped) {
       run.interrupted = true;  // the finished starts are kept, and where this one stood
+      const nlohmann::json now = to_json(*stopped);
       write_checkpoint(checkpoint, run.starts, now);
-      run.interrupted_partial = partial_text(now);
+      run.interrupted_partial = partial_text(now, &s);
       break;
     }
+    partial = nullptr;
+    run.starts.push_back(std::move(r));
     {
       std::size_t b = 0;
       for (std::size_t i = 1; i < run.starts.size(); ++i)

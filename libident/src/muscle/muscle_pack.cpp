@@ -94,8 +94,7 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
   nlohmann::json std_error = nlohmann::json::object(), conditional = nlohmann::json::object(),
                  correlated = nlohmann::json::array(), poorly = nlohmann::json::array();
   bool have_errors = false;
-  const bool polished =
-      s.optimizer == MuscleOptimizer::pso_lm || s.optimizer == MuscleOptimizer::cmaes_lm;
+  const bool polished = method_polishes(s);
   if (polished && best.best.violation <= 0) {
     const MuscleObjective fast(problem.data());
     const MuscleUncertainty u = muscle_uncertainty(fast, setup, best.x, s.threads);
@@ -109,13 +108,9 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
     }
     for (const auto& [a, b] : u.strongly_correlated) correlated.push_back({a, b});
   }
-  const char* method = s.optimizer == MuscleOptimizer::pso     ? "our PSO (PaGMO's default variant)"
-                       : s.optimizer == MuscleOptimizer::nlopt ? "NLopt COBYLA"
-                       : s.optimizer == MuscleOptimizer::pso_lm
-                           ? "our PSO, then Ceres LM polish"
-                           : "our CMA-ES, then Ceres LM polish";
+  const std::string method = method_description(s);
   nlohmann::json notes = {
-      std::string("calibrated with ") + method + ", " + std::to_string(run.starts.size()) +
+      "calibrated with " + method + ", " + std::to_string(run.starts.size()) +
           " starts; the best start by Deb's rules",
       have_errors
           ? "std_error: marginal standard errors at the best point from the Jacobian (residual "
@@ -136,32 +131,21 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
         "some parameters sit on a bound (see at_bound): their values are limits, not estimates");
   if (best.best.violation > 0)
     notes.push_back("NO FEASIBLE START: the best point violates the constraints");
-  return models::seal(
-      pack_envelope(prov, models::PackKind::muscle),
-      {{"parameters", models::to_json(parameters)},
-       {"std_error", std_error},
-       {"conditional_std_error", conditional},
-       {"poorly_identifiable", poorly},
-       {"strongly_correlated", correlated},
-       {"spread_over_starts", spread},
-       {"at_bound", at_bound},
-       {"objective_mse_Nm2", best.best.objective},
-       {"fit", scores(true)},
-       {"validation", scores(false)},
-       {"alignment", alignment},
-       {"convergence", convergence},
-       {"optimizer",
-        {{"name", s.optimizer == MuscleOptimizer::nlopt ? "nlopt-cobyla" : to_string(s.optimizer)},
-         {"polish_iterations",
-          polished ? nlohmann::json(s.polish_iterations) : nlohmann::json(nullptr)},
-         {"cmaes_evaluations", s.optimizer == MuscleOptimizer::cmaes_lm
-                                   ? nlohmann::json(s.cmaes.max_evaluations)
-                                   : nlohmann::json(nullptr)},
-         {"starts", run.starts.size()},
-         {"seed", s.seed},
-         {"particles", s.pso.particles},
-         {"generations", s.pso.generations}}},
-       {"notes", notes}});
+  return models::seal(pack_envelope(prov, models::PackKind::muscle),
+                      {{"parameters", models::to_json(parameters)},
+                       {"std_error", std_error},
+                       {"conditional_std_error", conditional},
+                       {"poorly_identifiable", poorly},
+                       {"strongly_correlated", correlated},
+                       {"spread_over_starts", spread},
+                       {"at_bound", at_bound},
+                       {"objective_mse_Nm2", best.best.objective},
+                       {"fit", scores(true)},
+                       {"validation", scores(false)},
+                       {"alignment", alignment},
+                       {"convergence", convergence},
+                       {"optimizer", optimizer_record(s)},
+                       {"notes", notes}});
 }
 
 }  // namespace axo::ident

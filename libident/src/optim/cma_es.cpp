@@ -222,4 +222,39 @@ CmaEsResult CmaEs::minimize(const BatchBlackBox& f, std::size_t batch,
   return out;
 }
 
+CmaEsOptimizer::CmaEsOptimizer(const CmaEsSettings& settings) : s_(settings) {
+  (void)CmaEs(settings);  // validates every setting
+}
+
+nlohmann::json CmaEsOptimizer::settings() const {
+  return {{"cmaes_population", s_.population},
+          {"cmaes_initial_step", s_.initial_step},
+          {"cmaes_evaluations", s_.max_evaluations}};
+}
+
+std::string CmaEsOptimizer::describe_state(const nlohmann::json& state) const {
+  return "CMA-ES evaluation " + std::to_string(state.at("state").at("evaluations").get<long>());
+}
+
+OptimizerResult CmaEsOptimizer::minimize(const Problem& problem, const OptimizerRun& run) const {
+  CmaEsSettings cs = s_;
+  cs.seed = run.seed;
+  cs.threads = run.threads;
+  std::vector<double> spent;
+  if (run.resume) spent = run.resume->at("spent").get<std::vector<double>>();
+  const CmaEsControl control{run.stop, run.resume ? &run.resume->at("state") : nullptr};
+  const CmaEsResult r = CmaEs(cs).minimize(
+      problem.batch_black_box(), problem.batch_size(), problem.lower(), problem.upper(),
+      [&](long evaluations, const Evaluation& best) {
+        spent.push_back(static_cast<double>(evaluations));
+        if (run.on_progress)
+          run.on_progress(static_cast<double>(evaluations), best,
+                          "generation " + std::to_string(spent.size()));
+      },
+      control);
+  OptimizerResult out{r.x, r.best, r.evaluations, r.best_per_generation, spent, r.interrupted, {}};
+  if (r.interrupted) out.state = {{"state", r.state}, {"spent", spent}};
+  return out;
+}
+
 }  // namespace axo::ident

@@ -7,37 +7,9 @@
 #include <thread>
 
 #include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/run/interrupt.hpp"
 
 namespace axo::ident {
-
-bool better(const Evaluation& a, const Evaluation& b) noexcept {
-  const bool fa = a.violation <= 0, fb = b.violation <= 0;
-  if (fa && fb) return a.objective < b.objective;
-  if (fa != fb) return fa;
-  return a.violation < b.violation;
-}
-
-void evaluate_batched(const BatchBlackBox& f, std::size_t batch, int threads,
-                      const std::vector<std::vector<double>>& x, std::vector<Evaluation>& out) {
-  const std::size_t n = x.size(), batches = (n + batch - 1) / batch;
-  const std::size_t T =
-      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), batches);
-  auto work = [&](std::size_t t) {
-    std::vector<const double*> ptr(batch);
-    for (std::size_t b = t; b < batches; b += T) {
-      const std::size_t first = b * batch, count = std::min(batch, n - first);
-      for (std::size_t k = 0; k < count; ++k) ptr[k] = x[first + k].data();
-      f(ptr.data(), count, &out[first]);
-    }
-  };
-  if (T <= 1) {
-    work(0);
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (std::size_t t = 0; t < T; ++t) pool.emplace_back(work, t);
-  for (auto& th : pool) th.join();
-}
 
 ParticleSwarm::ParticleSwarm(const PsoSettings& s) : s_(s) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("ParticleSwarm: " + what); };
@@ -133,6 +105,46 @@ PsoResult ParticleSwarm::minimize(
   }
   out.x = pbest[g_best];
   out.best = fp[g_best];
+  return out;
+}
+
+PsoOptimizer::PsoOptimizer(const PsoSettings& settings) : s_(settings) {
+  (void)ParticleSwarm(settings);  // validates every setting
+}
+
+nlohmann::json PsoOptimizer::settings() const {
+  return {{"particles", s_.particles},
+          {"generations", s_.generations},
+          {"omega", s_.omega},
+          {"eta1", s_.eta1},
+          {"eta2", s_.eta2},
+          {"max_velocity", s_.max_velocity},
+          {"neighbours", s_.neighbours}};
+}
+
+OptimizerResult PsoOptimizer::minimize(const Problem& problem, const OptimizerRun& run) const {
+  PsoSettings ps = s_;
+  ps.seed = run.seed;
+  ps.threads = run.threads;
+  OptimizerResult out;
+  try {
+    const PsoResult r = ParticleSwarm(ps).minimize(
+        problem.batch_black_box(), problem.batch_size(), problem.lower(), problem.upper(),
+        [&](int generation, const Evaluation& best) {
+          if (run.on_progress)
+            run.on_progress(generation + 1, best, "generation " + std::to_string(generation + 1));
+          if (run.stop && run.stop->load()) throw Interrupted();
+        });
+    out.x = r.x;
+    out.best = r.best;
+    out.evaluations = r.evaluations;
+    out.convergence = r.best_per_generation;
+    for (std::size_t g = 0; g < r.best_per_generation.size(); ++g)
+      out.convergence_evaluations.push_back(static_cast<double>(ps.particles) *
+                                            static_cast<double>(g + 2));
+  } catch (const Interrupted&) {
+    out.interrupted = true;
+  }
   return out;
 }
 

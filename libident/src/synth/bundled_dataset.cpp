@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/synth/synthetic_session.hpp"
@@ -222,6 +224,34 @@ std::vector<std::string> write_bundled_dataset(const std::string& folder,
   write_file_atomically((fs::path(folder) / "README.md").string(), readme);
   written.push_back("README.md");
   return written;
+}
+
+SimulationTruth simulation_truth(const std::string& pack_path) {
+  SimulationTruth t;
+  if (pack_path.empty()) {
+    t.params = reference_truth();
+    t.source = kReferenceValuesSource;
+    return t;
+  }
+  const nlohmann::json pack = read_pack_file(pack_path);
+  const models::PackKind kind = pack_kind(pack);
+  if (kind == models::PackKind::muscle)
+    throw InputError(pack_path, 0,
+                     "field 'kind': axo-simulate needs an arm or joint-motor pack, not '" +
+                         std::string(models::to_string(kind)) + "'");
+  reading_pack_file(pack_path, [&] {
+    if (kind == models::PackKind::arm) {
+      t.params = models::arm_parameters_from_json(pack.at("parameters"));
+    } else {
+      t.params = reference_truth();
+      const auto j = models::joint_parameters_from_json(pack.at("parameters"));
+      t.params.joint[static_cast<int>(j.joint)] = j;
+    }
+    return 0;
+  });
+  t.source = pack_path;
+  t.sha256 = file_sha256(pack_path);
+  return t;
 }
 
 }  // namespace axo::ident

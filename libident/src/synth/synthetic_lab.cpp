@@ -5,7 +5,6 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "axo/ident/io/log_writers.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/sim/cvodes_integrator.hpp"
 #include "axo/models/driver_velocity_filter.hpp"
@@ -173,6 +172,10 @@ SyntheticTest simulate_arm_test(const models::ArmModel<double>& truth, const Arm
   out.motor2_log = motor_log_text(ch[1]);
   out.input_log = input_log_text(input);
   return out;
+}
+
+double default_bench_offset_A(models::JointId joint) {
+  return joint == models::JointId::elbow ? 0.4 : 1.0;
 }
 
 }  // namespace axo::ident

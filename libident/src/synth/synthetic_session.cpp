@@ -6,6 +6,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "axo/ident/io/kincom_export.hpp"
+#include "axo/ident/io/myo_log.hpp"
+#include "axo/ident/io/session_manifest.hpp"
 #include "axo/ident/muscle/muscle_exercise_model.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/models/pack/muscle_parameters.hpp"
@@ -16,12 +19,6 @@ namespace axo::ident {
 namespace {
 
 constexpr double kEpoch0 = 1485951230.0;  // 2017-02-01, the thesis's recordings
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 
 /// Elbow angle of an isokinetic exercise: triangle wave between lo and hi at `speed`.
 std::vector<double> kincom_angles(const SessionExerciseSpec& e, double rate) {
@@ -185,49 +182,41 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
   truth.emg_rate_Hz = samples / span;
 
   // 3. Files.
-  nlohmann::json manifest = {{"format", "axo-session"},
-                             {"version", 1},
-                             {"subject", subject},
-                             {"lever_arm_m", 0.22},
-                             {"exercises", nlohmann::json::array()}};
-  manifest["bands"] = nlohmann::json{{"0", "upper-arm"}, {"1", "forearm"}};
+  SessionManifest manifest;
+  manifest.subject = subject;
+  manifest.lever_arm_m = 0.22;
+  manifest.bands = {{0, "upper-arm"}, {1, "forearm"}};
   for (std::size_t k = 0; k < exercises.size(); ++k) {
     const auto& e = exercises[k];
     const Recorded& r = rec[k];
     RandomStream rng(derive_seed(seed, e.name + "/measure"));
     const ExerciseModelOutput model =
         simulate_exercise_torque(truth, r.emg, r.kincom_start, r.angle);
-    std::string kc = "# kincom-export 1\n# subject: " + subject +
-                     "\n# exercise: " + (e.flexion ? "flexion" : "extension") +
-                     "\n# mode: isokinetic\n# speed_deg_s: " + fixed(e.speed_deg_s, 0) +
-                     "\n# lever_arm_m: 0.22\n# sample_rate_hz: 100\n" +
-                     "angle_deg,velocity_deg_s,force_n\n";
+    KinComExportRows kc;
+    kc.subject = subject;
+    kc.exercise = e.flexion ? Exercise::flexion : Exercise::extension;
+    kc.speed_deg_s = e.speed_deg_s;
+    kc.lever_arm_m = manifest.lever_arm_m;
     for (std::size_t j = 0; j < r.angle.size(); ++j) {
       const double vel = j + 1 < r.angle.size() ? (r.angle[j + 1] - r.angle[j]) * 100.0 : 0.0;
       const double sign = e.flexion ? 1.0 : -1.0;
-      const double force = std::max(0.0, sign * model.torque_Nm[j] / 0.22 + 0.5 * rng.normal());
-      kc += fixed(r.angle[j], 2) + "," + fixed(vel, 2) + "," + fixed(force, 1) + "\n";
+      kc.angle_deg.push_back(r.angle[j]);
+      kc.velocity_deg_s.push_back(vel);
+      kc.force_N.push_back(
+          std::max(0.0, sign * model.torque_Nm[j] / manifest.lever_arm_m + 0.5 * rng.normal()));
     }
-    out.files[e.name + "_kincom.txt"] = kc;
-    nlohmann::json ex = {{"name", e.name},
-                         {"role", e.role},
-                         {"kincom", e.name + "_kincom.txt"},
-                         {"emg", nlohmann::json::object()},
-                         {"imu", nlohmann::json::object()},
-                         {"offset_s", nullptr}};
+    out.files[e.name + "_kincom.txt"] = kincom_export_text(kc);
+    SessionExercise ex;
+    ex.name = e.name;
+    ex.role = e.role == "fit" ? ExerciseRole::fit : ExerciseRole::validate;
+    ex.kincom_path = e.name + "_kincom.txt";
     // The forearm band's roll about the forearm is unknown to the tools.
     const double roll = 2 * std::numbers::pi * rng.uniform();
     for (int b = 0; b < kBands; ++b) {
-      std::string emg = "time,pod1,pod2,pod3,pod4,pod5,pod6,pod7,pod8\n";
-      for (std::size_t s = 0; s < r.emg[b].time_s.size(); ++s) {
-        emg += fixed(r.emg[b].time_s[s], 6);
-        for (int p : r.emg[b].pod[s]) emg += "," + std::to_string(p);
-        emg += "\n";
-      }
       const std::string en = e.name + "_emg" + std::to_string(b) + ".csv";
-      out.files[en] = emg;
-      ex["emg"][std::to_string(b)] = en;
-      std::string imu = "time,ax,ay,az,gx,gy,gz\n";
+      out.files[en] = myo_emg_text(r.emg[b].time_s, r.emg[b].pod);
+      ex.emg_path[b] = en;
+      MyoImuRows imu;
       const double t0 = r.emg[b].time_s.front(), t1 = r.emg[b].time_s.back();
       for (double t = t0 + 0.003; t < t1; t += 0.02) {
         double ax = 0, ay = -1, az = 0;  // upper arm hanging: still
@@ -241,20 +230,26 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
           ay = across * std::cos(roll);
           az = across * std::sin(roll);
         }
-        imu += fixed(t, 6) + "," + fixed(ax + 0.01 * rng.normal(), 4) + "," +
-               fixed(ay + 0.01 * rng.normal(), 4) + "," + fixed(az + 0.01 * rng.normal(), 4) + "," +
-               fixed(0.5 * rng.normal(), 2) + "," + fixed(0.5 * rng.normal(), 2) + "," +
-               fixed(0.5 * rng.normal(), 2) + "\n";
+        imu.time_s.push_back(t);
+        // The noise is drawn last column first: the order the bundled dataset was made in.
+        std::array<double, 3> a{}, g{};
+        for (int k = 2; k >= 0; --k) g[k] = 0.5 * rng.normal();
+        az += 0.01 * rng.normal();
+        ay += 0.01 * rng.normal();
+        ax += 0.01 * rng.normal();
+        a = {ax, ay, az};
+        imu.accel_g.push_back(a);
+        imu.gyro_deg_s.push_back(g);
       }
       const std::string in = e.name + "_imu" + std::to_string(b) + ".csv";
-      out.files[in] = imu;
-      ex["imu"][std::to_string(b)] = in;
+      out.files[in] = myo_imu_text(imu);
+      ex.imu_path[b] = in;
     }
     out.offset_s[e.name] = r.kincom_start - r.emg[0].time_s.front();
-    if (true_offsets) ex["offset_s"] = out.offset_s[e.name];
-    manifest["exercises"].push_back(ex);
+    if (true_offsets) ex.offset_s = out.offset_s[e.name];
+    manifest.exercises.push_back(ex);
   }
-  out.files["session.json"] = manifest.dump(2) + "\n";
+  out.files["session.json"] = session_manifest_text(manifest);
 
   nlohmann::json offsets = nlohmann::json::object();
   for (const auto& [n, o] : out.offset_s) offsets[n] = o;

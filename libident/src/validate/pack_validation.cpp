@@ -28,14 +28,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::json read_pack_of_kind(const std::string& path, const std::string& kind,
-                                 const std::string& data) {
-  const nlohmann::json pack = read_pack_file(path);  // format, version, checksum
-  if (pack.value("kind", "") != kind)
+/// A validation of the pack at `path`, which must be of `kind` to fit `data` (read, checked and
+/// refused otherwise, naming both), scored against `requirement`.
+PackValidation validation_of(const std::string& path, models::PackKind kind,
+                             const std::string& data, double requirement) {
+  PackValidation v;
+  v.pack_path = path;
+  v.kind = models::to_string(kind);
+  v.pack = read_pack_file(path);  // format, version, kind, checksum
+  if (pack_kind(v.pack) != kind)
     throw InputError(path, 0,
-                     "field 'kind': a '" + pack.value("kind", "") + "' pack does not fit " + data +
-                         " (expected '" + kind + "')");
-  return pack;
+                     std::string("field 'kind': a '") + models::to_string(pack_kind(v.pack)) +
+                         "' pack does not fit " + data + " (expected '" + models::to_string(kind) +
+                         "')");
+  v.requirement = requirement;
+  return v;
 }
 
 /// Reads the pack's `parameters` with `parse`, naming the field on failure.
@@ -77,11 +84,8 @@ void finish(PackValidation& v) {
 
 PackValidation validate_joint_motor_pack(const std::string& pack_path,
                                          const std::vector<std::string>& logs) {
-  PackValidation v;
-  v.pack_path = pack_path;
-  v.kind = "joint-motor";
-  v.pack = read_pack_of_kind(pack_path, "joint-motor", "motor logs");
-  v.requirement = kMechanicalRequirement;
+  PackValidation v =
+      validation_of(pack_path, models::PackKind::joint_motor, "motor logs", kMechanicalRequirement);
   const models::JointMotorParameters p =
       parameters_of(v.pack, pack_path,
                     [](const nlohmann::json& j) { return models::joint_parameters_from_json(j); });
@@ -112,11 +116,8 @@ PackValidation validate_joint_motor_pack(const std::string& pack_path,
 
 PackValidation validate_arm_pack(const std::string& pack_path,
                                  const std::vector<std::string>& pairs) {
-  PackValidation v;
-  v.pack_path = pack_path;
-  v.kind = "arm";
-  v.pack = read_pack_of_kind(pack_path, "arm", "two-joint logs");
-  v.requirement = kMechanicalRequirement;
+  PackValidation v =
+      validation_of(pack_path, models::PackKind::arm, "two-joint logs", kMechanicalRequirement);
   const models::ArmParameters p = parameters_of(v.pack, pack_path, [](const nlohmann::json& j) {
     return models::arm_parameters_from_json(j);
   });
@@ -143,11 +144,8 @@ PackValidation validate_arm_pack(const std::string& pack_path,
 
 PackValidation validate_muscle_pack(const std::string& pack_path,
                                     const std::vector<std::string>& manifests, bool all_exercises) {
-  PackValidation v;
-  v.pack_path = pack_path;
-  v.kind = "muscle";
-  v.pack = read_pack_of_kind(pack_path, "muscle", "session recordings");
-  v.requirement = kTorqueRequirement;
+  PackValidation v =
+      validation_of(pack_path, models::PackKind::muscle, "session recordings", kTorqueRequirement);
   runtime::MuscleConfigPtr cfg;
   try {
     cfg = runtime::load_muscle_pack(v.pack, pack_path);
@@ -226,6 +224,27 @@ std::vector<std::string> validation_data_files(const std::vector<std::string>& m
   for (const auto& m : sessions)
     for (const auto& f : session_files(read_session_manifest(m))) out.push_back(f);
   return out;
+}
+
+PackValidation validate_pack(const std::string& pack_path, const ValidationData& data) {
+  const models::PackKind kind = pack_kind(read_pack_file(pack_path));
+  const bool motor = !data.motor_logs.empty(), arm = !data.arm_pairs.empty();
+  switch (kind) {
+    case models::PackKind::joint_motor:
+      if (motor) return validate_joint_motor_pack(pack_path, data.motor_logs);
+      break;
+    case models::PackKind::arm:
+      if (arm) return validate_arm_pack(pack_path, data.arm_pairs);
+      break;
+    case models::PackKind::muscle:
+      if (!data.sessions.empty())
+        return validate_muscle_pack(pack_path, data.sessions, data.all_exercises);
+      break;
+  }
+  // No data of its kind: the first validator given data refuses the pack, naming the kind.
+  if (motor) return validate_joint_motor_pack(pack_path, data.motor_logs);
+  if (arm) return validate_arm_pack(pack_path, data.arm_pairs);
+  return validate_muscle_pack(pack_path, data.sessions, data.all_exercises);
 }
 
 }  // namespace axo::ident

@@ -13,6 +13,10 @@
 
 namespace axo::ident {
 
+/// The header of an input log, the columns the reader asks for and the writer writes.
+inline constexpr std::array<const char*, 6> kInputLogColumns{"on1", "dir1", "pwm1",
+                                                             "on2", "dir2", "pwm2"};
+
 struct DriverCommand {
   bool enabled{false};
   bool positive{true};  ///< dir = 1
@@ -40,5 +44,8 @@ double current_reference_A(const DriverCommand& c, const CurrentCommandMapping& 
 
 /// The PWM that encodes a current reference (the inverse, rounded to the 8-bit scale).
 DriverCommand encode_current_reference(double current_A, const CurrentCommandMapping& m);
+
+/// The text of an input log of these rows (shortest round-trip PWM values).
+std::string input_log_text(const std::vector<std::array<DriverCommand, 2>>& rows);
 
 }  // namespace axo::ident

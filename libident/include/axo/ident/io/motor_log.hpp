@@ -7,10 +7,15 @@
 // ADC step (0.296 deg against about 0.005 rad), and the record says which.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
 namespace axo::ident {
+
+/// The header of a motor log, the columns the reader asks for and the writer writes.
+inline constexpr std::array<const char*, 4> kMotorLogColumns{"time", "angle", "velocity",
+                                                             "current"};
 
 enum class AngleUnit { degrees, radians };
 enum class AngleUnitChoice { detect, degrees, radians };
@@ -45,5 +50,17 @@ MotorLog read_motor_log(const std::string& path, AngleUnitChoice unit = AngleUni
 /// True when the channel looks like an unconnected driver input: the angle stays within 1 deg while
 /// the velocity swings by more than 30 rad/s (the bench logs' motor2, pinned at 204 deg).
 bool looks_unconnected(const MotorLog& log);
+
+/// Rows of a motor log in file units: ms, degree (or radian), rad/s, A.
+struct MotorLogRows {
+  std::vector<long> time_ms;
+  std::vector<double> angle;
+  std::vector<double> velocity_rad_s;
+  std::vector<double> current_A;
+};
+
+/// The text of a motor log (numbers in their shortest round-trip form, as the real logger's
+/// Python side printed them): what read_motor_log reads back to the very doubles.
+std::string motor_log_text(const MotorLogRows& rows);
 
 }  // namespace axo::ident

@@ -18,6 +18,10 @@ std::string iso_time_now();
 /// The command line, arguments single-quoted where the shell would need it.
 std::string command_line(int argc, const char* const* argv);
 
+/// The command line without `option` and its value ("--threads 4" or "--threads=4"): for a
+/// result that does not depend on that option, so that runs differing only there record the same.
+std::string command_line_without(int argc, const char* const* argv, const std::string& option);
+
 /// Lower-case hex SHA-256 of a file's bytes; throws InputError when it cannot be read.
 std::string file_sha256(const std::string& path);
 

@@ -12,6 +12,10 @@
 
 namespace axo::ident {
 
+/// The manifest's `format` and `version` (its schema, session_manifest_schema(), holds them too).
+inline constexpr const char* kSessionManifestFormat = "axo-session";
+inline constexpr int kSessionManifestVersion = 1;
+
 enum class ExerciseRole { fit, validate };
 const char* to_string(ExerciseRole r);
 
@@ -41,5 +45,9 @@ SessionManifest read_session_manifest(const std::string& path);
 /// Every file a session consists of: the manifest, then per exercise its Kin-Com export and its
 /// EMG and IMU logs by band (what a pack's provenance and a checkpoint's identity hash).
 std::vector<std::string> session_files(const SessionManifest& m);
+
+/// The manifest's text (JSON, two-space indent): file paths as given (relative to its folder),
+/// read back by read_session_manifest.
+std::string session_manifest_text(const SessionManifest& m);
 
 }  // namespace axo::ident

@@ -1,11 +1,11 @@
-// Running a muscle calibration (issue 4): a multistart over seeds with our PSO or an NLopt local
-// search (COBYLA, which takes the inequality constraints itself) from seeded random points; a
-// checkpoint written atomically after every finished start and bound to everything the result
-// depends on (the content of every input file, the effective configuration, the optimizer and its
-// settings, the seed, the tool's version), so an interrupted run resumes where it stopped and
-// produces the same result, and a checkpoint of other data or settings is refused, naming what
-// changed. Progress per start (progress_meter.hpp); a stop request (interrupt.hpp) is honoured
-// within one generation, LM iteration or batch of evaluations.
+// Running a muscle calibration (issue 4): a multistart over seeds of a method of optim/methods.hpp
+// (each start runs the method's algorithms in turn on the muscle fit problem), written once against
+// the algorithm interface (optim/optimizer.hpp); a checkpoint written atomically after every
+// finished start and bound to everything the result depends on (the content of every input file,
+// the effective configuration, the optimizer and its settings, the seed, the tool's version), so an
+// interrupted run resumes where it stopped and produces the same result, and a checkpoint of other
+// data or settings is refused, naming what changed. Progress per start (progress_meter.hpp); a stop
+// request (interrupt.hpp) is honoured within one generation, LM iteration or batch of evaluations.
 #pragma once
 
 #include <atomic>
@@ -16,30 +16,21 @@
 
 #include "axo/ident/muscle/muscle_calibration.hpp"
 #include "axo/ident/muscle/muscle_objective.hpp"
-#include "axo/ident/optim/cma_es.hpp"
+#include "axo/ident/optim/methods.hpp"
 #include "axo/ident/run/progress_meter.hpp"
 
 namespace axo::ident {
 
-/// pso: ours, PaGMO's variant; nlopt: COBYLA from seeded random starts; pso_lm: each start a PSO,
-/// then the Ceres Levenberg-Marquardt polish (muscle_polish.hpp); cmaes_lm (the default): each
-/// start our CMA-ES (cma_es.hpp), then the same polish.
-enum class MuscleOptimizer { pso, nlopt, pso_lm, cmaes_lm };
-
-const char* to_string(MuscleOptimizer o);
-MuscleOptimizer parse_muscle_optimizer(const std::string& name);  ///< throws std::invalid_argument
-
-struct CalibrationRunSettings {
-  MuscleOptimizer optimizer{MuscleOptimizer::pso};
+/// What a calibration runs: the method (optim/methods.hpp: "cmaes-lm", the default of
+/// axo-fit-muscle; "pso-lm"; "pso"; "nlopt") with its algorithms' settings, the number of starts,
+/// the seed and the threads.
+struct CalibrationRunSettings : OptimizerSettings {
+  std::string method{"pso"};
   int starts{200};  ///< the thesis's multistart
   std::uint64_t seed{1};
-  PsoSettings pso{};  ///< PaGMO's defaults; seed and threads are set per start
-  int nlopt_evaluations{2000};
-  int polish_iterations{100};  ///< pso_lm, cmaes_lm: Levenberg-Marquardt iterations per start
-  CmaEsSettings cmaes{};       ///< cmaes_lm; seed and threads are set per start
   int threads{1};
   /// Optional, not part of the result: sees the best objective of the current start after every
-  /// PSO generation (axo-bench's time-to-precision figures).
+  /// generation or iteration (axo-bench's time-to-precision figures).
   std::function<void(double best_objective)> on_generation;
 };
 
@@ -63,18 +54,42 @@ struct CalibrationRun {
   std::vector<double> finished_at_s, best_after;
 };
 
-/// axo-fit-muscle's defaults for an optimizer and model (one place for both the tool and
-/// axo-bench): pso and nlopt as the thesis (200 starts; PSO 25 x 500); pso-lm one PSO of
-/// 25 x 500, cmaes-lm one CMA-ES (population 24, sigma_0 0.5) of 5000 evaluations for the
-/// 2-muscle and 20000 for the 4-muscle model, each polished by up to 100 LM iterations
-/// (measured: README).
-CalibrationRunSettings default_calibration_settings(MuscleOptimizer optimizer,
+/// axo-fit-muscle's defaults for a method and model (one place for both the tool and axo-bench):
+/// pso and nlopt as the thesis (200 starts; PSO 25 x 500); pso-lm one PSO of 25 x 500, cmaes-lm
+/// one CMA-ES (population 24, sigma_0 0.5) of 5000 evaluations for the 2-muscle and 20000 for the
+/// 4-muscle model, each polished by up to 100 LM iterations (measured: README). Throws
+/// std::invalid_argument for an unknown method or model.
+CalibrationRunSettings default_calibration_settings(const std::string& method,
                                                     const std::string& model);
+
+/// What a user sets (axo-fit-muscle's options); 0 means the method's default.
+struct CalibrationOverrides {
+  int starts{0};
+  int generations{0};   ///< PSO
+  long evaluations{0};  ///< CMA-ES, and the methods counted in evaluations
+  int particles{PsoSettings{}.particles};
+  int polish_iterations{OptimizerSettings{}.polish_iterations};
+  std::uint64_t seed{1};
+  int threads{1};
+};
+
+/// default_calibration_settings(method, model) with the user's overrides (a PSO ring never wider
+/// than the swarm).
+CalibrationRunSettings calibration_settings(const std::string& method, const std::string& model,
+                                            const CalibrationOverrides& overrides);
+
+/// The method, its algorithms and every setting the result depends on, by name (with the starts
+/// and the seed): the pack's `optimizer` block and the checkpoint's identity.
+nlohmann::json optimizer_record(const CalibrationRunSettings& s);
+/// The method in words ("our CMA-ES, then Ceres LM polish").
+std::string method_description(const CalibrationRunSettings& s);
+/// True when the method ends in the least-squares polish (its result then has standard errors).
+bool method_polishes(const CalibrationRunSettings& s);
 
 /// What a calibration's result depends on, one member per component, stored in its checkpoint:
 /// "tool_version", "model", "emg_mode", "configuration" (the effective configuration: the built-in
-/// configs/fit-muscle.json merged with --config), "optimizer" (name, starts, seed and every
-/// setting; not the thread count, which does not change the result) and "inputs" (path and
+/// configs/fit-muscle.json merged with --config), "optimizer" (optimizer_record: not the thread
+/// count, which does not change the result) and "inputs" (path and
 /// SHA-256 of every input file, as input_records() gives them).
 nlohmann::json calibration_identity(const CalibrationRunSettings& s, const std::string& model,
                                     bool thesis_emg_mode, const nlohmann::json& configuration,

@@ -1,72 +1,17 @@
-// Polishing a muscle calibration with Ceres (issue 8): Levenberg-Marquardt on the fit exercises'
-// torque residuals from a starting point (the swarm's best), inside the bounds, and the standard
-// errors, at-bound flags and strong correlations of the result (parameter_estimate.hpp).
-//
-// Each of the 13 x muscles parameters is its own scalar block. The Jacobian is by forward
-// differences through the batched kernel (MuscleObjective): the perturbed points go through it
-// 8 at a time on `threads` threads, so a Jacobian of the 4-muscle model costs 7 batched
-// evaluations. Steps are 1e-7 of each parameter's range, taken inward at an upper bound or where
-// the forward point would break a constraint. The delays d are integers of grid samples
-// (d_s = round(d / T_s)), so the objective is flat in them: they are held at the start's values.
-// A trial point that breaks a constraint of
-// `docs/reference/model.md#calibration-bounds-and-constraints` is refused as a failed step, so the
-// result stays feasible.
+// Polishing a muscle calibration and measuring what its data identify: the Levenberg-Marquardt
+// polish and the uncertainty analysis of optim/least_squares_polish.hpp on the muscle fit problem
+// (muscle_fit_problem.hpp: the fit exercises' torque residuals, the delays held).
 #pragma once
 
-#include <atomic>
-#include <functional>
-#include <optional>
-#include <string>
 #include <vector>
 
-#include "axo/ident/motor/parameter_estimate.hpp"
-#include "axo/ident/muscle/muscle_objective.hpp"
+#include "axo/ident/muscle/muscle_fit_problem.hpp"
+#include "axo/ident/optim/least_squares_polish.hpp"
 
 namespace axo::ident {
 
-struct PolishSettings {
-  int max_iterations{200};
-  int threads{1};
-  double function_tolerance{
-      1e-7};  ///< relative cost change; the last 1e-4 of the MSE is not worth 4x the time
-  /// Polled after every iteration: when set, the polish throws Interrupted (interrupt.hpp).
-  const std::atomic<bool>* stop{nullptr};
-  /// Optional: sees each finished iteration (1-based) and the fit MSE then.
-  std::function<void(int iteration, double mse)> on_iteration;
-};
+using MuscleUncertainty = LeastSquaresUncertainty;
 
-struct PolishResult {
-  std::vector<double> x;
-  Evaluation best;
-  long evaluations{};  ///< objective evaluations (one per point, perturbed points included)
-  int iterations{};
-  std::string termination;
-  std::vector<double> history;  ///< fit MSE after each iteration
-};
-
-/// Parameter names in x's order, e.g. "biceps.F_CEmax".
-std::vector<std::string> muscle_parameter_names(const MuscleModelSetup& setup);
-
-/// How well the data pin each parameter down at x (no solve), from the forward-difference
-/// Jacobian J of the fit residuals with columns scaled by each parameter's search range:
-/// H = Js^T Js, s^2 = RSS / (n - p) inflated by (1 + rho) / (1 - rho) for the residuals' lag-1
-/// autocorrelation; marginal SE_j = s range_j sqrt((H^-1)_jj) (H inverted through its
-/// eigen-decomposition, so a flat direction gives a huge SE instead of a failure), conditional
-/// SE_j = s range_j / sqrt(H_jj) (the others held at their values). A parameter whose marginal SE
-/// exceeds half its search range is `poorly identifiable`: the data do not place it inside the
-/// bounds. Elimination is sequential (the worst is held at its value and the rest re-analysed),
-/// so the others' errors are conditional on the poorly identifiable ones. Parameters on a bound and
-/// the delays (integers of grid samples) are held and get none.
-struct MuscleUncertainty {
-  std::vector<std::string> names;
-  std::vector<std::optional<double>> marginal_se, conditional_se;
-  std::vector<std::string> at_bound;  ///< "", "lower", "upper"
-  std::vector<bool> identifiable;     ///< false when poorly identifiable (or held)
-  /// marginal_se of a poorly identifiable parameter: its error when it was eliminated (absent
-  /// when beyond 1e6 ranges, i.e. the data say nothing about it).
-  std::vector<std::pair<std::string, std::string>> strongly_correlated;  ///< |r| > 0.99
-  double residual_std{}, variance_inflation{1.0};
-};
 MuscleUncertainty muscle_uncertainty(const MuscleObjective& objective,
                                      const MuscleModelSetup& setup, const std::vector<double>& x,
                                      int threads = 1);

@@ -23,7 +23,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "axo/ident/optim/particle_swarm.hpp"
+#include "axo/ident/optim/optimizer.hpp"
+#include "axo/ident/optim/problem.hpp"
 
 namespace axo::ident {
 
@@ -67,6 +68,25 @@ class CmaEs {
                        const std::function<void(long, const Evaluation&)>& on_generation = {},
                        const CmaEsControl& control = {}) const;
   const CmaEsSettings& settings() const { return s_; }
+
+ private:
+  CmaEsSettings s_;
+};
+
+/// CMA-ES as an algorithm of a method (methods.hpp); the run's seed and threads replace the
+/// settings'. A stopped run's state is the strategy between two generations and the evaluations
+/// spent after each generation so far: resumed, it continues to the uninterrupted result.
+class CmaEsOptimizer final : public Optimizer {
+ public:
+  explicit CmaEsOptimizer(const CmaEsSettings& settings);
+  std::string name() const override { return "cmaes"; }
+  std::string description() const override { return "our CMA-ES"; }
+  std::string label() const override { return "CMA-ES"; }
+  nlohmann::json settings() const override;
+  double budget() const override { return static_cast<double>(s_.max_evaluations); }
+  std::string budget_unit() const override { return "evaluations"; }
+  std::string describe_state(const nlohmann::json& state) const override;
+  OptimizerResult minimize(const Problem& problem, const OptimizerRun& run) const override;
 
  private:
   CmaEsSettings s_;

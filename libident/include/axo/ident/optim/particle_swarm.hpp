@@ -22,26 +22,10 @@
 #include <functional>
 #include <vector>
 
+#include "axo/ident/optim/optimizer.hpp"
+#include "axo/ident/optim/problem.hpp"
+
 namespace axo::ident {
-
-struct Evaluation {
-  double objective{};
-  double violation{};  ///< sum of max(0, g_i(x)); 0 when feasible
-};
-
-/// Deb's rules: true when a is better than b.
-bool better(const Evaluation& a, const Evaluation& b) noexcept;
-
-using BlackBox = std::function<Evaluation(const std::vector<double>& x)>;
-/// Evaluates `count` points at once (x[k] has the problem's dimension), writing out[k]; must be
-/// pure and thread-safe, and give each point the same result whatever batch it is in.
-using BatchBlackBox =
-    std::function<void(const double* const* x, std::size_t count, Evaluation* out)>;
-
-/// Evaluates x[k] into out[k], `batch` points per call of f, the batches dealt to `threads`
-/// threads in turn (out must have x's size). The one parallel loop of our PSO and CMA-ES.
-void evaluate_batched(const BatchBlackBox& f, std::size_t batch, int threads,
-                      const std::vector<std::vector<double>>& x, std::vector<Evaluation>& out);
 
 struct PsoSettings {
   int particles{25};
@@ -76,6 +60,23 @@ class ParticleSwarm {
                      const std::vector<double>& upper,
                      const std::function<void(int, const Evaluation&)>& on_generation = {}) const;
   const PsoSettings& settings() const { return s_; }
+
+ private:
+  PsoSettings s_;
+};
+
+/// The swarm as an algorithm of a method (methods.hpp); the run's seed and threads replace the
+/// settings'. A stopped swarm keeps no state: a rerun starts the swarm afresh.
+class PsoOptimizer final : public Optimizer {
+ public:
+  explicit PsoOptimizer(const PsoSettings& settings);
+  std::string name() const override { return "pso"; }
+  std::string description() const override { return "our PSO (PaGMO's default variant)"; }
+  std::string label() const override { return "PSO"; }
+  nlohmann::json settings() const override;
+  double budget() const override { return s_.generations; }
+  std::string budget_unit() const override { return "generations"; }
+  OptimizerResult minimize(const Problem& problem, const OptimizerRun& run) const override;
 
  private:
   PsoSettings s_;

@@ -38,6 +38,18 @@ std::vector<DatasetEntry> bundled_dataset_plan(const models::ArmParameters& trut
 /// golden vectors).
 models::ArmParameters reference_truth();
 
+/// What a simulation runs on and where it came from (the pack's path and SHA-256, or the
+/// reference values).
+struct SimulationTruth {
+  models::ArmParameters params;
+  std::string source;
+  std::string sha256;
+};
+
+/// The reference values (an empty path), an arm pack's parameters, or a joint-motor pack's joint
+/// over the reference values of the other; a muscle pack is refused, naming its kind.
+SimulationTruth simulation_truth(const std::string& pack_path);
+
 struct DatasetWriteOptions {
   std::uint64_t seed{kBundledDatasetSeed};
   MeasurementModel measurement{};

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "axo/ident/io/input_log.hpp"
+#include "axo/ident/io/motor_log.hpp"
 #include "axo/ident/sim/measurement_model.hpp"
 #include "axo/ident/synth/excitation_signals.hpp"
 #include "axo/models/arm_dynamics.hpp"
@@ -40,6 +41,10 @@ struct BenchTestSpec {
   double duration_s{60.0};
   double initial_angle_deg{90.0};
 };
+
+/// The current offset of a bench test's command [A] when none is given: enough to overcome the
+/// joint's Coulomb friction and gravity (0.4 elbow, 1.0 shoulder).
+double default_bench_offset_A(models::JointId joint);
 
 SyntheticTest simulate_bench_test(const models::JointMotor<double>& truth,
                                   const BenchTestSpec& spec, const MeasurementModel& meas,

@@ -55,6 +55,19 @@ PackValidation validate_arm_pack(const std::string& pack_path,
 PackValidation validate_muscle_pack(const std::string& pack_path,
                                     const std::vector<std::string>& manifests, bool all_exercises);
 
+/// The held-out data a validation is given, by kind.
+struct ValidationData {
+  std::vector<std::string> motor_logs;  ///< joint-motor packs
+  std::vector<std::string> arm_pairs;   ///< arm packs: SHOULDER_LOG:ELBOW_LOG
+  std::vector<std::string> sessions;    ///< muscle packs
+  bool all_exercises{false};
+};
+
+/// Scores the pack on the data of its kind (the pack layer's PackKind): joint-motor packs on the
+/// motor logs, arm packs on the arm pairs, muscle packs on the sessions. Given no data of its
+/// kind, on the data there is, whose validator refuses the kind, naming it and the data.
+PackValidation validate_pack(const std::string& pack_path, const ValidationData& data);
+
 /// Every file a validation reads besides the packs: each motor log (without its `@START:END`), both
 /// logs of each arm pair, and each session's files (session_files()), in the order given.
 std::vector<std::string> validation_data_files(const std::vector<std::string>& motor_logs,

@@ -1,9 +1,10 @@
 // Friction and sigmoid against the golden vectors and closed forms.
+#include "axo/models/friction.hpp"
+
 #include <gtest/gtest.h>
 
-#include "axo/models/friction.hpp"
+#include "../support/golden.hpp"
 #include "axo/models/reference_values.hpp"
-#include "test_support.hpp"
 
 using namespace axo::models;
 

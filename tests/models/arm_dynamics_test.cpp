@@ -1,13 +1,14 @@
 // Two-link arm terms against the golden vectors, and structural properties checked independently.
+#include "axo/models/arm_dynamics.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <numbers>
 #include <random>
 
-#include "axo/models/arm_dynamics.hpp"
+#include "../support/golden.hpp"
 #include "axo/models/reference_values.hpp"
-#include "test_support.hpp"
 
 using namespace axo::models;
 using axo::test::near_rel;

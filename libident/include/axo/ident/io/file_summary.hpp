@@ -1,0 +1,18 @@
+// What a file is and a one-line summary of it (axo-inspect): the kind is told from the file's
+// first line by the formats' own header constants (motor_log.hpp, input_log.hpp, myo_log.hpp,
+// kincom_export.hpp, arm_log_format.hpp, session_manifest.hpp, the pack envelope), then the file
+// is read by its strict reader, which throws InputError naming the file and line.
+#pragma once
+
+#include <string>
+
+#include "axo/ident/io/motor_log.hpp"
+
+namespace axo::ident {
+
+/// "<name>: <kind>, <size, span, rate and ranges>" of a motor, input, controller, Myo EMG or IMU
+/// log, a Kin-Com export, a session manifest or a pack (its checksum checked). A file of no known
+/// kind is read as a motor log (whose reader then names the problem).
+std::string summarize_file(const std::string& path, AngleUnitChoice unit = AngleUnitChoice::detect);
+
+}  // namespace axo::ident

@@ -1,0 +1,44 @@
+// The muscle calibration as an optimization problem (optim/problem.hpp): the batched objective
+// kernel (muscle_objective.hpp) over the bounds of the model setup, its fit residuals for the
+// Levenberg-Marquardt polish, the parameters' names ("biceps.F_CEmax"), and the delays d held by
+// local methods (integers of grid samples: the objective is flat between them).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "axo/ident/muscle/muscle_objective.hpp"
+#include "axo/ident/optim/problem.hpp"
+
+namespace axo::ident {
+
+/// Parameter names in x's order, e.g. "biceps.F_CEmax".
+std::vector<std::string> muscle_parameter_names(const MuscleModelSetup& setup);
+
+class MuscleFitProblem final : public LeastSquaresProblem {
+ public:
+  /// Both must outlive the problem.
+  MuscleFitProblem(const MuscleObjective& objective, const MuscleModelSetup& setup);
+  std::size_t dimension() const override { return objective_.dimension(); }
+  std::vector<double> lower() const override;
+  std::vector<double> upper() const override;
+  void evaluate(const double* const* x, std::size_t count, Evaluation* out) const override {
+    objective_.evaluate(x, count, out);
+  }
+  std::size_t batch_size() const override { return kObjectiveLanes; }
+  double violation(const double* x) const override { return objective_.violation(x); }
+  std::size_t residual_count() const override { return objective_.fit_samples(); }
+  void residuals(const double* const* x, std::size_t count, double* const* out) const override {
+    objective_.fit_residuals(x, count, out);
+  }
+  std::vector<std::string> parameter_names() const override;
+  bool held(std::size_t parameter) const override;
+  std::vector<std::size_t> record_sizes() const override;
+  const MuscleObjective& objective() const { return objective_; }
+
+ private:
+  const MuscleObjective& objective_;
+  const MuscleModelSetup& setup_;
+};
+
+}  // namespace axo::ident

@@ -1,0 +1,94 @@
+// The Levenberg-Marquardt polish (Ceres) of a least-squares problem (problem.hpp) from a starting
+// point (a global method's best), inside the bounds, and the standard errors, at-bound flags and
+// strong correlations at a point (issue 8; for the muscle calibration,
+// muscle/muscle_fit_problem.hpp).
+//
+// Each parameter is its own scalar block. The Jacobian is by forward differences through the
+// problem's batched residuals: the perturbed points go through them batch_size() at a time on
+// `threads` threads (the 4-muscle model's Jacobian costs 7 batched evaluations). Steps are 1e-7 of
+// each parameter's range, taken inward at an upper bound or where the forward point would break a
+// constraint. Parameters the problem holds (the muscle delays, integers of grid samples) stay at
+// the start's values. A trial point that breaks a constraint is refused as a failed step, so the
+// result stays feasible.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "axo/ident/motor/parameter_estimate.hpp"
+#include "axo/ident/optim/optimizer.hpp"
+#include "axo/ident/optim/problem.hpp"
+
+namespace axo::ident {
+
+struct PolishSettings {
+  int max_iterations{200};
+  int threads{1};
+  double function_tolerance{
+      1e-7};  ///< relative cost change; the last 1e-4 of the MSE is not worth 4x the time
+  /// Polled after every iteration: when set, the polish throws Interrupted (interrupt.hpp).
+  const std::atomic<bool>* stop{nullptr};
+  /// Optional: sees each finished iteration (1-based) and the fit MSE then.
+  std::function<void(int iteration, double mse)> on_iteration;
+};
+
+struct PolishResult {
+  std::vector<double> x;
+  Evaluation best;
+  long evaluations{};  ///< objective evaluations (one per point, perturbed points included)
+  int iterations{};
+  std::string termination;
+  std::vector<double> history;  ///< fit MSE after each iteration
+};
+
+/// How well the data pin each parameter down at x (no solve), from the forward-difference
+/// Jacobian J of the fit residuals with columns scaled by each parameter's search range:
+/// H = Js^T Js, s^2 = RSS / (n - p) inflated by (1 + rho) / (1 - rho) for the residuals' lag-1
+/// autocorrelation; marginal SE_j = s range_j sqrt((H^-1)_jj) (H inverted through its
+/// eigen-decomposition, so a flat direction gives a huge SE instead of a failure), conditional
+/// SE_j = s range_j / sqrt(H_jj) (the others held at their values). A parameter whose marginal SE
+/// exceeds half its search range is `poorly identifiable`: the data do not place it inside the
+/// bounds. Elimination is sequential (the worst is held at its value and the rest re-analysed),
+/// so the others' errors are conditional on the poorly identifiable ones. Parameters on a bound and
+/// the delays (integers of grid samples) are held and get none.
+struct LeastSquaresUncertainty {
+  std::vector<std::string> names;
+  std::vector<std::optional<double>> marginal_se, conditional_se;
+  std::vector<std::string> at_bound;  ///< "", "lower", "upper"
+  std::vector<bool> identifiable;     ///< false when poorly identifiable (or held)
+  /// marginal_se of a poorly identifiable parameter: its error when it was eliminated (absent
+  /// when beyond 1e6 ranges, i.e. the data say nothing about it).
+  std::vector<std::pair<std::string, std::string>> strongly_correlated;  ///< |r| > 0.99
+  double residual_std{}, variance_inflation{1.0};
+};
+LeastSquaresUncertainty least_squares_uncertainty(const LeastSquaresProblem& problem,
+                                                  const std::vector<double>& x, int threads = 1);
+
+/// Throws std::invalid_argument when x0 is infeasible or of the wrong size; Interrupted
+/// (interrupt.hpp) when settings.stop is set.
+PolishResult polish_least_squares(const LeastSquaresProblem& problem, const std::vector<double>& x0,
+                                  const PolishSettings& settings);
+
+/// The polish as an algorithm of a method (methods.hpp): from the previous algorithm's best,
+/// when it is feasible. The problem must be a LeastSquaresProblem.
+class LevenbergMarquardt final : public Optimizer {
+ public:
+  /// Throws std::invalid_argument unless max_iterations >= 1.
+  explicit LevenbergMarquardt(int max_iterations);
+  std::string name() const override { return "lm"; }
+  std::string description() const override { return "Ceres LM polish"; }
+  std::string label() const override { return "LM polish"; }
+  nlohmann::json settings() const override { return {{"polish_iterations", iterations_}}; }
+  double budget() const override { return iterations_; }
+  std::string budget_unit() const override { return "iterations"; }
+  std::string describe_state(const nlohmann::json&) const override { return "its LM polish"; }
+  OptimizerResult minimize(const Problem& problem, const OptimizerRun& run) const override;
+
+ private:
+  int iterations_;
+};
+
+}  // namespace axo::ident

@@ -1,0 +1,72 @@
+// The optimization problem, apart from the algorithms that solve it (as pagmo separates a problem
+// from its algorithms): a box of bounds, an objective with a total constraint violation evaluated
+// a batch of points at a time, and, for local least-squares methods, the residuals behind the
+// objective.
+//
+// Constraints (g_i(x) <= 0) are reported as one total violation, sum max(0, g_i); every algorithm
+// compares points by Deb's feasibility rules (`better`): a feasible point beats an infeasible one,
+// two feasible points compare by objective, two infeasible ones by violation. No penalty weight to
+// tune.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace axo::ident {
+
+struct Evaluation {
+  double objective{};
+  double violation{};  ///< sum of max(0, g_i(x)); 0 when feasible
+};
+
+/// Deb's rules: true when a is better than b.
+bool better(const Evaluation& a, const Evaluation& b) noexcept;
+
+using BlackBox = std::function<Evaluation(const std::vector<double>& x)>;
+/// Evaluates `count` points at once (x[k] has the problem's dimension), writing out[k]; must be
+/// pure and thread-safe, and give each point the same result whatever batch it is in.
+using BatchBlackBox =
+    std::function<void(const double* const* x, std::size_t count, Evaluation* out)>;
+
+/// Evaluates x[k] into out[k], `batch` points per call of f, the batches dealt to `threads`
+/// threads in turn (out must have x's size). The one parallel loop of the population methods.
+void evaluate_batched(const BatchBlackBox& f, std::size_t batch, int threads,
+                      const std::vector<std::vector<double>>& x, std::vector<Evaluation>& out);
+
+/// A bounded, constrained minimisation problem.
+class Problem {
+ public:
+  virtual ~Problem() = default;
+  virtual std::size_t dimension() const = 0;
+  virtual std::vector<double> lower() const = 0;
+  virtual std::vector<double> upper() const = 0;
+  /// Objective and violation of `count` points (1..batch_size()); pure, thread-safe, and the same
+  /// for a point whatever batch it is in.
+  virtual void evaluate(const double* const* x, std::size_t count, Evaluation* out) const = 0;
+  /// How many points evaluate() handles best at once (its SIMD lanes).
+  virtual std::size_t batch_size() const { return 1; }
+  /// The violation alone (0 when feasible and the model is defined there), for methods that take
+  /// the constraints apart from the objective. By default one evaluate().
+  virtual double violation(const double* x) const;
+  /// evaluate() as a BatchBlackBox.
+  BatchBlackBox batch_black_box() const;
+};
+
+/// A problem whose objective is the mean of squared residuals, for local least-squares methods.
+class LeastSquaresProblem : public Problem {
+ public:
+  virtual std::size_t residual_count() const = 0;
+  /// The residuals of `count` points (1..batch_size()); out[k] holds residual_count() values.
+  virtual void residuals(const double* const* x, std::size_t count, double* const* out) const = 0;
+  /// One name per parameter, for reports ("biceps.F_CEmax").
+  virtual std::vector<std::string> parameter_names() const = 0;
+  /// True for a parameter a local method must leave where it is (e.g. a delay of whole samples,
+  /// on which the objective is flat between steps).
+  virtual bool held(std::size_t /*parameter*/) const { return false; }
+  /// Consecutive residuals that belong to one record (autocorrelation is not taken across them).
+  virtual std::vector<std::size_t> record_sizes() const { return {residual_count()}; }
+};
+
+}  // namespace axo::ident

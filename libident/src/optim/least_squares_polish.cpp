@@ -1,0 +1,332 @@
+#include "axo/ident/optim/least_squares_polish.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+#include "axo/ident/run/interrupt.hpp"
+#include "motor/ceres_statistics.hpp"
+
+namespace axo::ident {
+
+namespace {
+
+class Residuals final : public ceres::DynamicCostFunction {
+ public:
+  Residuals(const LeastSquaresProblem& obj, const std::vector<double>& lo,
+            const std::vector<double>& hi, int threads, std::atomic<long>& evaluations)
+      : obj_(obj), lo_(lo), hi_(hi), threads_(std::max(1, threads)), evaluations_(evaluations) {
+    for (std::size_t j = 0; j < obj.dimension(); ++j) AddParameterBlock(1);
+    SetNumResiduals(static_cast<int>(obj.residual_count()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const std::size_t D = obj_.dimension(), N = obj_.residual_count();
+    std::vector<double> x(D);
+    for (std::size_t j = 0; j < D; ++j) x[j] = parameters[j][0];
+    if (obj_.violation(x.data()) > 0) return false;
+    // Points: the base, then one forward point per parameter whose Jacobian is wanted.
+    std::vector<std::vector<double>> points{x};
+    std::vector<std::size_t> column;
+    std::vector<double> step;
+    if (jacobians)
+      for (std::size_t j = 0; j < D; ++j) {
+        if (!jacobians[j]) continue;
+        if (obj_.held(j)) {
+          std::fill(jacobians[j], jacobians[j] + N, 0.0);
+          continue;
+        }
+        double h = 1e-7 * (hi_[j] - lo_[j]);
+        std::vector<double> xp = x;
+        xp[j] = x[j] + h;
+        if (xp[j] > hi_[j] || obj_.violation(xp.data()) > 0) {
+          h = -h;
+          xp[j] = x[j] + h;
+        }
+        if (xp[j] < lo_[j] || obj_.violation(xp.data()) > 0) {
+          std::fill(jacobians[j], jacobians[j] + N, 0.0);
+          continue;
+        }
+        points.push_back(std::move(xp));
+        column.push_back(j);
+        step.push_back(h);
+      }
+    std::vector<std::vector<double>> r(points.size(), std::vector<double>(N));
+    const std::size_t lanes = obj_.batch_size();
+    const std::size_t batches = (points.size() + lanes - 1) / lanes;
+    auto work = [&](std::size_t t, std::size_t T) {
+      for (std::size_t b = t; b < batches; b += T) {
+        std::vector<const double*> xp(lanes);
+        std::vector<double*> out(lanes);
+        const std::size_t first = b * lanes;
+        const std::size_t count = std::min(lanes, points.size() - first);
+        for (std::size_t k = 0; k < count; ++k) {
+          xp[k] = points[first + k].data();
+          out[k] = r[first + k].data();
+        }
+        obj_.residuals(xp.data(), count, out.data());
+      }
+    };
+    const std::size_t T = std::min<std::size_t>(static_cast<std::size_t>(threads_), batches);
+    if (T <= 1) {
+      work(0, 1);
+    } else {
+      std::vector<std::thread> pool;
+      for (std::size_t t = 0; t < T; ++t) pool.emplace_back(work, t, T);
+      for (auto& th : pool) th.join();
+    }
+    evaluations_ += static_cast<long>(points.size());
+    std::copy(r[0].begin(), r[0].end(), residuals);
+    for (std::size_t c = 0; c < column.size(); ++c) {
+      double* J = jacobians[column[c]];
+      const std::vector<double>& rp = r[c + 1];
+      for (std::size_t n = 0; n < N; ++n) J[n] = (rp[n] - r[0][n]) / step[c];
+    }
+    return true;
+  }
+
+ private:
+  const LeastSquaresProblem& obj_;
+  std::vector<double> lo_, hi_;
+  int threads_;
+  std::atomic<long>& evaluations_;
+};
+
+class History final : public ceres::IterationCallback {
+ public:
+  History(std::vector<double>& h, double n, const PolishSettings& s) : h_(h), n_(n), s_(s) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    h_.push_back(2.0 * s.cost / n_);
+    if (s_.on_iteration) s_.on_iteration(s.iteration, h_.back());
+    return s_.stop && s_.stop->load() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  std::vector<double>& h_;
+  double n_;
+  const PolishSettings& s_;
+};
+
+}  // namespace
+
+namespace {
+
+/// The Ceres problem over x (in place), with bounds and the delays held constant.
+struct PolishProblem {
+  std::vector<double> lo, hi;
+  std::vector<ScalarParameter> params;
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<std::size_t> sizes;
+};
+
+PolishProblem build_problem(const LeastSquaresProblem& obj, std::vector<double>& x, int threads,
+                            std::atomic<long>& evaluations) {
+  const std::size_t D = obj.dimension();
+  if (x.size() != D)
+    throw std::invalid_argument("polish: x has " + std::to_string(x.size()) + " values, expected " +
+                                std::to_string(D));
+  PolishProblem pp;
+  pp.lo = obj.lower();
+  pp.hi = obj.upper();
+  for (std::size_t j = 0; j < D; ++j) x[j] = std::clamp(x[j], pp.lo[j], pp.hi[j]);
+  if (obj.violation(x.data()) > 0)
+    throw std::invalid_argument("polish_muscle_fit: the starting point is infeasible");
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  pp.problem = std::make_unique<ceres::Problem>(po);
+  std::vector<double*> blocks;
+  for (std::size_t j = 0; j < D; ++j) blocks.push_back(&x[j]);
+  pp.problem->AddResidualBlock(new Residuals(obj, pp.lo, pp.hi, threads, evaluations), nullptr,
+                               blocks);
+  const std::vector<std::string> names = obj.parameter_names();
+  for (std::size_t j = 0; j < D; ++j) {
+    pp.params.push_back({names[j], &x[j], pp.lo[j], pp.hi[j]});
+    pp.problem->SetParameterLowerBound(&x[j], 0, pp.lo[j]);
+    pp.problem->SetParameterUpperBound(&x[j], 0, pp.hi[j]);
+    if (obj.held(j)) pp.problem->SetParameterBlockConstant(&x[j]);
+  }
+  pp.sizes = obj.record_sizes();
+  return pp;
+}
+
+}  // namespace
+
+LeastSquaresUncertainty least_squares_uncertainty(const LeastSquaresProblem& obj,
+                                                  const std::vector<double>& x0, int threads) {
+  std::vector<double> x = x0;
+  std::atomic<long> evaluations{0};
+  PolishProblem pp = build_problem(obj, x, threads, evaluations);
+  const std::size_t D = obj.dimension(), N = obj.residual_count();
+  LeastSquaresUncertainty u;
+  u.names = obj.parameter_names();
+  u.marginal_se.assign(D, std::nullopt);
+  u.conditional_se.assign(D, std::nullopt);
+  u.at_bound.assign(D, "");
+  u.identifiable.assign(D, false);
+  std::vector<std::size_t> free;
+  for (std::size_t j = 0; j < D; ++j) {
+    const double tol = 1e-6 * (pp.hi[j] - pp.lo[j]);
+    if (x[j] - pp.lo[j] <= tol) u.at_bound[j] = "lower";
+    if (pp.hi[j] - x[j] <= tol) u.at_bound[j] = "upper";
+    if (!obj.held(j) && u.at_bound[j].empty()) free.push_back(j);
+  }
+  // Residuals and the Jacobian columns of the free parameters.
+  Residuals cost(obj, pp.lo, pp.hi, threads, evaluations);
+  std::vector<const double*> params(D);
+  for (std::size_t j = 0; j < D; ++j) params[j] = &x[j];
+  std::vector<double> r(N);
+  std::vector<std::vector<double>> cols(D);
+  std::vector<double*> jac(D, nullptr);
+  for (std::size_t j : free) {
+    cols[j].resize(N);
+    jac[j] = cols[j].data();
+  }
+  if (!cost.Evaluate(params.data(), r.data(), jac.data()))
+    throw std::invalid_argument("uncertainty: x is infeasible");
+  double rss = 0, num = 0, den = 0;
+  std::size_t offset = 0;
+  for (std::size_t n : pp.sizes) {
+    for (std::size_t k = 0; k < n; ++k) {
+      den += r[offset + k] * r[offset + k];
+      if (k > 0) num += r[offset + k] * r[offset + k - 1];
+    }
+    offset += n;
+  }
+  rss = den;
+  const double rho = den > 0 ? std::clamp(num / den, -0.999, 0.999) : 0.0;
+  u.variance_inflation = std::max(1.0, (1 + rho) / (1 - rho));
+  const std::size_t p = free.size();
+  u.residual_std = N > p ? std::sqrt(rss / static_cast<double>(N - p)) : 0.0;
+  if (p == 0) return u;
+  const double s = u.residual_std * std::sqrt(u.variance_inflation);
+  Eigen::MatrixXd Hfull(p, p);
+  for (std::size_t a = 0; a < p; ++a)
+    for (std::size_t b = a; b < p; ++b) {
+      const std::size_t ja = free[a], jb = free[b];
+      double h = 0;
+      for (std::size_t n = 0; n < N; ++n) h += cols[ja][n] * cols[jb][n];
+      h *= (pp.hi[ja] - pp.lo[ja]) * (pp.hi[jb] - pp.lo[jb]);
+      Hfull(a, b) = Hfull(b, a) = h;
+    }
+  for (std::size_t a = 0; a < p; ++a)
+    if (Hfull(a, a) > 0)
+      u.conditional_se[free[a]] = s * (pp.hi[free[a]] - pp.lo[free[a]]) / std::sqrt(Hfull(a, a));
+  // Sequential elimination: the parameter with the largest marginal error (relative to its
+  // range) beyond half the range is poorly identifiable; it is held and the rest re-analysed, so a
+  // flat direction (say L_max once the passive element is negligible) does not swamp the others.
+  std::vector<std::size_t> keep(p);
+  for (std::size_t a = 0; a < p; ++a) keep[a] = a;
+  while (!keep.empty()) {
+    const std::size_t q = keep.size();
+    Eigen::MatrixXd H(q, q);
+    for (std::size_t a = 0; a < q; ++a)
+      for (std::size_t b = 0; b < q; ++b) H(a, b) = Hfull(keep[a], keep[b]);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+    const Eigen::VectorXd lambda = es.eigenvalues().cwiseMax(1e-300);
+    const Eigen::MatrixXd& V = es.eigenvectors();
+    const Eigen::MatrixXd C = V * lambda.cwiseInverse().asDiagonal() * V.transpose();
+    std::size_t worst = 0;
+    double worst_ratio = -1;
+    for (std::size_t a = 0; a < q; ++a) {
+      const double ratio = s * std::sqrt(std::max(0.0, C(a, a)));  // marginal SE / range
+      if (!(ratio <= worst_ratio)) {
+        worst_ratio = ratio;
+        worst = a;
+      }
+    }
+    if (!(worst_ratio > 0.5)) {  // all remaining are identifiable
+      for (std::size_t a = 0; a < q; ++a) {
+        const std::size_t j = free[keep[a]];
+        u.marginal_se[j] = s * (pp.hi[j] - pp.lo[j]) * std::sqrt(std::max(0.0, C(a, a)));
+        u.identifiable[j] = true;
+      }
+      for (std::size_t a = 0; a < q; ++a)
+        for (std::size_t b = a + 1; b < q; ++b) {
+          const double d = std::sqrt(C(a, a) * C(b, b));
+          if (d > 0 && std::abs(C(a, b) / d) > 0.99)
+            u.strongly_correlated.emplace_back(u.names[free[keep[a]]], u.names[free[keep[b]]]);
+        }
+      break;
+    }
+    const std::size_t j = free[keep[worst]];
+    u.marginal_se[j] = std::isfinite(worst_ratio) && worst_ratio < 1e6
+                           ? std::optional<double>(worst_ratio * (pp.hi[j] - pp.lo[j]))
+                           : std::nullopt;
+    keep.erase(keep.begin() + static_cast<std::ptrdiff_t>(worst));
+  }
+  return u;
+}
+
+PolishResult polish_least_squares(const LeastSquaresProblem& obj, const std::vector<double>& x0,
+                                  const PolishSettings& s) {
+  if (s.max_iterations < 1)
+    throw std::invalid_argument("polish: max_iterations must be at least 1");
+  PolishResult out;
+  out.x = x0;
+  std::atomic<long> evaluations{0};
+  PolishProblem pp = build_problem(obj, out.x, s.threads, evaluations);
+  ceres::Solver::Options opt;
+  opt.linear_solver_type = ceres::DENSE_QR;
+  opt.max_num_iterations = s.max_iterations;
+  opt.function_tolerance = s.function_tolerance;
+  opt.gradient_tolerance = 1e-14;
+  opt.parameter_tolerance = 1e-12;
+  opt.num_threads = 1;  // the cost function threads itself
+  opt.logging_type = ceres::SILENT;
+  History history(out.history, static_cast<double>(obj.residual_count()), s);
+  opt.callbacks.push_back(&history);
+  ceres::Solver::Summary summary;
+  ceres::Solve(opt, pp.problem.get(), &summary);
+  if (s.stop && s.stop->load()) throw Interrupted();
+  out.iterations = static_cast<int>(summary.iterations.size());
+  out.termination = summary.message;
+  const double* xp = out.x.data();
+  obj.evaluate(&xp, 1, &out.best);
+  out.evaluations = evaluations.load();
+  return out;
+}
+
+LevenbergMarquardt::LevenbergMarquardt(int max_iterations) : iterations_(max_iterations) {
+  if (max_iterations < 1)
+    throw std::invalid_argument("LevenbergMarquardt: max_iterations must be at least 1, got " +
+                                std::to_string(max_iterations));
+}
+
+OptimizerResult LevenbergMarquardt::minimize(const Problem& problem,
+                                             const OptimizerRun& run) const {
+  const auto* ls = dynamic_cast<const LeastSquaresProblem*>(&problem);
+  if (!ls) throw std::invalid_argument("LevenbergMarquardt: the problem has no residuals");
+  if (!run.start) throw std::invalid_argument("LevenbergMarquardt: needs a starting point");
+  PolishSettings ps;
+  ps.max_iterations = iterations_;
+  ps.threads = run.threads;
+  ps.stop = run.stop;
+  ps.on_iteration = [&](int iteration, double mse) {
+    if (run.on_progress) run.on_progress(iteration, Evaluation{mse, 0.0}, "");
+  };
+  OptimizerResult out;
+  PolishResult pr;
+  try {
+    pr = polish_least_squares(*ls, *run.start, ps);
+  } catch (const Interrupted&) {
+    out.interrupted = true;  // no state: a rerun polishes again from the same start
+    return out;
+  }
+  out.x = pr.x;
+  out.best = pr.best;
+  out.evaluations = pr.evaluations;
+  out.convergence = pr.history;
+  // About one Jacobian per iteration: one evaluation per free parameter and the base point.
+  double jacobian = 1;
+  for (std::size_t j = 0; j < ls->dimension(); ++j) jacobian += ls->held(j) ? 0 : 1;
+  for (std::size_t k = 0; k < pr.history.size(); ++k)
+    out.convergence_evaluations.push_back(jacobian * static_cast<double>(k + 1));
+  return out;
+}
+
+}  // namespace axo::ident
