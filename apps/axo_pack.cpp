@@ -87,9 +87,9 @@ int main(int argc, char** argv) {
     }
     if (inspect->parsed()) {
       const models::SignatureStatus st = models::pack_signature_status(pack);
-      std::cout << pack_path << ": kind " << pack.value("kind", "?") << ", created "
-                << pack.value("created", "?") << ", checksum "
-                << (models::pack_checksum_matches(pack) ? "matches" : "DOES NOT MATCH") << ", "
+      const models::PackEnvelope e = models::read_envelope(pack);  // read_pack_file checked it
+      std::cout << pack_path << ": kind " << models::to_string(e.kind) << ", created "
+                << (e.created.empty() ? "?" : e.created) << ", checksum matches, "
                 << models::to_string(st);
       if (st == models::SignatureStatus::valid)
         std::cout << " by " << pack["signature"]["public_key"].get<std::string>().substr(0, 16)

@@ -5,7 +5,9 @@
 #include <cmath>
 
 #include "axo/ident/synth/bundled_dataset.hpp"
+#include "axo/models/hill_parameter_table.hpp"
 #include "axo/models/pack/pack_checksum.hpp"
+#include "axo/models/pack/pack_envelope.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/torque_estimator.hpp"
 
@@ -15,43 +17,25 @@ using namespace axo::runtime;
 namespace {
 
 ConfigPtr arm() {
-  return load_arm_pack(
-      models::seal_pack({{"format", "axo-pack"},
-                         {"version", 1},
-                         {"kind", "arm"},
-                         {"parameters", models::to_json(ident::reference_truth())}}),
-      "bench");
+  models::PackEnvelope e;
+  e.kind = models::PackKind::arm;
+  return load_arm_pack(models::seal(e, {{"parameters", models::to_json(ident::reference_truth())}}),
+                       "bench");
 }
 
 MuscleConfigPtr muscles() {
-  nlohmann::json list = nlohmann::json::array();
-  for (const char* name : {"biceps", "brachialis", "brachioradialis", "triceps"})
-    list.push_back({{"name", name},
-                    {"channel", {{"band", 0}, {"pod", 4}}},
-                    {"C1", -0.62},
-                    {"C2", -0.55},
-                    {"A", 0.24},
-                    {"d", 0.03},
-                    {"L_max_mm", 581},
-                    {"L_CE0_mm", 191},
-                    {"L_ts_mm", 323},
-                    {"F_CEmax", 4293},
-                    {"xi", 0.95},
-                    {"S_PE", 2.91},
-                    {"S_SE", 1.61},
-                    {"phi_m", 0.54},
-                    {"phi_v", 0.75}});
-  return load_muscle_pack(models::seal_pack({{"format", "axo-pack"},
-                                             {"version", 1},
-                                             {"kind", "muscle"},
-                                             {"parameters",
-                                              {{"model", "4-muscle"},
-                                               {"emg_mode", "causal"},
-                                               {"emg_rate_hz", 80},
-                                               {"geometry", "excursion"},
-                                               {"torque_rate_hz", 100},
-                                               {"muscles", list}}}}),
-                          "bench");
+  // Four muscles with the thesis's biceps values (docs/reference/model.md#reference-values).
+  const double biceps[13] = {-0.62, -0.55, 0.24, 0.03, 581,  191, 323,
+                             4293,  0.95,  2.91, 1.61, 0.54, 0.75};
+  models::MuscleSetParameters p;
+  p.model = "4-muscle";
+  p.emg_rate_Hz = 80;
+  for (models::Muscle m : {models::Muscle::biceps, models::Muscle::brachialis,
+                           models::Muscle::brachioradialis, models::Muscle::triceps})
+    p.muscles.push_back({{m, models::hill_parameters_from(biceps)}, 0, 4});
+  models::PackEnvelope e;
+  e.kind = models::PackKind::muscle;
+  return load_muscle_pack(models::seal(e, {{"parameters", models::to_json(p)}}), "bench");
 }
 
 void BM_ControllerTick(benchmark::State& state) {
@@ -68,28 +52,22 @@ void BM_ControllerTick(benchmark::State& state) {
   }
 }
 
-void BM_EstimatorEmgSample4Muscles(benchmark::State& state) {
+/// EMG samples at 80 Hz into the 4-muscle estimator; with `grid`, also a 100 Hz grid step after
+/// each (the torque estimate at a moving elbow angle).
+void estimator_loop(benchmark::State& state, bool grid) {
   TorqueEstimator est(muscles());
   std::array<int, 8> pods{};
   double t = 0;
   for (auto _ : state) {
     pods[3] = static_cast<int>(t * 1e4) % 200 - 100;
     est.push_emg(0, t, pods);
-    t += 0.0125;
+    if (grid) benchmark::DoNotOptimize(est.grid_step(t, 60 + 30 * std::sin(t), 0));
+    t += grid ? 0.01 : 0.0125;
   }
 }
 
-void BM_EstimatorGridStep4Muscles(benchmark::State& state) {
-  TorqueEstimator est(muscles());
-  std::array<int, 8> pods{};
-  double t = 0;
-  for (auto _ : state) {
-    pods[3] = static_cast<int>(t * 1e4) % 200 - 100;
-    est.push_emg(0, t, pods);
-    benchmark::DoNotOptimize(est.grid_step(t, 60 + 30 * std::sin(t), 0));
-    t += 0.01;
-  }
-}
+void BM_EstimatorEmgSample4Muscles(benchmark::State& state) { estimator_loop(state, false); }
+void BM_EstimatorGridStep4Muscles(benchmark::State& state) { estimator_loop(state, true); }
 
 }  // namespace
 

@@ -15,6 +15,7 @@
 #include "axo/ident/validate/svg_plot.hpp"
 #include "axo/models/hill_muscle.hpp"
 #include "axo/models/hill_parameter_table.hpp"
+#include "axo/models/pack/motor_parameter_table.hpp"
 
 namespace axo::ident {
 
@@ -254,8 +255,8 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
     std::vector<std::string> bounds;
     for (const auto& b : p.pack.value("at_bound", nlohmann::json::array()))
       bounds.push_back(b.value("name", ""));
-    h << "<table><tr><th class=l>parameter</th><th>value</th><th>standard error</th><th "
-         "class=l>note</th></tr>\n";
+    h << "<table><tr><th class=l>parameter</th><th>value</th><th class=l>unit</th><th>standard "
+         "error</th><th class=l>note</th></tr>\n";
     std::function<void(const nlohmann::json&, const std::string&)> walk =
         [&](const nlohmann::json& o, const std::string& pre) {
           for (const auto& [k, val] : o.items()) {
@@ -274,7 +275,8 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
             if (se.contains(k) && se[k].is_number()) err = num(se[k].get<double>(), 3);
             const bool at = std::find(bounds.begin(), bounds.end(), k) != bounds.end();
             h << "<tr><td class=l>" << html_escape(name) << "</td><td>" << html_escape(shown)
-              << "</td><td>" << err << "</td><td class=l>"
+              << "</td><td class=l>" << html_escape(models::motor_parameter_unit(k)) << "</td><td>"
+              << err << "</td><td class=l>"
               << (at ? "<span class=bound>at a bound: a limit, not an estimate</span>" : "")
               << "</td></tr>\n";
           }
@@ -292,7 +294,8 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
       h << "</tr>\n";
       for (const models::HillParameterInfo& f : models::kHillParameterTable) {
         const char* k = f.name;
-        h << "<tr><td class=l>" << k << "</td>";
+        h << "<tr><td class=l>" << k
+          << (std::string(f.unit) == "–" ? "" : std::string(" [") + f.unit + "]") << "</td>";
         for (const auto& mu : params["muscles"]) {
           const std::string full = mu.value("name", "?") + "." + k;
           h << "<td>" << (mu.contains(k) && mu[k].is_number() ? num(mu[k].get<double>(), 5) : "-");

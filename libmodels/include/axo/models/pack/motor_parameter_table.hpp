@@ -10,6 +10,7 @@
 
 #include <array>
 #include <limits>
+#include <string_view>
 
 #include "axo/models/pack/motor_parameters.hpp"
 
@@ -78,5 +79,15 @@ inline constexpr std::array<LinkParameterInfo, 4> kLinkParameterTable{{
 
 /// `parameters.gravity` [m/s^2] and its range.
 inline constexpr double kGravityLower = 9.7, kGravityUpper = 9.9;
+
+/// The unit of a field of a joint-motor or arm pack's parameters by its name ("k_t" -> "N m/A",
+/// "gravity" -> "m/s²"), or "" for a field of no unit in the tables (joint, k_f's ratio...).
+inline const char* motor_parameter_unit(std::string_view name) {
+  for (const MotorParameterInfo& f : kJointMotorParameterTable)
+    if (name == f.name) return f.unit;
+  for (const LinkParameterInfo& f : kLinkParameterTable)
+    if (name == f.name) return f.unit;
+  return name == "gravity" ? "m/s²" : "";
+}
 
 }  // namespace axo::models
