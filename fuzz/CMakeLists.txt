@@ -7,26 +7,30 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 set(AXO_SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_library(axo_fuzz_code STATIC
-  ${AXO_SOURCE_DIR}/libident/src/input_error.cpp
-  ${AXO_SOURCE_DIR}/libident/src/numeric_csv.cpp
-  ${AXO_SOURCE_DIR}/libident/src/value_checks.cpp
-  ${AXO_SOURCE_DIR}/libident/src/motor_log.cpp
-  ${AXO_SOURCE_DIR}/libident/src/input_log.cpp
-  ${AXO_SOURCE_DIR}/libident/src/controller_log.cpp
-  ${AXO_SOURCE_DIR}/libident/src/myo_log.cpp
-  ${AXO_SOURCE_DIR}/libident/src/kincom_export.cpp
-  ${AXO_SOURCE_DIR}/libident/src/session_manifest.cpp
-  ${AXO_SOURCE_DIR}/libident/src/json_schema_check.cpp
-  ${AXO_SOURCE_DIR}/libident/src/provenance.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/input_error.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/numeric_csv.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/value_checks.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/motor_log.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/input_log.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/controller_log.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/myo_log.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/kincom_export.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/session_manifest.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/json_schema_check.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/provenance.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/pack_file.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/number_text.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/arm_link_config.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/arm_log_format.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/emg_source.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/escon_protocol.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/trajectory_file.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/e3_protocol.cpp
-  ${AXO_SOURCE_DIR}/libmodels/src/pack.cpp
-  ${AXO_SOURCE_DIR}/libmodels/src/pack_parameters.cpp
-  ${AXO_SOURCE_DIR}/libmodels/src/pack_signature.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/pack/motor_parameters.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/pack/muscle_parameters.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/pack/pack_checksum.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/pack/pack_envelope.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/pack/pack_signature.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/butterworth.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/emg_chain.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/hill_muscle.cpp
