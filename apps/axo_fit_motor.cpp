@@ -4,12 +4,8 @@
 #include <iostream>
 
 #include "axo/ident/io/atomic_file.hpp"
-#include "axo/ident/io/input_error.hpp"
-#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
-#include "axo/ident/motor/arm_refit.hpp"
-#include "axo/ident/motor/joint_motor_fit.hpp"
-#include "axo/ident/motor/motor_pack.hpp"
+#include "axo/ident/motor/motor_fit_run.hpp"
 #include "axo/ident/motor/parameter_estimate.hpp"
 #include "axo/ident/run/interrupt.hpp"
 #include "cli_conventions.hpp"
@@ -18,20 +14,6 @@ namespace fs = std::filesystem;
 using namespace axo;
 
 namespace {
-
-std::vector<ident::JointFitRecord> load_records(const std::vector<std::string>& args,
-                                                const ident::MotorFitConfig& config,
-                                                std::vector<std::string>& inputs) {
-  std::vector<ident::JointFitRecord> out;
-  for (const auto& a : args) {
-    const ident::LogSelection sel = ident::parse_log_selection(a);
-    out.push_back(
-        ident::prepare_joint_record(ident::read_motor_log(sel.path, ident::AngleUnitChoice::detect),
-                                    config, sel.start_s, sel.end_s));
-    inputs.push_back(sel.path);
-  }
-  return out;
-}
 
 void check_output(const std::string& out) {
   const fs::path parent = fs::path(out).parent_path();
@@ -118,38 +100,17 @@ int main(int argc, char** argv) {
     ident::Provenance prov{
         "axo-fit-motor", ident::command_line(argc, argv), ident::iso_time_now(), {}};
     if (!config_path.empty()) prov.inputs.push_back(config_path);
-    nlohmann::json pack;
-    if (joint->parsed()) {
-      const models::JointId j = models::parse_joint_id(joint_name);
-      const auto fit = load_records(fit_logs, config, prov.inputs);
-      const auto val = load_records(validate_logs, config, prov.inputs);
-      const auto two = ident::fit_joint_two_stage(j, fit, val, config);
-      std::optional<ident::OneStageResult> one;
-      if (one_stage) one = ident::fit_joint_one_stage(j, fit, val, config, &two.params.motor);
-      const auto m = one_stage && method == "one-stage" ? ident::JointFitMethod::one_stage
-                                                        : ident::JointFitMethod::two_stage;
-      pack = ident::joint_motor_pack(two, one, m, config, prov);
-      std::cout << "pack parameters from the "
-                << (m == ident::JointFitMethod::one_stage ? "one" : "two") << "-stage fit\n";
-      std::cout << ident::joint_fit_summary(two, one);
-    } else {
-      const auto unit = ident::parse_angle_unit_choice(angle_unit);
-      const auto fit = ident::load_arm_records(arm_fit, unit, config);
-      const auto val = ident::load_arm_records(arm_validate, unit, config);
-      for (const auto* list : {&fit, &val})
-        for (const auto& r : *list) {
-          prov.inputs.push_back(r.shoulder_path);
-          prov.inputs.push_back(r.elbow_path);
-        }
-      prov.inputs.push_back(shoulder_pack);
-      prov.inputs.push_back(elbow_pack);
-      const auto start =
-          ident::arm_from_joint_packs(ident::read_pack_file(shoulder_pack), shoulder_pack,
-                                      ident::read_pack_file(elbow_pack), elbow_pack, config);
-      const auto result = ident::refit_arm(start, fit, val, config);
-      pack = ident::arm_pack(result, config, prov);
-      std::cout << ident::arm_refit_summary(result);
-    }
+    const ident::MotorFitOutcome r =
+        joint->parsed()
+            ? ident::run_joint_fit({models::parse_joint_id(joint_name), fit_logs, validate_logs,
+                                    one_stage,
+                                    method == "one-stage" ? ident::JointFitMethod::one_stage
+                                                          : ident::JointFitMethod::two_stage,
+                                    config, prov})
+            : ident::run_arm_refit({shoulder_pack, elbow_pack, arm_fit, arm_validate,
+                                    ident::parse_angle_unit_choice(angle_unit), config, prov});
+    std::cout << r.summary;
+    const nlohmann::json& pack = r.pack;
     ident::write_file_atomically(out, pack.dump(2) + "\n");
     std::cout << "wrote " << out << "\n";
   } catch (const ident::Interrupted&) {

@@ -11,6 +11,7 @@
 
 #include "axo/arm/arm_link_config.hpp"
 #include "axo/arm/json_file.hpp"
+#include "axo/arm/trajectory_file.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/myo_log.hpp"
@@ -19,6 +20,7 @@
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
+#include "axo/ident/synth/emg_replay.hpp"
 #include "axo/ident/synth/escon_board_emulator.hpp"
 #include "axo/ident/synth/synthetic_lab.hpp"
 #include "axo/ident/synth/synthetic_session.hpp"
@@ -283,52 +285,14 @@ int main(int argc, char** argv) {
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   try {
     if (replay->parsed()) {
-      struct Row {
-        double t;
-        int band;
-        std::array<int, 8> pods;
-      };
-      std::vector<Row> rows;
-      for (std::size_t b = 0; b < replay_files.size(); ++b) {
-        const ident::MyoEmgLog log = ident::read_myo_emg(replay_files[b]);
-        for (std::size_t k = 0; k < log.size(); ++k)
-          rows.push_back({log.time_s[k], static_cast<int>(b), log.pod[k]});
-      }
-      std::stable_sort(rows.begin(), rows.end(),
-                       [](const Row& a, const Row& b) { return a.t < b.t; });
-      if (rows.empty()) return 0;
-      std::signal(SIGPIPE, SIG_DFL);  // the reader went away: end quietly
-      const double t0 = rows.front().t + replay_skip;
-      const auto start = std::chrono::steady_clock::now();
-      char buf[160];
-      for (const Row& r : rows) {
-        if (r.t < t0) continue;
-        std::this_thread::sleep_until(
-            start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double>((r.t - t0) / replay_speed)));
-        int n = std::snprintf(buf, sizeof buf, "%d,%.6f", r.band, r.t);
-        for (int p : r.pods)
-          n += std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), ",%d", p);
-        std::fputs(buf, stdout);
-        std::fputc('\n', stdout);
-        std::fflush(stdout);
-      }
+      ident::replay_emg(replay_files, replay_speed, replay_skip, stdout);
       return 0;
     }
     if (traj->parsed()) {
-      const runtime::BangBangJerkTrajectory s(traj_shoulder[0], traj_shoulder[1], traj_duration),
-          e(traj_elbow[0], traj_elbow[1], traj_duration);
-      std::string text = "time_s,shoulder_rad,elbow_rad\n";
+      const std::string text = arm::bang_bang_jerk_trajectory_text(
+          {traj_shoulder[0], traj_shoulder[1]}, {traj_elbow[0], traj_elbow[1]}, traj_duration,
+          traj_rate);
       const long n = std::lround(traj_duration * traj_rate);
-      char buf[96];
-      for (long k = 0; k <= n; ++k) {
-        const double t = static_cast<double>(k) / traj_rate;
-        // The last row is the end point exactly (the generator's value there is rounding away).
-        const double sh = k == n ? traj_shoulder[1] : s.at(t).theta_rad;
-        const double el = k == n ? traj_elbow[1] : e.at(t).theta_rad;
-        std::snprintf(buf, sizeof buf, "%.4f,%.9f,%.9f\n", t, sh, el);
-        text += buf;
-      }
       ident::write_file_atomically(traj_out, text);
       std::cout << "wrote " << traj_out << " (" << n + 1 << " waypoints)\n";
       return 0;

@@ -38,6 +38,7 @@ add_library(axo_fuzz_code STATIC
   ${AXO_SOURCE_DIR}/libmodels/src/muscle_torque_model.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/runtime/arm_runtime_config.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/runtime/muscle_runtime_config.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/runtime/reference_generators.cpp
 )
 target_compile_options(axo_fuzz_code PUBLIC ${AXO_SAN} -fsanitize=fuzzer-no-link -g -O1)
 target_compile_definitions(axo_fuzz_code PUBLIC AXO_VERSION="${PROJECT_VERSION}" CSV_IO_NO_THREAD)

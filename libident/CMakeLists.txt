@@ -23,6 +23,7 @@ add_library(axo_ident
   src/motor/arm_refit.cpp
   src/motor/joint_motor_fit.cpp
   src/motor/motor_fit_config.cpp
+  src/motor/motor_fit_run.cpp
   src/motor/motor_pack.cpp
   src/motor/parameter_estimate.cpp
   src/muscle/fourier_resample.cpp
@@ -52,6 +53,7 @@ add_library(axo_ident
   src/sim/measurement_model.cpp
   src/sim/sim_arm_link.cpp
   src/synth/bundled_dataset.cpp
+  src/synth/emg_replay.cpp
   src/synth/escon_board_emulator.cpp
   src/synth/excitation_signals.cpp
   src/synth/simulated_wearer.cpp

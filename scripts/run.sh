@@ -54,8 +54,18 @@ echo "== Regenerating the dataset from its ground truth (must match the committe
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ./build/apps/axo-simulate dataset --out "$tmp/synthetic" 2>/dev/null
+# The truth packs record when and by what command they were made: compared without that.
+same_pack() {
+  python3 -c 'import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+for p in (a, b):
+    for k in ("created", "checksum"): p.pop(k, None)
+    p["tool"].pop("command", None)
+sys.exit(a != b)' "$1" "$2"
+}
 if diff -r -q -x truth.pack.json datasets/synthetic "$tmp/synthetic" &&
-   cmp -s datasets/synthetic/wearer/truth.pack.json "$tmp/synthetic/wearer/truth.pack.json"; then
+   same_pack datasets/synthetic/truth.pack.json "$tmp/synthetic/truth.pack.json" &&
+   same_pack datasets/synthetic/wearer/truth.pack.json "$tmp/synthetic/wearer/truth.pack.json"; then
   echo "regenerated dataset matches datasets/synthetic"
 else
   echo "regenerated dataset differs from datasets/synthetic" >&2

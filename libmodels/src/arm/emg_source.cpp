@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -148,6 +149,14 @@ void EmgSource::read_available() {
       }
     }
   }
+}
+
+std::string emg_row_text(const EmgRow& row) {
+  char buf[160];
+  int n = std::snprintf(buf, sizeof buf, "%d,%.6f", row.band, row.time_s);
+  for (int p : row.pods)
+    n += std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), ",%d", p);
+  return std::string(buf, static_cast<std::size_t>(n));
 }
 
 }  // namespace axo::arm

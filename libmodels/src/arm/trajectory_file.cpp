@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <unsupported/Eigen/Splines>
@@ -144,6 +145,25 @@ JointTrajectory read_trajectory_file(const std::string& path) {
   if (n == 0) throw fail(1, "empty file (expected the header time_s,shoulder_rad,elbow_rad)");
   if (t.size() < 2) throw fail(n, "needs at least two waypoints");
   return JointTrajectory(std::move(t), std::move(th));
+}
+
+std::string bang_bang_jerk_trajectory_text(const std::array<double, 2>& shoulder_rad,
+                                           const std::array<double, 2>& elbow_rad,
+                                           double duration_s, double rate_Hz) {
+  const runtime::BangBangJerkTrajectory s(shoulder_rad[0], shoulder_rad[1], duration_s),
+      e(elbow_rad[0], elbow_rad[1], duration_s);
+  std::string text = std::string(kTrajectoryColumns) + "\n";
+  const long n = std::lround(duration_s * rate_Hz);
+  char buf[96];
+  for (long k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) / rate_Hz;
+    // The last row is the end point exactly (the generator's value there is rounding away).
+    const double sh = k == n ? shoulder_rad[1] : s.at(t).theta_rad;
+    const double el = k == n ? elbow_rad[1] : e.at(t).theta_rad;
+    std::snprintf(buf, sizeof buf, "%.4f,%.9f,%.9f\n", t, sh, el);
+    text += buf;
+  }
+  return text;
 }
 
 }  // namespace axo::arm

@@ -26,6 +26,9 @@ struct EmgRow {
   std::array<int, 8> pods{};
 };
 
+/// One band-prefixed row as the sources read it: "band,time,pod1,...,pod8" (time to 1 us).
+std::string emg_row_text(const EmgRow& row);
+
 class EmgSource {
  public:
   /// Opens `spec`; throws std::runtime_error naming it and the reason.

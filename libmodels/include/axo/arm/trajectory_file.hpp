@@ -50,4 +50,14 @@ class JointTrajectory {
 /// Reads and checks a trajectory file; throws TrajectoryError "FILE:LINE: problem".
 JointTrajectory read_trajectory_file(const std::string& path);
 
+/// The header the writer writes (the reader takes the columns in any order).
+inline constexpr const char* kTrajectoryColumns = "time_s,shoulder_rad,elbow_rad";
+
+/// A trajectory file's text: `rate` waypoints a second of the thesis's bang-bang-jerk motion from
+/// the start to the end angles [rad] of both joints over `duration_s`, the last row the end
+/// point exactly; times to 0.1 ms, angles to 1e-9 rad.
+std::string bang_bang_jerk_trajectory_text(const std::array<double, 2>& shoulder_rad,
+                                           const std::array<double, 2>& elbow_rad,
+                                           double duration_s, double rate_Hz);
+
 }  // namespace axo::arm

@@ -1,0 +1,134 @@
+// The optimizer interface on its own (optim/problem.hpp, optim/optimizer.hpp, optim/methods.hpp):
+// every algorithm minimizes a problem with a known minimum through the one interface, is
+// deterministic for a seed, returns interrupted when stopped, and the method table is consistent.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <set>
+
+#include "axo/ident/optim/cma_es.hpp"
+#include "axo/ident/optim/least_squares_polish.hpp"
+#include "axo/ident/optim/methods.hpp"
+#include "axo/ident/optim/nlopt_cobyla.hpp"
+#include "axo/ident/optim/particle_swarm.hpp"
+
+using namespace axo::ident;
+
+namespace {
+
+/// Residuals r_i = x_i - c_i on [-1, 2]^3 with the constraint x_0 + x_1 <= 1.5: the minimum of
+/// the mean square is at c = (0.5, 0.25, -0.3) (feasible, inside the box), objective 0.
+class Shifted final : public LeastSquaresProblem {
+ public:
+  std::size_t dimension() const override { return 3; }
+  std::vector<double> lower() const override { return {-1, -1, -1}; }
+  std::vector<double> upper() const override { return {2, 2, 2}; }
+  void evaluate(const double* const* x, std::size_t count, Evaluation* out) const override {
+    for (std::size_t k = 0; k < count; ++k) {
+      double se = 0;
+      for (std::size_t i = 0; i < 3; ++i) se += (x[k][i] - c[i]) * (x[k][i] - c[i]);
+      out[k] = {se / 3, violation(x[k])};
+    }
+  }
+  double violation(const double* x) const override { return std::max(0.0, x[0] + x[1] - 1.5); }
+  std::size_t batch_size() const override { return 4; }
+  std::size_t residual_count() const override { return 3; }
+  void residuals(const double* const* x, std::size_t count, double* const* out) const override {
+    for (std::size_t k = 0; k < count; ++k)
+      for (std::size_t i = 0; i < 3; ++i) out[k][i] = x[k][i] - c[i];
+  }
+  std::vector<std::string> parameter_names() const override { return {"a", "b", "c"}; }
+  static constexpr double c[3] = {0.5, 0.25, -0.3};
+};
+
+OptimizerResult run(const Optimizer& a, const Problem& p, std::uint64_t seed,
+                    const std::vector<double>* start = nullptr,
+                    const std::atomic<bool>* stop = nullptr) {
+  OptimizerRun r;
+  r.seed = seed;
+  r.threads = 2;
+  r.start = start;
+  r.stop = stop;
+  return a.minimize(p, r);
+}
+
+}  // namespace
+
+TEST(OptimizerInterface, EveryAlgorithmFindsTheKnownMinimumAndRepeatsForASeed) {
+  const Shifted p;
+  PsoSettings pso;
+  pso.generations = 300;
+  CmaEsSettings cma;
+  cma.max_evaluations = 3000;
+  const PsoOptimizer a(pso);
+  const CmaEsOptimizer b(cma);
+  const NloptCobyla c(2000);
+  for (const Optimizer* o : std::initializer_list<const Optimizer*>{&a, &b, &c}) {
+    const OptimizerResult r = run(*o, p, 7);
+    ASSERT_FALSE(r.interrupted) << o->name();
+    EXPECT_EQ(r.best.violation, 0.0) << o->name();
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(r.x[i], Shifted::c[i], 1e-3) << o->name();
+    EXPECT_GT(r.evaluations, 0) << o->name();
+    EXPECT_EQ(r.convergence.size(), r.convergence_evaluations.size()) << o->name();
+    const OptimizerResult again = run(*o, p, 7);
+    EXPECT_EQ(again.x, r.x) << o->name() << ": not deterministic for a seed";
+  }
+}
+
+TEST(OptimizerInterface, ThePolishStartsFromThePointItIsGivenAndNeedsResiduals) {
+  const Shifted p;
+  const LevenbergMarquardt lm(20);
+  const std::vector<double> start{1.0, 0.1, 0.4};
+  const OptimizerResult r = run(lm, p, 1, &start);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(r.x[i], Shifted::c[i], 1e-8);
+  EXPECT_THROW(run(lm, p, 1), std::invalid_argument);  // no start point
+  EXPECT_THROW(LevenbergMarquardt(0), std::invalid_argument);
+  EXPECT_THROW(NloptCobyla(0), std::invalid_argument);
+  PsoSettings bad;
+  bad.particles = 1;
+  EXPECT_THROW(PsoOptimizer{bad}, std::invalid_argument);
+}
+
+TEST(OptimizerInterface, AStoppedRunSaysSoAndCmaEsResumesToTheUninterruptedResult) {
+  const Shifted p;
+  CmaEsSettings cma;
+  cma.max_evaluations = 2000;
+  const CmaEsOptimizer a(cma);
+  const std::atomic<bool> stop{true};
+  const OptimizerResult stopped = run(a, p, 3, nullptr, &stop);
+  EXPECT_TRUE(stopped.interrupted);
+  ASSERT_TRUE(stopped.state.is_object());
+  EXPECT_NE(a.describe_state(stopped.state).find("CMA-ES evaluation"), std::string::npos);
+  OptimizerRun r;
+  r.seed = 3;
+  r.threads = 2;
+  r.resume = &stopped.state;
+  const OptimizerResult resumed = a.minimize(p, r);
+  EXPECT_EQ(resumed.x, run(a, p, 3).x);
+  EXPECT_TRUE(run(PsoOptimizer(PsoSettings{}), p, 3, nullptr, &stop).interrupted);
+}
+
+TEST(OptimizationMethods, TheTableNamesEachMethodOnceAndItsAlgorithmsSettingsDoNotCollide) {
+  std::set<std::string> names;
+  for (const OptimizationMethod& m : optimization_methods()) {
+    EXPECT_TRUE(names.insert(m.name).second) << m.name;
+    EXPECT_GE(m.default_starts, 1);
+    const OptimizerSequence algorithms = m.build(OptimizerSettings{});
+    ASSERT_FALSE(algorithms.empty()) << m.name;
+    std::set<std::string> keys;
+    for (const auto& a : algorithms) {
+      const nlohmann::json settings = a->settings();
+      for (const auto& [k, v] : settings.items())
+        EXPECT_TRUE(keys.insert(k).second) << m.name << ": setting " << k << " twice";
+    }
+  }
+  EXPECT_EQ(std::string(optimization_methods().front().name), "cmaes-lm");
+  EXPECT_EQ(optimization_method_names(), "cmaes-lm, pso-lm, pso or nlopt");
+  try {
+    optimization_method("bfgs");
+    ADD_FAILURE() << "an unknown method was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "optimizer 'bfgs': expected cmaes-lm, pso-lm, pso or nlopt");
+  }
+}
