@@ -9,6 +9,7 @@
 
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
+#include "axo/models/pack/motor_parameter_table.hpp"
 #include "support/golden.hpp"
 #include "support/process.hpp"
 
@@ -88,6 +89,20 @@ TEST(FitMotorCli, WritesASealedPackWithProvenance) {
   for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos)
         << "temporary file left behind";
+  // Every printed parameter carries its unit from the one table (motor_parameter_table.hpp).
+  int parameter_lines = 0;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string name;
+    double value = 0;
+    if (!(words >> name >> value)) continue;
+    const char* unit = axo::models::motor_parameter_unit(name);
+    if (*unit == 0) continue;
+    ++parameter_lines;
+    EXPECT_NE(line.find(std::string(" ") + unit + " "), std::string::npos) << line;
+  }
+  EXPECT_GE(parameter_lines, 9) << r.output;  // 5 of the two-stage fit, 4 of the one-stage
 }
 
 TEST(InspectCli, SummarisesGoodFilesAndFailsOnBadOnes) {

@@ -441,3 +441,61 @@ TEST(StreamingReader, FindsANulByteDeepInTheFileWithItsLine) {
   EXPECT_EQ(error_of(d, [&] { read_myo_emg(p); }),
             "<dir>/nul.log:50002: binary content (NUL byte): not a text log");
 }
+
+// Each writer beside its reader: what it writes, the reader reads back (issue 12).
+TEST(WritersBesideReaders, EveryFormatReadsBackWhatItsWriterWrote) {
+  TempDir d;
+  MotorLogRows m{{0, 10, 20}, {1.5, 1.75, 2.0}, {0.1, -0.2, 0.30000000000000004}, {0.5, 0.6, 0.7}};
+  const MotorLog ml = read_motor_log(d.write("m.log", motor_log_text(m)), AngleUnitChoice::degrees);
+  ASSERT_EQ(ml.size(), 3u);
+  EXPECT_EQ(ml.velocity_motor_rad_s[2], 0.30000000000000004);  // to the very double
+  EXPECT_EQ(ml.current_A[1], 0.6);
+  const std::vector<std::array<DriverCommand, 2>> cmds{
+      {DriverCommand{true, true, 0.25}, DriverCommand{false, false, 0.5}}};
+  const InputLog il = read_input_log(d.write("i.log", input_log_text(cmds)));
+  ASSERT_EQ(il.size(), 1u);
+  KinComExportRows k;
+  k.subject = "S-1";
+  k.exercise = Exercise::extension;
+  k.speed_deg_s = 60;
+  k.lever_arm_m = 0.22;
+  k.angle_deg = {10.0, 10.6, 11.2};
+  k.velocity_deg_s = {60, 60, 0};
+  k.force_N = {12.3, 12.5, 12.4};
+  const KinComExport ke = read_kincom_export(d.write("k.txt", kincom_export_text(k)));
+  EXPECT_EQ(ke.subject, "S-1");
+  EXPECT_EQ(ke.exercise, Exercise::extension);
+  EXPECT_EQ(ke.lever_arm_m, 0.22);
+  EXPECT_EQ(ke.sample_rate_Hz, 100.0);
+  ASSERT_EQ(ke.size(), 3u);
+  EXPECT_DOUBLE_EQ(ke.force_N[1], 12.5);
+  EXPECT_LT(ke.torque_Nm[1], 0.0);  // extension: negative torque
+  const MyoEmgLog e = read_myo_emg(
+      d.write("e.csv", myo_emg_text({1.5e9, 1.5e9 + 0.0125},
+                                    {{1, 2, 3, 4, 5, 6, 7, -128}, {0, 0, 0, 127, 0, 0, 0, 0}})));
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e.pod[0][7], -128);
+  EXPECT_EQ(e.pod[1][3], 127);
+  MyoImuRows imu{{1.5e9, 1.5e9 + 0.02}, {{0, -1, 0}, {0.5, 0.25, -0.125}}, {{1, 2, 3}, {0, 0, 0}}};
+  const MyoImuLog i = read_myo_imu(d.write("u.csv", myo_imu_text(imu)));
+  ASSERT_EQ(i.size(), 2u);
+  EXPECT_DOUBLE_EQ(i.accel_m_s2[1][0], 0.5 * kStandardGravity_m_s2);
+  SessionManifest s;
+  s.subject = "S-1";
+  s.lever_arm_m = 0.22;
+  s.bands = {{0, "upper-arm"}, {1, "forearm"}};
+  SessionExercise x;
+  x.name = "flexion-1";
+  x.kincom_path = "k.txt";
+  x.emg_path = {{0, "e.csv"}, {1, "e.csv"}};
+  x.imu_path = {{0, "u.csv"}, {1, "u.csv"}};
+  x.offset_s = 1.25;
+  s.exercises = {x};
+  const SessionManifest r =
+      read_session_manifest(d.write("session.json", session_manifest_text(s)));
+  EXPECT_EQ(r.subject, "S-1");
+  ASSERT_EQ(r.exercises.size(), 1u);
+  EXPECT_EQ(r.exercises[0].offset_s, 1.25);
+  EXPECT_EQ(fs::path(r.exercises[0].kincom_path).filename(), "k.txt");
+  EXPECT_EQ(r.bands.at(1), "forearm");
+}

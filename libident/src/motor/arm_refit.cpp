@@ -13,6 +13,7 @@
 #include "axo/ident/sim/arm_velocity_simulator.hpp"
 #include "axo/models/driver_velocity_filter.hpp"
 #include "axo/models/nmse.hpp"
+#include "axo/models/pack/motor_parameter_table.hpp"
 #include "axo/models/pack/pack_envelope.hpp"
 #include "motor/ceres_statistics.hpp"
 #include "motor/ceres_stop.hpp"
@@ -304,12 +305,13 @@ std::string arm_refit_summary(const ArmRefitResult& r) {
   std::string out = "arm: full-arm refit of tau_c and sigma (thesis 7.4)\n";
   char buf[256];
   for (const auto& p : r.stats.parameters) {
+    const char* unit = models::motor_parameter_unit(p.name.substr(p.name.rfind('.') + 1));
     if (p.std_error)
-      std::snprintf(buf, sizeof buf, "  %-28s %10.5g +- %.3g\n", p.name.c_str(), p.value,
+      std::snprintf(buf, sizeof buf, "  %-28s %10.5g %-6s +- %.3g\n", p.name.c_str(), p.value, unit,
                     *p.std_error);
     else
       std::snprintf(
-          buf, sizeof buf, "  %-28s %10.5g   %s\n", p.name.c_str(), p.value,
+          buf, sizeof buf, "  %-28s %10.5g %-6s %s\n", p.name.c_str(), p.value, unit,
           p.at_bound.empty() ? "not identifiable" : ("AT " + p.at_bound + " BOUND").c_str());
     out += buf;
   }

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "axo/ident/io/provenance.hpp"
+#include "axo/models/pack/motor_parameter_table.hpp"
 #include "axo/models/pack/pack_envelope.hpp"
 #include "axo/models/reference_values.hpp"
 
@@ -24,22 +25,25 @@ const ParameterEstimate* find(const FitStatistics& st, const std::string& name) 
 }
 
 std::string pm(const ParameterEstimate& p) {
-  char buf[240];
+  char buf[280];
+  // The unit of the parameter from the one table (motor_parameter_table.hpp), after the value.
+  const std::string name = p.name.substr(p.name.rfind('.') + 1);
+  const char* unit = models::motor_parameter_unit(name);
   if (p.std_error && p.between_logs_std_error)
-    std::snprintf(buf, sizeof buf,
-                  "  %-20s %12.6g +- %.3g (%.2f %%), between logs +- %.3g (%.2f %%)",
-                  p.name.c_str(), p.value, *p.std_error, 100.0 * *p.std_error / std::abs(p.value),
-                  *p.between_logs_std_error, 100.0 * *p.between_logs_std_error / std::abs(p.value));
+    std::snprintf(
+        buf, sizeof buf, "  %-20s %12.6g %-9s +- %.3g (%.2f %%), between logs +- %.3g (%.2f %%)",
+        p.name.c_str(), p.value, unit, *p.std_error, 100.0 * *p.std_error / std::abs(p.value),
+        *p.between_logs_std_error, 100.0 * *p.between_logs_std_error / std::abs(p.value));
   else if (p.std_error)
-    std::snprintf(buf, sizeof buf, "  %-20s %12.6g +- %.3g (%.2f %%)", p.name.c_str(), p.value,
-                  *p.std_error, 100.0 * *p.std_error / std::abs(p.value));
+    std::snprintf(buf, sizeof buf, "  %-20s %12.6g %-9s +- %.3g (%.2f %%)", p.name.c_str(), p.value,
+                  unit, *p.std_error, 100.0 * *p.std_error / std::abs(p.value));
   else if (!p.at_bound.empty())
-    std::snprintf(buf, sizeof buf, "  %-20s %12.6g   AT %s BOUND (%g): no error bar",
-                  p.name.c_str(), p.value, p.at_bound == "lower" ? "LOWER" : "UPPER",
+    std::snprintf(buf, sizeof buf, "  %-20s %12.6g %-9s AT %s BOUND (%g): no error bar",
+                  p.name.c_str(), p.value, unit, p.at_bound == "lower" ? "LOWER" : "UPPER",
                   p.at_bound == "lower" ? p.lower : p.upper);
   else
-    std::snprintf(buf, sizeof buf, "  %-20s %12.6g   not identifiable (singular covariance)",
-                  p.name.c_str(), p.value);
+    std::snprintf(buf, sizeof buf, "  %-20s %12.6g %-9s not identifiable (singular covariance)",
+                  p.name.c_str(), p.value, unit);
   return buf;
 }
 
