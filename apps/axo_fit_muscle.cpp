@@ -1,14 +1,11 @@
 // axo-fit-muscle: calibrate Hill muscle models from a Kin-Com + Myo session.
 #include <CLI/CLI.hpp>
-#include <filesystem>
 #include <iostream>
 #include <thread>
 
-#include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/provenance.hpp"
-#include "axo/ident/io/session_manifest.hpp"
 #include "axo/ident/motor/parameter_estimate.hpp"
-#include "axo/ident/muscle/muscle_pack.hpp"
+#include "axo/ident/muscle/session_calibration.hpp"
 #include "axo/ident/run/interrupt.hpp"
 #include "cli_conventions.hpp"
 
@@ -88,60 +85,29 @@ int main(int argc, char** argv) {
   ident::quiet_solver_logging();
   ident::install_interrupt_handlers("axo-fit-muscle");
   try {
-    // Everything that can be refused is checked before the alignment and the calibration: the
-    // output folder, the options, the configuration, the manifest and its files, the checkpoint.
-    const std::filesystem::path parent = std::filesystem::path(out).parent_path();
-    ident::check_folder_writable(parent.empty() ? "." : parent.string());
-    const ident::CalibrationRunSettings s = ident::calibration_settings(optimizer, model, o);
-    ident::MuscleFitConfig config = ident::load_muscle_fit_config(model, config_path);
-    config.setup.thesis_emg_mode = emg_mode == "thesis";
-    std::vector<std::string> inputs = ident::session_files(ident::read_session_manifest(session));
-    if (!config_path.empty()) inputs.push_back(config_path);
-    const std::string checkpoint_path = checkpoint.empty() ? out + ".checkpoint.json" : checkpoint;
-    if (restart && std::filesystem::remove(checkpoint_path))
-      std::printf("restart: removed the checkpoint %s\n", checkpoint_path.c_str());
-    const ident::CalibrationCheckpoint resume = ident::read_calibration_checkpoint(
-        checkpoint_path, ident::calibration_identity(s, model, config.setup.thesis_emg_mode,
-                                                     config.source, ident::input_records(inputs)));
-    ident::throw_if_stop_requested();
-    const ident::CalibrationData data =
-        ident::load_calibration_data(session, config.setup, config.alignment);
-    for (const auto& e : data.exercises)
-      std::printf("%s (%s): Kin-Com start %.4f s after the first EMG sample (%s)\n", e.name.c_str(),
-                  e.fit ? "fit" : "validate", e.alignment.offset_s,
-                  e.offset_from_manifest ? "manifest"
-                                         : ("found, peak " + std::to_string(e.alignment.peak) +
-                                            ", margin " + std::to_string(e.alignment.margin))
-                                               .c_str());
-    if (const std::string kept = ident::checkpoint_summary(resume); !kept.empty())
-      std::printf("resumed: %s, read from %s\n", kept.c_str(), checkpoint_path.c_str());
-    std::fflush(stdout);
-    const ident::MuscleCalibrationProblem problem(data);
-    const ident::CalibrationRun run = ident::run_calibration(problem, s, resume, ident::stop_flag(),
-                                                             ident::progress_mode_for(2, quiet));
-    if (run.interrupted) {
-      const bool kept = !run.starts.empty() || !run.interrupted_partial.empty();
-      std::fprintf(stderr, "axo-fit-muscle: interrupted after %zu of %d starts%s; no pack written",
-                   run.starts.size(), s.starts,
-                   run.interrupted_partial.empty() ? "" : (", " + run.interrupted_partial).c_str());
-      if (kept)
-        std::fprintf(stderr, "; the checkpoint %s keeps it: run the same command to resume\n",
-                     checkpoint_path.c_str());
-      else
-        std::fprintf(stderr, "; nothing had finished: the same command starts afresh\n");
-      return cli::kInterrupted;
-    }
+    ident::SessionCalibrationRequest r;
+    r.session = session;
+    r.model = model;
+    r.method = optimizer;
+    r.overrides = o;
+    r.thesis_emg_mode = emg_mode == "thesis";
+    r.config_path = config_path;
+    r.out = out;
+    r.checkpoint = checkpoint;
+    r.restart = restart;
+    r.quiet = quiet;
     // The recorded command leaves out --threads: the result does not depend on it, and two runs
     // that differ only there must give the same pack, checksum included.
-    ident::Provenance prov{"axo-fit-muscle", ident::command_line_without(argc, argv, "--threads"),
-                           ident::iso_time_now(), inputs};
-    const nlohmann::json pack = ident::muscle_pack(problem, run, s, prov);
-    ident::write_file_atomically(out, pack.dump(2) + "\n");
-    std::filesystem::remove(checkpoint_path);  // the run is finished: a rerun computes afresh
-    std::printf(
-        "best objective %.5g N^2 m^2 (start %d); fit NMSE %s, validation NMSE %s\nwrote %s\n",
-        run.starts[run.best].best.objective, run.starts[run.best].start,
-        pack["fit"]["nmse"].dump().c_str(), pack["validation"]["nmse"].dump().c_str(), out.c_str());
+    r.command = ident::command_line_without(argc, argv, "--threads");
+    const ident::SessionCalibrationOutcome outcome =
+        ident::calibrate_session(r, [](const std::string& line) {
+          std::printf("%s\n", line.c_str());
+          std::fflush(stdout);
+        });
+    if (outcome.interrupted) {
+      std::fprintf(stderr, "axo-fit-muscle: %s\n", outcome.interruption.c_str());
+      return cli::kInterrupted;
+    }
   } catch (const ident::Interrupted&) {
     std::fprintf(stderr, "axo-fit-muscle: interrupted before the calibration; nothing written\n");
     return cli::kInterrupted;

@@ -36,6 +36,7 @@ add_library(axo_ident
   src/muscle/muscle_pack.cpp
   src/muscle/muscle_fit_problem.cpp
   src/muscle/muscle_polish.cpp
+  src/muscle/session_calibration.cpp
   src/optim/cma_es.cpp
   src/optim/least_squares_polish.cpp
   src/optim/methods.cpp

@@ -1,0 +1,40 @@
+// One run of axo-fit-muscle as a library call: everything that can be refused checked first (the
+// output folder, the settings, the configuration, the manifest and its files, the checkpoint),
+// then the alignment, the calibration (resumed from its checkpoint) and the pack, written
+// atomically; the checkpoint removed once the pack is written.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "axo/ident/muscle/muscle_calibration_run.hpp"
+
+namespace axo::ident {
+
+struct SessionCalibrationRequest {
+  std::string session;  ///< the manifest
+  std::string model{"2-muscle"};
+  std::string method{"cmaes-lm"};
+  CalibrationOverrides overrides;
+  bool thesis_emg_mode{false};
+  std::string config_path;  ///< merged over configs/fit-muscle.json; "" for none
+  std::string out;          ///< the pack
+  std::string checkpoint;   ///< "" for OUT.checkpoint.json
+  bool restart{false};      ///< discard an existing checkpoint first
+  bool quiet{false};        ///< no progress lines
+  std::string command;      ///< recorded in the pack (leave out what the result does not depend on)
+};
+
+struct SessionCalibrationOutcome {
+  bool interrupted{false};
+  /// When interrupted: what was kept and how to go on, in words (for stderr).
+  std::string interruption;
+};
+
+/// Runs the request; `say` receives each line for stdout (the alignment of each exercise, a
+/// resumed checkpoint, the result). Throws InputError (and other std::exceptions) for what it
+/// refuses, Interrupted when stopped before the calibration started.
+SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& request,
+                                            const std::function<void(const std::string&)>& say);
+
+}  // namespace axo::ident

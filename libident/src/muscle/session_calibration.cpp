@@ -1,0 +1,78 @@
+#include "axo/ident/muscle/session_calibration.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/provenance.hpp"
+#include "axo/ident/io/session_manifest.hpp"
+#include "axo/ident/io/value_checks.hpp"
+#include "axo/ident/muscle/muscle_pack.hpp"
+#include "axo/ident/run/interrupt.hpp"
+
+namespace axo::ident {
+
+namespace {
+
+std::string printf_text(const char* format, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, format, args...);
+  return buf;
+}
+
+}  // namespace
+
+SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
+                                            const std::function<void(const std::string&)>& say) {
+  // Everything that can be refused is checked before the alignment and the calibration.
+  const std::filesystem::path parent = std::filesystem::path(r.out).parent_path();
+  check_folder_writable(parent.empty() ? "." : parent.string());
+  const CalibrationRunSettings s = calibration_settings(r.method, r.model, r.overrides);
+  MuscleFitConfig config = load_muscle_fit_config(r.model, r.config_path);
+  config.setup.thesis_emg_mode = r.thesis_emg_mode;
+  std::vector<std::string> inputs = session_files(read_session_manifest(r.session));
+  if (!r.config_path.empty()) inputs.push_back(r.config_path);
+  const std::string checkpoint_path =
+      r.checkpoint.empty() ? r.out + ".checkpoint.json" : r.checkpoint;
+  if (r.restart && std::filesystem::remove(checkpoint_path))
+    say("restart: removed the checkpoint " + checkpoint_path);
+  const CalibrationCheckpoint resume = read_calibration_checkpoint(
+      checkpoint_path,
+      calibration_identity(s, r.model, r.thesis_emg_mode, config.source, input_records(inputs)));
+  throw_if_stop_requested();
+  const CalibrationData data = load_calibration_data(r.session, config.setup, config.alignment);
+  for (const auto& e : data.exercises)
+    say(printf_text("%s (%s): Kin-Com start %.4f s after the first EMG sample (%s)", e.name.c_str(),
+                    e.fit ? "fit" : "validate", e.alignment.offset_s,
+                    e.offset_from_manifest ? "manifest"
+                                           : ("found, peak " + std::to_string(e.alignment.peak) +
+                                              ", margin " + std::to_string(e.alignment.margin))
+                                                 .c_str()));
+  if (const std::string kept = checkpoint_summary(resume); !kept.empty())
+    say("resumed: " + kept + ", read from " + checkpoint_path);
+  const MuscleCalibrationProblem problem(data);
+  const CalibrationRun run =
+      run_calibration(problem, s, resume, stop_flag(), progress_mode_for(2, r.quiet));
+  if (run.interrupted) {
+    const bool kept = !run.starts.empty() || !run.interrupted_partial.empty();
+    SessionCalibrationOutcome out{true, ""};
+    out.interruption = printf_text(
+        "interrupted after %zu of %d starts%s; no pack written", run.starts.size(), s.starts,
+        run.interrupted_partial.empty() ? "" : (", " + run.interrupted_partial).c_str());
+    out.interruption +=
+        kept ? "; the checkpoint " + checkpoint_path + " keeps it: run the same command to resume"
+             : std::string("; nothing had finished: the same command starts afresh");
+    return out;
+  }
+  const Provenance prov{"axo-fit-muscle", r.command, iso_time_now(), inputs};
+  const nlohmann::json pack = muscle_pack(problem, run, s, prov);
+  write_file_atomically(r.out, pack.dump(2) + "\n");
+  std::filesystem::remove(checkpoint_path);  // the run is finished: a rerun computes afresh
+  say(printf_text("best objective %.5g N^2 m^2 (start %d); fit NMSE %s, validation NMSE %s",
+                  run.starts[run.best].best.objective, run.starts[run.best].start,
+                  pack["fit"]["nmse"].dump().c_str(), pack["validation"]["nmse"].dump().c_str()));
+  say("wrote " + r.out);
+  return {};
+}
+
+}  // namespace axo::ident
