@@ -4,9 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 
 #include "axo/ident/io/atomic_file.hpp"
@@ -16,8 +14,6 @@
 #include "axo/ident/muscle/muscle_fit_problem.hpp"
 #include "axo/ident/optim/least_squares_polish.hpp"
 #include "axo/ident/optim/random_stream.hpp"
-#include "axo/ident/run/interrupt.hpp"
-#include "axo/models/pack/pack_checksum.hpp"
 
 namespace axo::ident {
 
