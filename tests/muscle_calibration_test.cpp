@@ -5,10 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
+#include "axo/models/hill_parameter_table.hpp"
 #include "axo/models/nmse.hpp"
 #include "support/golden.hpp"
+#include "support/process.hpp"
 
 using namespace axo;
 using namespace axo::ident;
@@ -88,4 +91,33 @@ TEST(MuscleCalibration, ThesisModeResamplesOntoTheKinComGrid) {
   const auto x = encode(*truth, four);
   EXPECT_GT(MuscleCalibrationProblem(thesis)(x).objective,
             MuscleCalibrationProblem(causal)(x).objective);
+}
+
+TEST(MuscleFitConfig, BoundsDefaultToTheTableAndAreOverriddenByNameOnly) {
+  using axo::models::HillParameter;
+  const auto k = static_cast<std::size_t>(HillParameter::F_CEmax);
+  const MuscleFitConfig built_in = load_muscle_fit_config("2-muscle");
+  EXPECT_EQ(built_in.setup.upper[k], axo::models::hill_info(HillParameter::F_CEmax).upper);
+  axo::test::TempDir d;
+  const MuscleFitConfig c =
+      load_muscle_fit_config("2-muscle", d.write("c.json", R"({"upper": {"F_CEmax": 8000}})"));
+  EXPECT_EQ(c.setup.upper[k], 8000);
+  EXPECT_EQ(c.setup.lower[k], built_in.setup.lower[k]);
+  // A misspelt parameter or key is refused, naming the file and what it did not know.
+  for (const char* text : {R"({"upper": {"F_CEmaks": 8000}})", R"({"lowr": {}})"}) {
+    const std::string path = d.write("bad.json", text);
+    try {
+      load_muscle_fit_config("2-muscle", path);
+      ADD_FAILURE() << text << " was accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(
+          what.find(std::string(text).find("F_CEmaks") != std::string::npos ? "F_CEmaks" : "lowr"),
+          std::string::npos)
+          << what;
+    }
+  }
+  const std::string inverted = d.write("inv.json", R"({"lower": {"xi": 1}})");
+  EXPECT_THROW(load_muscle_fit_config("2-muscle", inverted), InputError);  // lower = upper
 }

@@ -17,9 +17,44 @@
 
 namespace axo::ident {
 
+namespace {
+
+/// The configuration's JSON Schema: its keys, and `lower` / `upper` by the Hill table's names, so
+/// a misspelt key or parameter is refused instead of ignored (the channel map and the bounds'
+/// relations are checked below, naming the field).
+std::string muscle_fit_config_schema() {
+  nlohmann::json bounds = {{"type", "object"},
+                           {"additionalProperties", false},
+                           {"properties", nlohmann::json::object()}};
+  for (const models::HillParameterInfo& f : models::kHillParameterTable)
+    bounds["properties"][f.name] = {{"type", "number"}};
+  const nlohmann::json number = {{"type", "number"}};
+  const nlohmann::json schema = {
+      {"type", "object"},
+      {"required", {"format", "version", "models", "geometry", "alignment"}},
+      {"additionalProperties", false},
+      {"properties",
+       {{"format", {{"enum", {"axo-fit-muscle-config"}}}},
+        {"version", {{"enum", {1}}}},
+        {"models", {{"type", "object"}}},
+        {"geometry", {{"type", "string"}}},
+        {"lower", bounds},
+        {"upper", bounds},
+        {"alignment",
+         {{"type", "object"},
+          {"additionalProperties", false},
+          {"properties",
+           {{"min_peak", number}, {"min_margin", number}, {"exclusion_s", number}}}}}}}};
+  return schema.dump();
+}
+
+}  // namespace
+
 MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::string& user_path) {
   nlohmann::json j = configuration_with_patch(default_muscle_fit_config_text(), user_path);
   const std::string name = user_path.empty() ? "configs/fit-muscle.json (built in)" : user_path;
+  static const std::string schema = muscle_fit_config_schema();
+  check_against_schema(name, j, schema);
   auto bad = [&](const std::string& field, const std::string& why) -> void {
     throw InputError(name, 0, "field '" + field + "': " + why);
   };
