@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
     check_output(out);
     ident::Provenance prov{
         "axo-fit-motor", ident::command_line(argc, argv), ident::iso_time_now(), {}};
-    if (!config_path.empty()) prov.inputs.push_back(config_path);
+    if (!config_path.empty()) prov.inputs.push_back(ident::hashed_input(config_path));
     const ident::MotorFitOutcome r =
         joint->parsed()
             ? ident::run_joint_fit({models::parse_joint_id(joint_name), fit_logs, validate_logs,

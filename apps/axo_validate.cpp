@@ -67,14 +67,15 @@ int main(int argc, char** argv) {
     ident::prepare_output_folder(out);
     if (!ident::gnuplot_available())
       throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
-    for (const auto& p : list) (void)ident::read_pack_file(p);  // every pack before any scoring
+    std::vector<nlohmann::json> read;  // every pack before any scoring
+    for (const auto& p : list) read.push_back(ident::read_pack_file(p));
     const ident::ValidationData data{motor_logs, arm_logs, sessions, all};
     std::vector<ident::PackValidation> results;
     bool every_verdict_passes = true;
     for (std::size_t k = 0; k < list.size(); ++k) {
       ident::throw_if_stop_requested();
       const std::string& p = list[k];
-      results.push_back(ident::validate_pack(p, data));
+      results.push_back(ident::validate_pack(p, read[k], data));
       const auto& r = results.back();
       const std::size_t failing = r.records_failing();
       const std::string verdict = !r.pass() ? "FAIL"
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
       every_verdict_passes = every_verdict_passes && r.every_verdict_passes();
       std::printf(
           "%s (%s): pooled NMSE %.4f over %zu records, requirement %.2f: %s (margin %+.3f)\n",
-          p.c_str(), r.kind.c_str(), r.pooled_nmse, r.records.size(), r.requirement,
+          p.c_str(), models::to_string(r.kind), r.pooled_nmse, r.records.size(), r.requirement,
           verdict.c_str(), r.margin());
       for (const auto& rec : r.records)
         std::printf("    %-48s NMSE %7.4f  RMS %.3f %s%s\n", rec.name.c_str(), rec.nmse, rec.rms,

@@ -108,7 +108,7 @@ TEST(DocsTables, JointMotorFieldsAreTheCodecsTable) {
     EXPECT_EQ(rows[k][0], f.name);
     EXPECT_EQ(rows[k][1], f.unit) << f.name;
     EXPECT_EQ(rows[k][2], f.description) << f.name;
-    EXPECT_EQ(rows[k][3].empty(), !f.range_checked) << f.name;
+    EXPECT_EQ(rows[k][3].empty(), !f.range_checked()) << f.name;
   }
 }
 

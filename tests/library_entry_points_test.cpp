@@ -4,6 +4,7 @@
 
 #include "axo/ident/io/file_summary.hpp"
 #include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/muscle/muscle_calibration_run.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
@@ -77,14 +78,14 @@ TEST(LibraryEntryPoints, APackIsScoredOnTheDataOfItsKindOrRefusedNamingBoth) {
   ValidationData motor_only;
   motor_only.motor_logs = {kData + "/elbow/motor1_rs_60_0.15.log"};
   const std::string muscle = kData + "/wearer/truth.pack.json";
-  EXPECT_NE(refusal([&] { validate_pack(muscle, motor_only); })
+  EXPECT_NE(refusal([&] { validate_pack(muscle, read_pack_file(muscle), motor_only); })
                 .find("field 'kind': a 'muscle' pack does not fit motor logs (expected "
                       "'joint-motor')"),
             std::string::npos);
   ValidationData sessions;
   sessions.sessions = {kData + "/wearer/session.json"};
-  const PackValidation v = validate_pack(muscle, sessions);
-  EXPECT_EQ(v.kind, "muscle");
+  const PackValidation v = validate_pack(muscle, read_pack_file(muscle), sessions);
+  EXPECT_EQ(v.kind, axo::models::PackKind::muscle);
   EXPECT_EQ(v.records.size(), 2u);  // the two validation exercises
 }
 

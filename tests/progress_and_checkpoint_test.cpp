@@ -31,10 +31,8 @@ std::string captured(F&& f) {
 nlohmann::json identity(std::uint64_t seed, const std::string& kincom_hash) {
   CalibrationRunSettings s = default_calibration_settings("cmaes-lm", "2-muscle");
   s.seed = seed;
-  return calibration_identity(
-      s, "2-muscle", false, {{"alignment", {{"max_lag_s", 5}}}},
-      nlohmann::json::array({{{"path", "s/session.json"}, {"sha256", "aa"}},
-                             {{"path", "s/k.txt"}, {"sha256", kincom_hash}}}));
+  return calibration_identity(s, "2-muscle", false, {{"alignment", {{"max_lag_s", 5}}}},
+                              {{"s/session.json", "aa"}, {"s/k.txt", kincom_hash}});
 }
 
 }  // namespace
@@ -109,8 +107,8 @@ TEST(CheckpointIdentity, ThreadsAreNotPartOfIt) {
   CalibrationRunSettings a = default_calibration_settings("cmaes-lm", "2-muscle");
   CalibrationRunSettings b = a;
   b.threads = a.threads + 3;
-  EXPECT_EQ(calibration_identity(a, "2-muscle", false, {}, nlohmann::json::array()),
-            calibration_identity(b, "2-muscle", false, {}, nlohmann::json::array()));
+  EXPECT_EQ(calibration_identity(a, "2-muscle", false, {}, {}),
+            calibration_identity(b, "2-muscle", false, {}, {}));
 }
 
 TEST(StopFlag, EndsACalibrationWithinOneGenerationKeepingFinishedStarts) {

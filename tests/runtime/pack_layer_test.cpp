@@ -187,7 +187,7 @@ TEST(MotorCodec, EachRangeOfTheTableIsWhereTheCheckDrawsTheLine) {
   EXPECT_EQ(refusal([&] { check_in_range(good, "p"); }), "(accepted)");
   int checked = 0;
   for (const MotorParameterInfo& f : kJointMotorParameterTable) {
-    if (!f.range_checked) continue;
+    if (!f.range_checked()) continue;
     ++checked;
     for (double v : {f.lower, f.upper}) {
       JointMotorParameters p = good;

@@ -11,12 +11,6 @@ nlohmann::json read_pack_file(const std::string& path) {
   return pack;
 }
 
-nlohmann::json read_pack_file(const std::string& path, models::PackKind expected) {
-  nlohmann::json pack = parse_json_text(path, read_text_file(path));
-  reading_pack_file(path, [&] { return models::read_envelope(pack, expected); });
-  return pack;
-}
-
 models::PackKind pack_kind(const nlohmann::json& pack) {
   return models::parse_pack_kind(pack.at("kind").get<std::string>());
 }

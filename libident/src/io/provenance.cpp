@@ -64,9 +64,17 @@ std::string file_sha256(const std::string& path) {
   return models::sha256_hex(bytes);
 }
 
-nlohmann::json input_records(const std::vector<std::string>& paths) {
+models::PackInput hashed_input(const std::string& path) { return {path, file_sha256(path)}; }
+
+std::vector<models::PackInput> hashed_inputs(const std::vector<std::string>& paths) {
+  std::vector<models::PackInput> out;
+  for (const auto& p : paths) out.push_back(hashed_input(p));
+  return out;
+}
+
+nlohmann::json to_json(const std::vector<models::PackInput>& inputs) {
   nlohmann::json out = nlohmann::json::array();
-  for (const auto& p : paths) out.push_back({{"path", p}, {"sha256", file_sha256(p)}});
+  for (const auto& in : inputs) out.push_back({{"path", in.path}, {"sha256", in.sha256}});
   return out;
 }
 
@@ -75,7 +83,7 @@ models::PackEnvelope pack_envelope(const Provenance& p, models::PackKind kind) {
   e.kind = kind;
   e.created = p.created;
   e.tool = {p.tool, AXO_VERSION, p.command};
-  for (const auto& path : p.inputs) e.inputs.push_back({path, file_sha256(path)});
+  e.inputs = p.inputs;
   return e;
 }
 

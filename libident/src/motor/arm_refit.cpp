@@ -78,7 +78,7 @@ models::ArmParameters arm_from_joint_packs(const nlohmann::json& shoulder,
     const std::string& path = *packs[j].second;
     p.joint[j] = reading_pack_file(path, [&] {
       models::read_envelope(pack, models::PackKind::joint_motor);
-      return models::joint_parameters_from_json(pack.at("parameters"));
+      return models::joint_parameters_from_json(models::pack_parameters(pack));
     });
     if (p.joint[j].joint != static_cast<models::JointId>(j))
       throw InputError(path, 0,

@@ -10,13 +10,13 @@ namespace {
 
 std::vector<JointFitRecord> joint_records(const std::vector<std::string>& args,
                                           const MotorFitConfig& config,
-                                          std::vector<std::string>& inputs) {
+                                          std::vector<models::PackInput>& inputs) {
   std::vector<JointFitRecord> out;
   for (const auto& a : args) {
     const LogSelection sel = parse_log_selection(a);
     out.push_back(prepare_joint_record(read_motor_log(sel.path, AngleUnitChoice::detect), config,
                                        sel.start_s, sel.end_s));
-    inputs.push_back(sel.path);
+    inputs.push_back(hashed_input(sel.path));
   }
   return out;
 }
@@ -43,11 +43,11 @@ MotorFitOutcome run_arm_refit(ArmRefitRequest r) {
   const auto val = load_arm_records(r.validate_pairs, r.unit, r.config);
   for (const auto* list : {&fit, &val})
     for (const auto& rec : *list) {
-      r.provenance.inputs.push_back(rec.shoulder_path);
-      r.provenance.inputs.push_back(rec.elbow_path);
+      r.provenance.inputs.push_back(hashed_input(rec.shoulder_path));
+      r.provenance.inputs.push_back(hashed_input(rec.elbow_path));
     }
-  r.provenance.inputs.push_back(r.shoulder_pack);
-  r.provenance.inputs.push_back(r.elbow_pack);
+  r.provenance.inputs.push_back(hashed_input(r.shoulder_pack));
+  r.provenance.inputs.push_back(hashed_input(r.elbow_pack));
   const auto start = arm_from_joint_packs(read_pack_file(r.shoulder_pack), r.shoulder_pack,
                                           read_pack_file(r.elbow_pack), r.elbow_pack, r.config);
   const ArmRefitResult result = refit_arm(start, fit, val, r.config);

@@ -226,17 +226,18 @@ CalibrationData load_calibration_data(const std::string& manifest, const MuscleM
   return d;
 }
 
-std::vector<double> MuscleCalibrationProblem::lower() const {
+std::vector<double> MuscleModelSetup::vector_bounds(
+    const std::array<double, models::kHillParameterCount>& b) const {
   std::vector<double> v;
-  for (std::size_t m = 0; m < data_.setup.muscles.size(); ++m)
-    v.insert(v.end(), data_.setup.lower.begin(), data_.setup.lower.end());
+  for (std::size_t m = 0; m < muscles.size(); ++m) v.insert(v.end(), b.begin(), b.end());
   return v;
 }
+
+std::vector<double> MuscleCalibrationProblem::lower() const {
+  return data_.setup.vector_bounds(data_.setup.lower);
+}
 std::vector<double> MuscleCalibrationProblem::upper() const {
-  std::vector<double> v;
-  for (std::size_t m = 0; m < data_.setup.muscles.size(); ++m)
-    v.insert(v.end(), data_.setup.upper.begin(), data_.setup.upper.end());
-  return v;
+  return data_.setup.vector_bounds(data_.setup.upper);
 }
 
 runtime::MuscleRuntimeConfig MuscleCalibrationProblem::config(const std::vector<double>& x) const {

@@ -82,9 +82,9 @@ bool method_polishes(const CalibrationRunSettings& s) {
 
 nlohmann::json calibration_identity(const CalibrationRunSettings& s, const std::string& model,
                                     bool thesis_emg_mode, const nlohmann::json& configuration,
-                                    const nlohmann::json& input_records) {
+                                    const std::vector<models::PackInput>& input_files) {
   nlohmann::json inputs = nlohmann::json::object();
-  for (const auto& r : input_records) inputs[r.at("path").get<std::string>()] = r.at("sha256");
+  for (const auto& in : input_files) inputs[in.path] = in.sha256;
   return {{"tool_version", AXO_VERSION},
           {"model", model},
           {"emg_mode", thesis_emg_mode ? "thesis" : "causal"},

@@ -15,19 +15,9 @@ std::vector<std::string> muscle_parameter_names(const MuscleModelSetup& setup) {
 MuscleFitProblem::MuscleFitProblem(const MuscleObjective& objective, const MuscleModelSetup& setup)
     : objective_(objective), setup_(setup) {}
 
-std::vector<double> MuscleFitProblem::lower() const {
-  std::vector<double> v;
-  for (std::size_t m = 0; m < objective_.muscles(); ++m)
-    v.insert(v.end(), setup_.lower.begin(), setup_.lower.end());
-  return v;
-}
+std::vector<double> MuscleFitProblem::lower() const { return setup_.vector_bounds(setup_.lower); }
 
-std::vector<double> MuscleFitProblem::upper() const {
-  std::vector<double> v;
-  for (std::size_t m = 0; m < objective_.muscles(); ++m)
-    v.insert(v.end(), setup_.upper.begin(), setup_.upper.end());
-  return v;
-}
+std::vector<double> MuscleFitProblem::upper() const { return setup_.vector_bounds(setup_.upper); }
 
 std::vector<std::string> MuscleFitProblem::parameter_names() const {
   return muscle_parameter_names(setup_);

@@ -84,13 +84,13 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
   nlohmann::json convergence = nlohmann::json::array();
   for (std::size_t g = 0; g < best.convergence.size(); ++g) {
     if (!std::isfinite(best.convergence[g])) continue;  // no feasible point yet
-    const double evaluations = g < best.convergence_evaluations.size()
-                                   ? best.convergence_evaluations[g]
-                                   : 50.0 * static_cast<double>(g + 1);  // NLopt: blocks of 50
-    convergence.push_back({{"evaluations", evaluations}, {"best_objective", best.convergence[g]}});
+    // Every algorithm records the evaluations spent at each entry (optimizer.hpp).
+    convergence.push_back({{"evaluations", best.convergence_evaluations.at(g)},
+                           {"best_objective", best.convergence[g]}});
   }
-  // Uncertainty at the best point (pso-lm): marginal and conditional standard errors from the
-  // range-scaled Jacobian, and which parameters the data do not pin down (muscle_polish.hpp).
+  // Uncertainty at the best point (methods ending in the LM polish): marginal and conditional
+  // standard errors from the range-scaled Jacobian, and which parameters the data do not pin down
+  // (muscle_polish.hpp).
   nlohmann::json std_error = nlohmann::json::object(), conditional = nlohmann::json::object(),
                  correlated = nlohmann::json::array(), poorly = nlohmann::json::array();
   bool have_errors = false;

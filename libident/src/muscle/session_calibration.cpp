@@ -30,15 +30,16 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
   const CalibrationRunSettings s = calibration_settings(r.method, r.model, r.overrides);
   MuscleFitConfig config = load_muscle_fit_config(r.model, r.config_path);
   config.setup.thesis_emg_mode = r.thesis_emg_mode;
-  std::vector<std::string> inputs = session_files(read_session_manifest(r.session));
-  if (!r.config_path.empty()) inputs.push_back(r.config_path);
+  std::vector<std::string> files = session_files(read_session_manifest(r.session));
+  if (!r.config_path.empty()) files.push_back(r.config_path);
+  // Hashed once, before anything is read: the checkpoint's identity and the pack record the same.
+  const std::vector<models::PackInput> inputs = hashed_inputs(files);
   const std::string checkpoint_path =
       r.checkpoint.empty() ? r.out + ".checkpoint.json" : r.checkpoint;
   if (r.restart && std::filesystem::remove(checkpoint_path))
     say("restart: removed the checkpoint " + checkpoint_path);
   const CalibrationCheckpoint resume = read_calibration_checkpoint(
-      checkpoint_path,
-      calibration_identity(s, r.model, r.thesis_emg_mode, config.source, input_records(inputs)));
+      checkpoint_path, calibration_identity(s, r.model, r.thesis_emg_mode, config.source, inputs));
   throw_if_stop_requested();
   const CalibrationData data = load_calibration_data(r.session, config.setup, config.alignment);
   for (const auto& e : data.exercises)

@@ -60,9 +60,9 @@ class Residuals final : public ceres::DynamicCostFunction {
     const std::size_t lanes = obj_.batch_size();
     const std::size_t batches = (points.size() + lanes - 1) / lanes;
     auto work = [&](std::size_t t, std::size_t T) {
+      std::vector<const double*> xp(lanes);
+      std::vector<double*> out(lanes);
       for (std::size_t b = t; b < batches; b += T) {
-        std::vector<const double*> xp(lanes);
-        std::vector<double*> out(lanes);
         const std::size_t first = b * lanes;
         const std::size_t count = std::min(lanes, points.size() - first);
         for (std::size_t k = 0; k < count; ++k) {

@@ -241,13 +241,12 @@ SimulationTruth simulation_truth(const std::string& pack_path) {
                          std::string(models::to_string(kind)) + "'");
   reading_pack_file(pack_path, [&] {
     if (kind == models::PackKind::arm) {
-      t.params = models::arm_parameters_from_json(pack.at("parameters"));
+      t.params = models::arm_parameters_from_json(models::pack_parameters(pack));
     } else {
       t.params = reference_truth();
-      const auto j = models::joint_parameters_from_json(pack.at("parameters"));
+      const auto j = models::joint_parameters_from_json(models::pack_parameters(pack));
       t.params.joint[static_cast<int>(j.joint)] = j;
     }
-    return 0;
   });
   t.source = pack_path;
   t.sha256 = file_sha256(pack_path);

@@ -28,14 +28,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// A validation of the pack at `path`, which must be of `kind` to fit `data` (read, checked and
-/// refused otherwise, naming both), scored against `requirement`.
-PackValidation validation_of(const std::string& path, models::PackKind kind,
-                             const std::string& data, double requirement) {
+/// A validation of the pack read from `path` (read_pack_file checked it), which must be of `kind`
+/// to fit `data` (refused otherwise, naming both), scored against `requirement`.
+PackValidation validation_of(const std::string& path, const nlohmann::json& pack,
+                             models::PackKind kind, const std::string& data, double requirement) {
   PackValidation v;
   v.pack_path = path;
-  v.kind = models::to_string(kind);
-  v.pack = read_pack_file(path);  // format, version, kind, checksum
+  v.kind = kind;
+  v.pack = pack;
   if (pack_kind(v.pack) != kind)
     throw InputError(path, 0,
                      std::string("field 'kind': a '") + models::to_string(pack_kind(v.pack)) +
@@ -48,7 +48,7 @@ PackValidation validation_of(const std::string& path, models::PackKind kind,
 /// Reads the pack's `parameters` with `parse`, naming the field on failure.
 template <class Parse>
 auto parameters_of(const nlohmann::json& pack, const std::string& path, Parse parse) {
-  return reading_pack_file(path, [&] { return parse(pack.at("parameters")); });
+  return reading_pack_file(path, [&] { return parse(models::pack_parameters(pack)); });
 }
 
 JointVelocitySimulation simulation_of(const nlohmann::json& pack) {
@@ -80,12 +80,10 @@ void finish(PackValidation& v) {
   v.pooled_rms = std::sqrt(se / static_cast<double>(n));
 }
 
-}  // namespace
-
-PackValidation validate_joint_motor_pack(const std::string& pack_path,
-                                         const std::vector<std::string>& logs) {
-  PackValidation v =
-      validation_of(pack_path, models::PackKind::joint_motor, "motor logs", kMechanicalRequirement);
+PackValidation joint_motor_validation(const std::string& pack_path, const nlohmann::json& pack,
+                                      const std::vector<std::string>& logs) {
+  PackValidation v = validation_of(pack_path, pack, models::PackKind::joint_motor, "motor logs",
+                                   kMechanicalRequirement);
   const models::JointMotorParameters p =
       parameters_of(v.pack, pack_path,
                     [](const nlohmann::json& j) { return models::joint_parameters_from_json(j); });
@@ -114,10 +112,10 @@ PackValidation validate_joint_motor_pack(const std::string& pack_path,
   return v;
 }
 
-PackValidation validate_arm_pack(const std::string& pack_path,
-                                 const std::vector<std::string>& pairs) {
-  PackValidation v =
-      validation_of(pack_path, models::PackKind::arm, "two-joint logs", kMechanicalRequirement);
+PackValidation arm_validation(const std::string& pack_path, const nlohmann::json& pack,
+                              const std::vector<std::string>& pairs) {
+  PackValidation v = validation_of(pack_path, pack, models::PackKind::arm, "two-joint logs",
+                                   kMechanicalRequirement);
   const models::ArmParameters p = parameters_of(v.pack, pack_path, [](const nlohmann::json& j) {
     return models::arm_parameters_from_json(j);
   });
@@ -142,10 +140,10 @@ PackValidation validate_arm_pack(const std::string& pack_path,
   return v;
 }
 
-PackValidation validate_muscle_pack(const std::string& pack_path,
-                                    const std::vector<std::string>& manifests, bool all_exercises) {
-  PackValidation v =
-      validation_of(pack_path, models::PackKind::muscle, "session recordings", kTorqueRequirement);
+PackValidation muscle_validation(const std::string& pack_path, const nlohmann::json& pack,
+                                 const std::vector<std::string>& manifests, bool all_exercises) {
+  PackValidation v = validation_of(pack_path, pack, models::PackKind::muscle, "session recordings",
+                                   kTorqueRequirement);
   runtime::MuscleConfigPtr cfg;
   try {
     cfg = runtime::load_muscle_pack(v.pack, pack_path);
@@ -211,6 +209,23 @@ PackValidation validate_muscle_pack(const std::string& pack_path,
   return v;
 }
 
+}  // namespace
+
+PackValidation validate_joint_motor_pack(const std::string& pack_path,
+                                         const std::vector<std::string>& logs) {
+  return joint_motor_validation(pack_path, read_pack_file(pack_path), logs);
+}
+
+PackValidation validate_arm_pack(const std::string& pack_path,
+                                 const std::vector<std::string>& pairs) {
+  return arm_validation(pack_path, read_pack_file(pack_path), pairs);
+}
+
+PackValidation validate_muscle_pack(const std::string& pack_path,
+                                    const std::vector<std::string>& manifests, bool all_exercises) {
+  return muscle_validation(pack_path, read_pack_file(pack_path), manifests, all_exercises);
+}
+
 std::vector<std::string> validation_data_files(const std::vector<std::string>& motor_logs,
                                                const std::vector<std::string>& arm_pairs,
                                                const std::vector<std::string>& sessions) {
@@ -226,25 +241,25 @@ std::vector<std::string> validation_data_files(const std::vector<std::string>& m
   return out;
 }
 
-PackValidation validate_pack(const std::string& pack_path, const ValidationData& data) {
-  const models::PackKind kind = pack_kind(read_pack_file(pack_path));
+PackValidation validate_pack(const std::string& pack_path, const nlohmann::json& pack,
+                             const ValidationData& data) {
   const bool motor = !data.motor_logs.empty(), arm = !data.arm_pairs.empty();
-  switch (kind) {
+  switch (pack_kind(pack)) {
     case models::PackKind::joint_motor:
-      if (motor) return validate_joint_motor_pack(pack_path, data.motor_logs);
+      if (motor) return joint_motor_validation(pack_path, pack, data.motor_logs);
       break;
     case models::PackKind::arm:
-      if (arm) return validate_arm_pack(pack_path, data.arm_pairs);
+      if (arm) return arm_validation(pack_path, pack, data.arm_pairs);
       break;
     case models::PackKind::muscle:
       if (!data.sessions.empty())
-        return validate_muscle_pack(pack_path, data.sessions, data.all_exercises);
+        return muscle_validation(pack_path, pack, data.sessions, data.all_exercises);
       break;
   }
   // No data of its kind: the first validator given data refuses the pack, naming the kind.
-  if (motor) return validate_joint_motor_pack(pack_path, data.motor_logs);
-  if (arm) return validate_arm_pack(pack_path, data.arm_pairs);
-  return validate_muscle_pack(pack_path, data.sessions, data.all_exercises);
+  if (motor) return joint_motor_validation(pack_path, pack, data.motor_logs);
+  if (arm) return arm_validation(pack_path, pack, data.arm_pairs);
+  return muscle_validation(pack_path, pack, data.sessions, data.all_exercises);
 }
 
 }  // namespace axo::ident

@@ -142,7 +142,7 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
       recs.push_back(j);
     }
     packs.push_back({{"path", p.pack_path},
-                     {"kind", p.kind},
+                     {"kind", models::to_string(p.kind)},
                      {"checksum", p.pack.value("checksum", "")},
                      {"requirement", p.requirement},
                      {"pooled_nmse", p.pooled_nmse},
@@ -161,7 +161,7 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
       {"version", 1},
       {"created", ctx.created},
       {"tool", {{"name", "axo-validate"}, {"version", AXO_VERSION}, {"command", ctx.command}}},
-      {"inputs", input_records(ctx.inputs)},
+      {"inputs", to_json(hashed_inputs(ctx.inputs))},
       {"requirements",
        {{"mechanical_model_nmse", kMechanicalRequirement},
         {"joint_torque_nmse", kTorqueRequirement}}},
@@ -226,12 +226,12 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
                                     ? "fail>PASS pooled, " + std::to_string(failing) + " of " +
                                           std::to_string(p.records.size()) + " records fail"
                                     : "pass>PASS";
-    h << "<tr><td class=l>" << html_escape(p.pack_path) << "</td><td class=l>" << p.kind
-      << "</td><td>" << p.records.size() << "</td><td>" << num(p.pooled_nmse) << "</td><td>"
-      << num(p.requirement, 3) << "</td><td>" << (p.margin() >= 0 ? "+" : "") << num(p.margin(), 3)
-      << "</td><td>" << html_escape(worst->name) << " " << num(worst->nmse) << "</td><td>"
-      << num(p.pooled_rms, 3) << " " << p.records.front().unit << "</td><td class=" << verdict
-      << "</td></tr>\n";
+    h << "<tr><td class=l>" << html_escape(p.pack_path) << "</td><td class=l>"
+      << models::to_string(p.kind) << "</td><td>" << p.records.size() << "</td><td>"
+      << num(p.pooled_nmse) << "</td><td>" << num(p.requirement, 3) << "</td><td>"
+      << (p.margin() >= 0 ? "+" : "") << num(p.margin(), 3) << "</td><td>"
+      << html_escape(worst->name) << " " << num(worst->nmse) << "</td><td>" << num(p.pooled_rms, 3)
+      << " " << p.records.front().unit << "</td><td class=" << verdict << "</td></tr>\n";
   }
   h << "</table>\n";
   if (j.contains("comparison")) {
@@ -248,7 +248,7 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
   }
   int fig = 0;
   for (const auto& p : v) {
-    h << "<h2>" << html_escape(p.pack_path) << " (" << p.kind << ")</h2>\n";
+    h << "<h2>" << html_escape(p.pack_path) << " (" << models::to_string(p.kind) << ")</h2>\n";
     // Parameters with standard errors and bound flags, as the pack states them.
     const nlohmann::json& params = p.pack.value("parameters", nlohmann::json::object());
     const nlohmann::json& se = p.pack.value("std_error", nlohmann::json::object());
@@ -281,7 +281,8 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
               << "</td></tr>\n";
           }
         };
-    if (p.kind == "muscle" && params.contains("muscles") && params["muscles"].is_array()) {
+    if (p.kind == models::PackKind::muscle && params.contains("muscles") &&
+        params["muscles"].is_array()) {
       // One column per muscle: the 13 parameters side by side.
       nlohmann::json top = params;
       top.erase("muscles");

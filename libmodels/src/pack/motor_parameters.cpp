@@ -5,6 +5,7 @@
 #include <string>
 
 #include "axo/models/pack/motor_parameter_table.hpp"
+#include "json_fields.hpp"
 
 namespace axo::models {
 
@@ -50,58 +51,42 @@ nlohmann::json to_json(const ArmParameters& p) {
           {"gravity", p.links.gravity_m_s2}};
 }
 
-namespace {
-
-const nlohmann::json& field(const nlohmann::json& j, const std::string& where, const char* key) {
-  if (!j.is_object()) throw FieldError(where, "expected an object");
-  const auto it = j.find(key);
-  if (it == j.end()) throw FieldError(where + "." + key, "missing");
-  return *it;
-}
-
-double number(const nlohmann::json& j, const std::string& where, const char* key) {
-  const nlohmann::json& v = field(j, where, key);
-  if (!v.is_number()) throw FieldError(where + "." + key, "expected a number");
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) throw FieldError(where + "." + key, "not finite");
-  return x;
-}
-
-}  // namespace
+using detail::member;
+using detail::number;
 
 JointMotorParameters joint_parameters_from_json(const nlohmann::json& j, const std::string& where) {
   JointMotorParameters p;
-  const nlohmann::json& joint = field(j, where, "joint");
-  if (!joint.is_string()) throw FieldError(where + ".joint", "expected a string");
+  const std::string joint = detail::text(j, "joint", where + ".joint");
   try {
-    p.joint = parse_joint_id(joint.get<std::string>());
+    p.joint = parse_joint_id(joint);
   } catch (const std::invalid_argument& e) {
     throw FieldError(where + ".joint", e.what());
   }
-  for (const MotorParameterInfo& f : kJointMotorParameterTable) f.set(p, number(j, where, f.name));
+  for (const MotorParameterInfo& f : kJointMotorParameterTable)
+    f.set(p, number(j, f.name, where + "." + f.name));
   return p;
 }
 
 ArmParameters arm_parameters_from_json(const nlohmann::json& j, const std::string& where) {
   ArmParameters p;
-  const nlohmann::json& joints = field(j, where, "joints");
+  const nlohmann::json& joints = member(j, "joints", where + ".joints");
   const char* names[2] = {"shoulder", "elbow"};
   for (int k = 0; k < 2; ++k) {
-    p.joint[k] = joint_parameters_from_json(field(joints, where + ".joints", names[k]),
+    p.joint[k] = joint_parameters_from_json(member(joints, names[k], where + ".joints." + names[k]),
                                             where + ".joints." + names[k]);
     if (p.joint[k].joint != static_cast<JointId>(k))
       throw FieldError(where + ".joints." + names[k] + ".joint",
                        std::string("says ") + to_string(p.joint[k].joint));
   }
-  const nlohmann::json& links = field(j, where, "links");
+  const nlohmann::json& links = member(j, "links", where + ".links");
   if (!links.is_array() || links.size() != 2)
     throw FieldError(where + ".links", "expected an array of two links");
   for (int k = 0; k < 2; ++k) {
     const std::string w = where + ".links[" + std::to_string(k) + "]";
     for (const LinkParameterInfo& f : kLinkParameterTable)
-      p.links.link[k].*f.member = number(links[k], w, f.name);
+      p.links.link[k].*f.member = number(links[k], f.name, w + "." + f.name);
   }
-  p.links.gravity_m_s2 = number(j, where, "gravity");
+  p.links.gravity_m_s2 = number(j, "gravity", where + ".gravity");
   return p;
 }
 
@@ -117,7 +102,7 @@ void in_range(const std::string& field, double v, double lo, double hi) {
 
 void check_in_range(const JointMotorParameters& p, const std::string& where) {
   for (const MotorParameterInfo& f : kJointMotorParameterTable)
-    if (f.range_checked) in_range(where + "." + f.name, f.get(p), f.lower, f.upper);
+    if (f.range_checked()) in_range(where + "." + f.name, f.get(p), f.lower, f.upper);
 }
 
 void check_in_range(const ArmLinks& links, const std::string& where) {

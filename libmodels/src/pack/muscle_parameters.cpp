@@ -4,6 +4,7 @@
 
 #include "axo/models/emg_chain.hpp"
 #include "axo/models/hill_parameter_table.hpp"
+#include "json_fields.hpp"
 
 namespace axo::models {
 
@@ -34,48 +35,31 @@ nlohmann::json to_json(const MuscleSetParameters& p) {
 
 namespace {
 
-double number(const nlohmann::json& j, const char* key, const std::string& field) {
-  const auto it = j.find(key);
-  if (it == j.end()) throw FieldError(field, "missing");
-  if (!it->is_number()) throw FieldError(field, "expected a number");
-  const double v = it->get<double>();
-  if (!std::isfinite(v)) throw FieldError(field, "not finite");
-  return v;
-}
-
-std::string text(const nlohmann::json& j, const char* key, const std::string& field) {
-  const auto it = j.find(key);
-  if (it == j.end()) throw FieldError(field, "missing");
-  if (!it->is_string()) throw FieldError(field, "expected a string");
-  return it->get<std::string>();
-}
-
-std::string bound_text(double v) { return std::to_string(v); }
+using detail::number;
+using detail::text;
 
 MuscleChannel channel_from_json(const nlohmann::json& m, const std::string& w) {
   if (!m.is_object()) throw FieldError(w, "expected an object");
   MuscleChannel ch;
+  const std::string name = text(m, "name", w + ".name");
   try {
-    ch.spec.muscle = parse_muscle(text(m, "name", w + ".name"));
+    ch.spec.muscle = parse_muscle(name);
   } catch (const std::invalid_argument& e) {
-    if (dynamic_cast<const FieldError*>(&e)) throw;
     throw FieldError(w + ".name", e.what());
   }
-  const auto c = m.find("channel");
-  if (c == m.end()) throw FieldError(w + ".channel", "missing");
-  if (!c->is_object()) throw FieldError(w + ".channel", "expected an object");
-  ch.band = static_cast<int>(number(*c, "band", w + ".channel.band"));
-  ch.pod = static_cast<int>(number(*c, "pod", w + ".channel.pod"));
+  const nlohmann::json& c = detail::member(m, "channel", w + ".channel");
+  ch.band = static_cast<int>(number(c, "band", w + ".channel.band"));
+  ch.pod = static_cast<int>(number(c, "pod", w + ".channel.pod"));
   if (ch.band < 0 || ch.band > 1) throw FieldError(w + ".channel.band", "must be 0 or 1");
   if (ch.pod < 1 || ch.pod > 8) throw FieldError(w + ".channel.pod", "must be 1..8");
   for (const HillParameterInfo& f : kHillParameterTable) {
     const std::string field = w + "." + f.name;
     const double v = number(m, f.name, field);
     if (v < f.lower || v > f.upper)
-      throw FieldError(field,
-                       bound_text(v) + " is outside the bounds [" + bound_text(f.lower) + ", " +
-                           bound_text(f.upper) +
-                           "] of docs/reference/model.md#calibration-bounds-and-constraints");
+      throw FieldError(
+          field, std::to_string(v) + " is outside the bounds [" + std::to_string(f.lower) + ", " +
+                     std::to_string(f.upper) +
+                     "] of docs/reference/model.md#calibration-bounds-and-constraints");
     ch.spec.hill.*f.member = v;
   }
   const HillParameters& h = ch.spec.hill;
@@ -99,10 +83,10 @@ MuscleSetParameters muscle_set_from_json(const nlohmann::json& j, const std::str
     throw FieldError(where + ".emg_mode", "'" + p.emg_mode + "': expected causal or thesis");
   p.emg_rate_Hz = number(j, "emg_rate_hz", where + ".emg_rate_hz");
   p.torque_rate_Hz = number(j, "torque_rate_hz", where + ".torque_rate_hz");
+  const std::string geometry = text(j, "geometry", where + ".geometry");
   try {
-    p.geometry = parse_muscle_geometry(text(j, "geometry", where + ".geometry"));
+    p.geometry = parse_muscle_geometry(geometry);
   } catch (const std::invalid_argument& e) {
-    if (dynamic_cast<const FieldError*>(&e)) throw;
     throw FieldError(where + ".geometry", e.what());
   }
   const auto ms = j.find("muscles");

@@ -93,4 +93,10 @@ PackEnvelope read_envelope(const nlohmann::json& pack, PackKind expected) {
   return read(pack, &expected);
 }
 
+const nlohmann::json& pack_parameters(const nlohmann::json& pack) {
+  if (!pack.is_object() || !pack.contains("parameters") || !pack["parameters"].is_object())
+    throw FieldError("parameters", "missing");
+  return pack["parameters"];
+}
+
 }  // namespace axo::models

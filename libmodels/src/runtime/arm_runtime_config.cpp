@@ -19,8 +19,8 @@ namespace {
 /// A joint-motor pack's parameters, in range, for the joint `expected`.
 models::JointMotorParameters joint_from(const nlohmann::json& pack, models::JointId expected) {
   models::read_envelope(pack, models::PackKind::joint_motor);
-  if (!pack.contains("parameters")) throw models::FieldError("parameters", "missing");
-  const models::JointMotorParameters j = models::joint_parameters_from_json(pack["parameters"]);
+  const models::JointMotorParameters j =
+      models::joint_parameters_from_json(models::pack_parameters(pack));
   if (j.joint != expected)
     throw models::FieldError("parameters.joint", std::string("says ") + models::to_string(j.joint));
   models::check_in_range(j, "parameters");
@@ -34,16 +34,15 @@ ConfigPtr load_arm_pack(const nlohmann::json& pack, const std::string& source,
   auto cfg = std::make_shared<ArmRuntimeConfig>();
   cfg->checksum = reading_pack(source, [&] {
     const models::PackEnvelope e = models::read_envelope(pack, models::PackKind::arm);
-    if (!pack.contains("parameters")) throw models::FieldError("parameters", "missing");
+    (void)models::pack_parameters(pack);  // refused before the trust check, as before
     return e.checksum;
   });
   check_pack_trust(pack, source, trust);
   reading_pack(source, [&] {
-    cfg->arm = models::arm_parameters_from_json(pack["parameters"]);
+    cfg->arm = models::arm_parameters_from_json(models::pack_parameters(pack));
     models::check_in_range(cfg->arm.joint[0], "parameters.joints.shoulder");
     models::check_in_range(cfg->arm.joint[1], "parameters.joints.elbow");
     models::check_in_range(cfg->arm.links, "parameters");
-    return 0;
   });
   cfg->model = cfg->arm.model();
   cfg->source = source;
@@ -61,10 +60,7 @@ ConfigPtr load_joint_motor_packs(const nlohmann::json& shoulder, const nlohmann:
         from[k], [&] { return joint_from(*packs[k], static_cast<models::JointId>(k)); });
   for (int k = 0; k < 2; ++k) check_pack_trust(*packs[k], from[k], trust);
   cfg->arm.links = links;
-  reading_pack(source, [&] {
-    models::check_in_range(links, "parameters");
-    return 0;
-  });
+  reading_pack(source, [&] { models::check_in_range(links, "parameters"); });
   cfg->model = cfg->arm.model();
   cfg->source = source;
   cfg->checksum =

@@ -14,9 +14,7 @@ MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& 
   check_pack_trust(pack, source, trust);
   reading_pack(source, [&] {
     using models::FieldError;
-    if (!pack.contains("parameters") || !pack["parameters"].is_object())
-      throw FieldError("parameters", "missing");
-    const nlohmann::json& p = pack["parameters"];
+    const nlohmann::json& p = models::pack_parameters(pack);
     // What only the runtime requires, before the codec's checks of the muscles.
     const std::string mode = models::string_field(p, "emg_mode");
     if (mode != "causal")
@@ -28,7 +26,6 @@ MuscleConfigPtr load_muscle_pack(const nlohmann::json& pack, const std::string& 
                        "must lie in (60, 1000] Hz for the 30 Hz high-pass");
     if (cfg->torque_rate_Hz != 100.0)
       throw FieldError("parameters.torque_rate_hz", "the runtime's grid is 100 Hz");
-    return 0;
   });
   return cfg;
 }

@@ -92,15 +92,11 @@ inline void write_hill_parameters(const HillParameters& h, double* block) {
   for (std::size_t k = 0; k < kHillParameterCount; ++k) block[k] = h.*kHillParameterTable[k].member;
 }
 
-/// The table's bounds as arrays, in table order.
-inline std::array<double, kHillParameterCount> hill_lower_bounds() {
+/// One column of the table's bounds, `&HillParameterInfo::lower` or `&HillParameterInfo::upper`, in
+/// table order.
+inline std::array<double, kHillParameterCount> hill_bounds(double HillParameterInfo::*bound) {
   std::array<double, kHillParameterCount> v{};
-  for (std::size_t k = 0; k < kHillParameterCount; ++k) v[k] = kHillParameterTable[k].lower;
-  return v;
-}
-inline std::array<double, kHillParameterCount> hill_upper_bounds() {
-  std::array<double, kHillParameterCount> v{};
-  for (std::size_t k = 0; k < kHillParameterCount; ++k) v[k] = kHillParameterTable[k].upper;
+  for (std::size_t k = 0; k < kHillParameterCount; ++k) v[k] = kHillParameterTable[k].*bound;
   return v;
 }
 

@@ -30,9 +30,6 @@ auto reading_pack_file(const std::string& path, Read&& read) {
 /// that does not match its content).
 nlohmann::json read_pack_file(const std::string& path);
 
-/// As above, and refuses a pack of another kind.
-nlohmann::json read_pack_file(const std::string& path, models::PackKind expected);
-
 /// The kind of a pack read_pack_file accepted.
 models::PackKind pack_kind(const nlohmann::json& pack);
 

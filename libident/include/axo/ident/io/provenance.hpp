@@ -25,18 +25,22 @@ std::string command_line_without(int argc, const char* const* argv, const std::s
 /// Lower-case hex SHA-256 of a file's bytes; throws InputError when it cannot be read.
 std::string file_sha256(const std::string& path);
 
+/// A file and its SHA-256, hashed now (when it is read, so that a record says what was used).
+models::PackInput hashed_input(const std::string& path);
+std::vector<models::PackInput> hashed_inputs(const std::vector<std::string>& paths);
+
 /// [{"path": p, "sha256": h}, ...]
-nlohmann::json input_records(const std::vector<std::string>& paths);
+nlohmann::json to_json(const std::vector<models::PackInput>& inputs);
 
 /// Who made a pack, when, from what: the envelope's provenance before the inputs are hashed.
 struct Provenance {
   std::string tool;
   std::string command;
   std::string created;
-  std::vector<std::string> inputs;  ///< hashed into `inputs`
+  std::vector<models::PackInput> inputs;  ///< hashed_input() of each file read
 };
 
-/// The envelope of a pack of `kind` with this provenance (each input hashed).
+/// The envelope of a pack of `kind` with this provenance.
 models::PackEnvelope pack_envelope(const Provenance& provenance, models::PackKind kind);
 
 }  // namespace axo::ident

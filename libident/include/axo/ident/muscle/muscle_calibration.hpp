@@ -33,8 +33,12 @@ struct MuscleModelSetup {
   std::vector<std::pair<int, int>> channel;  ///< (band, pod) per muscle
   models::MuscleGeometry geometry{models::MuscleGeometry::excursion};
   /// Per parameter, in the order of models::kHillParameterTable; by default the table's bounds.
-  std::array<double, models::kHillParameterCount> lower{models::hill_lower_bounds()};
-  std::array<double, models::kHillParameterCount> upper{models::hill_upper_bounds()};
+  std::array<double, models::kHillParameterCount> lower{
+      models::hill_bounds(&models::HillParameterInfo::lower)};
+  std::array<double, models::kHillParameterCount> upper{
+      models::hill_bounds(&models::HillParameterInfo::upper)};
+  /// `lower` or `upper` repeated for every muscle: the bounds of a calibration vector.
+  std::vector<double> vector_bounds(const std::array<double, models::kHillParameterCount>& b) const;
 };
 
 /// The compiled-in defaults (configs/fit-muscle.json).

@@ -18,6 +18,7 @@
 #include "axo/ident/muscle/muscle_objective.hpp"
 #include "axo/ident/optim/methods.hpp"
 #include "axo/ident/run/progress_meter.hpp"
+#include "axo/models/pack/pack_envelope.hpp"
 
 namespace axo::ident {
 
@@ -90,10 +91,10 @@ bool method_polishes(const CalibrationRunSettings& s);
 /// "tool_version", "model", "emg_mode", "configuration" (the effective configuration: the built-in
 /// configs/fit-muscle.json merged with --config), "optimizer" (optimizer_record: not the thread
 /// count, which does not change the result) and "inputs" (path and
-/// SHA-256 of every input file, as input_records() gives them).
+/// SHA-256 of every input file, as hashed_inputs() gives them).
 nlohmann::json calibration_identity(const CalibrationRunSettings& s, const std::string& model,
                                     bool thesis_emg_mode, const nlohmann::json& configuration,
-                                    const nlohmann::json& input_records);
+                                    const std::vector<models::PackInput>& inputs);
 
 /// A calibration's checkpoint: where it is written, what it is bound to, and the starts already
 /// finished (read back by read_calibration_checkpoint).

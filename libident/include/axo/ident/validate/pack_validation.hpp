@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "axo/ident/muscle/kincom_alignment.hpp"
+#include "axo/models/pack/pack_envelope.hpp"
 
 namespace axo::ident {
 
@@ -32,7 +33,8 @@ struct ValidatedRecord {
 };
 
 struct PackValidation {
-  std::string pack_path, kind;
+  std::string pack_path;
+  models::PackKind kind{models::PackKind::joint_motor};
   nlohmann::json pack;  ///< as read (parameters, std_error, at_bound, notes ...)
   double requirement{};
   std::vector<ValidatedRecord> records;
@@ -66,7 +68,9 @@ struct ValidationData {
 /// Scores the pack on the data of its kind (the pack layer's PackKind): joint-motor packs on the
 /// motor logs, arm packs on the arm pairs, muscle packs on the sessions. Given no data of its
 /// kind, on the data there is, whose validator refuses the kind, naming it and the data.
-PackValidation validate_pack(const std::string& pack_path, const ValidationData& data);
+/// `pack` is the pack read from `pack_path` (read_pack_file).
+PackValidation validate_pack(const std::string& pack_path, const nlohmann::json& pack,
+                             const ValidationData& data);
 
 /// Every file a validation reads besides the packs: each motor log (without its `@START:END`), both
 /// logs of each arm pair, and each session's files (session_files()), in the order given.

@@ -1,7 +1,7 @@
 // The one error of the pack layer: a pack (or a part of one) that is not what its format says,
 // naming the field by its path ("parameters.joints.elbow.k_t", "checksum") and the problem.
 // Each side that reads packs turns it into its own error once: the runtime into PackError
-// (runtime/arm_runtime_config.hpp), the offline tools into InputError (libident io/provenance.hpp).
+// (runtime/pack_error.hpp), the offline tools into InputError (libident io/pack_file.hpp).
 #pragma once
 
 #include <stdexcept>

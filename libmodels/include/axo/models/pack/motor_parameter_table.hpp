@@ -16,48 +16,49 @@
 
 namespace axo::models {
 
+inline constexpr double kNoBound = std::numeric_limits<double>::infinity();
+
 struct MotorParameterInfo {
   const char* name;  ///< the field of `parameters` (or of each joint of an arm pack)
   const char* unit;
   const char* description;
-  bool range_checked;  ///< false: derived or not separately identifiable, any finite value
-  double lower, upper;
+  double lower, upper;  ///< the runtime's range; kNoBound both ways: any finite value
   double (*get)(const JointMotorParameters&);
   void (*set)(JointMotorParameters&, double);
+  /// False for the fields that are derived or not separately identifiable (k_f, beta, gamma).
+  constexpr bool range_checked() const { return lower > -kNoBound; }
 };
 
-inline constexpr double kNoBound = std::numeric_limits<double>::infinity();
-
 inline constexpr std::array<MotorParameterInfo, 9> kJointMotorParameterTable{{
-    {"gear_ratio", "–", "N, harmonic drive", true, 1.0, 500.0,
+    {"gear_ratio", "–", "N, harmonic drive", 1.0, 500.0,
      [](const JointMotorParameters& p) { return p.motor.gear_ratio; },
      [](JointMotorParameters& p, double v) { p.motor.gear_ratio = v; }},
     {"inertia_motor_side", "kg m²",
-     "J, the reference inertia the fit is relative to (an input, not fitted)", true, 1e-7, 1e-2,
+     "J, the reference inertia the fit is relative to (an input, not fitted)", 1e-7, 1e-2,
      [](const JointMotorParameters& p) { return p.motor.inertia_motor_side_kg_m2; },
      [](JointMotorParameters& p, double v) { p.motor.inertia_motor_side_kg_m2 = v; }},
-    {"k_t", "N m/A", "torque constant (identified relative to J)", true, 1e-3, 1.0,
+    {"k_t", "N m/A", "torque constant (identified relative to J)", 1e-3, 1.0,
      [](const JointMotorParameters& p) { return p.motor.torque_constant_Nm_per_A; },
      [](JointMotorParameters& p, double v) { p.motor.torque_constant_Nm_per_A = v; }},
-    {"k_f", "N m/A", "scale of the friction current", false, -kNoBound, kNoBound,
+    {"k_f", "N m/A", "scale of the friction current", -kNoBound, kNoBound,
      [](const JointMotorParameters& p) { return p.k_f_Nm_per_A; },
      [](JointMotorParameters& p, double v) { p.k_f_Nm_per_A = v; }},
-    {"beta", "A/(rad/s)", "viscous friction current", false, -kNoBound, kNoBound,
+    {"beta", "A/(rad/s)", "viscous friction current", -kNoBound, kNoBound,
      [](const JointMotorParameters& p) { return p.friction_current.beta_A_s_per_rad; },
      [](JointMotorParameters& p, double v) { p.friction_current.beta_A_s_per_rad = v; }},
-    {"gamma", "A", "Coulomb friction current", false, -kNoBound, kNoBound,
+    {"gamma", "A", "Coulomb friction current", -kNoBound, kNoBound,
      [](const JointMotorParameters& p) { return p.friction_current.gamma_A; },
      [](JointMotorParameters& p, double v) { p.friction_current.gamma_A = v; }},
-    {"sigma", "s/rad", "slope of the smooth sign function", true, 1e-4, 100.0,
+    {"sigma", "s/rad", "slope of the smooth sign function", 1e-4, 100.0,
      [](const JointMotorParameters& p) { return p.motor.friction.sigma_s_per_rad; },
      [](JointMotorParameters& p, double v) {
        p.motor.friction.sigma_s_per_rad = v;
        p.friction_current.sigma_s_per_rad = v;
      }},
-    {"viscous_motor_side", "N m s/rad", "b = k_f β", true, 0.0, 0.1,
+    {"viscous_motor_side", "N m s/rad", "b = k_f β", 0.0, 0.1,
      [](const JointMotorParameters& p) { return p.motor.friction.viscous_Nm_s_per_rad; },
      [](JointMotorParameters& p, double v) { p.motor.friction.viscous_Nm_s_per_rad = v; }},
-    {"coulomb_motor_side", "N m", "τ_c = k_f γ", true, 0.0, 5.0,
+    {"coulomb_motor_side", "N m", "τ_c = k_f γ", 0.0, 5.0,
      [](const JointMotorParameters& p) { return p.motor.friction.coulomb_Nm; },
      [](JointMotorParameters& p, double v) { p.motor.friction.coulomb_Nm = v; }},
 }};

@@ -62,4 +62,8 @@ PackEnvelope read_envelope(const nlohmann::json& pack);
 /// As above, and refuses a pack of another kind ("expected 'arm', found 'muscle'").
 PackEnvelope read_envelope(const nlohmann::json& pack, PackKind expected);
 
+/// The pack's `parameters` object, which the kind's codec reads; FieldError when it is missing or
+/// not an object.
+const nlohmann::json& pack_parameters(const nlohmann::json& pack);
+
 }  // namespace axo::models
