@@ -54,17 +54,23 @@ int main(int argc, char** argv) {
       ->add_option("--config", config_path,
                    "JSON merged over configs/fit-motor.json (docs/reference/configuration.md)")
       ->check(CLI::ExistingFile);
-  std::string method = "one-stage";
+  std::string method = "auto";
   joint
       ->add_option(
           "--method", method,
-          "Which fit the pack's parameters come from: one-stage (k_t, b, tau_c, sigma by "
-          "simulation error, started from the two-stage result) or two-stage (the thesis's "
-          "procedure); both are always run and recorded unless --no-one-stage")
-      ->check(CLI::IsMember({"one-stage", "two-stage"}))
+          "Which fit the pack's parameters come from: one-stage (k_t, b, tau_c, sigma and the "
+          "current monitor's lag by simulation error, started from the two-stage result), "
+          "two-stage (the thesis's procedure), or auto: the one that validates better on the "
+          "--validate logs, the one-stage fit without them; both are always run and recorded "
+          "unless --no-one-stage")
+      ->check(CLI::IsMember({"auto", "one-stage", "two-stage"}))
       ->capture_default_str();
   joint->add_flag("!--no-one-stage", one_stage,
                   "Skip the one-stage fit (implies --method two-stage)");
+  bool check_joint = true;
+  joint->add_flag("!--skip-joint-check", check_joint,
+                  "Write the pack even when the fit looks like the other joint's (k_t/J and "
+                  "tau_c/k_t closer to its reference values)");
   joint->add_option("--out", out, "Pack to write (atomically)")->required();
 
   std::string shoulder_pack, elbow_pack, angle_unit = "detect";
@@ -89,26 +95,39 @@ int main(int argc, char** argv) {
   arm->add_option("--config", config_path, "JSON merged over configs/fit-motor.json")
       ->check(CLI::ExistingFile);
   arm->add_option("--out", out, "Pack to write (atomically)")->required();
+  bool screen = true;
+  for (auto* sub : {joint, arm})
+    sub->add_flag("!--no-screen", screen,
+                  "Fit and score every row: no log screening (end stops, stalls, failed runs, "
+                  "clock gaps are then not excluded; PATH@START:END windows still apply)");
+  bool check_pairs = true;
+  arm->add_flag("!--skip-pair-check", check_pairs,
+                "Fit pairs even when the first log does not carry the arm's weight (the gravity "
+                "signature of the shoulder)");
 
   app.footer(cli::exit_codes_footer());
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::quiet_solver_logging();
   ident::install_interrupt_handlers("axo-fit-motor");
   try {
-    const ident::MotorFitConfig config = ident::load_motor_fit_config(config_path);
+    ident::MotorFitConfig config = ident::load_motor_fit_config(config_path);
+    if (!screen) config.screening.enabled = false;
     check_output(out);
     ident::Provenance prov{
         "axo-fit-motor", ident::command_line(argc, argv), ident::iso_time_now(), {}};
     if (!config_path.empty()) prov.inputs.push_back(ident::hashed_input(config_path));
     const ident::MotorFitOutcome r =
         joint->parsed()
-            ? ident::run_joint_fit({models::parse_joint_id(joint_name), fit_logs, validate_logs,
-                                    one_stage,
-                                    method == "one-stage" ? ident::JointFitMethod::one_stage
-                                                          : ident::JointFitMethod::two_stage,
-                                    config, prov})
+            ? ident::run_joint_fit(
+                  {models::parse_joint_id(joint_name), fit_logs, validate_logs, one_stage,
+                   method == "auto"
+                       ? std::nullopt
+                       : std::optional(method == "one-stage" ? ident::JointFitMethod::one_stage
+                                                             : ident::JointFitMethod::two_stage),
+                   check_joint, config, prov})
             : ident::run_arm_refit({shoulder_pack, elbow_pack, arm_fit, arm_validate,
-                                    ident::parse_angle_unit_choice(angle_unit), config, prov});
+                                    ident::parse_angle_unit_choice(angle_unit), check_pairs, config,
+                                    prov});
     std::cout << r.summary;
     const nlohmann::json& pack = r.pack;
     ident::write_file_atomically(out, pack.dump(2) + "\n");

@@ -20,7 +20,8 @@ std::vector<JointFitRecord> elbow_fit_logs(const MotorFitConfig& c) {
   std::vector<JointFitRecord> out;
   for (const char* t : {"rs_60_0.1", "rs_60_0.2", "rs_60_0.3", "sw_60_0.2", "sw_60_0.3"})
     out.push_back(prepare_joint_record(
-        read_motor_log(kData + "elbow/motor1_" + t + ".log", AngleUnitChoice::degrees), c));
+        read_motor_log(kData + "elbow/motor1_" + t + ".log", AngleUnitChoice::degrees),
+        axo::models::JointId::elbow, c));
   return out;
 }
 

@@ -21,6 +21,9 @@ add_library(axo_ident
   src/io/session_manifest.cpp
   src/io/value_checks.cpp
   src/motor/arm_refit.cpp
+  src/motor/current_reconstruction.cpp
+  src/motor/log_screening.cpp
+  src/motor/joint_identity_check.cpp
   src/motor/joint_motor_fit.cpp
   src/motor/motor_fit_config.cpp
   src/motor/motor_fit_run.cpp

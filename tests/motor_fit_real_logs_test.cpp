@@ -24,7 +24,8 @@ std::vector<JointFitRecord> real(const std::string& joint, const std::vector<std
   std::vector<JointFitRecord> out;
   for (const auto& s : specs) {
     const LogSelection sel = parse_log_selection((test::shared_dir() / kLogs / joint / s).string());
-    out.push_back(prepare_joint_record(read_motor_log(sel.path), c, sel.start_s, sel.end_s));
+    out.push_back(prepare_joint_record(read_motor_log(sel.path), models::parse_joint_id(joint), c,
+                                       sel.start_s, sel.end_s));
   }
   return out;
 }

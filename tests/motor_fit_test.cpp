@@ -33,7 +33,7 @@ std::vector<JointFitRecord> logs(const std::string& joint, const std::vector<std
     out.push_back(
         prepare_joint_record(read_motor_log((kData / joint / ("motor1_" + t + ".log")).string(),
                                             AngleUnitChoice::detect),
-                             c));
+                             models::parse_joint_id(joint), c));
   return out;
 }
 

@@ -74,10 +74,15 @@ TEST(Validate, MotorReportFiguresMatchAnIndependentComputation) {
   double pooled_err = 0, pooled_sum = 0, pooled_sq = 0, n_all = 0;
   std::vector<std::pair<std::vector<double>, std::vector<double>>> series;
   for (std::size_t r = 0; r < 2; ++r) {
-    const auto rec = prepare_joint_record(read_motor_log(r == 0 ? v1 : v2), c);
+    const auto rec = prepare_joint_record(read_motor_log(r == 0 ? v1 : v2), p.joint, c);
     std::vector<double> w(rec.time_s.size());
-    simulate_joint_velocity(p.motor, rec.time_s.data(), rec.current_A.data(), w.size(),
-                            rec.velocity_rad_s[0], sim, w.data());
+    // The current the pack's model is driven by: the log's, its monitor lag undone (i + tau di/dt).
+    const double tau = read_pack_file(pack)["current_monitor"]["time_constant_s"].get<double>();
+    std::vector<double> i(rec.current_A.size());
+    for (std::size_t k = 0; k < i.size(); ++k)
+      i[k] = rec.current_A[k] + tau * rec.current_rate_A_s[k];
+    simulate_joint_velocity(p.motor, rec.time_s.data(), i.data(), w.size(), rec.velocity_rad_s[0],
+                            sim, w.data());
     double mean = 0;
     for (double x : rec.velocity_rad_s) mean += x / static_cast<double>(w.size());
     double err = 0, var = 0;

@@ -10,8 +10,10 @@
 #include <future>
 
 #include "axo/ident/io/input_error.hpp"
+#include "axo/ident/motor/current_reconstruction.hpp"
 #include "axo/ident/sim/joint_simulation.hpp"
 #include "axo/ident/sim/joint_velocity_simulator.hpp"
+#include "axo/models/current_monitor.hpp"
 #include "axo/models/driver_velocity_filter.hpp"
 #include "axo/models/nmse.hpp"
 #include "motor/ceres_statistics.hpp"
@@ -80,9 +82,12 @@ struct SimulationResidual {
   const JointFitRecord* rec;
   JointVelocitySimulation sim;
   double J, N;
-  // Two-stage: blocks (k_t, k_f), friction current fixed. One-stage: (k_t, b, tau_c, sigma).
+  // Two-stage: blocks (k_t, k_f), friction current fixed. One-stage: (k_t, b, tau_c, sigma) and,
+  // when fit_monitor, the current monitor's time constant as a fifth block.
   bool one_stage;
   models::FrictionCurrent<double> friction;
+  bool fit_monitor{false};
+  double monitor_tau_s{0.0};  ///< used when not fitted
 
   template <class T>
   bool operator()(T const* const* p, T* r) const {
@@ -99,8 +104,21 @@ struct SimulationResidual {
     }
     const std::size_t n = rec->time_s.size();
     std::vector<T> w(n);
-    simulate_joint_velocity(m, rec->time_s.data(), rec->current_A.data(), n,
-                            T(rec->velocity_rad_s[0]), sim, w.data());
+    if (one_stage && fit_monitor) {
+      std::vector<T> i(n);
+      for (std::size_t k = 0; k < n; ++k)
+        i[k] = models::motor_current_from_monitor(T(rec->current_A[k]), T(rec->current_rate_A_s[k]),
+                                                  p[4][0]);
+      simulate_joint_velocity(m, rec->time_s.data(), i.data(), n, T(rec->velocity_rad_s[0]), sim,
+                              w.data());
+    } else if (monitor_tau_s != 0.0) {
+      const std::vector<double> i = rec->motor_current(monitor_tau_s);
+      simulate_joint_velocity(m, rec->time_s.data(), i.data(), n, T(rec->velocity_rad_s[0]), sim,
+                              w.data());
+    } else {
+      simulate_joint_velocity(m, rec->time_s.data(), rec->current_A.data(), n,
+                              T(rec->velocity_rad_s[0]), sim, w.data());
+    }
     for (std::size_t k = 0; k < n; ++k) r[k] = w[k] - T(rec->velocity_rad_s[k]);
     return true;
   }
@@ -112,7 +130,7 @@ void add_simulation_residuals(ceres::Problem& problem, const std::vector<JointFi
     SimulationResidual f = proto;
     f.rec = &rec;
     auto* cost =
-        new ceres::DynamicAutoDiffCostFunction<SimulationResidual, 4>(new SimulationResidual(f));
+        new ceres::DynamicAutoDiffCostFunction<SimulationResidual, 5>(new SimulationResidual(f));
     for (std::size_t b = 0; b < blocks.size(); ++b) cost->AddParameterBlock(1);
     cost->SetNumResiduals(static_cast<int>(rec.time_s.size()));
     problem.AddResidualBlock(cost, nullptr, blocks);
@@ -151,31 +169,72 @@ LogSelection parse_log_selection(const std::string& text) {
   return s;
 }
 
-JointFitRecord prepare_joint_record(const MotorLog& log, const MotorFitConfig& config,
-                                    double start_s, double end_s) {
+std::vector<double> JointFitRecord::motor_current(double tau_s) const {
+  return tau_s == 0.0 ? current_A : motor_current_A(current_A, current_rate_A_s, tau_s);
+}
+
+namespace {
+
+void refuse_unconnected(const MotorLog& log) {
   if (looks_unconnected(log))
     throw InputError(log.path, 0,
                      "this channel looks unconnected (angle still while the velocity floats): "
                      "use the tested joint's motor1 log");
-  if (log.size() < config.skip_first_rows + kMinRows)
-    throw InputError(log.path, 0,
-                     "only " + std::to_string(log.size()) + " rows: too short to fit (need " +
-                         std::to_string(config.skip_first_rows + kMinRows) + ")");
+}
+
+std::string window_text(double a, double b) {
+  char buf[64];
+  if (std::isfinite(b))
+    std::snprintf(buf, sizeof buf, "@%g:%g", a, b);
+  else
+    std::snprintf(buf, sizeof buf, "@%g:", a);
+  return buf;
+}
+
+/// Rows in [start_s, end_s] (seconds from the first row) after the idle rows, with `zero`
+/// subtracted from the velocity.
+JointFitRecord record_of(const MotorLog& log, const MotorFitConfig& config, double zero,
+                         double start_s, double end_s, const std::string& name) {
   JointFitRecord r;
   r.path = log.path;
-  r.name = std::filesystem::path(log.path).filename().string();
-  if (start_s > 0 || std::isfinite(end_s)) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "@%g:%g", start_s, end_s);
-    r.name += std::isfinite(end_s) ? buf : (std::string("@") + std::to_string(start_s) + ":");
-  }
+  r.name = name;
+  r.velocity_zero_rad_s = zero;
   for (std::size_t k = config.skip_first_rows; k < log.size(); ++k) {
     const double t = log.time_s[k] - log.time_s[0];
     if (t < start_s || t > end_s) continue;
     r.time_s.push_back(log.time_s[k]);
     r.current_A.push_back(log.current_A[k]);
-    r.velocity_rad_s.push_back(log.velocity_motor_rad_s[k] - config.velocity_zero_offset_rad_s);
+    r.velocity_rad_s.push_back(log.velocity_motor_rad_s[k] - zero);
   }
+  r.current_rate_A_s = current_rate_A_s(r.time_s, r.current_A);
+  return r;
+}
+
+std::string findings_summary(const LogScreening& s) {
+  std::string out;
+  for (const auto& f : s.findings)
+    if (f.excludes_velocity) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "%s%s %.1f-%.1f s", out.empty() ? "" : "; ", to_string(f.kind),
+                    f.start_s, f.end_s);
+      out += buf;
+    }
+  return out;
+}
+
+}  // namespace
+
+JointFitRecord prepare_joint_record(const MotorLog& log, models::JointId joint,
+                                    const MotorFitConfig& config, double start_s, double end_s) {
+  refuse_unconnected(log);
+  if (log.size() < config.skip_first_rows + kMinRows)
+    throw InputError(log.path, 0,
+                     "only " + std::to_string(log.size()) + " rows: too short to fit (need " +
+                         std::to_string(config.skip_first_rows + kMinRows) + ")");
+  std::string name = std::filesystem::path(log.path).filename().string();
+  if (start_s > 0 || std::isfinite(end_s)) name += window_text(start_s, end_s);
+  const VelocityZero zero = estimate_velocity_zero(log, config, joint, start_s, end_s);
+  JointFitRecord r = record_of(log, config, zero.rad_s, start_s, end_s, name);
   if (r.time_s.size() < kMinRows)
     throw InputError(log.path, 0,
                      "only " + std::to_string(r.time_s.size()) +
@@ -183,6 +242,54 @@ JointFitRecord prepare_joint_record(const MotorLog& log, const MotorFitConfig& c
                          "short to fit (need " +
                          std::to_string(kMinRows) + ")");
   return r;
+}
+
+PreparedLog prepare_joint_log(const std::string& argument, models::JointId joint,
+                              const MotorFitConfig& config, LogRole role) {
+  const LogSelection sel = parse_log_selection(argument);
+  const MotorLog log = read_motor_log(sel.path, AngleUnitChoice::detect);
+  refuse_unconnected(log);
+  if (log.size() < config.skip_first_rows + kMinRows)
+    throw InputError(log.path, 0,
+                     "only " + std::to_string(log.size()) + " rows: too short to fit (need " +
+                         std::to_string(config.skip_first_rows + kMinRows) + ")");
+  PreparedLog out;
+  out.screening = screen_motor_log(log, joint, config, sel.start_s, sel.end_s);
+  const LogScreening& sc = out.screening;
+  const std::string file = std::filesystem::path(log.path).filename().string();
+  const bool whole = sc.usable.size() == 1 && sc.excluded_s == 0.0;
+  if (role == LogRole::validation &&
+      sc.excluded_fraction() > config.screening.validation_max_flagged_fraction) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "%.0f %% of this validation log is flagged by the screening (more than %.0f %%): "
+                  "not scored (",
+                  100.0 * sc.excluded_fraction(),
+                  100.0 * config.screening.validation_max_flagged_fraction);
+    throw InputError(
+        log.path, 0,
+        buf + findings_summary(sc) + "); give --no-screen to score it anyway, or leave it out");
+  }
+  for (const auto& [a, b] : sc.usable) {
+    const bool window = sel.start_s > 0 || std::isfinite(sel.end_s);
+    const std::string name =
+        whole ? file + (window ? window_text(sel.start_s, sel.end_s) : "")
+              : file + window_text(std::floor(a * 100) / 100, std::ceil(b * 100) / 100);
+    JointFitRecord r = record_of(log, config, sc.velocity_zero.rad_s, a, b, name);
+    if (r.time_s.size() >= kMinRows) out.records.push_back(std::move(r));
+  }
+  if (out.records.empty())
+    throw InputError(log.path, 0,
+                     "nothing left to " + std::string(role == LogRole::fit ? "fit" : "score") +
+                         " after the screening (" + findings_summary(sc) +
+                         "); give --no-screen to use it anyway, or leave it out");
+  return out;
+}
+
+std::vector<JointFitRecord> records_of(const std::vector<PreparedLog>& logs) {
+  std::vector<JointFitRecord> out;
+  for (const auto& l : logs) out.insert(out.end(), l.records.begin(), l.records.end());
+  return out;
 }
 
 SteadyStateFit fit_steady_state_friction(const std::vector<JointFitRecord>& records,
@@ -250,7 +357,8 @@ SteadyStateFit fit_steady_state_friction(const std::vector<JointFitRecord>& reco
 }
 
 Scores score_joint(const models::JointMotor<double>& motor,
-                   const std::vector<JointFitRecord>& records, const JointVelocitySimulation& sim) {
+                   const std::vector<JointFitRecord>& records, const JointVelocitySimulation& sim,
+                   double monitor_tau_s) {
   Scores s;
   std::vector<std::vector<double>> modelled;
   std::vector<std::span<const double>> meas_spans, model_spans;
@@ -264,8 +372,8 @@ Scores score_joint(const models::JointMotor<double>& motor,
   for (std::size_t r = 0; r < records.size(); ++r)
     jobs.push_back(std::async(std::launch::async, [&, r] {
       const auto& rec = records[r];
-      const JointTrajectory tr =
-          simulate_joint(motor, rec.time_s, rec.current_A, rec.velocity_rad_s[0], 0.0, opt);
+      const JointTrajectory tr = simulate_joint(motor, rec.time_s, rec.motor_current(monitor_tau_s),
+                                                rec.velocity_rad_s[0], 0.0, opt);
       modelled[r] = sim.driver_filter ? tr.omega_filtered_rad_s : tr.omega_motor_rad_s;
     }));
   for (auto& f : jobs) f.get();
@@ -319,20 +427,28 @@ namespace {
 
 /// The one-stage problem on `records` from `start`; returns the solved values and statistics.
 FitStatistics solve_one_stage(const std::vector<JointFitRecord>& records, int j,
-                              const MotorFitConfig& config, double (&v)[4], std::string* report) {
+                              const MotorFitConfig& config, double (&v)[5], std::string* report) {
   double& k_t = v[0];
   double& b = v[1];
   double& tau_c = v[2];
   double& sigma = v[3];
+  double& tau_m = v[4];
   ceres::Problem problem;
   SimulationResidual proto{
       nullptr, config.simulation, config.inertia_motor_side[j], config.gear_ratio[j], true, {}};
-  add_simulation_residuals(problem, records, proto, {&k_t, &b, &tau_c, &sigma});
-  const std::vector<ScalarParameter> params{
+  proto.fit_monitor = config.fit_current_monitor;
+  proto.monitor_tau_s = config.monitor_time_constant.initial;
+  std::vector<double*> blocks{&k_t, &b, &tau_c, &sigma};
+  if (config.fit_current_monitor) blocks.push_back(&tau_m);
+  add_simulation_residuals(problem, records, proto, blocks);
+  std::vector<ScalarParameter> params{
       {"k_t", &k_t, config.os_k_t.lower, config.os_k_t.upper},
       {"viscous_motor_side", &b, config.os_viscous.lower, config.os_viscous.upper},
       {"coulomb_motor_side", &tau_c, config.os_coulomb.lower, config.os_coulomb.upper},
       {"sigma", &sigma, config.os_sigma.lower, config.os_sigma.upper}};
+  if (config.fit_current_monitor)
+    params.push_back({"current_monitor_time_constant", &tau_m, config.monitor_time_constant.lower,
+                      config.monitor_time_constant.upper});
   const std::string brief = solve_bounded(problem, params, "one-stage fit (k_t, b, tau_c, sigma)");
   if (report) *report = brief;
   return parameter_statistics(problem, params, sizes(records));
@@ -347,8 +463,8 @@ OneStageResult fit_joint_one_stage(models::JointId joint, const std::vector<Join
   if (fit.empty()) throw std::invalid_argument("fit_joint_one_stage: no fit records");
   const int j = static_cast<int>(joint);
   auto inside = [](double x, const Bounded3& b) { return std::clamp(x, b.lower, b.upper); };
-  double v[4] = {config.os_k_t.initial, config.os_viscous.initial, config.os_coulomb.initial,
-                 config.os_sigma.initial};
+  double v[5] = {config.os_k_t.initial, config.os_viscous.initial, config.os_coulomb.initial,
+                 config.os_sigma.initial, config.monitor_time_constant.initial};
   if (start) {
     v[0] = inside(start->torque_constant_Nm_per_A, config.os_k_t);
     v[1] = inside(start->friction.viscous_Nm_s_per_rad, config.os_viscous);
@@ -356,21 +472,40 @@ OneStageResult fit_joint_one_stage(models::JointId joint, const std::vector<Join
     v[3] = inside(start->friction.sigma_s_per_rad, config.os_sigma);
   }
   OneStageResult out;
-  out.stats = solve_one_stage(fit, j, config, v, &out.solver_report);
+  // Two starts, the given one and the configuration's: a collapsed two-stage result (a steady-state
+  // step misled by a contact) would otherwise hold the fit in its valley. The lower cost wins.
+  {
+    double w[5] = {config.os_k_t.initial, config.os_viscous.initial, config.os_coulomb.initial,
+                   config.os_sigma.initial, config.monitor_time_constant.initial};
+    std::string report_v, report_w;
+    FitStatistics sv = solve_one_stage(fit, j, config, v, &report_v);
+    if (start) {
+      FitStatistics sw = solve_one_stage(fit, j, config, w, &report_w);
+      if (sw.rss < sv.rss) {
+        std::copy(std::begin(w), std::end(w), std::begin(v));
+        sv = std::move(sw);
+        report_v = report_w + " (from the configured start; the two-stage start ended higher)";
+      }
+    }
+    out.stats = std::move(sv);
+    out.solver_report = report_v;
+  }
   const double k_t = v[0], b = v[1], tau_c = v[2], sigma = v[3];
+  out.monitor_tau_s = v[4];
+  const int n_par = static_cast<int>(out.stats.parameters.size());
   // Between-log spread: the same fit on each log alone, from the pooled estimate. Its standard
   // error of the mean captures what differs from log to log, which the covariance cannot.
   if (fit.size() >= 3) {
-    std::vector<std::array<double, 4>> per_log(fit.size());
+    std::vector<std::array<double, 5>> per_log(fit.size());
     std::vector<std::future<void>> jobs;
     for (std::size_t r = 0; r < fit.size(); ++r)
       jobs.push_back(std::async(std::launch::async, [&, r] {
-        double w[4] = {v[0], v[1], v[2], v[3]};
+        double w[5] = {v[0], v[1], v[2], v[3], v[4]};
         solve_one_stage({fit[r]}, j, config, w, nullptr);
-        per_log[r] = {w[0], w[1], w[2], w[3]};
+        per_log[r] = {w[0], w[1], w[2], w[3], w[4]};
       }));
     for (auto& f : jobs) f.get();
-    for (int p = 0; p < 4; ++p) {
+    for (int p = 0; p < n_par; ++p) {
       double mean = 0, var = 0;
       for (const auto& e : per_log) mean += e[p];
       mean /= static_cast<double>(per_log.size());
@@ -386,8 +521,8 @@ OneStageResult fit_joint_one_stage(models::JointId joint, const std::vector<Join
   m.torque_constant_Nm_per_A = k_t;
   m.friction = {b, tau_c, sigma};
   out.params = models::joint_parameters_from_dynamics(joint, m, k_t);
-  out.fit = score_joint(m, fit, config.simulation);
-  out.validation = score_joint(m, validation, config.simulation);
+  out.fit = score_joint(m, fit, config.simulation, out.monitor_tau_s);
+  out.validation = score_joint(m, validation, config.simulation, out.monitor_tau_s);
   return out;
 }
 

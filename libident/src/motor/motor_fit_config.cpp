@@ -10,7 +10,8 @@ namespace {
 
 const char* kSchema = R"({
   "type": "object",
-  "required": ["format", "version", "velocity_zero_offset_rad_s", "joints", "skip_first_rows",
+  "required": ["format", "version", "velocity_zero_offset_rad_s", "velocity_zero", "current_monitor",
+               "screening", "joints", "skip_first_rows",
                "steady_state", "dynamic", "one_stage", "arm"],
   "additionalProperties": false,
   "definitions": {
@@ -37,6 +38,36 @@ const char* kSchema = R"({
     "format": {"enum": ["axo-fit-motor-config"]},
     "version": {"enum": [1]},
     "velocity_zero_offset_rad_s": {"type": "number", "minimum": -20, "maximum": 20},
+    "velocity_zero": {"type": "object", "additionalProperties": false,
+      "required": ["estimate", "min_angle_span_s", "warn_beyond_counts"],
+      "properties": {"estimate": {"type": "boolean"}, "min_angle_span_s": {"$ref": "#/definitions/pos"},
+                     "warn_beyond_counts": {"$ref": "#/definitions/pos"}}},
+    "current_monitor": {"type": "object", "additionalProperties": false,
+      "required": ["fit", "initial_s", "lower_s", "upper_s"],
+      "properties": {"fit": {"type": "boolean"}, "initial_s": {"type": "number", "minimum": 0, "maximum": 1},
+                     "lower_s": {"type": "number", "minimum": 0, "maximum": 1},
+                     "upper_s": {"type": "number", "minimum": 0, "maximum": 1}}},
+    "screening": {"type": "object", "additionalProperties": false,
+      "required": ["enabled", "end_stops_deg", "end_stop_margin_deg", "angle_valid_deg", "stall",
+                   "failed_run", "clock_gap_s", "settle_s", "validation_max_flagged_fraction"],
+      "properties": {
+        "enabled": {"type": "boolean"},
+        "end_stops_deg": {"type": "object", "required": ["shoulder", "elbow"], "additionalProperties": false,
+          "properties": {"shoulder": {"type": "array", "maxItems": 2, "items": {"type": "number"}},
+                         "elbow": {"type": "array", "maxItems": 2, "items": {"type": "number"}}}},
+        "end_stop_margin_deg": {"$ref": "#/definitions/pos"},
+        "angle_valid_deg": {"type": "array", "minItems": 2, "maxItems": 2, "items": {"type": "number"}},
+        "stall": {"type": "object", "additionalProperties": false,
+          "required": ["min_duration_s", "velocity_counts", "min_current_A"],
+          "properties": {"min_duration_s": {"$ref": "#/definitions/pos"}, "velocity_counts": {"$ref": "#/definitions/pos"},
+                         "min_current_A": {"$ref": "#/definitions/pos"}}},
+        "failed_run": {"type": "object", "additionalProperties": false,
+          "required": ["current_A", "min_active_fraction"],
+          "properties": {"current_A": {"$ref": "#/definitions/pos"},
+                         "min_active_fraction": {"type": "number", "minimum": 0, "maximum": 1}}},
+        "clock_gap_s": {"$ref": "#/definitions/pos"},
+        "settle_s": {"type": "number", "minimum": 0, "maximum": 10},
+        "validation_max_flagged_fraction": {"type": "number", "minimum": 0, "maximum": 1}}},
     "joints": {"type": "object", "required": ["shoulder", "elbow"], "additionalProperties": false,
                "properties": {"shoulder": {"$ref": "#/definitions/joint"}, "elbow": {"$ref": "#/definitions/joint"}}},
     "skip_first_rows": {"type": "integer", "minimum": 0, "maximum": 1000},
@@ -59,9 +90,15 @@ const char* kSchema = R"({
     "one_stage": {"type": "object", "additionalProperties": false, "required": ["initial", "lower", "upper"],
       "properties": {"initial": {"$ref": "#/definitions/four"}, "lower": {"$ref": "#/definitions/four"},
                      "upper": {"$ref": "#/definitions/four"}}},
-    "arm": {"type": "object", "additionalProperties": false, "required": ["links", "gravity", "lower", "upper"],
+    "arm": {"type": "object", "additionalProperties": false,
+      "required": ["links", "gravity", "refit", "inertia_scale", "lower", "upper"],
       "properties": {"links": {"type": "array", "minItems": 2, "maxItems": 2, "items": {"$ref": "#/definitions/link"}},
                      "gravity": {"$ref": "#/definitions/pos"},
+                     "refit": {"enum": ["map", "coulomb"]},
+                     "inertia_scale": {"type": "object", "additionalProperties": false,
+                       "required": ["lower", "upper", "prior_log_sd"],
+                       "properties": {"lower": {"$ref": "#/definitions/pos"}, "upper": {"$ref": "#/definitions/pos"},
+                                      "prior_log_sd": {"$ref": "#/definitions/pos"}}},
                      "lower": {"$ref": "#/definitions/armb"}, "upper": {"$ref": "#/definitions/armb"}}}
   }
 })";
@@ -94,6 +131,38 @@ MotorFitConfig load_motor_fit_config(const std::string& user_path) {
   c.gear_ratio = {j["joints"]["shoulder"]["gear_ratio"].get<double>(),
                   j["joints"]["elbow"]["gear_ratio"].get<double>()};
   c.skip_first_rows = j["skip_first_rows"];
+  const auto& vz = j["velocity_zero"];
+  c.estimate_velocity_zero = vz["estimate"];
+  c.velocity_zero_min_angle_span_s = vz["min_angle_span_s"];
+  c.velocity_zero_warn_counts = vz["warn_beyond_counts"];
+  const auto& cm = j["current_monitor"];
+  c.fit_current_monitor = cm["fit"];
+  c.monitor_time_constant = {cm["initial_s"], cm["lower_s"], cm["upper_s"]};
+  if (!(c.monitor_time_constant.lower < c.monitor_time_constant.upper) ||
+      c.monitor_time_constant.initial < c.monitor_time_constant.lower ||
+      c.monitor_time_constant.initial > c.monitor_time_constant.upper)
+    throw InputError(name, 0,
+                     "field 'current_monitor': need lower_s < upper_s and initial_s between them");
+  const auto& sc = j["screening"];
+  ScreeningConfig& s = c.screening;
+  s.enabled = sc["enabled"];
+  for (int k = 0; k < 2; ++k)
+    s.end_stops_deg[k] =
+        sc["end_stops_deg"][k == 0 ? "shoulder" : "elbow"].get<std::vector<double>>();
+  s.end_stop_margin_deg = sc["end_stop_margin_deg"];
+  s.angle_valid_deg = {sc["angle_valid_deg"][0].get<double>(),
+                       sc["angle_valid_deg"][1].get<double>()};
+  if (!(s.angle_valid_deg[0] < s.angle_valid_deg[1]))
+    throw InputError(name, 0,
+                     "field 'screening.angle_valid_deg': need [lower, upper], lower < upper");
+  s.stall_min_duration_s = sc["stall"]["min_duration_s"];
+  s.stall_velocity_counts = sc["stall"]["velocity_counts"];
+  s.stall_min_current_A = sc["stall"]["min_current_A"];
+  s.failed_current_A = sc["failed_run"]["current_A"];
+  s.failed_min_active_fraction = sc["failed_run"]["min_active_fraction"];
+  s.clock_gap_s = sc["clock_gap_s"];
+  s.settle_s = sc["settle_s"];
+  s.validation_max_flagged_fraction = sc["validation_max_flagged_fraction"];
   const auto& ss = j["steady_state"];
   c.smoothing_points = ss["smoothing_points"];
   if (c.smoothing_points % 2 == 0)
@@ -129,6 +198,12 @@ MotorFitConfig load_motor_fit_config(const std::string& user_path) {
     c.arm_sigma_upper[k] = arm["upper"]["sigma"][k];
   }
   c.links.gravity_m_s2 = arm["gravity"];
+  c.arm_refit_map = arm["refit"] == "map";
+  c.arm_inertia_scale_lower = arm["inertia_scale"]["lower"];
+  c.arm_inertia_scale_upper = arm["inertia_scale"]["upper"];
+  c.arm_inertia_scale_prior_log_sd = arm["inertia_scale"]["prior_log_sd"];
+  if (!(c.arm_inertia_scale_lower <= 1.0 && 1.0 <= c.arm_inertia_scale_upper))
+    throw InputError(name, 0, "field 'arm.inertia_scale': need lower <= 1 <= upper");
   return c;
 }
 

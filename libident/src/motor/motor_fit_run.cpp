@@ -1,57 +1,131 @@
 #include "axo/ident/motor/motor_fit_run.hpp"
 
+#include <cstdio>
+
+#include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/motor/arm_refit.hpp"
+#include "axo/ident/motor/joint_identity_check.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
 
 namespace axo::ident {
 
 namespace {
 
-std::vector<JointFitRecord> joint_records(const std::vector<std::string>& args,
-                                          const MotorFitConfig& config,
-                                          std::vector<models::PackInput>& inputs) {
-  std::vector<JointFitRecord> out;
+std::vector<PreparedLog> prepared_logs(const std::vector<std::string>& args, models::JointId joint,
+                                       const MotorFitConfig& config, LogRole role,
+                                       std::vector<models::PackInput>& inputs) {
+  std::vector<PreparedLog> out;
   for (const auto& a : args) {
-    const LogSelection sel = parse_log_selection(a);
-    out.push_back(prepare_joint_record(read_motor_log(sel.path, AngleUnitChoice::detect), config,
-                                       sel.start_s, sel.end_s));
-    inputs.push_back(hashed_input(sel.path));
+    out.push_back(prepare_joint_log(a, joint, config, role));
+    inputs.push_back(hashed_input(parse_log_selection(a).path));
   }
   return out;
+}
+
+nlohmann::json logs_json(const std::vector<PreparedLog>& logs, const char* role) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& l : logs) {
+    nlohmann::json j = to_json(l.screening);
+    j["role"] = role;
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& r : l.records) names.push_back(r.name);
+    j["records"] = names;
+    out.push_back(j);
+  }
+  return out;
+}
+
+std::string screening_summary(const std::vector<PreparedLog>& logs) {
+  std::string out;
+  for (const auto& l : logs) out += screening_text(l.screening);
+  return out.empty() ? "" : "screening:\n" + out;
 }
 
 }  // namespace
 
 MotorFitOutcome run_joint_fit(JointFitRequest r) {
-  const auto fit = joint_records(r.fit_logs, r.config, r.provenance.inputs);
-  const auto val = joint_records(r.validate_logs, r.config, r.provenance.inputs);
+  const auto fit_logs =
+      prepared_logs(r.fit_logs, r.joint, r.config, LogRole::fit, r.provenance.inputs);
+  const auto val_logs =
+      prepared_logs(r.validate_logs, r.joint, r.config, LogRole::validation, r.provenance.inputs);
+  const auto fit = records_of(fit_logs);
+  const auto val = records_of(val_logs);
   const JointFitResult two = fit_joint_two_stage(r.joint, fit, val, r.config);
   std::optional<OneStageResult> one;
   if (r.one_stage) one = fit_joint_one_stage(r.joint, fit, val, r.config, &two.params.motor);
-  const JointFitMethod m = r.one_stage ? r.method : JointFitMethod::two_stage;
+  // The pack's method: as asked; by default the one that validates better, or without validation
+  // logs the one-stage fit (the model the recovery tests show unbiased;
+  // docs/results/motor-fits.md).
+  JointFitMethod m = r.one_stage ? JointFitMethod::one_stage : JointFitMethod::two_stage;
+  std::string why;
+  if (!r.one_stage) {
+    why = "the one-stage fit was turned off";
+  } else if (r.method) {
+    m = *r.method;
+    why = "as asked (--method)";
+  } else if (!val.empty()) {
+    const bool one_better = one->validation.pooled_nmse >= two.validation.pooled_nmse;
+    m = one_better ? JointFitMethod::one_stage : JointFitMethod::two_stage;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "it validates better (pooled NMSE %.4f against %.4f)",
+                  one_better ? one->validation.pooled_nmse : two.validation.pooled_nmse,
+                  one_better ? two.validation.pooled_nmse : one->validation.pooled_nmse);
+    why = buf;
+  } else {
+    why =
+        "no validation logs were given; the one-stage fit is the default (it fits the monitor's "
+        "lag "
+        "and is unbiased on simulated logs)";
+  }
+  const models::JointMotor<double>& chosen =
+      m == JointFitMethod::one_stage ? one->params.motor : two.params.motor;
+  if (r.check_joint)
+    if (const auto mismatch = joint_mismatch(r.joint, chosen))
+      throw InputError(r.fit_logs.empty() ? "" : parse_log_selection(r.fit_logs[0]).path, 0,
+                       *mismatch);
+  nlohmann::json logs = logs_json(fit_logs, "fit");
+  for (auto& v : logs_json(val_logs, "validation")) logs.push_back(v);
   MotorFitOutcome out;
-  out.pack = joint_motor_pack(two, one, m, r.config, r.provenance);
-  out.summary = std::string("pack parameters from the ") +
-                (m == JointFitMethod::one_stage ? "one" : "two") + "-stage fit\n" +
-                joint_fit_summary(two, one);
+  out.pack = joint_motor_pack(two, one, m, why, logs, r.config, r.provenance);
+  out.summary = screening_summary(fit_logs) + screening_summary(val_logs) +
+                joint_fit_summary(two, one) + "pack parameters from the " +
+                (m == JointFitMethod::one_stage ? "one" : "two") + "-stage fit: " + why + "\n";
   return out;
 }
 
 MotorFitOutcome run_arm_refit(ArmRefitRequest r) {
-  const auto fit = load_arm_records(r.fit_pairs, r.unit, r.config);
-  const auto val = load_arm_records(r.validate_pairs, r.unit, r.config);
-  for (const auto* list : {&fit, &val})
-    for (const auto& rec : *list) {
-      r.provenance.inputs.push_back(hashed_input(rec.shoulder_path));
-      r.provenance.inputs.push_back(hashed_input(rec.elbow_path));
+  std::vector<LogScreening> fit_screens, val_screens;
+  auto fit = load_arm_records(r.fit_pairs, r.unit, r.config, &fit_screens, r.check_pairs);
+  auto val = load_arm_records(r.validate_pairs, r.unit, r.config, &val_screens, r.check_pairs);
+  for (const auto* list : {&r.fit_pairs, &r.validate_pairs})
+    for (const auto& pair : *list) {
+      const auto colon = pair.find(':');
+      r.provenance.inputs.push_back(hashed_input(pair.substr(0, colon)));
+      r.provenance.inputs.push_back(hashed_input(pair.substr(colon + 1)));
     }
   r.provenance.inputs.push_back(hashed_input(r.shoulder_pack));
   r.provenance.inputs.push_back(hashed_input(r.elbow_pack));
-  const auto start = arm_from_joint_packs(read_pack_file(r.shoulder_pack), r.shoulder_pack,
-                                          read_pack_file(r.elbow_pack), r.elbow_pack, r.config);
-  const ArmRefitResult result = refit_arm(start, fit, val, r.config);
-  return {arm_pack(result, r.config, r.provenance), arm_refit_summary(result)};
+  const nlohmann::json shoulder = read_pack_file(r.shoulder_pack),
+                       elbow = read_pack_file(r.elbow_pack);
+  const auto start = arm_from_joint_packs(shoulder, r.shoulder_pack, elbow, r.elbow_pack, r.config);
+  const std::array<JointPackPrior, 2> priors = {joint_pack_prior(shoulder, r.shoulder_pack),
+                                                joint_pack_prior(elbow, r.elbow_pack)};
+  for (auto* list : {&fit, &val})
+    apply_current_monitor(*list, {priors[0].monitor_tau_s, priors[1].monitor_tau_s});
+  const ArmRefitResult result = refit_arm(start, fit, val, r.config, priors);
+  nlohmann::json logs = nlohmann::json::array();
+  for (const auto& [list, role] : {std::pair{&fit_screens, "fit"}, {&val_screens, "validation"}})
+    for (const auto& sc : *list) {
+      nlohmann::json j = to_json(sc);
+      j["role"] = role;
+      logs.push_back(j);
+    }
+  std::string summary;
+  for (const auto* list : {&fit_screens, &val_screens})
+    for (const auto& sc : *list) summary += screening_text(sc);
+  if (!summary.empty()) summary = "screening:\n" + summary;
+  return {arm_pack(result, r.config, r.provenance, logs), summary + arm_refit_summary(result)};
 }
 
 }  // namespace axo::ident

@@ -105,7 +105,8 @@ nlohmann::json method_block(const models::JointMotorParameters& params, const Fi
 }  // namespace
 
 nlohmann::json joint_motor_pack(const JointFitResult& r, const std::optional<OneStageResult>& os,
-                                JointFitMethod method, const MotorFitConfig& config,
+                                JointFitMethod method, const std::string& why,
+                                const nlohmann::json& logs, const MotorFitConfig& config,
                                 const Provenance& prov) {
   if (method == JointFitMethod::one_stage && !os)
     throw std::invalid_argument("joint_motor_pack: one-stage method without a one-stage result");
@@ -179,8 +180,24 @@ nlohmann::json joint_motor_pack(const JointFitResult& r, const std::optional<One
     notes.push_back(a + " and " + b +
                     " are correlated beyond 0.99: the data determine only a combination of them");
 
+  // The current monitor's time constant the chosen parameters were fitted with (the two-stage fit
+  // drives the model with the logged current as the thesis did: 0).
+  nlohmann::json monitor = {{"time_constant_s", chose_one ? os->monitor_tau_s : 0.0},
+                            {"fitted", chose_one && config.fit_current_monitor}};
+  if (chose_one && config.fit_current_monitor) {
+    monitor["std_error"] = c["std_error"].value("current_monitor_time_constant", nlohmann::json());
+    for (const auto& b : c["at_bound"])
+      if (b["name"] == "current_monitor_time_constant")
+        notes.push_back(
+            "the current monitor's time constant sits at its " + b["bound"].get<std::string>() +
+            " bound: at the lower bound (0) the data show no monitor lag (the logged current is "
+            "the motor's own, as in a simulated lab whose lag is in the motor)");
+  }
   nlohmann::json pack = {
       {"method", chose_one ? "one-stage" : "two-stage"},
+      {"method_reason", why},
+      {"current_monitor", monitor},
+      {"logs", logs},
       {"parameters", models::to_json(params)},
       {"std_error", c["std_error"]},
       {"at_bound", c["at_bound"]},
@@ -193,7 +210,9 @@ nlohmann::json joint_motor_pack(const JointFitResult& r, const std::optional<One
         {"integrator", config.simulation.integrator == FitIntegrator::rk4 ? "rk4" : "euler"},
         {"substeps", config.simulation.substeps},
         {"scored_after_driver_filter", config.simulation.driver_filter},
-        {"velocity_zero_offset_rad_s", config.velocity_zero_offset_rad_s}}},
+        {"velocity_zero_offset_rad_s", config.velocity_zero_offset_rad_s},
+        {"velocity_zero_estimated", config.estimate_velocity_zero},
+        {"screened", config.screening.enabled}}},
       {"config", config.source},
       {"notes", notes}};
   if (c.contains("std_error_between_logs"))

@@ -91,14 +91,22 @@ PackValidation joint_motor_validation(const std::string& pack_path, const nlohma
   MotorFitConfig config = load_motor_fit_config();
   if (v.pack.contains("procedure") && v.pack["procedure"].contains("velocity_zero_offset_rad_s"))
     config.velocity_zero_offset_rad_s = v.pack["procedure"]["velocity_zero_offset_rad_s"];
+  // The current the motor saw: rebuilt with the pack's monitor time constant (0 in packs from
+  // before it was identified, and for the two-stage fit).
+  double monitor_tau_s = 0.0;
+  if (v.pack.contains("current_monitor") && v.pack["current_monitor"].contains("time_constant_s"))
+    monitor_tau_s = v.pack["current_monitor"]["time_constant_s"].get<double>();
+  std::vector<JointFitRecord> records;
   for (const auto& arg : logs) {
-    const LogSelection sel = parse_log_selection(arg);
-    const JointFitRecord rec =
-        prepare_joint_record(read_motor_log(sel.path), config, sel.start_s, sel.end_s);
+    PreparedLog l = prepare_joint_log(arg, p.joint, config, LogRole::validation);
+    v.screenings.push_back(l.screening);
+    for (auto& rec : l.records) records.push_back(std::move(rec));
+  }
+  for (const JointFitRecord& rec : records) {
     JointSimulationOptions opt;
     opt.hold = sim.hold;
-    const JointTrajectory tr =
-        simulate_joint(p.motor, rec.time_s, rec.current_A, rec.velocity_rad_s[0], 0.0, opt);
+    const JointTrajectory tr = simulate_joint(p.motor, rec.time_s, rec.motor_current(monitor_tau_s),
+                                              rec.velocity_rad_s[0], 0.0, opt);
     ValidatedRecord r;
     r.name = rec.name;
     r.signal = "velocity (motor side)";
@@ -121,7 +129,14 @@ PackValidation arm_validation(const std::string& pack_path, const nlohmann::json
   });
   const JointVelocitySimulation sim = simulation_of(v.pack);
   const MotorFitConfig config = load_motor_fit_config();
-  for (const auto& rec : load_arm_records(pairs, AngleUnitChoice::detect, config)) {
+  std::vector<ArmFitRecord> records =
+      load_arm_records(pairs, AngleUnitChoice::detect, config, &v.screenings);
+  std::array<double, 2> tau{0.0, 0.0};
+  if (v.pack.contains("current_monitor") && v.pack["current_monitor"].contains("time_constant_s"))
+    tau = {v.pack["current_monitor"]["time_constant_s"][0].get<double>(),
+           v.pack["current_monitor"]["time_constant_s"][1].get<double>()};
+  apply_current_monitor(records, tau);
+  for (const auto& rec : records) {
     const auto w = simulate_arm_velocities(p.model(), rec, sim);
     for (int j = 0; j < 2; ++j) {
       ValidatedRecord r;

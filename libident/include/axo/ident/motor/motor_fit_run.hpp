@@ -5,6 +5,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,10 @@ struct JointFitRequest {
   models::JointId joint{models::JointId::elbow};
   std::vector<std::string> fit_logs, validate_logs;  ///< LOG or LOG\@START:END
   bool one_stage{true};
-  JointFitMethod method{JointFitMethod::two_stage};  ///< the pack's parameters (one-stage needs it)
+  /// The pack's parameters; unset: the better-validating fit, or the one-stage fit without
+  /// validation logs.
+  std::optional<JointFitMethod> method;
+  bool check_joint{true};  ///< refuse logs that look like the other joint's
   MotorFitConfig config;
   Provenance provenance;  ///< tool, command, time; the logs are added to its inputs
 };
@@ -35,6 +39,7 @@ struct ArmRefitRequest {
   std::string shoulder_pack, elbow_pack;
   std::vector<std::string> fit_pairs, validate_pairs;  ///< SHOULDER_LOG:ELBOW_LOG
   AngleUnitChoice unit{AngleUnitChoice::detect};
+  bool check_pairs{true};  ///< refuse a pair whose first log does not carry the arm's weight
   MotorFitConfig config;
   Provenance provenance;  ///< the logs and both packs are added to its inputs
 };

@@ -19,10 +19,12 @@ void estimates_json(const FitStatistics& st, nlohmann::json& std_error, nlohmann
 
 enum class JointFitMethod { two_stage, one_stage };
 
-/// The pack's `parameters` come from `method`; both methods' results are recorded.
+/// The pack's `parameters` come from `method` (chosen for the reason `why`); both methods'
+/// results are recorded, and `logs`, the screening of every log (with its velocity zero).
 nlohmann::json joint_motor_pack(const JointFitResult& two_stage,
                                 const std::optional<OneStageResult>& one_stage,
-                                JointFitMethod method, const MotorFitConfig& config,
+                                JointFitMethod method, const std::string& why,
+                                const nlohmann::json& logs, const MotorFitConfig& config,
                                 const Provenance& provenance);
 
 /// Parameters +- standard error, bound flags and the NMSE table.

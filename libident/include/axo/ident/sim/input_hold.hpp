@@ -22,7 +22,8 @@ inline InputHold parse_input_hold(const std::string& text) {
 }
 
 /// The input on [t0, t1] at time t: u0 (zero order) or the line from u0 to u1 (first order).
-inline double hold_value(InputHold h, double t, double t0, double t1, double u0, double u1) {
+template <class U>
+U hold_value(InputHold h, double t, double t0, double t1, const U& u0, const U& u1) {
   if (h == InputHold::zero_order) return u0;
   return u0 + (u1 - u0) * (t - t0) / (t1 - t0);
 }

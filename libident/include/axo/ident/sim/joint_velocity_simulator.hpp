@@ -26,22 +26,23 @@ struct JointVelocitySimulation {
 };
 
 /// Writes the simulated motor-side velocity at each of the n sample instants into out[0..n).
-/// Both the motor and the filter start at omega0.
-template <class T>
+/// Both the motor and the filter start at omega0. The current may be a fitted quantity (type T,
+/// e.g. rebuilt from the monitor with a fitted time constant) or data (double).
+template <class T, class C = double>
 void simulate_joint_velocity(const models::JointMotor<T>& p, const double* time_s,
-                             const double* current_A, std::size_t n, const T& omega0,
+                             const C* current_A, std::size_t n, const T& omega0,
                              const JointVelocitySimulation& sim, T* out) {
   if (n == 0) return;
   const double tau_f = models::driver_velocity_filter_time_constant_s();
   T w = omega0, y = omega0;
   out[0] = omega0;
-  auto f = [&](const T& wv, const T& yv, double i, T& dw, T& dy) {
+  auto f = [&](const T& wv, const T& yv, const C& i, T& dw, T& dy) {
     dw = models::joint_acceleration_motor_side(p, T(i), wv);
     dy = models::driver_velocity_filter_derivative(yv, wv, tau_f);
   };
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const double t0 = time_s[k], t1 = time_s[k + 1];
-    const double i0 = current_A[k], i1 = current_A[k + 1];
+    const C i0 = current_A[k], i1 = current_A[k + 1];
     if (sim.integrator == FitIntegrator::euler) {
       T dw, dy;
       f(w, y, i0, dw, dy);
@@ -54,9 +55,9 @@ void simulate_joint_velocity(const models::JointMotor<T>& p, const double* time_
       const double h = (t1 - t0) / m;
       for (int s = 0; s < m; ++s) {
         const double ta = t0 + s * h;
-        const double ia = hold_value(sim.hold, ta, t0, t1, i0, i1);
-        const double im = hold_value(sim.hold, ta + 0.5 * h, t0, t1, i0, i1);
-        const double ib = hold_value(sim.hold, ta + h, t0, t1, i0, i1);
+        const C ia = hold_value(sim.hold, ta, t0, t1, i0, i1);
+        const C im = hold_value(sim.hold, ta + 0.5 * h, t0, t1, i0, i1);
+        const C ib = hold_value(sim.hold, ta + h, t0, t1, i0, i1);
         T k1w, k1y, k2w, k2y, k3w, k3y, k4w, k4y;
         f(w, y, ia, k1w, k1y);
         f(w + T(0.5 * h) * k1w, y + T(0.5 * h) * k1y, im, k2w, k2y);

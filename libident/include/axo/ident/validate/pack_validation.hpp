@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "axo/ident/motor/log_screening.hpp"
 #include "axo/ident/muscle/kincom_alignment.hpp"
 #include "axo/models/pack/pack_envelope.hpp"
 
@@ -38,6 +39,9 @@ struct PackValidation {
   nlohmann::json pack;  ///< as read (parameters, std_error, at_bound, notes ...)
   double requirement{};
   std::vector<ValidatedRecord> records;
+  /// The screening of each motor log scored (joint-motor and arm packs): what was excluded and
+  /// why, drawn in the report.
+  std::vector<LogScreening> screenings;
   double pooled_nmse{}, pooled_rms{};
   bool pass() const { return pooled_nmse >= requirement; }
   double margin() const { return pooled_nmse - requirement; }

@@ -78,6 +78,20 @@ inline constexpr std::array<LinkParameterInfo, 4> kLinkParameterTable{{
     {"I", "kg m²", "inertia about the centre of mass", 0.0, 1.0, &Link::inertia_com_kg_m2},
 }};
 
+/// Quantities axo-fit-motor estimates about the measurement rather than the joint: packs record
+/// them beside the parameters, the runtime does not use them.
+struct MeasurementQuantityInfo {
+  const char* name;
+  const char* unit;
+  const char* description;
+};
+
+inline constexpr std::array<MeasurementQuantityInfo, 2> kMeasurementQuantityTable{{
+    {"current_monitor_time_constant", "s",
+     "time constant of the driver's current monitor output (axo/models/current_monitor.hpp)"},
+    {"velocity_zero_offset", "rad/s", "what the velocity channel reads at rest, per log"},
+}};
+
 /// `parameters.gravity` [m/s^2] and its range.
 inline constexpr double kGravityLower = 9.7, kGravityUpper = 9.9;
 
@@ -87,6 +101,8 @@ inline const char* motor_parameter_unit(std::string_view name) {
   for (const MotorParameterInfo& f : kJointMotorParameterTable)
     if (name == f.name) return f.unit;
   for (const LinkParameterInfo& f : kLinkParameterTable)
+    if (name == f.name) return f.unit;
+  for (const MeasurementQuantityInfo& f : kMeasurementQuantityTable)
     if (name == f.name) return f.unit;
   return name == "gravity" ? "m/s²" : "";
 }
