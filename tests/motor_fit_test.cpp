@@ -9,6 +9,7 @@
 
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
+#include "axo/ident/motor/current_reconstruction.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/sim/joint_simulation.hpp"
@@ -120,6 +121,7 @@ TEST(Recovery, IsUnbiasedWhenTheDataFollowTheModel) {
     const auto sim = simulate_joint(truth, rec.time_s, rec.current_A, 0.0, 0.0, opt);
     for (double w : sim.omega_filtered_rad_s)
       rec.velocity_rad_s.push_back(0.61418 * std::round(w / 0.61418));
+    rec.current_rate_A_s = current_rate_A_s(rec.time_s, rec.current_A);
     fit.push_back(std::move(rec));
   }
   const auto two = fit_joint_two_stage(models::JointId::elbow, fit, {}, config);

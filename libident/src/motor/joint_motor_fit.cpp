@@ -127,6 +127,9 @@ struct SimulationResidual {
 void add_simulation_residuals(ceres::Problem& problem, const std::vector<JointFitRecord>& records,
                               const SimulationResidual& proto, const std::vector<double*>& blocks) {
   for (const auto& rec : records) {
+    if (rec.current_rate_A_s.size() != rec.current_A.size())
+      throw std::invalid_argument("record '" + rec.name +
+                                  "': current_rate_A_s missing (current_reconstruction.hpp)");
     SimulationResidual f = proto;
     f.rec = &rec;
     auto* cost =

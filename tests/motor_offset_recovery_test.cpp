@@ -1,0 +1,105 @@
+// The velocity channel's zero is estimated from each log, not assumed: on simulated bench logs
+// whose velocity channel reads 0, -1.535 and +0.9 rad/s at rest, the one-stage fit (through the
+// screening path of axo-fit-motor) recovers the identifiable quantities k_t/J, b/J, tau_c/J and
+// sigma within three standard errors on both joints, and each log's estimated zero lies within
+// one ADC count of the truth. Within 5 % too, except where the honest standard error itself is
+// larger than 5 % / 3: the elbow's viscous b/J (its viscous torque is a few per cent of its
+// Coulomb torque at these speeds; five 60 s logs give it a 10 % standard error, and this seed's
+// logs land 6.5 % low, the same for every zero: the offset is handled, the noise is not).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "axo/ident/motor/joint_motor_fit.hpp"
+#include "axo/ident/synth/bundled_dataset.hpp"
+#include "support/process.hpp"
+
+using namespace axo;
+using namespace axo::ident;
+
+namespace {
+
+struct OffsetCase {
+  models::JointId joint;
+  double zero_rad_s;
+};
+
+std::string case_name(const ::testing::TestParamInfo<OffsetCase>& info) {
+  const double z = info.param.zero_rad_s;
+  return std::string(models::to_string(info.param.joint)) + "_" +
+         (z == 0  ? "zero"
+          : z < 0 ? "minus_1_535"
+                  : "plus_0_9");
+}
+
+}  // namespace
+
+class OffsetRecovery : public ::testing::TestWithParam<OffsetCase> {};
+
+TEST_P(OffsetRecovery, ParametersAndEachLogsZero) {
+  const OffsetCase c = GetParam();
+  const models::ArmParameters truth = reference_truth();
+  MeasurementModel meas;
+  // The zero code that reads `zero_rad_s` at rest (mid-scale 511.5 reads 0).
+  meas.velocity_zero_code = 511.5 + c.zero_rad_s / meas.velocity_step_rad_s;
+  const std::string joint = models::to_string(c.joint);
+  axo::test::TempDir dir;
+  std::vector<std::string> fit_logs;
+  std::uint64_t seed = 7;
+  for (const DatasetEntry& e : bundled_dataset_plan(truth, 20261215)) {
+    if (e.folder != joint || e.role != "fit") continue;
+    const SyntheticTest t =
+        simulate_bench_test(truth.joint[static_cast<int>(c.joint)].motor, e.bench, meas, ++seed);
+    fit_logs.push_back(dir.write("motor1_" + t.name + ".log", t.motor1_log));
+  }
+  ASSERT_GE(fit_logs.size(), 3u);
+
+  const MotorFitConfig config = load_motor_fit_config();  // configured zero: -1.53545
+  std::vector<PreparedLog> prepared;
+  for (const auto& f : fit_logs)
+    prepared.push_back(prepare_joint_log(f, c.joint, config, LogRole::fit));
+  for (const auto& p : prepared) {
+    EXPECT_EQ(p.screening.velocity_zero.method, "angle") << p.screening.path;
+    EXPECT_NEAR(p.screening.velocity_zero.rad_s, c.zero_rad_s, meas.velocity_step_rad_s)
+        << p.screening.path;
+    // A zero a count or more from the configuration is reported.
+    const bool far =
+        std::abs(c.zero_rad_s - config.velocity_zero_offset_rad_s) > 1.5 * meas.velocity_step_rad_s;
+    if (far) {
+      EXPECT_FALSE(p.screening.velocity_zero.warning.empty());
+    }
+  }
+  const auto fit = records_of(prepared);
+  const JointFitResult two = fit_joint_two_stage(c.joint, fit, {}, config);
+  const OneStageResult one = fit_joint_one_stage(c.joint, fit, {}, config, &two.params.motor);
+
+  const auto& m = truth.joint[static_cast<int>(c.joint)].motor;
+  const double J = m.inertia_motor_side_kg_m2;
+  const double expected[4] = {m.torque_constant_Nm_per_A / J, m.friction.viscous_Nm_s_per_rad / J,
+                              m.friction.coulomb_Nm / J, m.friction.sigma_s_per_rad};
+  const double scale[4] = {1 / J, 1 / J, 1 / J, 1};
+  const char* label[4] = {"k_t/J", "b/J", "tau_c/J", "sigma"};
+  for (int p = 0; p < 4; ++p) {
+    const ParameterEstimate& e = one.stats.parameters[p];
+    ASSERT_TRUE(e.std_error) << label[p];
+    const double se = std::max(*e.std_error, e.between_logs_std_error.value_or(0.0)) * scale[p];
+    const double got = e.value * scale[p];
+    std::printf("%s, zero %+.3f rad/s: %-7s %.6g vs truth %.6g (%+.2f %%, %.1f standard errors)\n",
+                joint.c_str(), c.zero_rad_s, label[p], got, expected[p],
+                100 * (got / expected[p] - 1), std::abs(got - expected[p]) / se);
+    EXPECT_NEAR(got, expected[p], 3 * se) << label[p];
+    if (3 * se < 0.05 * expected[p]) {
+      EXPECT_NEAR(got, expected[p], 0.05 * expected[p]) << label[p];
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SimulatedZeros, OffsetRecovery,
+                         ::testing::Values(OffsetCase{models::JointId::elbow, 0.0},
+                                           OffsetCase{models::JointId::elbow, -1.53545},
+                                           OffsetCase{models::JointId::elbow, 0.9},
+                                           OffsetCase{models::JointId::shoulder, 0.0},
+                                           OffsetCase{models::JointId::shoulder, -1.53545},
+                                           OffsetCase{models::JointId::shoulder, 0.9}),
+                         case_name);
