@@ -4,13 +4,16 @@
 // and in the README ("Real logs against the thesis"), where each departure is explained.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include "axo/ident/motor/arm_refit.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
+#include "axo/ident/motor/motor_fit_run.hpp"
 #include "axo/models/reference_values.hpp"
 #include "support/golden.hpp"
+#include "support/process.hpp"
 
 using namespace axo;
 using namespace axo::ident;
@@ -110,43 +113,70 @@ INSTANTIATE_TEST_SUITE_P(Real, ThesisJoint,
                            return std::string(models::to_string(info.param));
                          });
 
+// The arm from the bench, as a user runs it: both joints fitted by axo-fit-motor's library call
+// with no windows (the screening finds the contacts), the pack's method chosen by validation, then
+// the MAP refit on the two-joint logs (thesis Table 7.1: both_new square waves and both_sine
+// sinusoids; validated on both_new_1 and both_sine2; motor2 is the shoulder).
 TEST(ThesisArm, TableSevenThreeAndTheRefitNmse) {
   AXO_REQUIRE_SHARED(kLogs + "README.md");
   const MotorFitConfig c = load_motor_fit_config();
-  // The joint packs as axo-fit-motor writes them by default: the one-stage fit.
-  models::ArmParameters start;
+  test::TempDir dir;
+  const std::string root = (test::shared_dir() / kLogs).string();
+  auto logs = [&](const char* joint, const std::vector<std::string>& names) {
+    std::vector<std::string> out;
+    for (const auto& n : names) out.push_back(root + joint + "/" + n.substr(0, n.find('@')));
+    return out;
+  };
+  std::string pack_path[2];
   for (models::JointId j : {models::JointId::shoulder, models::JointId::elbow}) {
     const bool elbow = j == models::JointId::elbow;
-    const auto two = fit_real(j, c);
-    start.joint[static_cast<int>(j)] =
-        fit_joint_one_stage(j,
-                            real(elbow ? "elbow" : "shoulder", elbow ? kElbowFit : kShoulderFit, c),
-                            {}, c, &two.params.motor)
-            .params;
+    const char* name = elbow ? "elbow" : "shoulder";
+    JointFitRequest req;
+    req.joint = j;
+    req.fit_logs = logs(name, elbow ? kElbowFit : kShoulderFit);
+    req.validate_logs = logs(name, elbow ? kElbowVal : kShoulderVal);
+    req.config = c;
+    req.provenance = {"test", "test", "2026-12-15T00:00:00Z", {}};
+    pack_path[static_cast<int>(j)] =
+        dir.write(std::string(name) + ".json", run_joint_fit(req).pack.dump());
   }
-  start.links = c.links;
-  const std::string both = (test::shared_dir() / kLogs / "both").string() + "/";
+  const std::string both = root + "both/";
   auto pair = [&](const char* t) {
     return both + "motor2_" + t + ".log:" + both + "motor1_" + t + ".log";
   };
-  // Square waves (both_new*) and sinusoids (both_sine*), thesis Table 7.1; motor2 is the shoulder.
-  const auto fit =
-      load_arm_records({pair("both_new"), pair("both_sine")}, AngleUnitChoice::detect, c);
-  const auto val =
-      load_arm_records({pair("both_new_1"), pair("both_sine2")}, AngleUnitChoice::detect, c);
-  EXPECT_EQ(fit[0].angle_unit[0], AngleUnit::radians);  // both_new*: radians (data README)
-  EXPECT_EQ(fit[1].angle_unit[0], AngleUnit::degrees);  // both_sine*: degrees
-  const ArmRefitResult r = refit_arm(start, fit, val, c);
+  ArmRefitRequest arm;
+  arm.shoulder_pack = pack_path[0];
+  arm.elbow_pack = pack_path[1];
+  arm.fit_pairs = {pair("both_new"), pair("both_sine")};
+  arm.validate_pairs = {pair("both_new_1"), pair("both_sine2")};
+  arm.config = c;
+  arm.provenance = {"test", "test", "2026-12-15T00:00:00Z", {}};
+  const nlohmann::json pack = run_arm_refit(arm).pack;
+  const double before = pack["fit"]["nmse_before_refit"], after = pack["fit"]["nmse"],
+               validation = pack["validation"]["nmse"];
   std::printf("arm refit against the thesis (Table 7.3, section 7.4):\n");
-  row("velocity NMSE before refit", 0.533, r.fit_before.pooled_nmse);
-  row("velocity NMSE after refit (fit)", 0.845, r.fit_after.pooled_nmse);
-  row("velocity NMSE after refit (validation)", 0.826, r.validation_after.pooled_nmse);
-  row("shoulder tau_c motor side [N m]", 0.0964, r.after.joint[0].motor.friction.coulomb_Nm);
-  row("elbow tau_c motor side [N m]", 0.0072, r.after.joint[1].motor.friction.coulomb_Nm);
-  row("shoulder sigma", 0.0475, r.after.joint[0].motor.friction.sigma_s_per_rad);
-  row("elbow sigma", 0.1299, r.after.joint[1].motor.friction.sigma_s_per_rad);
-  // The refit must help, and reach the thesis's figures within 0.05 (its requirement is 0.8).
-  EXPECT_GT(r.fit_after.pooled_nmse, r.fit_before.pooled_nmse);
-  EXPECT_GT(r.fit_after.pooled_nmse, 0.845 - 0.05);
-  EXPECT_GT(r.validation_after.pooled_nmse, 0.826 - 0.05);
+  row("velocity NMSE before refit", 0.533, before);
+  row("velocity NMSE after refit (fit)", 0.845, after);
+  row("velocity NMSE after refit (validation)", 0.826, validation);
+  row("shoulder tau_c motor side [N m]", 0.0964,
+      pack["parameters"]["joints"]["shoulder"]["coulomb_motor_side"]);
+  row("elbow tau_c motor side [N m]", 0.0072,
+      pack["parameters"]["joints"]["elbow"]["coulomb_motor_side"]);
+  // The refit reaches the thesis's figures with no parameter at a bound.
+  EXPECT_GE(after, 0.845);
+  EXPECT_GE(validation, 0.826);
+  EXPECT_TRUE(pack["at_bound"].empty()) << pack["at_bound"].dump();
+  EXPECT_EQ(pack["procedure"]["refit"], "map");
+  // Why the bench packs alone transfer badly (README, "Bench to arm"): the bench logs fix only
+  // ratios to J; the arm's gravity wants a shoulder inertia about three quarters of I_m, far
+  // outside what the posterior allows around 1.
+  const auto& se = pack["std_error"];
+  double shoulder_scale = NAN;
+  for (const auto& [name, v] : se.items())
+    if (name == "shoulder.inertia_scale") shoulder_scale = v.get<double>();
+  ASSERT_FALSE(std::isnan(shoulder_scale));
+  const double J = pack["parameters"]["joints"]["shoulder"]["inertia_motor_side"];
+  const double J_bench = c.inertia_motor_side[0];
+  std::printf("  shoulder inertia scale %.3f +- %.3f\n", J / J_bench, shoulder_scale);
+  EXPECT_LT(J / J_bench + 5 * shoulder_scale, 1.0);
 }

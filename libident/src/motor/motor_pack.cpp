@@ -175,6 +175,18 @@ nlohmann::json joint_motor_pack(const JointFitResult& r, const std::optional<One
   if (!c["at_bound"].empty())
     notes.push_back(
         "some parameters sit on a bound (see at_bound): their values are limits, not estimates");
+  notes.push_back(
+      chose_one && config.fit_current_monitor
+          ? fmt("the model is driven by the motor current rebuilt from the logged (monitor) "
+                "current, i + tau di/dt, with the monitor's time constant tau = %.3g s fitted "
+                "(current_monitor)",
+                os->monitor_tau_s)
+          : fmt("the model is driven by the logged current as it is (current monitor time "
+                "constant %.3g s)",
+                chose_one ? os->monitor_tau_s : 0.0));
+  notes.push_back(
+      "each log's velocity zero (what its channel reads at rest) is estimated from the log and "
+      "recorded with its screening in logs[]");
   const FitStatistics& chosen_stats = chose_one ? os->stats : r.dynamic;
   for (const auto& [a, b] : chosen_stats.strongly_correlated)
     notes.push_back(a + " and " + b +

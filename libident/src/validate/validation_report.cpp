@@ -118,6 +118,41 @@ std::string convergence_svg(const nlohmann::json& conv, const fs::path& work, in
 
 }  // namespace
 
+nlohmann::json screening_json(const PackValidation& p) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& s : p.screenings) out.push_back(to_json(s));
+  return out;
+}
+
+/// One bar per screened log, its duration in grey, the excluded spans shaded red and the spans
+/// where only the angle is invalid shaded amber; hand-drawn SVG (no data to plot, only spans).
+std::string screening_svg(const PackValidation& p) {
+  double longest = 0;
+  for (const auto& s : p.screenings) longest = std::max(longest, s.duration_s);
+  if (longest <= 0) return "";
+  const int width = 960, left = 260, right = 20, row = 22;
+  const double scale = (width - left - right) / longest;
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\""
+    << row * (p.screenings.size() + 1) + 10 << "\" font-family=\"DejaVu Sans\" font-size=\"11\">";
+  int y = 0;
+  for (const auto& s : p.screenings) {
+    const std::string name = s.path.substr(s.path.find_last_of('/') + 1);
+    o << "<text x=\"4\" y=\"" << y + 15 << "\">" << html_escape(name) << "</text>";
+    o << "<rect x=\"" << left << "\" y=\"" << y + 4 << "\" width=\"" << s.duration_s * scale
+      << "\" height=\"14\" fill=\"#ddd\"/>";
+    for (const auto& f : s.findings)
+      o << "<rect x=\"" << left + f.start_s * scale << "\" y=\"" << y + 4 << "\" width=\""
+        << std::max(1.0, (f.end_s - f.start_s) * scale) << "\" height=\"14\" fill=\""
+        << (f.excludes_velocity ? "#d62728" : "#ff9f1c") << "\" fill-opacity=\"0.75\"><title>"
+        << html_escape(std::string(to_string(f.kind)) + ": " + f.reason) << "</title></rect>";
+    y += row;
+  }
+  o << "<text x=\"" << left << "\" y=\"" << y + 15 << "\">0 s</text><text x=\""
+    << width - right - 40 << "\" y=\"" << y + 15 << "\">" << num(longest, 3) << " s</text></svg>";
+  return o.str();
+}
+
 nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportContext& ctx) {
   nlohmann::json packs = nlohmann::json::array();
   for (const auto& p : v) {
@@ -154,7 +189,8 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
                      {"records", recs},
                      {"parameters", p.pack.value("parameters", nlohmann::json::object())},
                      {"std_error", p.pack.value("std_error", nlohmann::json::object())},
-                     {"at_bound", p.pack.value("at_bound", nlohmann::json::array())}});
+                     {"at_bound", p.pack.value("at_bound", nlohmann::json::array())},
+                     {"screening", screening_json(p)}});
   }
   nlohmann::json out = {
       {"format", "axo-report"},
@@ -326,6 +362,31 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
     for (const auto& note : p.pack.value("notes", nlohmann::json::array()))
       if (note.is_string())
         h << "<p class=note>" << html_escape(note.get<std::string>()) << "</p>\n";
+    if (!p.screenings.empty()) {
+      h << "<h3>Screening</h3>\n<figure class=screening>" << screening_svg(p)
+        << "<figcaption>Each log's time line: red, spans excluded from the scores (end-stop "
+           "contacts and stalls with their settling, failed runs, clock gaps); amber, spans "
+           "where only the angle is invalid (the sensor past its range).</figcaption></figure>\n"
+        << "<table><tr><th class=l>log</th><th class=l>finding</th><th>from [s]</th><th>to "
+           "[s]</th><th class=l>reason</th></tr>";
+      std::size_t shown = 0;
+      for (const auto& s : p.screenings) {
+        const std::string name = s.path.substr(s.path.find_last_of('/') + 1);
+        h << "<tr><td class=l>" << html_escape(name) << "</td><td class=l>velocity zero</td><td>"
+          << "</td><td></td><td class=l>" << num(s.velocity_zero.rad_s, 4) << " rad/s ("
+          << html_escape(s.velocity_zero.method) << ")"
+          << (s.velocity_zero.warning.empty() ? "" : ": " + html_escape(s.velocity_zero.warning))
+          << "</td></tr>";
+        for (const auto& f : s.findings) {
+          h << "<tr><td class=l>" << html_escape(name) << "</td><td class=l>" << to_string(f.kind)
+            << "</td><td>" << num(f.start_s, 4) << "</td><td>" << num(f.end_s, 4)
+            << "</td><td class=l>" << html_escape(f.reason) << "</td></tr>";
+          ++shown;
+        }
+      }
+      h << "</table>\n";
+      if (shown == 0) h << "<p>No findings: every log was scored whole.</p>\n";
+    }
     for (const auto& r : p.records) {
       h << "<h3>" << html_escape(r.name) << "</h3>\n<p>NMSE " << num(r.nmse) << " ("
         << (r.nmse >= p.requirement ? "<span class=pass>pass</span>"
