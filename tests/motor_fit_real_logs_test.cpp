@@ -167,16 +167,41 @@ TEST(ThesisArm, TableSevenThreeAndTheRefitNmse) {
   EXPECT_GE(validation, 0.826);
   EXPECT_TRUE(pack["at_bound"].empty()) << pack["at_bound"].dump();
   EXPECT_EQ(pack["procedure"]["refit"], "map");
-  // Why the bench packs alone transfer badly (README, "Bench to arm"): the bench logs fix only
-  // ratios to J; the arm's gravity wants a shoulder inertia about three quarters of I_m, far
-  // outside what the posterior allows around 1.
-  const auto& se = pack["std_error"];
-  double shoulder_scale = NAN;
-  for (const auto& [name, v] : se.items())
-    if (name == "shoulder.inertia_scale") shoulder_scale = v.get<double>();
-  ASSERT_FALSE(std::isnan(shoulder_scale));
-  const double J = pack["parameters"]["joints"]["shoulder"]["inertia_motor_side"];
-  const double J_bench = c.inertia_motor_side[0];
-  std::printf("  shoulder inertia scale %.3f +- %.3f\n", J / J_bench, shoulder_scale);
-  EXPECT_LT(J / J_bench + 5 * shoulder_scale, 1.0);
+  // Why the bench packs alone transfer badly (README, "Bench to arm"): the links' masses of the
+  // configuration (CAD notes) are too light for the arm the logs show; the refit weighs them
+  // well above 1, far outside its posterior's spread.
+  double mu = NAN, mu_se = NAN;
+  for (const auto& p : pack["std_error"].items())
+    if (p.key() == "links.mass_scale") mu_se = p.value().get<double>();
+  mu = pack["parameters"]["links"][0]["m"].get<double>() / c.links.link[0].mass_kg;
+  std::printf("  links' mass scale %.3f +- %.3f\n", mu, mu_se);
+  ASSERT_FALSE(std::isnan(mu_se));
+  EXPECT_GT(mu - 5 * mu_se, 1.0);
+
+  // The links calibrated once on two-joint logs outside the thesis's pairs (both, both_march_1)
+  // give configs/lab-arm-links.json; with it the bench packs alone predict the thesis's pairs at
+  // least as well as the thesis's did before its refit (0.533).
+  ArmRefitRequest cal = arm;
+  cal.fit_pairs = {pair("both"), pair("both_march_1")};
+  cal.validate_pairs = {};
+  const nlohmann::json cal_pack = run_arm_refit(cal).pack;
+  const double mu_cal =
+      cal_pack["parameters"]["links"][0]["m"].get<double>() / c.links.link[0].mass_kg;
+  const double mu_cal_se = cal_pack["std_error"]["links.mass_scale"].get<double>();
+  const MotorFitConfig lab =
+      load_motor_fit_config((test::source_dir() / "configs/lab-arm-links.json").string());
+  const double mu_lab = lab.links.link[0].mass_kg / c.links.link[0].mass_kg;
+  std::printf("  links' mass scale from both, both_march_1: %.4f +- %.4f (lab config %.4f)\n",
+              mu_cal, mu_cal_se, mu_lab);
+  EXPECT_NEAR(mu_cal, mu_lab, std::max(3 * mu_cal_se, 0.002));
+  ArmRefitRequest with_lab = arm;
+  with_lab.config = lab;
+  const nlohmann::json lab_pack = run_arm_refit(with_lab).pack;
+  row("before refit, lab links (fit pairs)", 0.533, lab_pack["fit"]["nmse_before_refit"]);
+  row("before refit, lab links (validation)", 0.533, lab_pack["validation"]["nmse_before_refit"]);
+  EXPECT_GE(lab_pack["fit"]["nmse_before_refit"].get<double>(), 0.533);
+  EXPECT_GE(lab_pack["validation"]["nmse_before_refit"].get<double>(), 0.533);
+  EXPECT_GE(lab_pack["fit"]["nmse"].get<double>(), 0.845);
+  EXPECT_GE(lab_pack["validation"]["nmse"].get<double>(), 0.826);
+  EXPECT_TRUE(lab_pack["at_bound"].empty()) << lab_pack["at_bound"].dump();
 }

@@ -237,7 +237,10 @@ struct ArmResidual {
   }
 };
 
-/// The MAP refit's simulation error: per joint the inertia scale and the four ratios to J.
+/// The MAP refit's simulation error. Parameters: the links' mass scale mu (masses and inertias of
+/// both links x mu), then per joint the four ratios to J. The equations of motion divided by mu,
+/// (J N^2 / mu + M) ddtheta = N (k_t / mu) i - (V + G) - N tau_f / mu, let mu act on the motor
+/// side (J, k_t, b, tau_c over mu) with the links as configured: the same dynamics, exactly.
 struct ArmMapResidual {
   const ArmFitRecord* rec;
   models::ArmModel<double> base;  ///< J_pack, gear ratios, links
@@ -248,13 +251,14 @@ struct ArmMapResidual {
     models::ArmModel<T> a;
     a.links = base.links;
     a.friction_speed = base.friction_speed;
+    const T mu = p[0][0];
     for (int j = 0; j < 2; ++j) {
-      T const* const* q = p + 5 * j;  // inertia scale, k_t/J, b/J, tau_c/J, sigma
-      const T J = q[0][0] * T(base.joints[j].inertia_motor_side_kg_m2);
+      T const* const* q = p + 1 + 4 * j;  // k_t/J, b/J, tau_c/J, sigma
+      const T J = T(base.joints[j].inertia_motor_side_kg_m2) / mu;
       a.joints[j].gear_ratio = base.joints[j].gear_ratio;
       a.joints[j].inertia_motor_side_kg_m2 = J;
-      a.joints[j].torque_constant_Nm_per_A = q[1][0] * J;
-      a.joints[j].friction = {q[2][0] * J, q[3][0] * J, q[4][0]};
+      a.joints[j].torque_constant_Nm_per_A = q[0][0] * J;
+      a.joints[j].friction = {q[1][0] * J, q[2][0] * J, q[3][0]};
     }
     const std::size_t n = rec->time_s.size();
     std::vector<std::array<T, 2>> w(n);
@@ -328,11 +332,11 @@ ArmRefitResult refit_arm_map(const models::ArmParameters& start,
   ArmRefitResult out;
   out.map = true;
   const models::ArmModel<double> base = start.model();
-  double q[10];
-  for (int j = 0; j < 2; ++j) {
-    q[5 * j] = 1.0;
-    for (int i = 0; i < 4; ++i) q[5 * j + 1 + i] = priors[j].ratio[i];
-  }
+  constexpr int kParams = 9;
+  double q[kParams];
+  q[0] = 1.0;
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 4; ++i) q[1 + 4 * j + i] = priors[j].ratio[i];
   ceres::Problem problem;
   std::vector<double*> blocks;
   for (double& v : q) blocks.push_back(&v);
@@ -340,9 +344,9 @@ ArmRefitResult refit_arm_map(const models::ArmParameters& start,
   std::vector<ceres::ResidualBlockId> ids;
   std::vector<std::size_t> sizes;
   for (const auto& rec : fit) {
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<ArmMapResidual, 10>(
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<ArmMapResidual, kParams>(
         new ArmMapResidual{&rec, base, config.simulation, &weight});
-    for (int b = 0; b < 10; ++b) cost->AddParameterBlock(1);
+    for (int b = 0; b < kParams; ++b) cost->AddParameterBlock(1);
     cost->SetNumResiduals(static_cast<int>(2 * rec.time_s.size()));
     ids.push_back(problem.AddResidualBlock(cost, nullptr, blocks));
     sizes.push_back(2 * rec.time_s.size());
@@ -355,19 +359,18 @@ ArmRefitResult refit_arm_map(const models::ArmParameters& start,
         A(0, 0) = 1.0 / priors[j].std_error[i];
         ceres::Vector b(1);
         b(0) = priors[j].ratio[i];
-        problem.AddResidualBlock(new ceres::NormalPrior(A, b), nullptr, &q[5 * j + 1 + i]);
+        problem.AddResidualBlock(new ceres::NormalPrior(A, b), nullptr, &q[1 + 4 * j + i]);
       }
-  // The reference inertia (the datasheet's I_m) is known to a factor: a log-normal prior on s.
-  for (int j = 0; j < 2; ++j)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogScalePrior, 1, 1>(
-                                 new LogScalePrior{config.arm_inertia_scale_prior_log_sd}),
-                             nullptr, &q[5 * j]);
+  // The configured link masses (CAD notes) are known to a factor: a log-normal prior on mu.
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogScalePrior, 1, 1>(
+                               new LogScalePrior{config.arm_link_mass_scale_prior_log_sd}),
+                           nullptr, &q[0]);
   const char* joint_name[2] = {"shoulder", "elbow"};
   const char* ratio_name[4] = {"k_t_over_J", "b_over_J", "tau_c_over_J", "sigma"};
   std::vector<ScalarParameter> params;
-  for (int j = 0; j < 2; ++j) {
-    params.push_back({std::string(joint_name[j]) + ".inertia_scale", &q[5 * j],
-                      config.arm_inertia_scale_lower, config.arm_inertia_scale_upper});
+  params.push_back({"links.mass_scale", &q[0], config.arm_link_mass_scale_lower,
+                    config.arm_link_mass_scale_upper});
+  for (int j = 0; j < 2; ++j)
     for (int i = 0; i < 4; ++i) {
       const double v = priors[j].ratio[i];
       double lo = v / 10, hi = v * 10;
@@ -376,35 +379,27 @@ ArmRefitResult refit_arm_map(const models::ArmParameters& start,
         hi = std::max(config.arm_sigma_upper[j], v);
       }
       params.push_back(
-          {std::string(joint_name[j]) + "." + ratio_name[i], &q[5 * j + 1 + i], lo, hi});
+          {std::string(joint_name[j]) + "." + ratio_name[i], &q[1 + 4 * j + i], lo, hi});
     }
-  }
   apply_bounds(problem, params);
-  // The simulation error is far from quadratic in the inertia scales (a joint whose torque is too
-  // large for gravity runs away), so the local refit starts from the best point of a grid of
-  // scale pairs, the ratios at the bench values.
+  // The simulation error is far from quadratic in mu (a joint whose torque is too large for the
+  // gravity it meets runs away), so the local refit starts from the best point of a grid over mu,
+  // the ratios at the bench values.
   {
-    std::vector<double> grid;
-    for (double g = config.arm_inertia_scale_lower; g <= config.arm_inertia_scale_upper * 1.0001;
-         g *= 1.25)
-      grid.push_back(g);
-    double best = INFINITY, best_s[2] = {1.0, 1.0};
+    double best = INFINITY, best_mu = 1.0;
     ceres::Problem::EvaluateOptions eval;
     eval.residual_blocks = ids;
-    for (double s0 : grid)
-      for (double s1 : grid) {
-        q[0] = s0;
-        q[5] = s1;
-        double cost = 0;
-        problem.Evaluate(eval, &cost, nullptr, nullptr, nullptr);
-        if (std::isfinite(cost) && cost < best) {
-          best = cost;
-          best_s[0] = s0;
-          best_s[1] = s1;
-        }
+    for (double g = config.arm_link_mass_scale_lower;
+         g <= config.arm_link_mass_scale_upper * 1.0001; g *= 1.1) {
+      q[0] = g;
+      double cost = 0;
+      problem.Evaluate(eval, &cost, nullptr, nullptr, nullptr);
+      if (std::isfinite(cost) && cost < best) {
+        best = cost;
+        best_mu = g;
       }
-    q[0] = best_s[0];
-    q[5] = best_s[1];
+    }
+    q[0] = best_mu;
   }
   ceres::Solver::Summary summary;
   for (int pass = 0; pass < 2; ++pass) {
@@ -413,15 +408,21 @@ ArmRefitResult refit_arm_map(const models::ArmParameters& start,
   }
   out.solver_report = summary.BriefReport();
   out.stats = parameter_statistics(problem, params, sizes);
+  // Back to the physical form: the joints' J as in their packs, the links' masses and inertias x
+  // mu.
   out.after = start;
+  out.link_mass_scale = q[0];
+  for (auto& l : out.after.links.link) {
+    l.mass_kg *= q[0];
+    l.inertia_com_kg_m2 *= q[0];
+  }
   for (int j = 0; j < 2; ++j) {
     auto& jp = out.after.joint[j];
-    const double s = q[5 * j];
-    const double J = s * base.joints[j].inertia_motor_side_kg_m2;
-    jp.motor.inertia_motor_side_kg_m2 = J;
-    jp.motor.torque_constant_Nm_per_A = q[5 * j + 1] * J;
-    jp.motor.friction = {q[5 * j + 2] * J, q[5 * j + 3] * J, q[5 * j + 4]};
-    jp.k_f_Nm_per_A *= s;
+    const double J = base.joints[j].inertia_motor_side_kg_m2;
+    const double k_t0 = jp.motor.torque_constant_Nm_per_A;
+    jp.motor.torque_constant_Nm_per_A = q[1 + 4 * j] * J;
+    jp.motor.friction = {q[2 + 4 * j] * J, q[3 + 4 * j] * J, q[4 + 4 * j]};
+    jp.k_f_Nm_per_A *= jp.motor.torque_constant_Nm_per_A / k_t0;
     jp.friction_current = {jp.motor.friction.viscous_Nm_s_per_rad / jp.k_f_Nm_per_A,
                            jp.motor.friction.coulomb_Nm / jp.k_f_Nm_per_A,
                            jp.motor.friction.sigma_s_per_rad};
@@ -573,10 +574,12 @@ nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
   if (!r.validation_before.records.empty())
     val["nmse_before_refit"] = r.validation_before.pooled_nmse;
   nlohmann::json notes = {
-      r.map ? "full-arm MAP refit: each joint's inertia scale s (J = s J_pack; the bench logs "
-              "identify only ratios to J, the arm's gravity and links fix the scale) and the "
-              "ratios k_t/J, b/J, tau_c/J, sigma under a Gaussian prior from the joint packs "
-              "(estimate and the larger standard error); std_error is the posterior's"
+      r.map ? "full-arm MAP refit: the links' mass scale mu (masses and inertias of both links "
+              "x mu; the bench logs identify only the joints' ratios to J, the arm's gravity and "
+              "links weigh them against the links) and the ratios k_t/J, b/J, tau_c/J, sigma "
+              "under a Gaussian prior from the joint packs (estimate and the larger standard "
+              "error), mu under a log-normal prior around the configured links; std_error is the "
+              "posterior's"
             : "full-arm refit (thesis 7.4): k_t and b of both joints fixed from the joint packs; "
               "tau_c and sigma refitted by simulation error of the motor-side velocities of both "
               "joints",
@@ -617,13 +620,13 @@ nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
 }
 
 std::string arm_refit_summary(const ArmRefitResult& r) {
-  std::string out = r.map ? "arm: full-arm MAP refit (inertia scale free, ratios to J under the "
-                            "bench packs' prior)\n"
+  std::string out = r.map ? "arm: full-arm MAP refit (the links' mass scale free, the ratios to J "
+                            "under the bench packs' prior)\n"
                           : "arm: full-arm refit of tau_c and sigma (thesis 7.4)\n";
   char buf[256];
   for (const auto& p : r.stats.parameters) {
     const std::string leaf = p.name.substr(p.name.rfind('.') + 1);
-    const char* unit = leaf == "inertia_scale"  ? "–"
+    const char* unit = leaf == "mass_scale"     ? "–"
                        : leaf == "k_t_over_J"   ? "N m/(A kg m²)"
                        : leaf == "b_over_J"     ? "1/s"
                        : leaf == "tau_c_over_J" ? "rad/s²"

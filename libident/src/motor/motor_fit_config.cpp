@@ -91,11 +91,11 @@ const char* kSchema = R"({
       "properties": {"initial": {"$ref": "#/definitions/four"}, "lower": {"$ref": "#/definitions/four"},
                      "upper": {"$ref": "#/definitions/four"}}},
     "arm": {"type": "object", "additionalProperties": false,
-      "required": ["links", "gravity", "refit", "inertia_scale", "lower", "upper"],
+      "required": ["links", "gravity", "refit", "link_mass_scale", "lower", "upper"],
       "properties": {"links": {"type": "array", "minItems": 2, "maxItems": 2, "items": {"$ref": "#/definitions/link"}},
                      "gravity": {"$ref": "#/definitions/pos"},
                      "refit": {"enum": ["map", "coulomb"]},
-                     "inertia_scale": {"type": "object", "additionalProperties": false,
+                     "link_mass_scale": {"type": "object", "additionalProperties": false,
                        "required": ["lower", "upper", "prior_log_sd"],
                        "properties": {"lower": {"$ref": "#/definitions/pos"}, "upper": {"$ref": "#/definitions/pos"},
                                       "prior_log_sd": {"$ref": "#/definitions/pos"}}},
@@ -199,11 +199,11 @@ MotorFitConfig load_motor_fit_config(const std::string& user_path) {
   }
   c.links.gravity_m_s2 = arm["gravity"];
   c.arm_refit_map = arm["refit"] == "map";
-  c.arm_inertia_scale_lower = arm["inertia_scale"]["lower"];
-  c.arm_inertia_scale_upper = arm["inertia_scale"]["upper"];
-  c.arm_inertia_scale_prior_log_sd = arm["inertia_scale"]["prior_log_sd"];
-  if (!(c.arm_inertia_scale_lower <= 1.0 && 1.0 <= c.arm_inertia_scale_upper))
-    throw InputError(name, 0, "field 'arm.inertia_scale': need lower <= 1 <= upper");
+  c.arm_link_mass_scale_lower = arm["link_mass_scale"]["lower"];
+  c.arm_link_mass_scale_upper = arm["link_mass_scale"]["upper"];
+  c.arm_link_mass_scale_prior_log_sd = arm["link_mass_scale"]["prior_log_sd"];
+  if (!(c.arm_link_mass_scale_lower < 1.0 && 1.0 < c.arm_link_mass_scale_upper))
+    throw InputError(name, 0, "field 'arm.link_mass_scale': need lower < 1 < upper");
   return c;
 }
 

@@ -1,5 +1,6 @@
 #include "axo/ident/motor/motor_fit_run.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "axo/ident/io/input_error.hpp"
@@ -44,6 +45,9 @@ std::string screening_summary(const std::vector<PreparedLog>& logs) {
 
 }  // namespace
 
+/// Pooled validation NMSE differences below this are ties (docs/results/motor-fits.md).
+constexpr double kMethodTieNmse = 0.005;
+
 MotorFitOutcome run_joint_fit(JointFitRequest r) {
   const auto fit_logs =
       prepared_logs(r.fit_logs, r.joint, r.config, LogRole::fit, r.provenance.inputs);
@@ -65,12 +69,21 @@ MotorFitOutcome run_joint_fit(JointFitRequest r) {
     m = *r.method;
     why = "as asked (--method)";
   } else if (!val.empty()) {
-    const bool one_better = one->validation.pooled_nmse >= two.validation.pooled_nmse;
+    // A difference below kMethodTieNmse is no evidence either way (the validation logs of one
+    // joint differ among themselves by more): the one-stage fit, the more reliable, is kept.
+    const double d = one->validation.pooled_nmse - two.validation.pooled_nmse;
+    const bool one_better = d > -kMethodTieNmse;
     m = one_better ? JointFitMethod::one_stage : JointFitMethod::two_stage;
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "it validates better (pooled NMSE %.4f against %.4f)",
-                  one_better ? one->validation.pooled_nmse : two.validation.pooled_nmse,
-                  one_better ? two.validation.pooled_nmse : one->validation.pooled_nmse);
+    char buf[200];
+    if (std::abs(d) < kMethodTieNmse)
+      std::snprintf(buf, sizeof buf,
+                    "both validate alike (pooled NMSE %.4f one-stage, %.4f two-stage: closer than "
+                    "%.3f), and the one-stage fit is the more reliable",
+                    one->validation.pooled_nmse, two.validation.pooled_nmse, kMethodTieNmse);
+    else
+      std::snprintf(buf, sizeof buf, "it validates better (pooled NMSE %.4f against %.4f)",
+                    one_better ? one->validation.pooled_nmse : two.validation.pooled_nmse,
+                    one_better ? two.validation.pooled_nmse : one->validation.pooled_nmse);
     why = buf;
   } else {
     why =

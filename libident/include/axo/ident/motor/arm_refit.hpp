@@ -3,11 +3,12 @@
 // simulator; scores from the CVODES simulation, before and after the refit.
 //
 // - `map` (the default): the bench packs identify only ratios to the inertia J (k_t/J, b/J,
-//   tau_c/J, sigma); the assembled arm adds what fixes the absolute scale, gravity and the links'
-//   inertia. So the refit frees each joint's inertia scale s (J = s J_pack, with k_t, b, tau_c
-//   scaled alike) and refits the ratios under a Gaussian prior from the bench pack (its estimates,
-//   the larger of its standard errors): a maximum a posteriori fit, the velocity residuals
-//   weighted by their variance inflated for autocorrelation (two passes, empirical Bayes).
+//   tau_c/J, sigma); on the assembled arm these meet the links' gravity and inertia, whose masses
+//   come from CAD notes. The refit frees the links' mass scale mu (both links' masses and
+//   inertias x mu; on the real arm the CAD masses are too light) and refits the ratios under a
+//   Gaussian prior from the bench packs (their estimates, the larger of their standard errors):
+//   a maximum a posteriori fit, the velocity residuals weighted by their variance inflated for
+//   autocorrelation (two passes, empirical Bayes).
 // - `coulomb`: the thesis's refit of tau_c and sigma only, k_t and b fixed.
 // The currents are rebuilt with each joint pack's current-monitor time constant.
 #pragma once
@@ -88,10 +89,11 @@ ArmScores score_arm(const models::ArmModel<double>& arm, const std::vector<ArmFi
 
 struct ArmRefitResult {
   models::ArmParameters before, after;
-  /// map: per joint inertia_scale, k_t_over_J, b_over_J, tau_c_over_J, sigma; coulomb:
+  /// map: links.mass_scale, then per joint k_t_over_J, b_over_J, tau_c_over_J, sigma; coulomb:
   /// shoulder.coulomb, shoulder.sigma, elbow.coulomb, elbow.sigma
   FitStatistics stats;
   bool map{true};
+  double link_mass_scale{1.0};  ///< mu of the map refit
   std::array<JointPackPrior, 2> priors{};
   std::array<double, 2> monitor_tau_s{};
   ArmScores fit_before, fit_after, validation_before, validation_after;

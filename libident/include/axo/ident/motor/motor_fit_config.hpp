@@ -61,8 +61,8 @@ struct MotorFitConfig {
   std::array<double, 2> arm_coulomb_lower{}, arm_coulomb_upper{}, arm_sigma_lower{},
       arm_sigma_upper{};
   bool arm_refit_map{true};  ///< false: the thesis's refit of tau_c and sigma only
-  double arm_inertia_scale_lower{0.2}, arm_inertia_scale_upper{5.0};
-  double arm_inertia_scale_prior_log_sd{0.5};  ///< log-normal prior on J / J_pack
+  double arm_link_mass_scale_lower{0.2}, arm_link_mass_scale_upper{5.0};
+  double arm_link_mass_scale_prior_log_sd{0.5};  ///< log-normal prior on mu (links x mu)
 
   nlohmann::json source;  ///< the merged JSON, recorded in packs
 };
