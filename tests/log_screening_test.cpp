@@ -97,6 +97,10 @@ TEST(Screening, FailedRunsAndTheUnconnectedChannel) {
     ASSERT_EQ(failed.size(), 1u) << f;
     EXPECT_NEAR(failed[0].end_s - failed[0].start_s, s.duration_s, 0.2) << f;
     EXPECT_GT(s.excluded_fraction(), 0.99) << f;
+    // Nothing commanded and the joint still: the current channel's zero, within a count of 0.
+    ASSERT_TRUE(s.current_zero.A.has_value()) << f;
+    EXPECT_NEAR(*s.current_zero.A, 0.0, 0.005865) << f;
+    EXPECT_TRUE(s.current_zero.warning.empty()) << f;
   }
   EXPECT_TRUE(
       of_kind(screen("shoulder/motor1_rs_60_0.1.log", kShoulder), FindingKind::failed_run).empty());

@@ -103,3 +103,62 @@ INSTANTIATE_TEST_SUITE_P(SimulatedZeros, OffsetRecovery,
                                            OffsetCase{models::JointId::shoulder, -1.53545},
                                            OffsetCase{models::JointId::shoulder, 0.9}),
                          case_name);
+
+// The current monitor's lag is identified, not assumed: on simulated bench logs whose lag is in
+// the driver's monitor only (the motor follows the command at once, the log shows it 31.8 ms
+// late, as the real logs suggest), the one-stage fit finds the time constant and still recovers
+// the identifiable quantities; on logs whose lag is in the motor it finds none (the bundled
+// dataset, tests/motor_fit_test).
+class MonitorLagRecovery : public ::testing::TestWithParam<models::JointId> {};
+
+TEST_P(MonitorLagRecovery, TimeConstantAndParameters) {
+  const models::JointId joint = GetParam();
+  const models::ArmParameters truth = reference_truth();
+  MeasurementModel meas;
+  meas.current_lag_in_monitor = true;
+  meas.driver_current_lag_s = 0.0318;
+  axo::test::TempDir dir;
+  const MotorFitConfig config = load_motor_fit_config();
+  std::vector<PreparedLog> prepared;
+  std::uint64_t seed = 40;
+  for (const DatasetEntry& e : bundled_dataset_plan(truth, 20261216)) {
+    if (e.folder != models::to_string(joint) || e.role != "fit") continue;
+    const SyntheticTest t =
+        simulate_bench_test(truth.joint[static_cast<int>(joint)].motor, e.bench, meas, ++seed);
+    prepared.push_back(prepare_joint_log(dir.write("motor1_" + t.name + ".log", t.motor1_log),
+                                         joint, config, LogRole::fit));
+  }
+  const auto fit = records_of(prepared);
+  const JointFitResult two = fit_joint_two_stage(joint, fit, {}, config);
+  const OneStageResult one = fit_joint_one_stage(joint, fit, {}, config, &two.params.motor);
+  std::printf("%s: monitor time constant %.4f s (truth 0.0318)\n", models::to_string(joint),
+              one.monitor_tau_s);
+  EXPECT_NEAR(one.monitor_tau_s, 0.0318, 0.1 * 0.0318);
+  const auto& m = truth.joint[static_cast<int>(joint)].motor;
+  const double J = m.inertia_motor_side_kg_m2;
+  const double expected[4] = {m.torque_constant_Nm_per_A / J, m.friction.viscous_Nm_s_per_rad / J,
+                              m.friction.coulomb_Nm / J, m.friction.sigma_s_per_rad};
+  const double scale[4] = {1 / J, 1 / J, 1 / J, 1};
+  const char* label[4] = {"k_t/J", "b/J", "tau_c/J", "sigma"};
+  for (int p = 0; p < 4; ++p) {
+    const ParameterEstimate& e = one.stats.parameters[p];
+    ASSERT_TRUE(e.std_error) << label[p];
+    const double se = std::max(*e.std_error, e.between_logs_std_error.value_or(0.0)) * scale[p];
+    const double got = e.value * scale[p];
+    std::printf("  %-7s %.6g vs truth %.6g (%+.2f %%, %.1f standard errors)\n", label[p], got,
+                expected[p], 100 * (got / expected[p] - 1), std::abs(got - expected[p]) / se);
+    EXPECT_NEAR(got, expected[p], 3 * se) << label[p];
+    if (3 * se < 0.05 * expected[p]) {
+      EXPECT_NEAR(got, expected[p], 0.05 * expected[p]) << label[p];
+    }
+  }
+  // The thesis's procedure, driven by the logged current as it is, is misled by the lag: its k_t/J
+  // comes out high (the real logs' 160 % of the datasheet).
+  EXPECT_GT(two.params.motor.torque_constant_Nm_per_A / J, 1.1 * expected[0]);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothJoints, MonitorLagRecovery,
+                         ::testing::Values(models::JointId::elbow, models::JointId::shoulder),
+                         [](const auto& info) {
+                           return std::string(models::to_string(info.param));
+                         });

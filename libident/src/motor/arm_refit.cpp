@@ -209,6 +209,21 @@ std::vector<std::array<double, 2>> simulate_arm_velocities(const models::ArmMode
 
 namespace {
 
+/// weight x (simulated - logged) motor-side velocities of both joints, interleaved per sample.
+template <class T>
+void arm_velocity_residuals(const models::ArmModel<T>& a, const ArmFitRecord& rec,
+                            const JointVelocitySimulation& sim, double weight, T* r) {
+  const std::size_t n = rec.time_s.size();
+  std::vector<std::array<T, 2>> w(n);
+  const std::array<double, 2> dq0{rec.velocity_motor_rad_s[0][0] / a.joints[0].gear_ratio,
+                                  rec.velocity_motor_rad_s[0][1] / a.joints[1].gear_ratio};
+  simulate_arm_velocity(a, rec.time_s.data(), rec.current_A.data(), n, rec.theta0_rad, dq0, sim,
+                        w.data());
+  for (std::size_t k = 0; k < n; ++k)
+    for (int j = 0; j < 2; ++j)
+      r[2 * k + j] = T(weight) * (w[k][j] - T(rec.velocity_motor_rad_s[k][j]));
+}
+
 struct ArmResidual {
   const ArmFitRecord* rec;
   models::ArmModel<double> base;
@@ -225,14 +240,7 @@ struct ArmResidual {
       a.joints[j].torque_constant_Nm_per_A = T(b.torque_constant_Nm_per_A);
       a.joints[j].friction = {T(b.friction.viscous_Nm_s_per_rad), p[2 * j][0], p[2 * j + 1][0]};
     }
-    const std::size_t n = rec->time_s.size();
-    std::vector<std::array<T, 2>> w(n);
-    const std::array<double, 2> dq0{rec->velocity_motor_rad_s[0][0] / base.joints[0].gear_ratio,
-                                    rec->velocity_motor_rad_s[0][1] / base.joints[1].gear_ratio};
-    simulate_arm_velocity(a, rec->time_s.data(), rec->current_A.data(), n, rec->theta0_rad, dq0,
-                          sim, w.data());
-    for (std::size_t k = 0; k < n; ++k)
-      for (int j = 0; j < 2; ++j) r[2 * k + j] = w[k][j] - T(rec->velocity_motor_rad_s[k][j]);
+    arm_velocity_residuals(a, *rec, sim, 1.0, r);
     return true;
   }
 };
@@ -260,15 +268,7 @@ struct ArmMapResidual {
       a.joints[j].torque_constant_Nm_per_A = q[0][0] * J;
       a.joints[j].friction = {q[1][0] * J, q[2][0] * J, q[3][0]};
     }
-    const std::size_t n = rec->time_s.size();
-    std::vector<std::array<T, 2>> w(n);
-    const std::array<double, 2> dq0{rec->velocity_motor_rad_s[0][0] / base.joints[0].gear_ratio,
-                                    rec->velocity_motor_rad_s[0][1] / base.joints[1].gear_ratio};
-    simulate_arm_velocity(a, rec->time_s.data(), rec->current_A.data(), n, rec->theta0_rad, dq0,
-                          sim, w.data());
-    for (std::size_t k = 0; k < n; ++k)
-      for (int j = 0; j < 2; ++j)
-        r[2 * k + j] = T(*weight) * (w[k][j] - T(rec->velocity_motor_rad_s[k][j]));
+    arm_velocity_residuals(a, *rec, sim, *weight, r);
     return true;
   }
 };

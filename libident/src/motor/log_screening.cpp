@@ -215,6 +215,24 @@ LogScreening screen_motor_log(const MotorLog& log, models::JointId joint,
       m /= static_cast<double>(b - a + 1);
       at_rest[q] = std::abs(m - out.velocity_zero.rad_s) <= sc.stall_velocity_counts * step;
     }
+    // The current channel's zero: at rest and (nearly) no current, nothing is commanded.
+    {
+      std::vector<double> quiet;
+      for (std::size_t q = 0; q < rows.size(); ++q)
+        if (at_rest[q] && std::abs(log.current_A[rows[q]]) < sc.failed_current_A)
+          quiet.push_back(log.current_A[rows[q]]);
+      out.current_zero.rows = quiet.size();
+      if (quiet.size() >= 50) {
+        std::nth_element(quiet.begin(), quiet.begin() + quiet.size() / 2, quiet.end());
+        out.current_zero.A = quiet[quiet.size() / 2];
+        const double count = MeasurementModel{}.current_step_A;
+        if (std::abs(*out.current_zero.A) > count)
+          out.current_zero.warning =
+              fmt("the current channel reads %.4f A at rest with no current commanded (%zu rows), "
+                  "%.1f ADC counts from zero: check the driver's monitor offset",
+                  *out.current_zero.A, quiet.size(), std::abs(*out.current_zero.A) / count);
+      }
+    }
     std::size_t r = 0;
     while (r < rows.size()) {
       std::size_t e = r;
@@ -293,6 +311,7 @@ std::string screening_text(const LogScreening& s) {
     out += "  " + name + ": " + to_string(f.kind) + fmt(" %.2f-%.2f s: ", f.start_s, f.end_s) +
            f.reason + (f.excludes_velocity ? " [excluded]\n" : "\n");
   if (!s.velocity_zero.warning.empty()) out += "  " + name + ": " + s.velocity_zero.warning + "\n";
+  if (!s.current_zero.warning.empty()) out += "  " + name + ": " + s.current_zero.warning + "\n";
   return out;
 }
 
@@ -310,8 +329,12 @@ nlohmann::json to_json(const LogScreening& s) {
                        {"method", s.velocity_zero.method},
                        {"valid_angle_s", s.velocity_zero.span_s}};
   if (!s.velocity_zero.warning.empty()) vz["warning"] = s.velocity_zero.warning;
+  nlohmann::json cz = {{"A", s.current_zero.A ? nlohmann::json(*s.current_zero.A) : nullptr},
+                       {"rows", s.current_zero.rows}};
+  if (!s.current_zero.warning.empty()) cz["warning"] = s.current_zero.warning;
   return {{"path", s.path},       {"duration_s", s.duration_s}, {"excluded_s", s.excluded_s},
-          {"findings", findings}, {"usable_s", usable},         {"velocity_zero", vz}};
+          {"findings", findings}, {"usable_s", usable},         {"velocity_zero", vz},
+          {"current_zero", cz}};
 }
 
 }  // namespace axo::ident

@@ -59,7 +59,8 @@ SyntheticTest simulate_bench_test(const models::JointMotor<double>& truth,
   // State: driver current, motor speed, filtered speed, motor angle.
   auto rhs = [&](double, const double* x, double* dx) {
     dx[0] = (i_ref - x[0]) / meas.driver_current_lag_s;
-    dx[1] = models::joint_acceleration_motor_side(truth, x[0], x[1]);
+    dx[1] = models::joint_acceleration_motor_side(truth, meas.current_lag_in_monitor ? i_ref : x[0],
+                                                  x[1]);
     dx[2] = models::driver_velocity_filter_derivative(x[2], x[1], tau_f);
     dx[3] = x[1];
   };

@@ -377,6 +377,12 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
           << html_escape(s.velocity_zero.method) << ")"
           << (s.velocity_zero.warning.empty() ? "" : ": " + html_escape(s.velocity_zero.warning))
           << "</td></tr>";
+        if (s.current_zero.A)
+          h << "<tr><td class=l>" << html_escape(name) << "</td><td class=l>current zero</td><td>"
+            << "</td><td></td><td class=l>" << num(*s.current_zero.A, 4) << " A over "
+            << s.current_zero.rows << " rows at rest with nothing commanded"
+            << (s.current_zero.warning.empty() ? "" : ": " + html_escape(s.current_zero.warning))
+            << "</td></tr>";
         for (const auto& f : s.findings) {
           h << "<tr><td class=l>" << html_escape(name) << "</td><td class=l>" << to_string(f.kind)
             << "</td><td>" << num(f.start_s, 4) << "</td><td>" << num(f.end_s, 4)

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,8 +49,18 @@ struct VelocityZero {
   std::string warning;  ///< set when it differs from the configuration by more than allowed
 };
 
+/// What the current channel reads when nothing is commanded: the median over the rows where the
+/// motor is at rest and the current is below the failed-run threshold. Reported, not subtracted
+/// (on every real log it reads 0 within a count); a warning when it is further than a count.
+struct CurrentZero {
+  std::optional<double> A;  ///< unset: fewer than 50 such rows
+  std::size_t rows{};
+  std::string warning;
+};
+
 struct LogScreening {
   std::string path;
+  CurrentZero current_zero;
   double duration_s{};  ///< of the rows offered (after skip_first_rows and any window)
   std::vector<ScreeningFinding> findings;
   VelocityZero velocity_zero;

@@ -19,6 +19,10 @@ struct MeasurementModel {
   double current_step_A{0.005865};
   double current_noise_steps{0.5};
   double driver_current_lag_s{0.036};  ///< logged current ~ first-order lag of the command
+  /// Where the lag is: false, in the motor's current (the motor is driven by the lagged current
+  /// it logs); true, in the driver's current monitor only (the motor follows the command at once,
+  /// the log shows it lagged), as the real bench logs suggest (docs/results/motor-fits.md).
+  bool current_lag_in_monitor{false};
   double first_gap_min_s{0.012}, first_gap_max_s{0.298};  ///< idle row 0, then a gap
 };
 
