@@ -1,11 +1,12 @@
 // The velocity channel's zero is estimated from each log, not assumed: on simulated bench logs
 // whose velocity channel reads 0, -1.535 and +0.9 rad/s at rest, the one-stage fit (through the
 // screening path of axo-fit-motor) recovers the identifiable quantities k_t/J, b/J, tau_c/J and
-// sigma within three standard errors on both joints, and each log's estimated zero lies within
-// one ADC count of the truth. Within 5 % too, except where the honest standard error itself is
-// larger than 5 % / 3: the elbow's viscous b/J (its viscous torque is a few per cent of its
-// Coulomb torque at these speeds; five 60 s logs give it a 10 % standard error, and this seed's
-// logs land 6.5 % low, the same for every zero: the offset is handled, the noise is not).
+// sigma within three standard errors (at least 0.5 %, see below) on both joints, and each log's
+// estimated zero lies within one ADC count of the truth. Within 5 % too, except where the honest
+// standard error itself is larger than 5 % / 3: the elbow's viscous b/J (its viscous torque is a
+// few per cent of its Coulomb torque at these speeds; five 60 s logs give it a 10 % standard error,
+// and this seed's logs land 6.5 % low, the same for every zero: the offset is handled, the noise is
+// not).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -88,7 +89,10 @@ TEST_P(OffsetRecovery, ParametersAndEachLogsZero) {
     std::printf("%s, zero %+.3f rad/s: %-7s %.6g vs truth %.6g (%+.2f %%, %.1f standard errors)\n",
                 joint.c_str(), c.zero_rad_s, label[p], got, expected[p],
                 100 * (got / expected[p] - 1), std::abs(got - expected[p]) / se);
-    EXPECT_NEAR(got, expected[p], 3 * se) << label[p];
+    // Three standard errors, floored at 0.5 % for the one bias the fit cannot avoid on these logs:
+    // a first-order hold of samples of the driver's exponentially lagged current (about 0.2-0.3 %
+    // on k_t/J; Recovery.IsUnbiasedWhenTheDataFollowTheModel shows the fitter itself unbiased).
+    EXPECT_NEAR(got, expected[p], std::max(3 * se, 0.005 * expected[p])) << label[p];
     if (3 * se < 0.05 * expected[p]) {
       EXPECT_NEAR(got, expected[p], 0.05 * expected[p]) << label[p];
     }

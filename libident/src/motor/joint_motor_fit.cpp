@@ -496,15 +496,25 @@ OneStageResult fit_joint_one_stage(models::JointId joint, const std::vector<Join
   const double k_t = v[0], b = v[1], tau_c = v[2], sigma = v[3];
   out.monitor_tau_s = v[4];
   const int n_par = static_cast<int>(out.stats.parameters.size());
-  // Between-log spread: the same fit on each log alone, from the pooled estimate. Its standard
-  // error of the mean captures what differs from log to log, which the covariance cannot.
-  if (fit.size() >= 3) {
-    std::vector<std::array<double, 5>> per_log(fit.size());
+  // Between-log spread: the same fit on each log alone (all the usable spans the screening left of
+  // it), from the pooled estimate. Its standard error of the mean captures what differs from log
+  // to log, which the covariance cannot.
+  std::vector<std::vector<JointFitRecord>> logs;
+  for (const auto& rec : fit) {
+    auto it = std::find_if(logs.begin(), logs.end(),
+                           [&](const auto& g) { return g.front().path == rec.path; });
+    if (it == logs.end())
+      logs.push_back({rec});
+    else
+      it->push_back(rec);
+  }
+  if (logs.size() >= 3) {
+    std::vector<std::array<double, 5>> per_log(logs.size());
     std::vector<std::future<void>> jobs;
-    for (std::size_t r = 0; r < fit.size(); ++r)
+    for (std::size_t r = 0; r < logs.size(); ++r)
       jobs.push_back(std::async(std::launch::async, [&, r] {
         double w[5] = {v[0], v[1], v[2], v[3], v[4]};
-        solve_one_stage({fit[r]}, j, config, w, nullptr);
+        solve_one_stage(logs[r], j, config, w, nullptr);
         per_log[r] = {w[0], w[1], w[2], w[3], w[4]};
       }));
     for (auto& f : jobs) f.get();

@@ -126,8 +126,9 @@ JointFitResult fit_joint_two_stage(models::JointId joint, const std::vector<Join
                                    const std::vector<JointFitRecord>& validation,
                                    const MotorFitConfig& config);
 
-/// Starts from `start` (e.g. the two-stage result) when given, else from the configuration.
-/// With three or more fit logs it also fits each log alone to estimate the between-log error.
+/// Starts from `start` (e.g. the two-stage result) when given and from the configuration, and
+/// keeps the lower cost. With three or more fit logs (records of one path count as one log) it
+/// also fits each log alone to estimate the between-log error.
 OneStageResult fit_joint_one_stage(models::JointId joint, const std::vector<JointFitRecord>& fit,
                                    const std::vector<JointFitRecord>& validation,
                                    const MotorFitConfig& config,
