@@ -232,4 +232,15 @@ TEST(MotorFitRefusals, WrongJointSwappedPairAndAFailedValidationRun) {
       test::run_command(fit + " arm --shoulder " + sh + " --elbow " + el + " --fit " + both +
                         "motor2_both_sine.log:" + both + "motor1_both_sine.log --out " + out);
   EXPECT_EQ(right.exit_code(), 0) << right.output;
+  // axo-validate refuses the failed run too; --no-screen scores it (the user's override).
+  const auto refused =
+      test::run_command(test::app("axo-validate") + " --pack " + sh + " --motor-log " +
+                        real("shoulder/motor1_s_sin_no_2.log") + " --out " + (dir / "rep"));
+  EXPECT_EQ(refused.exit_code(), 1) << refused.output;
+  EXPECT_NE(refused.output.find("failed run"), std::string::npos) << refused.output;
+  const auto overridden =
+      test::run_command(fit + " joint --joint shoulder --no-screen --method one-stage --fit " +
+                        real("shoulder/motor1_rs_60_0.1.log") + " --validate " +
+                        real("shoulder/motor1_s_sin_no_2.log") + " --out " + out);
+  EXPECT_EQ(overridden.exit_code(), 0) << overridden.output;
 }

@@ -35,15 +35,19 @@ std::optional<std::string> joint_mismatch(models::JointId claimed,
   const Signature own = signature(models::reference::joint_motor(claimed));
   const Signature alt = signature(models::reference::joint_motor(other));
   if (!(distance(f, alt) < distance(f, own))) return std::nullopt;
-  char buf[512];
+  // Far from both: say so too (a fit on too little data, or a log that is not a bench test).
+  const bool far = distance(f, alt) > std::log(2.0);
+  char buf[640];
   std::snprintf(buf, sizeof buf,
                 "these logs look like the %s's, not the %s's: the fit gives k_t/J = %.0f "
                 "rad/s^2 per A and a Coulomb current tau_c/k_t = %.2f A, against %.0f and %.2f "
-                "for the %s and %.0f and %.2f for the %s (thesis Tables 6.2, 6.3); give --joint "
+                "for the %s and %.0f and %.2f for the %s (thesis Tables 6.2, 6.3)%s; give --joint "
                 "%s, or --skip-joint-check if this joint really is different",
                 models::to_string(other), models::to_string(claimed), f.accel_per_A, f.coulomb_A,
                 alt.accel_per_A, alt.coulomb_A, models::to_string(other), own.accel_per_A,
-                own.coulomb_A, models::to_string(claimed), models::to_string(other));
+                own.coulomb_A, models::to_string(claimed),
+                far ? ", though far from either: check the logs and the fit's NMSE" : "",
+                models::to_string(other));
   return std::string(buf);
 }
 

@@ -7,7 +7,9 @@
 //   distance over both, to the other joint's reference values than to the claimed joint's.
 // - Two-joint logs: the shoulder carries the arm's weight, so its mean current is far from zero
 //   (0.36-0.78 A in the thesis's both/ logs) while the elbow's averages out (under 0.03 A). A pair
-//   whose second log has the larger mean current magnitude is refused as swapped.
+//   whose second log has the larger mean current magnitude is refused as swapped. (This assumes
+//   the shoulder does not hang straight down on average, where its gravity current would average
+//   out too; the thesis's tests and the simulated ones hold the arm out.)
 #pragma once
 
 #include <optional>
