@@ -11,6 +11,7 @@
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/current_reconstruction.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
+#include "axo/ident/motor/motor_fit_run.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/sim/joint_simulation.hpp"
 #include "axo/ident/sim/joint_velocity_simulator.hpp"
@@ -18,6 +19,7 @@
 #include "axo/ident/synth/synthetic_lab.hpp"
 #include "axo/models/pack/motor_parameters.hpp"
 #include "support/golden.hpp"
+#include "support/process.hpp"
 
 using namespace axo;
 using namespace axo::ident;
@@ -157,5 +159,60 @@ TEST(FitIntegrator, Rk4AgreesWithCvodes) {
     for (std::size_t k = 0; k < rk.size(); ++k) worst = std::max(worst, std::abs(rk[k] - ref[k]));
     // 1e-3 rad/s: 600 times below the 0.614 rad/s ADC step of the logged velocity.
     EXPECT_LT(worst, 1e-3) << (filtered ? "filtered" : "motor speed");
+  }
+}
+
+// The arm's MAP refit on the bundled two-joint logs: with the links the logs were simulated with,
+// it finds the links' mass scale 1; with links configured a third too light (the real arm's case),
+// it finds the scale that restores them, and the arm from the bench packs alone is poor before
+// the refit and good after it, with no parameter at a bound.
+TEST(ArmRecovery, TheMapRefitFindsTheLinksMassScale) {
+  test::TempDir dir;
+  const std::string d = kData.string();
+  const MotorFitConfig config = load_motor_fit_config();
+  std::string packs[2];
+  const std::vector<std::string> fits[2] = {
+      {"rs_60_0.1", "rs_60_0.3", "rs_60_0.5", "sw_60_0.3", "sw_60_0.5"},
+      {"rs_60_0.1", "rs_60_0.2", "rs_60_0.3", "sw_60_0.2", "sw_60_0.3"}};
+  for (int j = 0; j < 2; ++j) {
+    JointFitRequest req;
+    req.joint = static_cast<models::JointId>(j);
+    const std::string name = models::to_string(req.joint);
+    for (const auto& t : fits[j]) req.fit_logs.push_back(d + "/" + name + "/motor1_" + t + ".log");
+    req.config = config;
+    req.provenance = {"test", "test", "2026-12-15T00:00:00Z", {}};
+    packs[j] = dir.write(name + ".json", run_joint_fit(req).pack.dump());
+  }
+  auto pair = [&](const char* t) {
+    return d + "/both/motor2_" + t + ".log:" + d + "/both/motor1_" + t + ".log";
+  };
+  for (const double light : {1.0, 1.3}) {
+    ArmRefitRequest arm;
+    arm.shoulder_pack = packs[0];
+    arm.elbow_pack = packs[1];
+    arm.fit_pairs = {pair("both_square"), pair("both_sine")};
+    arm.validate_pairs = {pair("both_square_2"), pair("both_sine_2")};
+    arm.config = config;
+    for (auto& l : arm.config.links.link) {
+      l.mass_kg /= light;
+      l.inertia_com_kg_m2 /= light;
+    }
+    arm.provenance = {"test", "test", "2026-12-15T00:00:00Z", {}};
+    const nlohmann::json pack = run_arm_refit(arm).pack;
+    const double mu =
+        pack["parameters"]["links"][0]["m"].get<double>() / arm.config.links.link[0].mass_kg;
+    std::printf(
+        "links configured / %.1f: mass scale %.4f +- %.4f, NMSE before %.4f, after %.4f "
+        "(validation %.4f)\n",
+        light, mu, pack["std_error"]["links.mass_scale"].get<double>(),
+        pack["fit"]["nmse_before_refit"].get<double>(), pack["fit"]["nmse"].get<double>(),
+        pack["validation"]["nmse"].get<double>());
+    EXPECT_NEAR(mu, light, 0.01 * light);
+    EXPECT_GT(pack["fit"]["nmse"].get<double>(), 0.999);
+    EXPECT_GT(pack["validation"]["nmse"].get<double>(), 0.999);
+    EXPECT_TRUE(pack["at_bound"].empty()) << pack["at_bound"].dump();
+    if (light > 1.0) {
+      EXPECT_LT(pack["fit"]["nmse_before_refit"].get<double>(), 0.99);
+    }
   }
 }
