@@ -588,9 +588,15 @@ nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
       "friction evaluated at the motor speed N dtheta and reflected by N "
       "(docs/reference/model.md#the-two-joint-arm; the "
       "authors' code used the joint speed, erratum 10.1)",
-      "k_t is identified relative to J; gamma = tau_c / k_f with k_f kept from the joint pack",
-      "link parameters from the configuration (docs/reference/model.md#reference-values), not "
-      "fitted"};
+      r.map ? "J of each joint kept from its pack; k_t, b, tau_c from the refitted ratios; k_f "
+              "scaled with k_t, so beta and gamma keep their meaning"
+            : "k_t is identified relative to J; gamma = tau_c / k_f with k_f kept from the joint "
+              "pack",
+      r.map ? "link lengths and centres of mass from the configuration "
+              "(docs/reference/model.md#reference-values); masses and inertias the "
+              "configuration's x the refitted mass scale"
+            : "link parameters from the configuration (docs/reference/model.md#reference-values), "
+              "not fitted"};
   if (!ab.empty())
     notes.push_back(
         "some parameters sit on a bound (see at_bound): their values are limits, not "
