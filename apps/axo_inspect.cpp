@@ -1,13 +1,30 @@
 // axo-inspect: reads lab logs, session manifests and packs with the strict readers and prints a
 // one-line summary of each (or the first problem, naming file and line).
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 
 #include "axo/ident/io/file_summary.hpp"
 #include "axo/ident/io/motor_log.hpp"
+#include "axo/ident/io/number_text.hpp"
+#include "axo/ident/motor/log_screening.hpp"
+#include "axo/ident/motor/motor_fit_config.hpp"
+#include "axo/models/pack/motor_parameters.hpp"
 #include "cli_conventions.hpp"
 
 using namespace axo::ident;
+
+namespace {
+
+bool is_motor_log(const std::string& path) {
+  std::ifstream in(path);
+  std::string head;
+  std::getline(in, head);
+  return head.rfind(csv_header(kMotorLogColumns).substr(0, 14), 0) == 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -20,12 +37,34 @@ int main(int argc, char** argv) {
   app.add_option("--angle-unit", unit, "Motor logs' angle unit: detect, degrees or radians")
       ->check(CLI::IsMember({"detect", "degrees", "radians"}))
       ->capture_default_str();
+  std::string joint;
+  app.add_option("--joint", joint,
+                 "Also screen each motor log as this joint's (shoulder or elbow): end stops, "
+                 "stalls, the angle sensor's range, failed runs, clock gaps, the velocity and "
+                 "current zeros, as axo-fit-motor does before fitting")
+      ->check(CLI::IsMember({"shoulder", "elbow"}));
   app.footer(axo::cli::exit_codes_footer());
   if (const int code = axo::cli::parse(app, argc, argv); code >= 0) return code;
   int failures = 0;
   for (const auto& f : files) {
     try {
       std::cout << summarize_file(f, parse_angle_unit_choice(unit)) << "\n";
+      if (!joint.empty() && is_motor_log(f)) {
+        const LogScreening s =
+            screen_motor_log(read_motor_log(f, parse_angle_unit_choice(unit)),
+                             axo::models::parse_joint_id(joint), load_motor_fit_config());
+        const std::string text = screening_text(s);
+        char zeros[160];
+        std::snprintf(zeros, sizeof zeros, "  velocity zero %.4f rad/s (%s)", s.velocity_zero.rad_s,
+                      s.velocity_zero.method.c_str());
+        std::string line = zeros;
+        if (s.current_zero.A) {
+          std::snprintf(zeros, sizeof zeros, ", current zero %.4f A", *s.current_zero.A);
+          line += zeros;
+        }
+        std::cout << line << (s.findings.empty() ? "; no findings\n" : "; findings:\n");
+        std::cout << text;
+      }
     } catch (const std::exception& e) {
       std::cerr << "axo-inspect: " << e.what() << "\n";
       ++failures;
