@@ -81,6 +81,14 @@ int main(int argc, char** argv) {
     sub->add_option("--current-lag", meas.driver_current_lag_s,
                     "Driver current lag time constant [s]")
         ->capture_default_str();
+    sub->add_flag("--lag-in-monitor", meas.current_lag_in_monitor,
+                  "Put the current lag in the driver's monitor output only (the motor follows the "
+                  "command at once, the log shows it lagged, as the lab's real logs suggest); "
+                  "default: in the motor's current");
+    sub->add_option("--velocity-zero", meas.velocity_zero_code,
+                    "ADC code the velocity channel reads at rest (509 reads -1.535 rad/s, 511.5 "
+                    "reads 0)")
+        ->capture_default_str();
   };
 
   std::string dataset_out;

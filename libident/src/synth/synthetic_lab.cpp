@@ -116,8 +116,10 @@ SyntheticTest simulate_arm_test(const models::ArmModel<double>& truth, const Arm
   using models::Vec2;
   // State: currents (2), angles (2), joint speeds (2), filtered motor speeds (2); index 0 shoulder.
   auto rhs = [&](double, const double* x, double* dx) {
-    const Vec2<double> a = models::arm_acceleration(
-        truth, Vec2<double>(x[2], x[3]), Vec2<double>(x[4], x[5]), Vec2<double>(x[0], x[1]));
+    const Vec2<double> i =
+        meas.current_lag_in_monitor ? Vec2<double>(i_ref[0], i_ref[1]) : Vec2<double>(x[0], x[1]);
+    const Vec2<double> a =
+        models::arm_acceleration(truth, Vec2<double>(x[2], x[3]), Vec2<double>(x[4], x[5]), i);
     for (int j = 0; j < 2; ++j) {
       dx[j] = (i_ref[j] - x[j]) / meas.driver_current_lag_s;
       dx[2 + j] = x[4 + j];
