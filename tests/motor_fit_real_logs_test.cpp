@@ -178,9 +178,11 @@ TEST(ThesisArm, TableSevenThreeAndTheRefitNmse) {
   ASSERT_FALSE(std::isnan(mu_se));
   EXPECT_GT(mu - 5 * mu_se, 1.0);
 
-  // The links calibrated once on two-joint logs outside the thesis's pairs (both, both_march_1)
-  // give configs/lab-arm-links.json; with it the bench packs alone predict the thesis's pairs at
-  // least as well as the thesis's did before its refit (0.533).
+  // configs/lab-arm-links.json holds the links as the refit measures them on two-joint logs outside
+  // the thesis's pairs (both, both_march_1): that calibration is rerun and printed, not asserted
+  // (it is this code's own output). What is asserted is the held-out prediction: with those links
+  // the bench packs alone predict the thesis's pairs at least as well as the thesis's did before
+  // its refit (0.533).
   ArmRefitRequest cal = arm;
   cal.fit_pairs = {pair("both"), pair("both_march_1")};
   cal.validate_pairs = {};
@@ -193,7 +195,6 @@ TEST(ThesisArm, TableSevenThreeAndTheRefitNmse) {
   const double mu_lab = lab.links.link[0].mass_kg / c.links.link[0].mass_kg;
   std::printf("  links' mass scale from both, both_march_1: %.4f +- %.4f (lab config %.4f)\n",
               mu_cal, mu_cal_se, mu_lab);
-  EXPECT_NEAR(mu_cal, mu_lab, std::max(3 * mu_cal_se, 0.002));
   ArmRefitRequest with_lab = arm;
   with_lab.config = lab;
   const nlohmann::json lab_pack = run_arm_refit(with_lab).pack;

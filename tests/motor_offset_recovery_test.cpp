@@ -34,6 +34,51 @@ std::string case_name(const ::testing::TestParamInfo<OffsetCase>& info) {
                   : "plus_0_9");
 }
 
+/// The bundled plan's fit tests of `joint`, simulated through `meas` (plan seed `plan_seed`, test
+/// seeds from `first_seed` + 1), written into `dir` and prepared as axo-fit-motor prepares them.
+std::vector<PreparedLog> simulated_fit_logs(models::JointId joint, const MeasurementModel& meas,
+                                            std::uint64_t plan_seed, std::uint64_t first_seed,
+                                            const axo::test::TempDir& dir,
+                                            const MotorFitConfig& config) {
+  const models::ArmParameters truth = reference_truth();
+  std::vector<PreparedLog> out;
+  std::uint64_t seed = first_seed;
+  for (const DatasetEntry& e : bundled_dataset_plan(truth, plan_seed)) {
+    if (e.folder != models::to_string(joint) || e.role != "fit") continue;
+    const SyntheticTest t =
+        simulate_bench_test(truth.joint[static_cast<int>(joint)].motor, e.bench, meas, ++seed);
+    out.push_back(prepare_joint_log(dir.write("motor1_" + t.name + ".log", t.motor1_log), joint,
+                                    config, LogRole::fit));
+  }
+  return out;
+}
+
+/// k_t/J, b/J, tau_c/J and sigma of `one` against `truth`: within three standard errors (the
+/// larger of the covariance's and the between-log one), at least `floor` relative, and within 5 %
+/// wherever three standard errors are below it.
+void expect_recovered(const OneStageResult& one, const models::JointMotor<double>& truth,
+                      const std::string& tag, double floor) {
+  const double J = truth.inertia_motor_side_kg_m2;
+  const double expected[4] = {truth.torque_constant_Nm_per_A / J,
+                              truth.friction.viscous_Nm_s_per_rad / J,
+                              truth.friction.coulomb_Nm / J, truth.friction.sigma_s_per_rad};
+  const double scale[4] = {1 / J, 1 / J, 1 / J, 1};
+  const char* label[4] = {"k_t/J", "b/J", "tau_c/J", "sigma"};
+  for (int p = 0; p < 4; ++p) {
+    const ParameterEstimate& e = one.stats.parameters[p];
+    ASSERT_TRUE(e.std_error) << label[p];
+    const double se = std::max(*e.std_error, e.between_logs_std_error.value_or(0.0)) * scale[p];
+    const double got = e.value * scale[p];
+    std::printf("%s: %-7s %.6g vs truth %.6g (%+.2f %%, %.1f standard errors)\n", tag.c_str(),
+                label[p], got, expected[p], 100 * (got / expected[p] - 1),
+                std::abs(got - expected[p]) / se);
+    EXPECT_NEAR(got, expected[p], std::max(3 * se, floor * expected[p])) << tag << " " << label[p];
+    if (3 * se < 0.05 * expected[p]) {
+      EXPECT_NEAR(got, expected[p], 0.05 * expected[p]) << tag << " " << label[p];
+    }
+  }
+}
+
 }  // namespace
 
 class OffsetRecovery : public ::testing::TestWithParam<OffsetCase> {};
@@ -46,20 +91,10 @@ TEST_P(OffsetRecovery, ParametersAndEachLogsZero) {
   meas.velocity_zero_code = 511.5 + c.zero_rad_s / meas.velocity_step_rad_s;
   const std::string joint = models::to_string(c.joint);
   axo::test::TempDir dir;
-  std::vector<std::string> fit_logs;
-  std::uint64_t seed = 7;
-  for (const DatasetEntry& e : bundled_dataset_plan(truth, 20261215)) {
-    if (e.folder != joint || e.role != "fit") continue;
-    const SyntheticTest t =
-        simulate_bench_test(truth.joint[static_cast<int>(c.joint)].motor, e.bench, meas, ++seed);
-    fit_logs.push_back(dir.write("motor1_" + t.name + ".log", t.motor1_log));
-  }
-  ASSERT_GE(fit_logs.size(), 3u);
-
   const MotorFitConfig config = load_motor_fit_config();  // configured zero: -1.53545
-  std::vector<PreparedLog> prepared;
-  for (const auto& f : fit_logs)
-    prepared.push_back(prepare_joint_log(f, c.joint, config, LogRole::fit));
+  const std::vector<PreparedLog> prepared =
+      simulated_fit_logs(c.joint, meas, 20261215, 7, dir, config);
+  ASSERT_GE(prepared.size(), 3u);
   for (const auto& p : prepared) {
     EXPECT_EQ(p.screening.velocity_zero.method, "angle") << p.screening.path;
     EXPECT_NEAR(p.screening.velocity_zero.rad_s, c.zero_rad_s, meas.velocity_step_rad_s)
@@ -75,28 +110,12 @@ TEST_P(OffsetRecovery, ParametersAndEachLogsZero) {
   const JointFitResult two = fit_joint_two_stage(c.joint, fit, {}, config);
   const OneStageResult one = fit_joint_one_stage(c.joint, fit, {}, config, &two.params.motor);
 
-  const auto& m = truth.joint[static_cast<int>(c.joint)].motor;
-  const double J = m.inertia_motor_side_kg_m2;
-  const double expected[4] = {m.torque_constant_Nm_per_A / J, m.friction.viscous_Nm_s_per_rad / J,
-                              m.friction.coulomb_Nm / J, m.friction.sigma_s_per_rad};
-  const double scale[4] = {1 / J, 1 / J, 1 / J, 1};
-  const char* label[4] = {"k_t/J", "b/J", "tau_c/J", "sigma"};
-  for (int p = 0; p < 4; ++p) {
-    const ParameterEstimate& e = one.stats.parameters[p];
-    ASSERT_TRUE(e.std_error) << label[p];
-    const double se = std::max(*e.std_error, e.between_logs_std_error.value_or(0.0)) * scale[p];
-    const double got = e.value * scale[p];
-    std::printf("%s, zero %+.3f rad/s: %-7s %.6g vs truth %.6g (%+.2f %%, %.1f standard errors)\n",
-                joint.c_str(), c.zero_rad_s, label[p], got, expected[p],
-                100 * (got / expected[p] - 1), std::abs(got - expected[p]) / se);
-    // Three standard errors, floored at 0.5 % for the one bias the fit cannot avoid on these logs:
-    // a first-order hold of samples of the driver's exponentially lagged current (about 0.2-0.3 %
-    // on k_t/J; Recovery.IsUnbiasedWhenTheDataFollowTheModel shows the fitter itself unbiased).
-    EXPECT_NEAR(got, expected[p], std::max(3 * se, 0.005 * expected[p])) << label[p];
-    if (3 * se < 0.05 * expected[p]) {
-      EXPECT_NEAR(got, expected[p], 0.05 * expected[p]) << label[p];
-    }
-  }
+  // Three standard errors, floored at 0.5 % for the one bias the fit cannot avoid on these logs:
+  // a first-order hold of samples of the driver's exponentially lagged current (about 0.2-0.3 %
+  // on k_t/J; Recovery.IsUnbiasedWhenTheDataFollowTheModel shows the fitter itself unbiased).
+  char tag[64];
+  std::snprintf(tag, sizeof tag, "%s, zero %+.3f rad/s", joint.c_str(), c.zero_rad_s);
+  expect_recovered(one, truth.joint[static_cast<int>(c.joint)].motor, tag, 0.005);
 }
 
 INSTANTIATE_TEST_SUITE_P(SimulatedZeros, OffsetRecovery,
@@ -123,15 +142,8 @@ TEST_P(MonitorLagRecovery, TimeConstantAndParameters) {
   meas.driver_current_lag_s = 0.0318;
   axo::test::TempDir dir;
   const MotorFitConfig config = load_motor_fit_config();
-  std::vector<PreparedLog> prepared;
-  std::uint64_t seed = 40;
-  for (const DatasetEntry& e : bundled_dataset_plan(truth, 20261216)) {
-    if (e.folder != models::to_string(joint) || e.role != "fit") continue;
-    const SyntheticTest t =
-        simulate_bench_test(truth.joint[static_cast<int>(joint)].motor, e.bench, meas, ++seed);
-    prepared.push_back(prepare_joint_log(dir.write("motor1_" + t.name + ".log", t.motor1_log),
-                                         joint, config, LogRole::fit));
-  }
+  const std::vector<PreparedLog> prepared =
+      simulated_fit_logs(joint, meas, 20261216, 40, dir, config);
   const auto fit = records_of(prepared);
   const JointFitResult two = fit_joint_two_stage(joint, fit, {}, config);
   const OneStageResult one = fit_joint_one_stage(joint, fit, {}, config, &two.params.motor);
@@ -139,26 +151,11 @@ TEST_P(MonitorLagRecovery, TimeConstantAndParameters) {
               one.monitor_tau_s);
   EXPECT_NEAR(one.monitor_tau_s, 0.0318, 0.1 * 0.0318);
   const auto& m = truth.joint[static_cast<int>(joint)].motor;
+  expect_recovered(one, m, models::to_string(joint), 0.0);
   const double J = m.inertia_motor_side_kg_m2;
-  const double expected[4] = {m.torque_constant_Nm_per_A / J, m.friction.viscous_Nm_s_per_rad / J,
-                              m.friction.coulomb_Nm / J, m.friction.sigma_s_per_rad};
-  const double scale[4] = {1 / J, 1 / J, 1 / J, 1};
-  const char* label[4] = {"k_t/J", "b/J", "tau_c/J", "sigma"};
-  for (int p = 0; p < 4; ++p) {
-    const ParameterEstimate& e = one.stats.parameters[p];
-    ASSERT_TRUE(e.std_error) << label[p];
-    const double se = std::max(*e.std_error, e.between_logs_std_error.value_or(0.0)) * scale[p];
-    const double got = e.value * scale[p];
-    std::printf("  %-7s %.6g vs truth %.6g (%+.2f %%, %.1f standard errors)\n", label[p], got,
-                expected[p], 100 * (got / expected[p] - 1), std::abs(got - expected[p]) / se);
-    EXPECT_NEAR(got, expected[p], 3 * se) << label[p];
-    if (3 * se < 0.05 * expected[p]) {
-      EXPECT_NEAR(got, expected[p], 0.05 * expected[p]) << label[p];
-    }
-  }
   // The thesis's procedure, driven by the logged current as it is, is misled by the lag: its k_t/J
   // comes out high (the real logs' 160 % of the datasheet).
-  EXPECT_GT(two.params.motor.torque_constant_Nm_per_A / J, 1.1 * expected[0]);
+  EXPECT_GT(two.params.motor.torque_constant_Nm_per_A / J, 1.1 * m.torque_constant_Nm_per_A / J);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothJoints, MonitorLagRecovery,

@@ -307,17 +307,13 @@ double residual_weight(ceres::Problem& problem, const std::vector<ceres::Residua
   return 1.0 / std::sqrt(var * inflation);
 }
 
-ceres::Solver::Options arm_solver_options() {
+/// Solves with the arm refit's options; Ctrl-C stops it (ceres_stop.hpp).
+void solve_arm(ceres::Problem& problem, ceres::Solver::Summary& summary) {
   ceres::Solver::Options o;
   o.linear_solver_type = ceres::DENSE_QR;
   o.max_num_iterations = 100;
   o.function_tolerance = 1e-10;
   o.logging_type = ceres::SILENT;
-  return o;
-}
-
-void solve_arm(ceres::Problem& problem, ceres::Solver::Summary& summary) {
-  ceres::Solver::Options o = arm_solver_options();
   StopOnRequest stop;
   o.callbacks.push_back(&stop);
   throw_if_stop_requested();
@@ -411,7 +407,6 @@ ArmRefitResult refit_arm_map(const models::ArmParameters& start,
   // Back to the physical form: the joints' J as in their packs, the links' masses and inertias x
   // mu.
   out.after = start;
-  out.link_mass_scale = q[0];
   for (auto& l : out.after.links.link) {
     l.mass_kg *= q[0];
     l.inertia_com_kg_m2 *= q[0];
@@ -467,34 +462,14 @@ ArmScores score_arm(const models::ArmModel<double>& arm, const std::vector<ArmFi
   return s;
 }
 
-ArmRefitResult refit_arm(const models::ArmParameters& start, const std::vector<ArmFitRecord>& fit,
-                         const std::vector<ArmFitRecord>& validation, const MotorFitConfig& config,
-                         const std::array<JointPackPrior, 2>& priors) {
-  if (fit.empty()) throw std::invalid_argument("refit_arm: no fit records");
-  if (config.arm_refit_map) {
-    std::array<JointPackPrior, 2> pr = priors;
-    for (int j = 0; j < 2; ++j)
-      if (pr[j].ratio[0] == 0.0) {  // no pack knowledge given: the start's ratios, no prior
-        const auto& m = start.joint[j].motor;
-        const double J = m.inertia_motor_side_kg_m2;
-        pr[j].ratio = {m.torque_constant_Nm_per_A / J, m.friction.viscous_Nm_s_per_rad / J,
-                       m.friction.coulomb_Nm / J, m.friction.sigma_s_per_rad};
-      }
-    ArmRefitResult out = refit_arm_map(start, fit, config, pr);
-    out.before = start;
-    out.priors = pr;
-    out.monitor_tau_s = {pr[0].monitor_tau_s, pr[1].monitor_tau_s};
-    out.fit_before = score_arm(out.before.model(), fit, config.simulation);
-    out.fit_after = score_arm(out.after.model(), fit, config.simulation);
-    out.validation_before = score_arm(out.before.model(), validation, config.simulation);
-    out.validation_after = score_arm(out.after.model(), validation, config.simulation);
-    return out;
-  }
+namespace {
+
+/// The thesis's refit: tau_c and sigma of both joints, k_t and b kept.
+ArmRefitResult refit_arm_coulomb(const models::ArmParameters& start,
+                                 const std::vector<ArmFitRecord>& fit,
+                                 const MotorFitConfig& config) {
   ArmRefitResult out;
   out.map = false;
-  out.priors = priors;
-  out.monitor_tau_s = {priors[0].monitor_tau_s, priors[1].monitor_tau_s};
-  out.before = start;
   const models::ArmModel<double> base = start.model();
   double p[4] = {base.joints[0].friction.coulomb_Nm, base.joints[0].friction.sigma_s_per_rad,
                  base.joints[1].friction.coulomb_Nm, base.joints[1].friction.sigma_s_per_rad};
@@ -519,21 +494,10 @@ ArmRefitResult refit_arm(const models::ArmParameters& start, const std::vector<A
       {"elbow.coulomb_motor_side", &p[2], config.arm_coulomb_lower[1], config.arm_coulomb_upper[1]},
       {"elbow.sigma", &p[3], config.arm_sigma_lower[1], config.arm_sigma_upper[1]}};
   apply_bounds(problem, params);
-  ceres::Solver::Options o;
-  o.linear_solver_type = ceres::DENSE_QR;
-  o.max_num_iterations = 100;
-  o.function_tolerance = 1e-10;
-  o.logging_type = ceres::SILENT;
-  StopOnRequest stop;
-  o.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
-  throw_if_stop_requested();
-  ceres::Solve(o, &problem, &summary);
-  throw_if_stop_requested();
-  if (!summary.IsSolutionUsable()) throw std::runtime_error("arm refit failed: " + summary.message);
+  solve_arm(problem, summary);
   out.solver_report = summary.BriefReport();
   out.stats = parameter_statistics(problem, params, sizes);
-
   out.after = start;
   for (int j = 0; j < 2; ++j) {
     auto& jp = out.after.joint[j];
@@ -542,6 +506,27 @@ ArmRefitResult refit_arm(const models::ArmParameters& start, const std::vector<A
     jp.friction_current.gamma_A = p[2 * j] / jp.k_f_Nm_per_A;
     jp.friction_current.sigma_s_per_rad = p[2 * j + 1];
   }
+  return out;
+}
+
+}  // namespace
+
+ArmRefitResult refit_arm(const models::ArmParameters& start, const std::vector<ArmFitRecord>& fit,
+                         const std::vector<ArmFitRecord>& validation, const MotorFitConfig& config,
+                         const std::array<JointPackPrior, 2>& priors) {
+  if (fit.empty()) throw std::invalid_argument("refit_arm: no fit records");
+  std::array<JointPackPrior, 2> pr = priors;
+  for (int j = 0; j < 2; ++j)
+    if (pr[j].ratio[0] == 0.0) {  // no pack knowledge given: the start's ratios, no prior
+      const auto& m = start.joint[j].motor;
+      const double J = m.inertia_motor_side_kg_m2;
+      pr[j].ratio = {m.torque_constant_Nm_per_A / J, m.friction.viscous_Nm_s_per_rad / J,
+                     m.friction.coulomb_Nm / J, m.friction.sigma_s_per_rad};
+    }
+  ArmRefitResult out = config.arm_refit_map ? refit_arm_map(start, fit, config, pr)
+                                            : refit_arm_coulomb(start, fit, config);
+  out.before = start;
+  out.monitor_tau_s = {pr[0].monitor_tau_s, pr[1].monitor_tau_s};
   out.fit_before = score_arm(out.before.model(), fit, config.simulation);
   out.fit_after = score_arm(out.after.model(), fit, config.simulation);
   out.validation_before = score_arm(out.before.model(), validation, config.simulation);

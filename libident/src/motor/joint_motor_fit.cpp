@@ -88,6 +88,9 @@ struct SimulationResidual {
   models::FrictionCurrent<double> friction;
   bool fit_monitor{false};
   double monitor_tau_s{0.0};  ///< used when not fitted
+  /// The current that drives the model when tau is not fitted: rebuilt once, when the residual is
+  /// added (add_simulation_residuals), not at every evaluation.
+  std::vector<double> current{};
 
   template <class T>
   bool operator()(T const* const* p, T* r) const {
@@ -111,13 +114,9 @@ struct SimulationResidual {
                                                   p[4][0]);
       simulate_joint_velocity(m, rec->time_s.data(), i.data(), n, T(rec->velocity_rad_s[0]), sim,
                               w.data());
-    } else if (monitor_tau_s != 0.0) {
-      const std::vector<double> i = rec->motor_current(monitor_tau_s);
-      simulate_joint_velocity(m, rec->time_s.data(), i.data(), n, T(rec->velocity_rad_s[0]), sim,
-                              w.data());
     } else {
-      simulate_joint_velocity(m, rec->time_s.data(), rec->current_A.data(), n,
-                              T(rec->velocity_rad_s[0]), sim, w.data());
+      simulate_joint_velocity(m, rec->time_s.data(), current.data(), n, T(rec->velocity_rad_s[0]),
+                              sim, w.data());
     }
     for (std::size_t k = 0; k < n; ++k) r[k] = w[k] - T(rec->velocity_rad_s[k]);
     return true;
@@ -132,6 +131,7 @@ void add_simulation_residuals(ceres::Problem& problem, const std::vector<JointFi
                                   "': current_rate_A_s missing (current_reconstruction.hpp)");
     SimulationResidual f = proto;
     f.rec = &rec;
+    if (!(f.one_stage && f.fit_monitor)) f.current = rec.motor_current(f.monitor_tau_s);
     auto* cost =
         new ceres::DynamicAutoDiffCostFunction<SimulationResidual, 5>(new SimulationResidual(f));
     for (std::size_t b = 0; b < blocks.size(); ++b) cost->AddParameterBlock(1);

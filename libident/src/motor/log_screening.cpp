@@ -90,14 +90,16 @@ const char* to_string(FindingKind k) {
   return "?";
 }
 
-VelocityZero estimate_velocity_zero(const MotorLog& log, const MotorFitConfig& config,
-                                    models::JointId joint, double start_s, double end_s) {
+namespace {
+
+/// The velocity zero over the given rows (positions in the log).
+VelocityZero velocity_zero_of(const MotorLog& log, const MotorFitConfig& config,
+                              models::JointId joint, const std::vector<std::size_t>& rows) {
   VelocityZero z;
   z.rad_s = config.velocity_zero_offset_rad_s;
   z.method = "configured";
   if (!config.estimate_velocity_zero) return z;
   const double N = config.gear_ratio[static_cast<int>(joint)];
-  const std::vector<std::size_t> rows = offered_rows(log, config, start_s, end_s);
   // Stretches of valid angle without a clock gap; each adds its integral and its angle change.
   double integral = 0, angle_change = 0, span = 0;
   std::size_t a = 0;
@@ -142,13 +144,20 @@ VelocityZero estimate_velocity_zero(const MotorLog& log, const MotorFitConfig& c
   return z;
 }
 
+}  // namespace
+
+VelocityZero estimate_velocity_zero(const MotorLog& log, const MotorFitConfig& config,
+                                    models::JointId joint, double start_s, double end_s) {
+  return velocity_zero_of(log, config, joint, offered_rows(log, config, start_s, end_s));
+}
+
 LogScreening screen_motor_log(const MotorLog& log, models::JointId joint,
                               const MotorFitConfig& config, double start_s, double end_s) {
   LogScreening out;
   out.path = log.path;
   const ScreeningConfig& sc = config.screening;
   const std::vector<std::size_t> rows = offered_rows(log, config, start_s, end_s);
-  out.velocity_zero = estimate_velocity_zero(log, config, joint, start_s, end_s);
+  out.velocity_zero = velocity_zero_of(log, config, joint, rows);
   if (rows.size() < 2) return out;
   const double t0 = log.time_s[0];
   const double first = log.time_s[rows.front()] - t0, last = log.time_s[rows.back()] - t0;

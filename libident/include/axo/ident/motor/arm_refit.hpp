@@ -93,8 +93,6 @@ struct ArmRefitResult {
   /// shoulder.coulomb, shoulder.sigma, elbow.coulomb, elbow.sigma
   FitStatistics stats;
   bool map{true};
-  double link_mass_scale{1.0};  ///< mu of the map refit
-  std::array<JointPackPrior, 2> priors{};
   std::array<double, 2> monitor_tau_s{};
   ArmScores fit_before, fit_after, validation_before, validation_after;
   std::string solver_report;

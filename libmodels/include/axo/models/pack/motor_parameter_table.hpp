@@ -86,10 +86,9 @@ struct MeasurementQuantityInfo {
   const char* description;
 };
 
-inline constexpr std::array<MeasurementQuantityInfo, 2> kMeasurementQuantityTable{{
+inline constexpr std::array<MeasurementQuantityInfo, 1> kMeasurementQuantityTable{{
     {"current_monitor_time_constant", "s",
      "time constant of the driver's current monitor output (axo/models/current_monitor.hpp)"},
-    {"velocity_zero_offset", "rad/s", "what the velocity channel reads at rest, per log"},
 }};
 
 /// `parameters.gravity` [m/s^2] and its range.
