@@ -41,13 +41,24 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_package(Threads REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+# --version on every command (apps/cli_conventions.hpp): the project's version, the git revision
+# it was built from (regenerated at each build, cmake/git_revision.cmake) and the pack format.
+set(AXO_GENERATED_DIR "${CMAKE_CURRENT_BINARY_DIR}/generated")
+add_custom_target(axo_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+          -DOUT=${AXO_GENERATED_DIR}/axo_git_revision.h -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${AXO_GENERATED_DIR}/axo_git_revision.h
+  COMMENT "git revision for --version")
+add_library(axo_version INTERFACE)
+add_dependencies(axo_version axo_git_revision)
+target_include_directories(axo_version INTERFACE ${AXO_GENERATED_DIR})
+target_compile_definitions(axo_version INTERFACE AXO_VERSION="${PROJECT_VERSION}")
 set(AXO_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the shared specification, golden vectors and real logs (tests skip when absent)")
 if(AXO_RUNTIME_ONLY)
   add_subdirectory(libmodels)
   add_executable(axo-arm apps/axo_arm.cpp)
-  target_link_libraries(axo-arm PRIVATE axo::arm CLI11::CLI11)
-  target_compile_definitions(axo-arm PRIVATE AXO_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(axo-arm PRIVATE axo::arm CLI11::CLI11 axo_version)
   install(TARGETS axo-arm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   include(CTest)
   if(BUILD_TESTING)
@@ -78,11 +89,30 @@ if(AXO_FUZZ)
   return()
 endif()
 
+# The libraries are static; position-independent so the Python module (python/) can link them.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_subdirectory(libmodels)
 add_subdirectory(libident)
 add_subdirectory(apps)
 add_subdirectory(bench)
 add_subdirectory(docs)
+add_subdirectory(python)
+
+# The installed package (issue 16): `cmake --install build --prefix P` puts the libraries, headers,
+# commands, man pages and bash completions under P, with the CMake package axo
+# (find_package(axo) -> axo::models, axo::arm, axo::ident) and the pkg-config file axo.pc.
+include(CMakePackageConfigHelpers)
+set(AXO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/axo)
+install(EXPORT axo_targets NAMESPACE axo:: FILE axoTargets.cmake DESTINATION ${AXO_CMAKE_DIR})
+configure_package_config_file(cmake/axoConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/axoConfig.cmake
+  INSTALL_DESTINATION ${AXO_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/axoConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/axoConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/axoConfigVersion.cmake
+        DESTINATION ${AXO_CMAKE_DIR})
+file(RELATIVE_PATH AXO_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
+configure_file(cmake/axo.pc.in ${CMAKE_CURRENT_BINARY_DIR}/axo.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/axo.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -15,6 +15,7 @@
 #include "axo/arm/json_file.hpp"
 #include "axo/arm/trajectory_file.hpp"
 #include "axo/models/pack/pack_signature.hpp"
+#include "cli_conventions.hpp"
 #ifdef AXO_ARM_HAVE_SIM
 #include "axo/ident/sim/arm_plant.hpp"
 #include "axo/ident/sim/sim_arm_link.hpp"
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
       "docs/reference/arm-link.md; a walkthrough: docs/guides/deploy-to-the-arm.md.\n"
       "Exit codes: 0 finished or stopped by a signal, 1 refused before anything moved (pack,\n"
       "trajectory, configuration, device, options), 2 a fault while running."};
-  app.set_version_flag("--version", std::string("axo-arm ") + AXO_VERSION);
+  axo::cli::add_version_flag(app, "axo-arm");
   std::string arm_pack, muscle_pack, trust, link = "", log_dir, trajectory, link_config;
   std::vector<std::string> emg;
   bool hold = false, admittance = false, torque = false, e3_log = false, realtime = false,
@@ -102,6 +103,7 @@ int main(int argc, char** argv) {
       ->expected(2);
   sim->add_flag("--sim-unpaced", sim_unpaced, "Run as fast as it computes (no real-time pacing)");
 #endif
+  if (axo::cli::print_bash_completion_if_asked(app, argc, argv)) return 0;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

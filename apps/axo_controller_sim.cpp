@@ -27,7 +27,6 @@ int main(int argc, char** argv) {
       "follows their EMG torque), load (the wearer lifts and holds a 560 g disc; the share of its "
       "torque the arm carries). Exit code 0 means it ran: the report says whether each check "
       "passed."};
-  app.set_version_flag("--version", std::string("axo-controller-sim ") + AXO_VERSION);
   std::string arm_pack, muscle_pack, wearer_pack, scenario = "trajectory", out;
   double mismatch = 0, load = 0.56;
   std::uint64_t seed = 1;
@@ -61,6 +60,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Seed of the wearer's EMG")->capture_default_str();
   app.add_option("--out", out, "Output folder (created)")->required();
   app.footer(cli::exit_codes_footer());
+  cli::add_version_flag(app, "axo-controller-sim");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::install_interrupt_handlers("axo-controller-sim");
   try {

@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
                 "signature of the shoulder)");
 
   app.footer(cli::exit_codes_footer());
+  cli::add_version_flag(app, "axo-fit-motor");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::quiet_solver_logging();
   ident::install_interrupt_handlers("axo-fit-motor");

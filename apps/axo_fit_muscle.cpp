@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       "thesis's PSO multistart, or NLopt, writing a muscle pack. Interrupted runs resume from the "
       "checkpoint with the same command; a checkpoint of other data or settings is refused."};
   app.footer(cli::exit_codes_footer());
+  cli::add_version_flag(app, "axo-fit-muscle");
   std::string session, model = "2-muscle", optimizer = "cmaes-lm", out, checkpoint;
   // What the options give; the method's defaults fill the rest (ident::calibration_settings).
   ident::CalibrationOverrides o;

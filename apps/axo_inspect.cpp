@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
                  "current zeros, as axo-fit-motor does before fitting")
       ->check(CLI::IsMember({"shoulder", "elbow"}));
   app.footer(axo::cli::exit_codes_footer());
+  axo::cli::add_version_flag(app, "axo-inspect");
   if (const int code = axo::cli::parse(app, argc, argv); code >= 0) return code;
   int failures = 0;
   for (const auto& f : files) {

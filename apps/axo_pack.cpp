@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   auto* inspect = app.add_subcommand("inspect", "Kind, checksum and signature of a pack");
   inspect->add_option("pack", pack_path, "Pack")->required()->check(CLI::ExistingFile);
   app.footer(cli::exit_codes_footer());
+  cli::add_version_flag(app, "axo-pack");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   try {
     if (keygen->parsed()) {

@@ -290,6 +290,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
 
   app.footer(cli::exit_codes_footer());
+  cli::add_version_flag(app, "axo-simulate");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   try {
     if (replay->parsed()) {

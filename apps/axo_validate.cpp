@@ -12,6 +12,7 @@
 #include "axo/ident/validate/pack_validation.hpp"
 #include "axo/ident/validate/svg_plot.hpp"
 #include "axo/ident/validate/validation_report.hpp"
+#include "axo/ident/validate/validation_series.hpp"
 #include "cli_conventions.hpp"
 
 using namespace axo;
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
       "writes DIR/report.json and a self-contained DIR/report.html. Exits 3 when a verdict "
       "fails: a pack's pooled score or any one record below its requirement."};
   app.footer(cli::exit_codes_footer(true));
+  cli::add_version_flag(app, "axo-validate");
   std::vector<std::string> packs, motor_logs, arm_logs, sessions, compare;
   std::string out;
   bool all = false;
@@ -44,6 +46,10 @@ int main(int argc, char** argv) {
   (void)s;
   app.add_flag("--all-exercises", all, "Score every exercise, not only those with role 'validate'");
   app.add_option("--out", out, "Folder for report.json and report.html")->required();
+  std::string series;
+  app.add_option("--series", series,
+                 "Also write each record's measured, modelled and residual series as CSV under "
+                 "DIR/<pack>/<record>.csv (time_s, then the record's unit)");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::quiet_solver_logging();
   ident::install_interrupt_handlers("axo-validate");
@@ -58,13 +64,16 @@ int main(int argc, char** argv) {
   }
   // A folder this run creates is removed again when it fails: nothing half-written is left.
   const bool created = !std::filesystem::exists(out);
+  const bool series_created = !series.empty() && !std::filesystem::exists(series);
   const auto remove_created = [&] {
     std::error_code ec;
     if (created) std::filesystem::remove_all(out, ec);
+    if (series_created) std::filesystem::remove_all(series, ec);
   };
   try {
     // Before any scoring: the report can be written, and plotted.
     ident::prepare_output_folder(out);
+    if (!series.empty()) ident::prepare_output_folder(series);
     if (!ident::gnuplot_available())
       throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
     std::vector<nlohmann::json> read;  // every pack before any scoring
@@ -97,6 +106,10 @@ int main(int argc, char** argv) {
     for (const auto& f : ident::validation_data_files(motor_logs, arm_logs, sessions))
       ctx.inputs.push_back(f);
     ident::write_report(out, results, ctx);
+    if (!series.empty()) {
+      const auto files = ident::write_validation_series(series, results);
+      std::cout << "series: " << files.size() << " CSV file(s) under " << series << "/\n";
+    }
     std::cout << "report: " << out << "/report.html (open it in a browser; no network needed)\n";
     if (!every_verdict_passes) {
       std::cout << "verdict: FAIL (exit code 3)\n";

@@ -15,6 +15,10 @@
 #include <cstdio>
 #include <string>
 
+#include "axo/models/pack/pack_checksum.hpp"
+#include "axo_git_revision.h"
+#include "bash_completion.hpp"
+
 namespace axo::cli {
 
 constexpr int kSuccess = 0;
@@ -31,11 +35,23 @@ inline std::string exit_codes_footer(bool validate = false) {
   return s;
 }
 
+/// What --version prints: "axo-fit-motor 0.1.0 (git 66e0015abcde), packs: axo-pack version 1".
+inline std::string version_text(const std::string& tool) {
+  return tool + " " + AXO_VERSION + " (git " + AXO_GIT_REVISION +
+         "), packs: " + models::kPackFormat + " version " + std::to_string(models::kPackVersion);
+}
+
+/// --version on `app`, printing version_text(tool).
+inline void add_version_flag(CLI::App& app, const std::string& tool) {
+  app.set_version_flag("--version", version_text(tool));
+}
+
 /// Parses argv into `app`. Returns -1 to go on, or the code to exit with: 0 after --help, 2 for
 /// every usage error (CLI11's own codes are many; one is easier to script against). A first
 /// argument that is neither an option nor one of the app's subcommands is named as an unknown
 /// command (CLI11 would say only that a subcommand is required).
 inline int parse(CLI::App& app, int argc, char** argv) {
+  if (print_bash_completion_if_asked(app, argc, argv)) return kSuccess;
   const auto subs = app.get_subcommands([](CLI::App*) { return true; });
   if (!subs.empty() && argc > 1 && argv[1][0] != '-') {
     bool known = false;

@@ -146,6 +146,7 @@ int main(int argc, char** argv) {
   cal->add_flag("--skip-pagmo", skip_pagmo, "Only our optimizers");
   app.require_subcommand(1);
   app.footer(axo::cli::exit_codes_footer());
+  axo::cli::add_version_flag(app, "axo-bench");
   if (const int code = axo::cli::parse(app, argc, argv); code >= 0) return code;
   quiet_solver_logging();
   install_interrupt_handlers("axo-bench");

@@ -66,6 +66,7 @@ add_library(axo_ident
   src/validate/pack_validation.cpp
   src/validate/svg_plot.cpp
   src/validate/validation_report.cpp
+  src/validate/validation_series.cpp
 )
 add_library(axo::ident ALIAS axo_ident)
 # The calibration kernel is built for this machine's vector unit (AVX-512 here): binaries built
@@ -82,8 +83,15 @@ file(READ ${AXO_SOURCE_DIR}/configs/fit-muscle.json AXO_FIT_MUSCLE_JSON)
 configure_file(src/default_configs.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_configs.cpp @ONLY)
 target_sources(axo_ident PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_configs.cpp)
 target_compile_definitions(axo_ident PUBLIC AXO_VERSION="${PROJECT_VERSION}")
-target_include_directories(axo_ident PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(axo_ident PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(axo_ident PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(axo_ident SYSTEM PRIVATE ${FCCP_INCLUDE_DIR} ${VALIJSON_INCLUDE_DIR})
 target_link_libraries(axo_ident PUBLIC axo::models axo::arm
                                 PRIVATE Ceres::ceres NLopt::nlopt_cxx SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared)
+
+# Installed into the package axo (top-level CMakeLists): find_package(axo) gives axo::ident.
+set_target_properties(axo_ident PROPERTIES EXPORT_NAME ident)
+install(TARGETS axo_ident EXPORT axo_targets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/axo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

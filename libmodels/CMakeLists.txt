@@ -49,14 +49,22 @@ target_include_directories(axo_arm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOUR
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(axo_arm PUBLIC axo::models Threads::Threads)
 
-# The installed runtime: libraries, headers and the CMake package axo_runtime, so a controller
-# program elsewhere can find_package(axo_runtime) and link axo::models / axo::arm.
-include(CMakePackageConfigHelpers)
 set_target_properties(axo_models PROPERTIES EXPORT_NAME models)
 set_target_properties(axo_arm PROPERTIES EXPORT_NAME arm)
+install(DIRECTORY include/axo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(NOT AXO_RUNTIME_ONLY)
+  # The full build installs libmodels into the package axo (top-level CMakeLists) beside libident.
+  install(TARGETS axo_models axo_arm EXPORT axo_targets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  return()
+endif()
+
+# The runtime-only build installs the runtime alone: libraries, headers and the CMake package
+# axo_runtime, so a controller program on the arm's board can find_package(axo_runtime) and link
+# axo::models / axo::arm without the offline toolchain's dependencies.
+include(CMakePackageConfigHelpers)
 install(TARGETS axo_models axo_arm EXPORT axo_runtime_targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/axo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(AXO_RUNTIME_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/axo_runtime)
 install(EXPORT axo_runtime_targets NAMESPACE axo:: FILE axo_runtimeTargets.cmake
         DESTINATION ${AXO_RUNTIME_CMAKE_DIR})

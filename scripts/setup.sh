@@ -13,6 +13,9 @@ packages=(
   clang libclang-rt-14-dev          # the fuzz targets (scripts/fuzz.sh): libFuzzer, ASan, UBSan
   gnuplot-nox                       # axo-validate's plots (SVG)
   mkdocs doxygen python3            # the documentation site and its tests (docs/)
+  python3-dev pybind11-dev python3-pybind11 python3-numpy   # the axo Python module (python/)
+  python3-pytest python3-matplotlib # its tests and examples/
+  help2man bash-completion man-db bsdextrautils   # man pages from --help (and man, col to check them); completion
   chromium fonts-dejavu-core        # the report test opens report.html headless
   crossbuild-essential-armhf qemu-user file   # the runtime for the arm's board (scripts/runtime_only.sh)
   libsodium-dev:armhf libgtest-dev:armhf

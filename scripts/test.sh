@@ -9,6 +9,9 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure --parallel "$(nproc)"
+# The installed package: find_package(axo) and pkg-config consumers, --version, man pages, bash
+# completion, the Python module from the prefix (issue 16).
+bash scripts/install_check.sh
 # The deployable runtime alone, installed, and cross-built for armhf with its tests under qemu-arm.
 bash scripts/runtime_only.sh
 # Every fuzz target briefly (20 s each, issue 7), so a reader regression that crashes is caught;

@@ -96,3 +96,22 @@ if(Python3_Interpreter_FOUND)
     set_tests_properties(docs_guide_${name} PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
   endforeach()
 endif()
+
+# The axo Python module (issue 16): pytest over the same truths as the C++ tests, one CTest entry
+# per file. Needs Debian's python3-pytest and python3-numpy (scripts/setup.sh).
+if(TARGET _axo)
+  file(GLOB AXO_PYTHON_TESTS CONFIGURE_DEPENDS ${AXO_SOURCE_DIR}/tests/python/test_*.py)
+  foreach(t ${AXO_PYTHON_TESTS})
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME python_${name}
+             COMMAND ${AXO_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
+             WORKING_DIRECTORY ${AXO_SOURCE_DIR}/tests/python)
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${AXO_PYTHON_DIR};AXO_SOURCE_DIR=${AXO_SOURCE_DIR};AXO_SHARED_DIR=${AXO_SHARED_DIR};AXO_FIT_MUSCLE=$<TARGET_FILE:axo-fit-muscle>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+  add_test(NAME python_example_fit_and_calibrate
+           COMMAND ${AXO_PYTHON_EXECUTABLE} ${AXO_SOURCE_DIR}/examples/fit_and_calibrate.py
+                   --out ${CMAKE_BINARY_DIR}/examples-out)
+  set_tests_properties(python_example_fit_and_calibrate PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${AXO_PYTHON_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+endif()

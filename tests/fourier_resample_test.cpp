@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "support/golden.hpp"
 
@@ -38,4 +39,23 @@ TEST(ThesisMode, ResampleKeepsABandLimitedSine) {
   const auto y = axo::ident::fourier_resample(x, 300);
   for (std::size_t m = 0; m < y.size(); ++m)
     EXPECT_NEAR(y[m], std::sin(2 * std::numbers::pi * 3.0 * m / 300.0), 1e-12);
+}
+
+TEST(ThesisMode, FftResampleEqualsTheDefinitionForEveryKindOfLength) {
+  // Even and odd, up and down, smooth lengths (kissfft directly) and lengths with a large prime
+  // factor (Bluestein: 1009 and 2003 are prime, 1234 = 2 x 617, 4 x 67 = 268).
+  const std::vector<std::pair<std::size_t, std::size_t>> cases = {
+      {1000, 500},  {1000, 1500}, {999, 500}, {1009, 500}, {500, 1009}, {1234, 617},
+      {2003, 1001}, {268, 269},   {7, 3},     {3, 7},      {1, 4},      {600, 600}};
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (const auto& [nx, num] : cases) {
+    std::vector<double> x(nx);
+    for (double& v : x) v = noise(rng);
+    const auto fast = axo::ident::fourier_resample(x, num);
+    const auto slow = axo::ident::fourier_resample_direct(x, num);
+    ASSERT_EQ(fast.size(), num);
+    for (std::size_t m = 0; m < num; ++m)
+      ASSERT_NEAR(fast[m], slow[m], 1e-9) << nx << " -> " << num << " at " << m;
+  }
 }

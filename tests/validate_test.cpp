@@ -14,6 +14,7 @@
 #include "axo/ident/motor/joint_motor_fit.hpp"
 #include "axo/ident/sim/joint_velocity_simulator.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
+#include "axo/ident/validate/validation_series.hpp"
 #include "axo/models/pack/pack_checksum.hpp"
 #include "support/golden.hpp"
 #include "support/process.hpp"
@@ -229,4 +230,50 @@ TEST(Validate, DrawsTheConvergenceHistoryWhenThePackCarriesOne) {
   const auto at = html.find("data-record=\"convergence\"><svg");
   ASSERT_NE(at, std::string::npos);
   EXPECT_NE(html.find("<path", at), std::string::npos);
+}
+
+// axo-validate --series (issue 16): one CSV per record whose columns read back as the record's
+// series, with the residual measured - modelled, and from which the record's NMSE is recomputed
+// (1 - SSE / SST, docs/reference/model.md#fit-metric) independently of the scorer.
+TEST(ValidationSeries, EachRecordsCsvHoldsItsSeriesAndGivesBackItsNmse) {
+  const std::string pack = kData + "/truth.pack.json";
+  const std::string pair =
+      kData + "/both/motor2_both_sine_2.log:" + kData + "/both/motor1_both_sine_2.log";
+  const PackValidation v = validate_pack(pack, read_pack_file(pack), {{}, {pair}, {}, false});
+  ASSERT_EQ(v.records.size(), 2u);  // shoulder and elbow
+  const fs::path dir = fs::temp_directory_path() / "axo-series-test";
+  fs::remove_all(dir);
+  const auto files = write_validation_series(dir.string(), {v});
+  ASSERT_EQ(files.size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    const ValidatedRecord& rec = v.records[r];
+    EXPECT_EQ(fs::path(files[r]).parent_path().filename(), "truth.pack");
+    std::ifstream in(files[r]);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "time_s,measured_rad_s,modelled_rad_s,residual_rad_s");
+    std::vector<double> y, e;
+    std::size_t k = 0;
+    while (std::getline(in, line)) {
+      double t, m, h, res;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &m, &h, &res), 4) << line;
+      ASSERT_LT(k, rec.time_s.size());
+      EXPECT_EQ(t, rec.time_s[k]);
+      EXPECT_EQ(m, rec.measured[k]);
+      EXPECT_EQ(h, rec.modelled[k]);
+      EXPECT_EQ(res, m - h);
+      y.push_back(m);
+      e.push_back(res);
+      ++k;
+    }
+    EXPECT_EQ(k, rec.time_s.size());
+    double mean = 0, sse = 0, sst = 0;
+    for (double m : y) mean += m / static_cast<double>(y.size());
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      sse += e[i] * e[i];
+      sst += (y[i] - mean) * (y[i] - mean);
+    }
+    EXPECT_NEAR(1 - sse / sst, rec.nmse, 1e-9) << rec.name;
+  }
+  fs::remove_all(dir);
 }

@@ -5,8 +5,10 @@
 // base drifts: the flaw this mode exists to reproduce. Offline only (the runtime refuses packs
 // calibrated this way).
 //
-// A direct O(N num) transform: the records are a few thousand samples, and no FFT library is
-// needed for that (FFTW would be the choice for longer ones).
+// The transforms are Eigen's FFT module (unsupported/Eigen/FFT, kissfft inside, MPL-2.0 like the
+// rest of Eigen; FFTW is GPL, which the deployable side must not pull in), with Bluestein's
+// chirp-z for lengths that have a prime factor above 64, so every length is O(N log N).
+// `bench/resample_bench` measures it against the direct transform it replaced.
 #pragma once
 
 #include <array>
@@ -19,6 +21,10 @@ namespace axo::ident {
 
 /// scipy.signal.resample(x, num) for real x.
 std::vector<double> fourier_resample(const std::vector<double>& x, std::size_t num);
+
+/// The same by the definition, term by term, O(N num): the transform the FFT replaced, kept as the
+/// independent path its test and `resample_bench` compare against. Not for real work.
+std::vector<double> fourier_resample_direct(const std::vector<double>& x, std::size_t num);
 
 /// The thesis mode's envelope on a uniform 100 Hz stream: resample the raw stream (N samples at
 /// effective rate fs) to num = round(N 100 / fs) samples, sample j at t0 + j N / (fs num), then the
