@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
       "Exit codes: 0 finished or stopped by a signal, 1 refused before anything moved (pack,\n"
       "trajectory, configuration, device, options), 2 a fault while running."};
   axo::cli::add_version_flag(app, "axo-arm");
+  bool json = false;
+  axo::cli::add_json_flag(app, json);
   std::string arm_pack, muscle_pack, trust, link = "", log_dir, trajectory, link_config;
   std::vector<std::string> emg;
   bool hold = false, admittance = false, torque = false, e3_log = false, realtime = false,
@@ -205,11 +207,28 @@ int main(int argc, char** argv) {
         st.mean_tick_us, st.worst_tick_us, st.worst_period_us / 1000.0, st.max_abs_current_A[0],
         st.max_abs_current_A[1], static_cast<long long>(st.reloads),
         static_cast<long long>(st.reloads_refused), log_dir.c_str(), st.log_dropped);
+    nlohmann::json summary = {
+        {"stopped", axo::arm::to_string(r.reason)},
+        {"detail", r.detail},
+        {"exit_code", r.exit_code()},
+        {"ticks", st.ticks},
+        {"deadline_misses", st.deadline_misses},
+        {"tick_time_us", {{"mean", st.mean_tick_us}, {"worst", st.worst_tick_us}}},
+        {"worst_period_s", st.worst_period_us * 1e-6},
+        {"max_abs_current_A",
+         {{"shoulder", st.max_abs_current_A[0]}, {"elbow", st.max_abs_current_A[1]}}},
+        {"reloads", st.reloads},
+        {"reloads_refused", st.reloads_refused},
+        {"log", log_dir + "/arm.log"},
+        {"log_records_dropped", st.log_dropped}};
 #ifdef AXO_ARM_HAVE_SIM
-    if (const auto* sim_link = dynamic_cast<const axo::ident::SimArmLink*>(link_ptr.get()))
+    if (const auto* sim_link = dynamic_cast<const axo::ident::SimArmLink*>(link_ptr.get())) {
       std::fprintf(stderr, "axo-arm: sim: worst wake-up after a deadline %.1f us\n",
                    sim_link->worst_wake_latency_us());
+      summary["sim_worst_wake_latency_us"] = sim_link->worst_wake_latency_us();
+    }
 #endif
+    if (json) axo::cli::print_json(summary);
     return r.exit_code();
   } catch (const std::exception& e) {
     if (link_ptr) link_ptr->send_zero();

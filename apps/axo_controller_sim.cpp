@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
                "Damp with the driver's filtered speed as read (do not undo its 5 Hz filter)");
   app.add_option("--seed", seed, "Seed of the wearer's EMG")->capture_default_str();
   app.add_option("--out", out, "Output folder (created)")->required();
+  bool json = false;
+  cli::add_json_flag(app, json);
   app.footer(cli::exit_codes_footer());
   cli::add_version_flag(app, "axo-controller-sim");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
@@ -89,6 +91,12 @@ int main(int argc, char** argv) {
         {"arm_pack", {{"path", arm_pack}, {"checksum", packs.arm->checksum}}},
         {"seed", seed}};
     ident::write_controller_report(out, r, ctx);
+    if (json) {
+      nlohmann::json j = ident::controller_report_json(r, ctx);
+      j["report_dir"] = out;
+      cli::print_json(j);
+      return 0;
+    }
     std::printf("%s, mismatch %+.2f:\n", ident::to_string(r.scenario), mismatch);
     const char* names[2] = {"shoulder", "elbow"};
     const bool upper = r.scenario != ident::ControllerScenario::trajectory;

@@ -105,6 +105,9 @@ int main(int argc, char** argv) {
                 "Fit pairs even when the first log does not carry the arm's weight (the gravity "
                 "signature of the shoulder)");
 
+  bool json = false;
+  cli::add_json_flag(*joint, json);
+  cli::add_json_flag(*arm, json);
   app.footer(cli::exit_codes_footer());
   cli::add_version_flag(app, "axo-fit-motor");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
@@ -129,10 +132,13 @@ int main(int argc, char** argv) {
             : ident::run_arm_refit({shoulder_pack, elbow_pack, arm_fit, arm_validate,
                                     ident::parse_angle_unit_choice(angle_unit), check_pairs, config,
                                     prov});
-    std::cout << r.summary;
     const nlohmann::json& pack = r.pack;
     ident::write_file_atomically(out, pack.dump(2) + "\n");
-    std::cout << "wrote " << out << "\n";
+    if (json)
+      cli::print_json(
+          {{"command", joint->parsed() ? "joint" : "arm"}, {"pack_file", out}, {"pack", pack}});
+    else
+      std::cout << r.summary << "wrote " << out << "\n";
   } catch (const ident::Interrupted&) {
     std::cerr << "axo-fit-motor: interrupted; no pack written\n";
     return cli::kInterrupted;

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <thread>
 
+#include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/parameter_estimate.hpp"
 #include "axo/ident/muscle/session_calibration.hpp"
@@ -68,7 +69,8 @@ int main(int argc, char** argv) {
   app.add_option("--checkpoint", checkpoint,
                  "Checkpoint file (default: OUT.checkpoint.json), rewritten after each finished "
                  "start and removed once the pack is written");
-  bool restart = false, quiet = false;
+  bool restart = false, quiet = false, json = false;
+  cli::add_json_flag(app, json);
   app.add_flag("--restart", restart, "Discard an existing checkpoint and start afresh");
   app.add_flag("--quiet", quiet, "No progress lines");
   std::string config_path, emg_mode = "causal";
@@ -100,8 +102,14 @@ int main(int argc, char** argv) {
     // The recorded command leaves out --threads: the result does not depend on it, and two runs
     // that differ only there must give the same pack, checksum included.
     r.command = ident::command_line_without(argc, argv, "--threads");
+    // With --json the lines are collected into the document (after the pack is written).
+    std::vector<std::string> lines;
     const ident::SessionCalibrationOutcome outcome =
-        ident::calibrate_session(r, [](const std::string& line) {
+        ident::calibrate_session(r, [&](const std::string& line) {
+          if (json) {
+            lines.push_back(line);
+            return;
+          }
           std::printf("%s\n", line.c_str());
           std::fflush(stdout);
         });
@@ -109,6 +117,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "axo-fit-muscle: %s\n", outcome.interruption.c_str());
       return cli::kInterrupted;
     }
+    if (json)
+      cli::print_json(
+          {{"pack_file", out}, {"messages", lines}, {"pack", ident::read_pack_file(out)}});
   } catch (const ident::Interrupted&) {
     std::fprintf(stderr, "axo-fit-muscle: interrupted before the calibration; nothing written\n");
     return cli::kInterrupted;

@@ -43,17 +43,26 @@ int main(int argc, char** argv) {
                  "stalls, the angle sensor's range, failed runs, clock gaps, the velocity and "
                  "current zeros, as axo-fit-motor does before fitting")
       ->check(CLI::IsMember({"shoulder", "elbow"}));
+  bool json = false;
+  axo::cli::add_json_flag(app, json);
   app.footer(axo::cli::exit_codes_footer());
   axo::cli::add_version_flag(app, "axo-inspect");
   if (const int code = axo::cli::parse(app, argc, argv); code >= 0) return code;
   int failures = 0;
+  nlohmann::json out = nlohmann::json::array();
   for (const auto& f : files) {
     try {
-      std::cout << summarize_file(f, parse_angle_unit_choice(unit)) << "\n";
+      FileSummary summary = describe_file(f, parse_angle_unit_choice(unit));
+      if (!json) std::cout << summary.text << "\n";
       if (!joint.empty() && is_motor_log(f)) {
         const LogScreening s =
             screen_motor_log(read_motor_log(f, parse_angle_unit_choice(unit)),
                              axo::models::parse_joint_id(joint), load_motor_fit_config());
+        if (json) {
+          summary.json["screening"] = to_json(s);
+          out.push_back(summary.json);
+          continue;
+        }
         const std::string text = screening_text(s);
         char zeros[160];
         std::snprintf(zeros, sizeof zeros, "  velocity zero %.4f rad/s (%s)", s.velocity_zero.rad_s,
@@ -66,10 +75,13 @@ int main(int argc, char** argv) {
         std::cout << line << (s.findings.empty() ? "; no findings\n" : "; findings:\n");
         std::cout << text;
       }
+      if (json) out.push_back(summary.json);
     } catch (const std::exception& e) {
       std::cerr << "axo-inspect: " << e.what() << "\n";
+      if (json) out.push_back({{"file", f}, {"error", e.what()}});
       ++failures;
     }
   }
+  if (json) axo::cli::print_json(out);
   return failures == 0 ? 0 : 1;
 }

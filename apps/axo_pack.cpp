@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   verify->add_option("pack", pack_path, "Pack to verify")->required()->check(CLI::ExistingFile);
   auto* inspect = app.add_subcommand("inspect", "Kind, checksum and signature of a pack");
   inspect->add_option("pack", pack_path, "Pack")->required()->check(CLI::ExistingFile);
+  bool json = false;
+  cli::add_json_flag(*verify, json);
+  cli::add_json_flag(*inspect, json);
   app.footer(cli::exit_codes_footer());
   cli::add_version_flag(app, "axo-pack");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
@@ -82,6 +85,14 @@ int main(int argc, char** argv) {
         std::cerr << pack_path << ": field 'signature': " << models::to_string(st) << "\n";
         return 1;
       }
+      if (json) {
+        cli::print_json({{"pack", pack_path},
+                         {"checksum", pack["checksum"]},
+                         {"checksum_ok", true},
+                         {"signature", models::to_string(st)},
+                         {"public_key", models::to_hex(key.data(), key.size())}});
+        return 0;
+      }
       std::cout << pack_path << ": checksum matches, valid signature by "
                 << models::to_hex(key.data(), 8) << "...\n";
       return 0;
@@ -89,6 +100,14 @@ int main(int argc, char** argv) {
     if (inspect->parsed()) {
       const models::SignatureStatus st = models::pack_signature_status(pack);
       const models::PackEnvelope e = models::read_envelope(pack);  // read_pack_file checked it
+      if (json) {
+        nlohmann::json j = {{"pack", pack_path},    {"kind", models::to_string(e.kind)},
+                            {"created", e.created}, {"checksum", e.checksum},
+                            {"checksum_ok", true},  {"signature", models::to_string(st)}};
+        if (st == models::SignatureStatus::valid) j["public_key"] = pack["signature"]["public_key"];
+        cli::print_json(j);
+        return 0;
+      }
       std::cout << pack_path << ": kind " << models::to_string(e.kind) << ", created "
                 << (e.created.empty() ? "?" : e.created) << ", checksum matches, "
                 << models::to_string(st);

@@ -1,5 +1,6 @@
 // axo-validate: score parameter packs on held-out recordings and write a report.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -46,6 +47,8 @@ int main(int argc, char** argv) {
   (void)s;
   app.add_flag("--all-exercises", all, "Score every exercise, not only those with role 'validate'");
   app.add_option("--out", out, "Folder for report.json and report.html")->required();
+  bool json = false;
+  cli::add_json_flag(app, json);
   std::string series;
   app.add_option("--series", series,
                  "Also write each record's measured, modelled and residual series as CSV under "
@@ -93,23 +96,35 @@ int main(int argc, char** argv) {
                                       : "FAIL (pooled passes, " + std::to_string(failing) + " of " +
                                             std::to_string(r.records.size()) + " records fail)";
       every_verdict_passes = every_verdict_passes && r.every_verdict_passes();
+      if (json) continue;
       std::printf(
           "%s (%s): pooled NMSE %.4f over %zu records, requirement %.2f: %s (margin %+.3f)\n",
           p.c_str(), models::to_string(r.kind), r.pooled_nmse, r.records.size(), r.requirement,
           verdict.c_str(), r.margin());
+      // The name column as wide as the longest name, so long record names keep the columns.
+      int width = 0;
+      for (const auto& rec : r.records) width = std::max(width, static_cast<int>(rec.name.size()));
       for (const auto& rec : r.records)
-        std::printf("    %-48s NMSE %7.4f  RMS %.3f %s%s\n", rec.name.c_str(), rec.nmse, rec.rms,
-                    rec.unit.c_str(), r.record_passes(rec) ? "" : "  FAIL (below the requirement)");
+        std::printf("    %-*s  NMSE %7.4f  RMS %.3f %s%s\n", width, rec.name.c_str(), rec.nmse,
+                    rec.rms, rec.unit.c_str(),
+                    r.record_passes(rec) ? "" : "  FAIL (below the requirement)");
     }
     ident::ReportContext ctx{ident::iso_time_now(), ident::command_line(argc, argv),
                              compare.size() == 2, list};
     for (const auto& f : ident::validation_data_files(motor_logs, arm_logs, sessions))
       ctx.inputs.push_back(f);
     ident::write_report(out, results, ctx);
-    if (!series.empty()) {
-      const auto files = ident::write_validation_series(series, results);
-      std::cout << "series: " << files.size() << " CSV file(s) under " << series << "/\n";
+    std::vector<std::string> series_files;
+    if (!series.empty()) series_files = ident::write_validation_series(series, results);
+    if (json) {
+      nlohmann::json j = ident::report_json(results, ctx);
+      j["report_dir"] = out;
+      if (!series.empty()) j["series_files"] = series_files;
+      cli::print_json(j);
+      return every_verdict_passes ? cli::kSuccess : cli::kVerdictFails;
     }
+    if (!series.empty())
+      std::cout << "series: " << series_files.size() << " CSV file(s) under " << series << "/\n";
     std::cout << "report: " << out << "/report.html (open it in a browser; no network needed)\n";
     if (!every_verdict_passes) {
       std::cout << "verdict: FAIL (exit code 3)\n";

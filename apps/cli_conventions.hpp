@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "axo/models/pack/pack_checksum.hpp"
@@ -45,6 +46,18 @@ inline std::string version_text(const std::string& tool) {
 inline void add_version_flag(CLI::App& app, const std::string& tool) {
   app.set_version_flag("--version", version_text(tool));
 }
+
+/// --json on `app`: the results as one JSON document on stdout instead of the console text (the
+/// same figures as exact doubles, SI units in the key names); messages and progress stay on stderr.
+inline CLI::Option* add_json_flag(CLI::App& app, bool& json) {
+  return app.add_flag("--json", json,
+                      "Print the results as one JSON document on stdout instead of the text (the "
+                      "same figures, exact doubles, units in the key names); messages stay on "
+                      "stderr");
+}
+
+/// What --json prints.
+inline void print_json(const nlohmann::json& j) { std::printf("%s\n", j.dump(2).c_str()); }
 
 /// Parses argv into `app`. Returns -1 to go on, or the code to exit with: 0 after --help, 2 for
 /// every usage error (CLI11's own codes are many; one is easier to script against). A first

@@ -107,7 +107,7 @@ if(TARGET _axo)
              COMMAND ${AXO_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
              WORKING_DIRECTORY ${AXO_SOURCE_DIR}/tests/python)
     set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
-      "PYTHONPATH=${AXO_PYTHON_DIR};AXO_SOURCE_DIR=${AXO_SOURCE_DIR};AXO_SHARED_DIR=${AXO_SHARED_DIR};AXO_FIT_MUSCLE=$<TARGET_FILE:axo-fit-muscle>;PYTHONDONTWRITEBYTECODE=1")
+      "PYTHONPATH=${AXO_PYTHON_DIR};AXO_SOURCE_DIR=${AXO_SOURCE_DIR};AXO_SHARED_DIR=${AXO_SHARED_DIR};AXO_FIT_MUSCLE=$<TARGET_FILE:axo-fit-muscle>;AXO_APPS_DIR=$<TARGET_FILE_DIR:axo-fit-muscle>;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
   add_test(NAME python_example_fit_and_calibrate
            COMMAND ${AXO_PYTHON_EXECUTABLE} ${AXO_SOURCE_DIR}/examples/fit_and_calibrate.py

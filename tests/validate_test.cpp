@@ -192,24 +192,27 @@ TEST(Validate, ReportOpensInHeadlessChromiumWithEveryPlotDrawn) {
       "--disable-background-networking --disable-component-update --disable-sync "
       "--enable-logging=stderr "
       "--user-data-dir=" +
-      (t.path() / "profile").string() + " --virtual-time-budget=5000 ";
+      (t.path() / "profile").string() + " --virtual-time-budget=5000 --window-size=1280,1000 ";
+  // At a lab laptop's 1280 px: every plot drawn, no horizontal scroll, no table wider than the
+  // window (the page's own script measures and says so in data-layout), and a screenshot of each.
   for (const auto& [report, plots] : {std::pair{"rep", "2/2"}, std::pair{"cmp", "2/2"}}) {
     const std::string url = "file://" + (t.path() / report / "report.html").string();
     std::string dom;
     ASSERT_EQ(run("timeout 120 " + flags + "--dump-dom " + url, &dom), 0) << dom;
     EXPECT_NE(dom.find(std::string("data-plots=\"") + plots + "\""), std::string::npos)
         << report << ": not every plot was drawn";
+    const auto layout = dom.find("data-layout=\"");
+    ASSERT_NE(layout, std::string::npos) << report << ": the layout check did not run";
+    EXPECT_EQ(dom.substr(layout + 13, 4), "fits")
+        << report << ": " << dom.substr(layout, dom.find('"', layout + 13) - layout);
     EXPECT_EQ(dom.find("CONSOLE"), std::string::npos) << report << ": console messages";
     EXPECT_EQ(dom.find("Uncaught"), std::string::npos) << report;
+    const fs::path png = artifacts / (std::string("report-") + report + "-1280.png");
+    std::string shot;
+    ASSERT_EQ(run("timeout 120 " + flags + "--screenshot=" + png.string() + " " + url, &shot), 0)
+        << shot;
+    EXPECT_GT(fs::file_size(png), 10000u) << report;
   }
-  const std::string url = "file://" + (t.path() / "rep/report.html").string();
-  std::string shot;
-  ASSERT_EQ(run("timeout 120 " + flags + "--window-size=1100,2400 --screenshot=" +
-                    (artifacts / "report.png").string() + " " + url,
-                &shot),
-            0)
-      << shot;
-  EXPECT_GT(fs::file_size(artifacts / "report.png"), 10000u);
 }
 
 TEST(Validate, DrawsTheConvergenceHistoryWhenThePackCarriesOne) {

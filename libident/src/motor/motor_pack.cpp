@@ -24,39 +24,43 @@ const ParameterEstimate* find(const FitStatistics& st, const std::string& name) 
   return nullptr;
 }
 
-std::string pm(const ParameterEstimate& p) {
+/// One parameter line; the name padded to `width` so every line of a block keeps its columns.
+std::string pm(const ParameterEstimate& p, int width) {
   char buf[280];
   // The unit of the parameter from the one table (motor_parameter_table.hpp), after the value.
   const std::string name = p.name.substr(p.name.rfind('.') + 1);
   const char* unit = models::motor_parameter_unit(name);
   if (p.std_error && p.between_logs_std_error)
-    std::snprintf(
-        buf, sizeof buf, "  %-20s %12.6g %-9s +- %.3g (%.2f %%), between logs +- %.3g (%.2f %%)",
-        p.name.c_str(), p.value, unit, *p.std_error, 100.0 * *p.std_error / std::abs(p.value),
-        *p.between_logs_std_error, 100.0 * *p.between_logs_std_error / std::abs(p.value));
+    std::snprintf(buf, sizeof buf,
+                  "  %-*s %12.6g %-9s +- %.3g (%.2f %%), between logs +- %.3g (%.2f %%)", width,
+                  p.name.c_str(), p.value, unit, *p.std_error,
+                  100.0 * *p.std_error / std::abs(p.value), *p.between_logs_std_error,
+                  100.0 * *p.between_logs_std_error / std::abs(p.value));
   else if (p.std_error)
-    std::snprintf(buf, sizeof buf, "  %-20s %12.6g %-9s +- %.3g (%.2f %%)", p.name.c_str(), p.value,
-                  unit, *p.std_error, 100.0 * *p.std_error / std::abs(p.value));
+    std::snprintf(buf, sizeof buf, "  %-*s %12.6g %-9s +- %.3g (%.2f %%)", width, p.name.c_str(),
+                  p.value, unit, *p.std_error, 100.0 * *p.std_error / std::abs(p.value));
   else if (!p.at_bound.empty())
-    std::snprintf(buf, sizeof buf, "  %-20s %12.6g %-9s AT %s BOUND (%g): no error bar",
+    std::snprintf(buf, sizeof buf, "  %-*s %12.6g %-9s AT %s BOUND (%g): no error bar", width,
                   p.name.c_str(), p.value, unit, p.at_bound == "lower" ? "LOWER" : "UPPER",
                   p.at_bound == "lower" ? p.lower : p.upper);
   else
-    std::snprintf(buf, sizeof buf, "  %-20s %12.6g %-9s not identifiable (singular covariance)",
-                  p.name.c_str(), p.value, unit);
+    std::snprintf(buf, sizeof buf, "  %-*s %12.6g %-9s not identifiable (singular covariance)",
+                  width, p.name.c_str(), p.value, unit);
   return buf;
 }
 
 std::string score_table(const char* title, const Scores& s) {
   if (s.records.empty()) return "";
   std::string out = std::string("  ") + title + " NMSE (velocity):\n";
-  char buf[256];
+  int width = 28;  // as wide as the longest record name (real logs carry folders and windows)
+  for (const auto& r : s.records) width = std::max(width, static_cast<int>(r.name.size()));
+  char buf[512];
   for (const auto& r : s.records) {
-    std::snprintf(buf, sizeof buf, "    %-28s %7.4f   rms %.3f rad/s  (%zu samples)\n",
+    std::snprintf(buf, sizeof buf, "    %-*s %7.4f   rms %.3f rad/s  (%zu samples)\n", width,
                   r.name.c_str(), r.nmse, r.rms_rad_s, r.samples);
     out += buf;
   }
-  std::snprintf(buf, sizeof buf, "    %-28s %7.4f\n", "pooled", s.pooled_nmse);
+  std::snprintf(buf, sizeof buf, "    %-*s %7.4f\n", width, "pooled", s.pooled_nmse);
   return out + buf;
 }
 
@@ -245,8 +249,15 @@ std::string joint_fit_summary(const JointFitResult& r, const std::optional<OneSt
   out += fmt("  steady state: %.0f of %.0f samples near zero acceleration, rms %.4f A\n",
              static_cast<double>(r.steady.samples), static_cast<double>(r.steady.total_samples),
              r.steady.stats.residual_std);
-  for (const auto& p : r.steady.stats.parameters) out += pm(p) + "\n";
-  for (const auto& p : r.dynamic.parameters) out += pm(p) + "\n";
+  // One name width for every parameter line of the summary.
+  int width = 20;
+  for (const auto* st : {&r.steady.stats, &r.dynamic})
+    for (const auto& p : st->parameters) width = std::max(width, static_cast<int>(p.name.size()));
+  if (os)
+    for (const auto& p : os->stats.parameters)
+      width = std::max(width, static_cast<int>(p.name.size()));
+  for (const auto& p : r.steady.stats.parameters) out += pm(p, width) + "\n";
+  for (const auto& p : r.dynamic.parameters) out += pm(p, width) + "\n";
   const auto& m = r.params.motor;
   out += fmt("  => b = %.4g N m s/rad, tau_c = %.4g N m (motor side), J = %.4g kg m^2 (given)\n",
              m.friction.viscous_Nm_s_per_rad, m.friction.coulomb_Nm, m.inertia_motor_side_kg_m2);
@@ -254,7 +265,7 @@ std::string joint_fit_summary(const JointFitResult& r, const std::optional<OneSt
   out += score_table("validation", r.validation);
   if (os) {
     out += "one-stage fit (k_t, b, tau_c, sigma by simulation error; k_f pinned to k_t)\n";
-    for (const auto& p : os->stats.parameters) out += pm(p) + "\n";
+    for (const auto& p : os->stats.parameters) out += pm(p, width) + "\n";
     out += score_table("fit", os->fit);
     out += score_table("validation", os->validation);
     if (!os->validation.records.empty() && !r.validation.records.empty()) {

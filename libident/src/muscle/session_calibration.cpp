@@ -69,9 +69,14 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
   const nlohmann::json pack = muscle_pack(problem, run, s, prov);
   write_file_atomically(r.out, pack.dump(2) + "\n");
   std::filesystem::remove(checkpoint_path);  // the run is finished: a rerun computes afresh
+  // NMSE to 4 decimals (the report's precision); null (no such exercises) as "none".
+  const auto nmse_text = [](const nlohmann::json& v) {
+    return v.is_number() ? printf_text("%.4f", v.get<double>()) : std::string("none");
+  };
   say(printf_text("best objective %.5g N^2 m^2 (start %d); fit NMSE %s, validation NMSE %s",
                   run.starts[run.best].best.objective, run.starts[run.best].start,
-                  pack["fit"]["nmse"].dump().c_str(), pack["validation"]["nmse"].dump().c_str()));
+                  nmse_text(pack["fit"]["nmse"]).c_str(),
+                  nmse_text(pack["validation"]["nmse"]).c_str()));
   say("wrote " + r.out);
   return {};
 }

@@ -16,6 +16,7 @@
 #include "axo/models/hill_muscle.hpp"
 #include "axo/models/hill_parameter_table.hpp"
 #include "axo/models/pack/motor_parameter_table.hpp"
+#include "axo/models/pack/muscle_parameters.hpp"
 
 namespace axo::ident {
 
@@ -47,6 +48,21 @@ std::string num(double v, int prec = 4) {
   return b;
 }
 
+/// A unit kept on one line with its number ("N&nbsp;m").
+std::string nbsp(const std::string& unit) {
+  std::string out;
+  for (char c : unit) out += c == ' ' ? std::string("&nbsp;") : std::string(1, c);
+  return out;
+}
+
+/// The unit column of a parameter table: the one table's unit for a motor, link or muscle-set
+/// field; "–" for a text value (no unit applies).
+std::string parameter_unit(const std::string& name, const nlohmann::json& value) {
+  if (!value.is_number()) return "–";
+  const std::string motor = models::motor_parameter_unit(name);
+  return motor.empty() ? models::muscle_set_field_unit(name) : motor;
+}
+
 /// Renders one record's figure with gnuplot into an SVG string.
 std::string plot_svg(const ValidatedRecord& r, const fs::path& work, int index) {
   const fs::path data = work / ("r" + std::to_string(index) + ".dat");
@@ -64,21 +80,50 @@ std::string plot_svg(const ValidatedRecord& r, const fs::path& work, int index) 
     }
   }
   const bool acts = !r.activation.empty();
+  // The zoom: a few seconds around the largest residual, at full resolution (its own data file),
+  // so measured and modelled can be told apart where they overlap in the full trace.
+  std::size_t worst = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    if (std::abs(r.measured[k] - r.modelled[k]) > std::abs(r.measured[worst] - r.modelled[worst]))
+      worst = k;
+  const double span = n > 1 ? r.time_s.back() - r.time_s.front() : 0.0;
+  const double zoom_s = std::min(4.0, span);
+  double z0 = n ? r.time_s[worst] - zoom_s / 2 : 0.0;
+  if (n) z0 = std::clamp(z0, r.time_s.front(), r.time_s.back() - zoom_s);
+  const fs::path zoom = work / ("z" + std::to_string(index) + ".dat");
+  {
+    std::ofstream d(zoom);
+    for (std::size_t k = 0; k < n; ++k)
+      if (r.time_s[k] >= z0 && r.time_s[k] <= z0 + zoom_s)
+        d << r.time_s[k] << ' ' << r.measured[k] << ' ' << r.modelled[k] << '\n';
+  }
+  // Measured as a thin solid line drawn last (on top), modelled as a thicker dashed line beneath:
+  // told apart by style as well as colour. Time axes end at the data.
+  const char* model_style = " with lines lw 2.5 dt (6,3) lc rgb '#d62728' title 'model'";
+  const char* measured_style = " with lines lw 1 lc rgb '#1f77b4' title 'measured'";
+  const double rows = acts ? 3 : 2;
   std::ostringstream g;
-  g << "set terminal svg size 960," << (acts ? 720 : 540)
+  g << "set terminal svg size 1000," << (acts ? 760 : 560)
     << " font 'DejaVu Sans,11' background rgb 'white'\n"
     << "set output " << shell_quote(svg.string()) << "\n"
-    << "set multiplot layout " << (acts ? 3 : 2) << ",1\n"
-    << "set grid\nset key outside right top\nset lmargin 12\nset rmargin 22\n"
+    << "set multiplot\nset grid\nset autoscale xfix\nset key top right opaque box\n"
+    << "set size 0.68," << 1.0 / rows << "\nset origin 0," << 1.0 - 1.0 / rows << "\n"
+    << "set lmargin 11\nset rmargin 2\nset title 'full record'\n"
     << "set ylabel '" << r.signal << " [" << r.unit << "]'\n"
-    << "plot " << shell_quote(data.string())
-    << " using 1:2 with lines lw 1 lc rgb '#1f77b4' title 'measured', "
-    << "'' using 1:3 with lines lw 1 lc rgb '#d62728' title 'model'\n"
+    << "plot " << shell_quote(data.string()) << " using 1:3" << model_style << ", '' using 1:2"
+    << measured_style << "\n"
+    << "set size 0.32," << 1.0 / rows << "\nset origin 0.68," << 1.0 - 1.0 / rows << "\n"
+    << "set lmargin 8\nset title sprintf('zoom: %.1f s around the largest residual', " << zoom_s
+    << ")\nunset ylabel\nset key off\n"
+    << "plot " << shell_quote(zoom.string()) << " using 1:3" << model_style << ", '' using 1:2"
+    << measured_style << "\n"
+    << "unset title\nset key top right opaque box\nset size 1," << 1.0 / rows << "\nset origin 0,"
+    << 1.0 - 2.0 / rows << "\nset lmargin 11\nset rmargin 2\n"
     << "set ylabel 'residual [" << r.unit << "]'\n"
     << (acts ? "" : "set xlabel 'time [s]'\n") << "plot " << shell_quote(data.string())
     << " using 1:4 with lines lw 1 lc rgb '#555555' title 'measured - model'\n";
   if (acts) {
-    g << "set xlabel 'time [s]'\nset ylabel 'activation'\nset yrange [0:1]\nplot ";
+    g << "set origin 0,0\nset xlabel 'time [s]'\nset ylabel 'activation'\nset yrange [0:1]\nplot ";
     for (std::size_t m = 0; m < r.activation.size(); ++m)
       g << (m ? ", " : "") << shell_quote(data.string()) << " using 1:" << 5 + m
         << " with lines title '" << r.muscles[m] << "'";
@@ -110,7 +155,8 @@ std::string convergence_svg(const nlohmann::json& conv, const fs::path& work, in
   std::ofstream(script)
       << "set terminal svg size 960,360 font 'DejaVu Sans,11' background rgb 'white'\n"
       << "set output " << shell_quote(svg.string()) << "\nset grid\nset logscale y\n"
-      << "set xlabel 'evaluations'\nset ylabel 'best objective'\n"
+      << "set autoscale xfix\nset xlabel 'evaluations'\n"
+      << "set ylabel 'best objective [N^2 m^2]' noenhanced\n"
       << "plot " << shell_quote(data.string())
       << " using 1:2 with lines lw 2 title 'best so far'\n";
   return run_gnuplot_svg(script, svg, work / "gnuplot.err", "the convergence plot");
@@ -186,6 +232,7 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
                      {"pass", p.pass()},
                      {"margin", p.margin()},
                      {"records_failing", p.records_failing()},
+                     {"records_scored", p.records.size()},
                      {"records", recs},
                      {"parameters", p.pack.value("parameters", nlohmann::json::object())},
                      {"std_error", p.pack.value("std_error", nlohmann::json::object())},
@@ -231,8 +278,9 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>axo-validate "
        "report</title>\n"
     << "<style>body{font-family:'DejaVu Sans',sans-serif;margin:2em;max-width:1100px}"
-       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.3em "
-       ".6em;text-align:right}"
+       "svg{max-width:100%;height:auto}"
+       "table{border-collapse:collapse;margin:1em 0;max-width:100%}td,th{border:1px solid "
+       "#bbb;padding:.3em .6em;text-align:right}td.path{overflow-wrap:anywhere}"
        "th{background:#eee}td.l,th.l{text-align:left}.pass{color:#0a0;font-weight:bold}.fail{color:"
        "#c00;font-weight:bold}"
        "figure{margin:1em "
@@ -262,12 +310,12 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
                                     ? "fail>PASS pooled, " + std::to_string(failing) + " of " +
                                           std::to_string(p.records.size()) + " records fail"
                                     : "pass>PASS";
-    h << "<tr><td class=l>" << html_escape(p.pack_path) << "</td><td class=l>"
+    h << "<tr><td class=\"l path\">" << html_escape(p.pack_path) << "</td><td class=l>"
       << models::to_string(p.kind) << "</td><td>" << p.records.size() << "</td><td>"
       << num(p.pooled_nmse) << "</td><td>" << num(p.requirement, 3) << "</td><td>"
       << (p.margin() >= 0 ? "+" : "") << num(p.margin(), 3) << "</td><td>"
       << html_escape(worst->name) << " " << num(worst->nmse) << "</td><td>" << num(p.pooled_rms, 3)
-      << " " << p.records.front().unit << "</td><td class=" << verdict << "</td></tr>\n";
+      << "&nbsp;" << nbsp(p.records.front().unit) << "</td><td class=" << verdict << "</td></tr>\n";
   }
   h << "</table>\n";
   if (j.contains("comparison")) {
@@ -311,8 +359,8 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
             if (se.contains(k) && se[k].is_number()) err = num(se[k].get<double>(), 3);
             const bool at = std::find(bounds.begin(), bounds.end(), k) != bounds.end();
             h << "<tr><td class=l>" << html_escape(name) << "</td><td>" << html_escape(shown)
-              << "</td><td class=l>" << html_escape(models::motor_parameter_unit(k)) << "</td><td>"
-              << err << "</td><td class=l>"
+              << "</td><td class=l>" << html_escape(parameter_unit(k, val)) << "</td><td>" << err
+              << "</td><td class=l>"
               << (at ? "<span class=bound>at a bound: a limit, not an estimate</span>" : "")
               << "</td></tr>\n";
           }
@@ -331,8 +379,7 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
       h << "</tr>\n";
       for (const models::HillParameterInfo& f : models::kHillParameterTable) {
         const char* k = f.name;
-        h << "<tr><td class=l>" << k
-          << (std::string(f.unit) == "–" ? "" : std::string(" [") + f.unit + "]") << "</td>";
+        h << "<tr><td class=l>" << k << " [" << f.unit << "]</td>";
         for (const auto& mu : params["muscles"]) {
           const std::string full = mu.value("name", "?") + "." + k;
           h << "<td>" << (mu.contains(k) && mu[k].is_number() ? num(mu[k].get<double>(), 5) : "-");
@@ -410,7 +457,8 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
       }
       h << "</p>\n<figure class=plot data-record=\"" << html_escape(r.name) << "\">"
         << plot_svg(r, work, fig++) << "<figcaption>" << html_escape(r.signal)
-        << ": measured and modelled, residual below"
+        << ": measured (solid, on top) and modelled (dashed), the full record and a zoom on its "
+           "largest residual; the residual below"
         << (r.activation.empty() ? "" : ", muscle activations at the bottom")
         << ".</figcaption></figure>\n";
     }
@@ -421,7 +469,13 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
        "f.forEach(function(x){var "
        "s=x.querySelector('svg');if(s&&s.querySelectorAll('path').length>0&&"
        "s.getBoundingClientRect().width>0)ok++;});document.body.setAttribute('data-plots',ok+'/"
-       "'+f.length);});\n"
+       "'+f.length);\n"
+       // ... and the page fits the window: no horizontal scroll, no table wider than its box.
+       "var d=document.documentElement,wide=[];document.querySelectorAll('table').forEach("
+       "function(t,i){if(t.getBoundingClientRect().right>d.clientWidth+1)wide.push('table'+i);});"
+       "if(d.scrollWidth>d.clientWidth)wide.push('page '+d.scrollWidth+'px');"
+       "document.body.setAttribute('data-layout',wide.length?'overflows: '+wide.join(', '):"
+       "'fits '+d.clientWidth+'px');});\n"
        "</script>\n</body></html>\n";
   write_file_atomically((fs::path(dir) / "report.json").string(), j.dump(2) + "\n");
   write_file_atomically((fs::path(dir) / "report.html").string(), h.str());

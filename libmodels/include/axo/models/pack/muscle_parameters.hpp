@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "axo/models/muscle_torque_model.hpp"
@@ -35,6 +36,12 @@ struct MuscleSetParameters {
 
 /// "excursion" | "pigeon-table".
 const char* to_string(MuscleGeometry g);
+
+/// The unit of a muscle pack's set-level field ("emg_rate_hz" -> "Hz"); "" for the text fields
+/// (model, emg_mode, geometry). The Hill parameters' units are hill_parameter_table.hpp's.
+inline const char* muscle_set_field_unit(std::string_view name) {
+  return name == "emg_rate_hz" || name == "torque_rate_hz" ? "Hz" : "";
+}
 
 nlohmann::json to_json(const MuscleChannel& m);
 nlohmann::json to_json(const MuscleSetParameters& p);
