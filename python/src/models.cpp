@@ -72,8 +72,17 @@ runtime::ConfigPtr arm_config(const py::dict& pack) {
 
 py::dict simulate_arm(const py::dict& pack, const InputArray& time_s,
                       const py::array_t<double, py::array::c_style | py::array::forcecast>& current,
-                      std::array<double, 2> theta0, std::array<double, 2> dtheta0) {
+                      std::array<double, 2> theta0, std::array<double, 2> dtheta0,
+                      const std::string& hold, const std::string& integrator, double rtol,
+                      double atol) {
   const auto cfg = arm_config(pack);
+  ident::ArmSimulationOptions options;
+  if (hold != "zoh" && hold != "foh")
+    throw py::value_error("hold: '" + hold + "' is not zoh or foh");
+  options.hold = hold == "zoh" ? ident::InputHold::zero_order : ident::InputHold::first_order;
+  options.integrator.kind = ident::parse_integrator_kind(integrator);
+  options.integrator.relative_tolerance = rtol;
+  options.integrator.absolute_tolerance = atol;
   const auto t = to_vector(time_s, "time_s");
   if (current.ndim() != 2 || current.shape(1) != 2 ||
       static_cast<std::size_t>(current.shape(0)) != t.size())
@@ -83,7 +92,7 @@ py::dict simulate_arm(const py::dict& pack, const InputArray& time_s,
   ident::ArmTrajectory tr;
   {
     py::gil_scoped_release release;
-    tr = ident::simulate_arm(cfg->model, t, i, {theta0, dtheta0});
+    tr = ident::simulate_arm(cfg->model, t, i, {theta0, dtheta0}, options);
   }
   std::vector<std::array<double, 2>> theta(tr.state.size()), dtheta(tr.state.size());
   for (std::size_t k = 0; k < tr.state.size(); ++k) {
@@ -161,7 +170,8 @@ void bind_models(py::module_& m) {
         py::arg("integrator") = "cvodes", py::arg("rtol") = 1e-9, py::arg("atol") = 1e-10);
   m.def("simulate_arm", &simulate_arm, py::arg("pack"), py::arg("time_s"), py::arg("current_A"),
         py::arg("theta0_rad") = std::array<double, 2>{0.0, 0.0},
-        py::arg("dtheta0_rad_s") = std::array<double, 2>{0.0, 0.0});
+        py::arg("dtheta0_rad_s") = std::array<double, 2>{0.0, 0.0}, py::arg("hold") = "foh",
+        py::arg("integrator") = "cvodes", py::arg("rtol") = 1e-9, py::arg("atol") = 1e-10);
   m.def("emg_envelope", &emg_envelope, py::arg("raw"), py::arg("sample_rate_Hz"));
   m.def("muscle_torque", &muscle_torque, py::arg("pack"), py::arg("psi"), py::arg("elbow_deg"),
         py::arg("shoulder_deg"));

@@ -97,6 +97,35 @@ def test_bad_arguments_are_value_errors(data):
         axo.calibrate_muscles(str(data / "wearer" / "session.json"), emg_mode="other")
 
 
+def test_the_arm_refit_finds_the_links_as_simulated(elbow_fit, data, tmp_path):
+    # The bundled two-joint logs were simulated with the configured links: the MAP refit's mass
+    # scale of the links comes back at 1 within 1 % (tests/motor_fit_test.cpp, ArmRecovery), and
+    # the refitted arm explains the held-out pairs.
+    shoulder = axo.fit_motor_joint(
+        "shoulder", [str(data / "shoulder" / f"motor1_{n}.log")
+                     for n in ("rs_60_0.1", "rs_60_0.3", "rs_60_0.5", "sw_60_0.3", "sw_60_0.5")])
+    packs = {}
+    for joint, r in (("shoulder", shoulder), ("elbow", elbow_fit[0])):
+        packs[joint] = tmp_path / f"{joint}.pack.json"
+        packs[joint].write_text(json.dumps(r["pack"]))
+
+    def pair(t):
+        return f"{data}/both/motor2_{t}.log:{data}/both/motor1_{t}.log"
+
+    arm = axo.fit_motor_arm(packs["shoulder"], packs["elbow"],
+                            [pair("both_square"), pair("both_sine")],
+                            [pair("both_square_2"), pair("both_sine_2")])
+    pack = arm["pack"]
+    assert pack["kind"] == "arm" and pack["at_bound"] == []
+    truth = json.loads((data / "truth.pack.json").read_text())["parameters"]["links"]
+    mu = pack["parameters"]["links"][0]["m"] / truth[0]["m"]
+    assert mu == pytest.approx(1.0, abs=0.01)
+    assert pack["validation"]["nmse"] > 0.999
+    assert len(arm["records"]) == 4  # two pairs, two joints each
+    for rec in arm["records"]:
+        np.testing.assert_array_equal(rec["residual"], rec["measured"] - rec["modelled"])
+
+
 def test_calibrate_muscles_gives_the_commands_pack(data, tmp_path):
     # The same calibration through the command line (an independent path to the same core): the
     # same parameters for the same seed, and the pooled validation above the thesis's 0.75.

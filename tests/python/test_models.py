@@ -81,3 +81,19 @@ def test_muscle_torque_matches_the_vectors(vectors, data):
                             inputs["theta_s_deg"])
     scale = np.abs(out["torque_triceps"]).max()
     np.testing.assert_allclose(tau, out["torque_triceps"], rtol=0, atol=1e-6 * scale)
+
+
+def test_arm_simulation_matches_the_vectors(vectors, data):
+    # The section-9 values (the bundled truth pack carries them), currents held over each 10 ms.
+    c = columns(vectors / "arm_sim.csv")
+    pack = axo.load_pack(data / "truth.pack.json")
+    current = np.column_stack([c["i0_A"], c["i1_A"]])
+    theta0 = (c["theta0"][0], c["theta1"][0])
+    acc = axo.simulate_arm(pack, c["t_s"], current, theta0, hold="zoh", rtol=1e-11, atol=1e-12)
+    eul = axo.simulate_arm(pack, c["t_s"], current, theta0, hold="zoh", integrator="euler")
+    for j in (0, 1):
+        np.testing.assert_allclose(acc["theta_rad"][:, j], c[f"theta{j}"], rtol=0, atol=1e-6)
+        np.testing.assert_allclose(acc["dtheta_rad_s"][:, j], c[f"dtheta{j}"], rtol=0, atol=1e-6)
+        np.testing.assert_allclose(eul["theta_rad"][:, j], c[f"euler_theta{j}"], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(eul["dtheta_rad_s"][:, j], c[f"euler_dtheta{j}"], rtol=0,
+                                   atol=1e-9)
