@@ -5,6 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
+bash scripts/python_path.sh   # `python3 -c "import axo"` works from here on
 echo "== Bundled dataset: every log through the strict readers"
 ./build/apps/axo-inspect datasets/synthetic/truth.pack.json datasets/synthetic/*/*.log
 out=reports/bundled

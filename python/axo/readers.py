@@ -7,11 +7,12 @@ C++ reader's own storage (no copy).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional
-
-import numpy as np
+from typing import TYPE_CHECKING, Dict, List, Optional
 
 from . import _axo
+
+if TYPE_CHECKING:  # numpy is needed for the arrays, not to import the module
+    import numpy as np
 
 
 @dataclass(frozen=True)
