@@ -167,3 +167,34 @@ def test_pack_inspect_json(tmp_path):
     text, document = both(["axo-pack", "inspect", DATA / "truth.pack.json"])
     assert document["kind"] == "arm" and document["checksum_ok"] is True
     assert document["signature"] == "unsigned" and "unsigned" in text
+
+
+def test_controller_sim_json_is_its_report_and_holds_every_printed_figure(tmp_path):
+    args = ["axo-controller-sim", "--arm", DATA / "truth.pack.json", "--scenario", "trajectory",
+            "--out", tmp_path / "cs"]
+    text, document = both(args)
+    assert document.pop("report_dir") == str(tmp_path / "cs")
+    assert document == json.loads((tmp_path / "cs" / "report.json").read_text())
+    assert unmatched_figures(text.split("report:")[0], document) == []
+
+
+def test_arm_json_holds_the_run_summary_it_prints(tmp_path):
+    # One run: the summary on stderr and the document on stdout describe the same run.
+    p = subprocess.run([str(APPS / "axo-arm"), "--arm", str(DATA / "truth.pack.json"), "--link",
+                        "sim", "--hold", "--duration", "0.5", "--sim-unpaced", "--log",
+                        str(tmp_path / "log"), "--json"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    document = json.loads(p.stdout)
+    assert document["stopped"] == "finished" and document["ticks"] > 90
+    summary = "\n".join(l for l in p.stderr.splitlines() if not l.startswith("axo-arm: link:"))
+    assert unmatched_figures(summary, document) == []
+
+
+def test_pack_verify_json(tmp_path):
+    key = tmp_path / "lab.key"
+    run(["axo-pack", "keygen", "--out", key])
+    signed = tmp_path / "signed.pack.json"
+    run(["axo-pack", "sign", "--key", key, DATA / "truth.pack.json", "--out", signed])
+    text, document = both(["axo-pack", "verify", "--public-key", f"{key}.pub", signed])
+    assert document["signature"] == "valid signature" and document["checksum_ok"] is True
+    assert document["public_key"].startswith(text.split("valid signature by ")[1][:16])
