@@ -40,17 +40,24 @@ models::JointMotorParameters joint_from_pack(const py::dict& pack) {
   return models::joint_parameters_from_json(j.contains("parameters") ? j.at("parameters") : j);
 }
 
-py::dict simulate_joint(const py::dict& pack, const InputArray& time_s, const InputArray& current_A,
-                        double omega0, double angle0, const std::string& hold,
-                        const std::string& integrator, double rtol, double atol) {
-  const auto p = joint_from_pack(pack);
-  ident::JointSimulationOptions options;
+/// The simulators' shared options from their Python arguments (joint and arm options alike).
+template <class Options>
+void set_simulation_options(Options& options, const std::string& hold,
+                            const std::string& integrator, double rtol, double atol) {
   if (hold != "zoh" && hold != "foh")
     throw py::value_error("hold: '" + hold + "' is not zoh or foh");
   options.hold = hold == "zoh" ? ident::InputHold::zero_order : ident::InputHold::first_order;
   options.integrator.kind = ident::parse_integrator_kind(integrator);
   options.integrator.relative_tolerance = rtol;
   options.integrator.absolute_tolerance = atol;
+}
+
+py::dict simulate_joint(const py::dict& pack, const InputArray& time_s, const InputArray& current_A,
+                        double omega0, double angle0, const std::string& hold,
+                        const std::string& integrator, double rtol, double atol) {
+  const auto p = joint_from_pack(pack);
+  ident::JointSimulationOptions options;
+  set_simulation_options(options, hold, integrator, rtol, atol);
   const auto t = to_vector(time_s, "time_s");
   const auto i = to_vector(current_A, "current_A");
   if (t.size() != i.size()) throw py::value_error("time_s and current_A differ in length");
@@ -77,12 +84,7 @@ py::dict simulate_arm(const py::dict& pack, const InputArray& time_s,
                       double atol) {
   const auto cfg = arm_config(pack);
   ident::ArmSimulationOptions options;
-  if (hold != "zoh" && hold != "foh")
-    throw py::value_error("hold: '" + hold + "' is not zoh or foh");
-  options.hold = hold == "zoh" ? ident::InputHold::zero_order : ident::InputHold::first_order;
-  options.integrator.kind = ident::parse_integrator_kind(integrator);
-  options.integrator.relative_tolerance = rtol;
-  options.integrator.absolute_tolerance = atol;
+  set_simulation_options(options, hold, integrator, rtol, atol);
   const auto t = to_vector(time_s, "time_s");
   if (current.ndim() != 2 || current.shape(1) != 2 ||
       static_cast<std::size_t>(current.shape(0)) != t.size())
