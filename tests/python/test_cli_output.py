@@ -198,3 +198,25 @@ def test_pack_verify_json(tmp_path):
     text, document = both(["axo-pack", "verify", "--public-key", f"{key}.pub", signed])
     assert document["signature"] == "valid signature" and document["checksum_ok"] is True
     assert document["public_key"].startswith(text.split("valid signature by ")[1][:16])
+
+
+def test_the_arm_refit_prints_every_parameter_with_its_unit_and_json_holds_them(fit_motor,
+                                                                                tmp_path):
+    _, elbow_pack = fit_motor
+    shoulder = tmp_path / "shoulder.pack.json"
+    s = DATA / "shoulder"
+    run(["axo-fit-motor", "joint", "--joint", "shoulder", "--fit", s / "motor1_rs_60_0.1.log",
+         s / "motor1_sw_60_0.3.log", "--out", shoulder])
+    b = DATA / "both"
+    text, document = both(["axo-fit-motor", "arm", "--shoulder", shoulder, "--elbow", elbow_pack,
+                           "--fit", f"{b}/motor2_both_square.log:{b}/motor1_both_square.log",
+                           "--validate", f"{b}/motor2_both_sine_2.log:{b}/motor1_both_sine_2.log",
+                           "--out", tmp_path / "arm.pack.json"])
+    assert document["command"] == "arm" and document["pack"]["kind"] == "arm"
+    line = re.compile(r"^  ([\w.]+)\s+([-+]?\d[\d.]*(?:e[-+]?\d+)?)\s+(\S+(?: \S+)*?)\s+\+- ")
+    params = [line.match(r) for r in text.splitlines()]
+    params = [m for m in params if m]
+    assert len(params) == 9  # the mass scale and four ratios per joint
+    for m in params:
+        assert m.group(3) and not m.group(3).startswith("+-"), m.group(0)
+    assert unmatched_figures(text, document) == []

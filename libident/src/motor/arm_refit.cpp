@@ -591,10 +591,15 @@ nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
                     " are correlated beyond 0.99: the data determine only a "
                     "combination of them (for tau_c and sigma: the slope tau_c sigma / 2 near zero "
                     "speed, which acts like viscous friction)");
+  // What the refit estimated, by the names std_error uses (the links' mass scale and the ratios
+  // to J for the MAP refit; tau_c and sigma for the thesis's): the figures its summary prints.
+  nlohmann::json estimates = nlohmann::json::object();
+  for (const auto& p : r.stats.parameters) estimates[p.name] = p.value;
   return models::seal(
       pack_envelope(prov, models::PackKind::arm),
       {{"parameters", models::to_json(r.after)},
        {"parameters_before_refit", models::to_json(r.before)},
+       {"estimates", estimates},
        {"std_error", se},
        {"at_bound", ab},
        {"fit", fit},
