@@ -90,21 +90,24 @@ def fit_motor_arm(shoulder_pack: str, elbow_pack: str, fit_pairs: Sequence[str],
 
 
 def calibrate_muscles(session: str, model: str = "2-muscle", method: str = "cmaes-lm",
-                      seed: int = 1, starts: int = 0, evaluations: int = 0, threads: int = 0,
+                      seed: int = 1, starts: int = 0, evaluations: int = 0, particles: int = 0,
+                      generations: int = 0, polish_iterations: int = 0, threads: int = 0,
                       emg_mode: str = "causal", config: str = "", out: str = "",
                       checkpoint: str = "", restart: bool = False,
                       progress: Progress = None) -> Dict[str, Any]:
     """Calibrates a wearer's Hill muscle parameters, as ``axo-fit-muscle`` does.
 
-    0 for ``starts``, ``evaluations`` or ``threads`` means the method's default (threads: all
-    cores; the result does not depend on it). With ``out`` the pack is also written there (and a
+    ``method`` is one of the command's ``--optimizer`` names (cmaes-lm, pso-lm, pso, nlopt, ...).
+    0 for ``starts``, ``evaluations``, ``particles``, ``generations``, ``polish_iterations`` or
+    ``threads`` means the method's default (threads: all cores; the result does not depend on
+    it). With ``out`` the pack is also written there (and a
     checkpoint beside it, so an interrupted call resumes); without, nothing is left on disk.
     Returns ``{"pack": dict, "lines": [...], "records": [...]}``, the records being every exercise
     re-simulated with the pack.
     """
-    return _axo.calibrate_muscles(str(session), model, method, seed, starts, evaluations, threads,
-                                  emg_mode, str(config), str(out), str(checkpoint), restart,
-                                  progress)
+    return _axo.calibrate_muscles(str(session), model, method, seed, starts, evaluations,
+                                  particles, generations, polish_iterations, threads, emg_mode,
+                                  str(config), str(out), str(checkpoint), restart, progress)
 
 
 def validate(packs: Sequence[str], motor_logs: Sequence[str] = (), arm_pairs: Sequence[str] = (),

@@ -31,7 +31,8 @@ def fit_motor_arm(shoulder_pack: str, elbow_pack: str, fit_pairs: List[str],
                   validate_pairs: List[str] = ..., angle_unit: str = ..., check_pairs: bool = ...,
                   config: str = ..., progress: Optional[Callable[[str], Any]] = ...) -> Dict[str, Any]: ...
 def calibrate_muscles(session: str, model: str = ..., method: str = ..., seed: int = ...,
-                      starts: int = ..., evaluations: int = ..., threads: int = ...,
+                      starts: int = ..., evaluations: int = ..., particles: int = ...,
+                      generations: int = ..., polish_iterations: int = ..., threads: int = ...,
                       emg_mode: str = ..., config: str = ..., out: str = ..., checkpoint: str = ...,
                       restart: bool = ..., progress: Optional[Callable[[str], Any]] = ...) -> Dict[str, Any]: ...
 def validate(packs: List[str], motor_logs: List[str] = ..., arm_pairs: List[str] = ...,

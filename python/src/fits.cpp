@@ -132,14 +132,17 @@ py::dict fit_motor_arm(const std::string& shoulder_pack, const std::string& elbo
 
 py::dict calibrate_muscles(const std::string& session, const std::string& model,
                            const std::string& method, std::uint64_t seed, int starts,
-                           long evaluations, int threads, const std::string& emg_mode,
-                           const std::string& config_path, const std::string& out,
-                           const std::string& checkpoint, bool restart,
+                           long evaluations, int particles, int generations, int polish_iterations,
+                           int threads, const std::string& emg_mode, const std::string& config_path,
+                           const std::string& out, const std::string& checkpoint, bool restart,
                            const py::object& progress) {
   if (emg_mode != "causal" && emg_mode != "thesis")
     throw py::value_error("emg_mode: '" + emg_mode + "' is not one of causal, thesis");
-  if (threads < 0 || starts < 0 || evaluations < 0)
-    throw py::value_error("starts, evaluations and threads must not be negative");
+  if (threads < 0 || starts < 0 || evaluations < 0 || particles < 0 || generations < 0 ||
+      polish_iterations < 0)
+    throw py::value_error(
+        "starts, evaluations, particles, generations, polish_iterations and threads must not be "
+        "negative");
   // Without `out` the pack goes to a private temporary folder, is read back and removed.
   fs::path tmp;
   std::string pack_path = out;
@@ -170,6 +173,9 @@ py::dict calibrate_muscles(const std::string& session, const std::string& model,
           req.overrides.seed = seed;
           req.overrides.starts = starts;
           req.overrides.evaluations = evaluations;
+          req.overrides.generations = generations;
+          if (particles > 0) req.overrides.particles = particles;
+          if (polish_iterations > 0) req.overrides.polish_iterations = polish_iterations;
           req.overrides.threads =
               threads > 0 ? threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -274,7 +280,8 @@ void bind_fits(py::module_& m) {
         py::arg("progress") = py::none());
   m.def("calibrate_muscles", &calibrate_muscles, py::arg("session"), py::arg("model") = "2-muscle",
         py::arg("method") = "cmaes-lm", py::arg("seed") = 1, py::arg("starts") = 0,
-        py::arg("evaluations") = 0, py::arg("threads") = 0, py::arg("emg_mode") = "causal",
+        py::arg("evaluations") = 0, py::arg("particles") = 0, py::arg("generations") = 0,
+        py::arg("polish_iterations") = 0, py::arg("threads") = 0, py::arg("emg_mode") = "causal",
         py::arg("config") = "", py::arg("out") = "", py::arg("checkpoint") = "",
         py::arg("restart") = false, py::arg("progress") = py::none());
   m.def("validate", &validate, py::arg("packs"), py::arg("motor_logs") = std::vector<std::string>{},

@@ -145,6 +145,17 @@ def test_calibrate_muscles_gives_the_commands_pack(data, tmp_path):
     assert v["kind"] == "muscle" and v["pooled_nmse"] > 0.75
 
 
+def test_the_calibrations_settings_reach_the_optimizer(data):
+    # The command's --starts, --particles, --generations given as arguments: the pack's
+    # `optimizer` block records what ran.
+    r = axo.calibrate_muscles(str(data / "wearer" / "session.json"), method="pso", starts=1,
+                              particles=5, generations=3, threads=1)
+    o = r["pack"]["optimizer"]
+    assert (o["name"], o["starts"], o["particles"], o["generations"]) == ("pso", 1, 5, 3)
+    with pytest.raises(ValueError, match="negative"):
+        axo.calibrate_muscles(str(data / "wearer" / "session.json"), particles=-1)
+
+
 def test_ctrl_c_stops_a_calibration_with_keyboard_interrupt(data):
     # SIGINT half a second into a calibration that would run for minutes (PSO, 200 starts): the
     # call raises KeyboardInterrupt soon after; the latency is printed, not asserted (speed is for
