@@ -1,7 +1,5 @@
 """axo readers: the records against the files read independently with numpy, in SI units, and
 bad input raised as axo.InputError naming file and line."""
-import math
-
 import numpy as np
 import pytest
 
@@ -56,5 +54,5 @@ def test_a_bad_row_names_file_and_line(tmp_path, data):
 def test_a_missing_file_is_an_input_error(tmp_path):
     with pytest.raises(axo.InputError) as err:
         axo.read_kincom_export(tmp_path / "absent.txt")
-    assert "absent.txt" in err.value.file
-    assert not math.isnan(err.value.line)
+    assert err.value.file.endswith("absent.txt")
+    assert err.value.line == 0  # the file as a whole, not a line of it
