@@ -78,6 +78,8 @@ if(NOT TARGET NLopt::nlopt_cxx)
   message(FATAL_ERROR "NLopt's C++ API (libnlopt-cxx-dev) not found; run scripts/setup.sh")
 endif()
 find_package(SUNDIALS 6.4 REQUIRED)
+# oneTBB (libtbb-dev): the persistent worker pool of the batch evaluations (run/worker_pool.hpp).
+find_package(TBB REQUIRED)
 find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 

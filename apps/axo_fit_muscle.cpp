@@ -1,6 +1,7 @@
 // axo-fit-muscle: calibrate Hill muscle models from a Kin-Com + Myo session.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "axo/ident/io/pack_file.hpp"
@@ -9,6 +10,9 @@
 #include "axo/ident/muscle/session_calibration.hpp"
 #include "axo/ident/run/interrupt.hpp"
 #include "cli_conventions.hpp"
+#ifdef AXO_HAVE_MPI
+#include "axo/ident/run/mpi_start_distribution.hpp"
+#endif
 
 using namespace axo;
 
@@ -19,7 +23,9 @@ int main(int argc, char** argv) {
       "(docs/reference/model.md#emg-to-muscle-activation) with "
       "our CMA-ES polished by Ceres Levenberg-Marquardt (default), our PSO polished, the "
       "thesis's PSO multistart, or NLopt, writing a muscle pack. Interrupted runs resume from the "
-      "checkpoint with the same command; a checkpoint of other data or settings is refused."};
+      "checkpoint with the same command; a checkpoint of other data or settings is refused. "
+      "Under mpirun (or srun) the starts are spread over the processes and the pack is the "
+      "single process's (built with Open MPI)."};
   app.footer(cli::exit_codes_footer());
   cli::add_version_flag(app, "axo-fit-muscle");
   std::string session, model = "2-muscle", optimizer = "cmaes-lm", out, checkpoint;
@@ -68,7 +74,8 @@ int main(int argc, char** argv) {
       ->check(cli::count_from(1, 1000000000));
   app.add_option("--checkpoint", checkpoint,
                  "Checkpoint file (default: OUT.checkpoint.json), rewritten after each finished "
-                 "start and removed once the pack is written");
+                 "start and removed once the pack is written; under MPI a folder (default: "
+                 "OUT.checkpoints) with one file per start");
   bool restart = false, quiet = false, json = false;
   cli::add_json_flag(app, json);
   app.add_flag("--restart", restart, "Discard an existing checkpoint and start afresh");
@@ -86,6 +93,21 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Muscle pack to write (atomically)")->required();
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::quiet_solver_logging();
+  // Under an MPI launcher the starts are spread over the job's processes (MPI initialised here,
+  // after the options, so --help and usage errors need no MPI).
+  std::unique_ptr<ident::StartDistribution> job;
+#ifdef AXO_HAVE_MPI
+  if (ident::launched_by_mpi()) {
+    try {
+      job = std::make_unique<ident::MpiStartDistribution>(&argc, &argv);
+    } catch (const std::exception& e) {
+      std::cerr << "axo-fit-muscle: " << e.what() << "\n";
+      return cli::kBadInput;
+    }
+  }
+#endif
+  const ident::StartDistribution& processes = job ? *job : ident::single_process();
+  const bool root = processes.rank() == 0;
   ident::install_interrupt_handlers("axo-fit-muscle");
   try {
     ident::SessionCalibrationRequest r;
@@ -99,6 +121,7 @@ int main(int argc, char** argv) {
     r.checkpoint = checkpoint;
     r.restart = restart;
     r.quiet = quiet;
+    r.distribution = &processes;
     // The recorded command leaves out --threads: the result does not depend on it, and two runs
     // that differ only there must give the same pack, checksum included.
     r.command = ident::command_line_without(argc, argv, "--threads");
@@ -114,17 +137,25 @@ int main(int argc, char** argv) {
           std::fflush(stdout);
         });
     if (outcome.interrupted) {
-      std::fprintf(stderr, "axo-fit-muscle: %s\n", outcome.interruption.c_str());
+      if (root) std::fprintf(stderr, "axo-fit-muscle: %s\n", outcome.interruption.c_str());
       return cli::kInterrupted;
     }
-    if (json)
+    if (json && root)
       cli::print_json(
           {{"pack_file", out}, {"messages", lines}, {"pack", ident::read_pack_file(out)}});
   } catch (const ident::Interrupted&) {
     std::fprintf(stderr, "axo-fit-muscle: interrupted before the calibration; nothing written\n");
     return cli::kInterrupted;
+  } catch (const ident::DistributedRunError& e) {
+    // Every process knows it (gathered): said once.
+    if (root) std::cerr << "axo-fit-muscle: " << e.what() << "\n";
+    return cli::kBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "axo-fit-muscle: " << e.what() << "\n";
+    // Only this process knows it: said with its rank, and the job ended (the others could be
+    // waiting for this one).
+    std::cerr << "axo-fit-muscle: " << e.what()
+              << (processes.size() > 1 ? " (" + processes.label() + ")" : "") << "\n";
+    processes.abort(cli::kBadInput);
     return cli::kBadInput;
   }
   return cli::kSuccess;

@@ -49,6 +49,7 @@ add_library(axo_ident
   src/optim/problem.cpp
   src/run/interrupt.cpp
   src/run/progress_meter.cpp
+  src/run/worker_pool.cpp
   src/sim/arm_plant.cpp
   src/sim/arm_simulation.cpp
   src/sim/controller_scenarios.cpp
@@ -88,7 +89,23 @@ target_include_directories(axo_ident PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
 target_include_directories(axo_ident PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(axo_ident SYSTEM PRIVATE ${FCCP_INCLUDE_DIR} ${VALIJSON_INCLUDE_DIR})
 target_link_libraries(axo_ident PUBLIC axo::models axo::arm
-                                PRIVATE Ceres::ceres NLopt::nlopt_cxx SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared)
+                                PRIVATE Ceres::ceres NLopt::nlopt_cxx TBB::tbb SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared)
+
+# The multistart across an MPI job (axo-fit-muscle under mpirun): only where Open MPI is installed
+# (libopenmpi-dev); without it nothing else changes.
+option(AXO_WITH_MPI "Spread axo-fit-muscle's starts over MPI processes when MPI is found" ON)
+if(AXO_WITH_MPI)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+if(AXO_WITH_MPI AND MPI_C_FOUND)
+  add_library(axo_ident_mpi STATIC src/run/mpi_start_distribution.cpp)
+  target_link_libraries(axo_ident_mpi PUBLIC axo_ident PRIVATE MPI::MPI_C)
+  # The C API only: no deprecated C++ bindings (Open MPI and MPICH add them to C++ otherwise).
+  target_compile_definitions(axo_ident_mpi PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  message(STATUS "axo-fit-muscle: multistart over MPI (${MPI_C_LIBRARY_NAMES} ${MPI_C_VERSION})")
+else()
+  message(STATUS "axo-fit-muscle: MPI not found or off: single-process multistart only")
+endif()
 
 # Installed into the package axo (top-level CMakeLists): find_package(axo) gives axo::ident.
 set_target_properties(axo_ident PROPERTIES EXPORT_NAME ident)

@@ -9,6 +9,8 @@ packages=(
   libsundials-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libpagmo-dev
   libsodium-dev libfccp-dev libvalijson-dev
+  libtbb-dev                        # oneTBB: the calibration's persistent worker pool
+  libopenmpi-dev openmpi-bin        # axo-fit-muscle's multistart across processes (mpirun); optional
   clang-format
   clang libclang-rt-14-dev          # the fuzz targets (scripts/fuzz.sh): libFuzzer, ASan, UBSan
   gnuplot-nox                       # axo-validate's plots (SVG)

@@ -100,3 +100,59 @@ TEST(MuscleObjective, RefusesBadArguments) {
   EXPECT_THROW(fast.evaluate(&p, 0, &e), std::invalid_argument);
   EXPECT_THROW(fast.evaluate(&p, 9, &e), std::invalid_argument);
 }
+
+TEST(MuscleObjective, PopulationOnThePoolIsBitIdenticalForAnyThreadCount) {
+  // One task per (batch, fit exercise) on the persistent pool: the objective and the residuals of
+  // every candidate must not change in the last bit with the thread count, and must equal
+  // evaluate() and fit_residuals() batch by batch.
+  const MuscleModelSetup setup = thesis_muscle_model("4-muscle");
+  const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
+  const MuscleCalibrationProblem reference(data);
+  const MuscleObjective fast(data);
+  RandomStream rng(11);
+  std::vector<std::vector<double>> xs;
+  for (int k = 0; k < 19; ++k) xs.push_back(random_feasible(reference, rng));
+  std::vector<double> bad = xs[2];
+  bad[0] = 0.5;
+  bad[1] = 0.4;
+  xs.insert(xs.begin() + 5, bad);
+  std::vector<const double*> ptr;
+  for (const auto& x : xs) ptr.push_back(x.data());
+  std::vector<Evaluation> by_batch(xs.size());
+  for (std::size_t start = 0; start < xs.size(); start += kObjectiveLanes)
+    fast.evaluate(&ptr[start], std::min(kObjectiveLanes, xs.size() - start), &by_batch[start]);
+  for (int threads : {1, 2, 3, 7}) {
+    std::vector<Evaluation> pooled(xs.size());
+    fast.evaluate_population(ptr, pooled.data(), threads);
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      EXPECT_EQ(pooled[k].violation, by_batch[k].violation) << k << ", threads " << threads;
+      if (k == 5) {
+        EXPECT_TRUE(std::isinf(pooled[k].objective));
+      } else {
+        EXPECT_EQ(pooled[k].objective, by_batch[k].objective) << k << ", threads " << threads;
+      }
+    }
+  }
+  // Residuals: feasible candidates only (the polish's Jacobian points).
+  xs.erase(xs.begin() + 5);
+  ptr.erase(ptr.begin() + 5);
+  const std::size_t N = fast.fit_samples();
+  std::vector<std::vector<double>> want(xs.size(), std::vector<double>(N));
+  for (std::size_t start = 0; start < xs.size(); start += kObjectiveLanes) {
+    std::vector<double*> out;
+    for (std::size_t k = start; k < std::min(xs.size(), start + kObjectiveLanes); ++k)
+      out.push_back(want[k].data());
+    fast.fit_residuals(&ptr[start], out.size(), out.data());
+  }
+  for (int threads : {1, 2, 5}) {
+    std::vector<std::vector<double>> got(xs.size(), std::vector<double>(N, NAN));
+    std::vector<double*> out;
+    for (auto& g : got) out.push_back(g.data());
+    fast.fit_residuals_population(ptr, out, threads);
+    EXPECT_EQ(got, want) << "threads " << threads;
+  }
+  // The sum of the squared residuals is the objective (the two paths agree to rounding).
+  double se = 0;
+  for (double r : want[0]) se += r * r;
+  EXPECT_NEAR(se / static_cast<double>(N), by_batch[0].objective, 1e-12 * by_batch[0].objective);
+}

@@ -15,6 +15,14 @@ std::vector<std::string> muscle_parameter_names(const MuscleModelSetup& setup) {
 MuscleFitProblem::MuscleFitProblem(const MuscleObjective& objective, const MuscleModelSetup& setup)
     : objective_(objective), setup_(setup) {}
 
+void MuscleFitProblem::evaluate_population(const std::vector<std::vector<double>>& x,
+                                           std::vector<Evaluation>& out, int threads) const {
+  std::vector<const double*> p;
+  for (const auto& xi : x) p.push_back(xi.data());
+  out.resize(x.size());
+  objective_.evaluate_population(p, out.data(), threads);
+}
+
 std::vector<double> MuscleFitProblem::lower() const { return setup_.vector_bounds(setup_.lower); }
 
 std::vector<double> MuscleFitProblem::upper() const { return setup_.vector_bounds(setup_.upper); }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "axo/ident/run/worker_pool.hpp"
 #include "axo/models/emg_chain.hpp"
 #include "axo/models/muscle_geometry.hpp"
 
@@ -30,7 +31,11 @@ MuscleObjective::MuscleObjective(const CalibrationData& data, double Ts)
         e.arm_m[m].push_back(models::moment_arm_mm(id, th) / 1000.0);
       }
     }
-    if (e.fit) fit_samples_ += e.torque_Nm.size();
+    if (e.fit) {
+      fit_exercises_.push_back(exercises_.size());
+      fit_offsets_.push_back(fit_samples_);
+      fit_samples_ += e.torque_Nm.size();
+    }
     exercises_.push_back(std::move(e));
   }
   if (fit_samples_ == 0) throw std::invalid_argument("MuscleObjective: no fit exercise");
@@ -86,27 +91,48 @@ struct Torque final : LaneTorqueSink {
 
 }  // namespace
 
+void MuscleObjective::squared_errors(std::size_t e, const double* const* x, std::size_t count,
+                                     double* se) const {
+  SquaredError sink;
+  sink.measured = &exercises_[e].torque_Nm;
+  run_kernel_exercise(exercises_[e], muscles_, x, count, Ts_, sink);
+  std::copy(sink.se, sink.se + count, se);
+}
+
 void MuscleObjective::evaluate(const double* const* x, std::size_t count, Evaluation* out) const {
   if (count == 0 || count > kObjectiveLanes)
     throw std::invalid_argument("MuscleObjective::evaluate: count must be 1..8");
-  // Infeasible candidates are not simulated; their lanes run a copy of a feasible one.
-  const double* lanes[kObjectiveLanes];
-  std::size_t feasible = 0;
-  for (std::size_t k = 0; k < count; ++k) {
+  evaluate_population(std::vector<const double*>(x, x + count), out, 1);
+}
+
+void MuscleObjective::evaluate_population(const std::vector<const double*>& x, Evaluation* out,
+                                          int threads) const {
+  // Infeasible candidates are not simulated; the feasible ones are packed into the lanes.
+  std::vector<const double*> lanes;
+  std::vector<std::size_t> of;
+  for (std::size_t k = 0; k < x.size(); ++k) {
     const double v = violation(x[k]);
     out[k] = v > 0 ? Evaluation{INFINITY, v} : Evaluation{0.0, 0.0};
-    if (v <= 0) lanes[feasible++] = x[k];
+    if (v <= 0) {
+      lanes.push_back(x[k]);
+      of.push_back(k);
+    }
   }
-  if (feasible == 0) return;
-  SquaredError se;
-  for (const KernelExercise& e : exercises_) {
-    if (!e.fit) continue;
-    se.measured = &e.torque_Nm;
-    run_kernel_exercise(e, muscles_, lanes, feasible, Ts_, se);
+  if (lanes.empty()) return;
+  const std::size_t batches = (lanes.size() + kObjectiveLanes - 1) / kObjectiveLanes;
+  const std::size_t E = fit_exercises_.size();
+  std::vector<std::array<double, kObjectiveLanes>> se(batches * E);
+  parallel_tasks(batches * E, threads, [&](std::size_t t) {
+    const std::size_t b = t / E, first = b * kObjectiveLanes;
+    squared_errors(fit_exercises_[t % E], &lanes[first],
+                   std::min(kObjectiveLanes, lanes.size() - first), se[t].data());
+  });
+  for (std::size_t j = 0; j < lanes.size(); ++j) {
+    double sum = 0;
+    for (std::size_t e = 0; e < E; ++e)
+      sum += se[(j / kObjectiveLanes) * E + e][j % kObjectiveLanes];
+    out[of[j]].objective = sum / static_cast<double>(fit_samples_);
   }
-  std::size_t j = 0;
-  for (std::size_t k = 0; k < count; ++k)
-    if (out[k].violation <= 0) out[k].objective = se.se[j++] / static_cast<double>(fit_samples_);
 }
 
 Evaluation MuscleObjective::operator()(const std::vector<double>& x) const {
@@ -136,15 +162,26 @@ void MuscleObjective::fit_residuals(const double* const* x, std::size_t count,
                                     double* const* out) const {
   if (count == 0 || count > kObjectiveLanes)
     throw std::invalid_argument("MuscleObjective::fit_residuals: count must be 1..8");
-  Residuals sink;
-  sink.out = out;
-  sink.count = count;
-  for (const KernelExercise& e : exercises_) {
-    if (!e.fit) continue;
+  fit_residuals_population(std::vector<const double*>(x, x + count),
+                           std::vector<double*>(out, out + count), 1);
+}
+
+void MuscleObjective::fit_residuals_population(const std::vector<const double*>& x,
+                                               const std::vector<double*>& out, int threads) const {
+  if (out.size() != x.size())
+    throw std::invalid_argument("MuscleObjective::fit_residuals_population: one output per point");
+  const std::size_t batches = (x.size() + kObjectiveLanes - 1) / kObjectiveLanes;
+  const std::size_t E = fit_exercises_.size();
+  parallel_tasks(batches * E, threads, [&](std::size_t t) {
+    const std::size_t b = t / E, f = t % E, first = b * kObjectiveLanes;
+    Residuals sink;
+    sink.out = &out[first];
+    sink.count = std::min(kObjectiveLanes, x.size() - first);
+    sink.offset = fit_offsets_[f];
+    const KernelExercise& e = exercises_[fit_exercises_[f]];
     sink.measured = &e.torque_Nm;
-    run_kernel_exercise(e, muscles_, x, count, Ts_, sink);
-    sink.offset += e.torque_Nm.size();
-  }
+    run_kernel_exercise(e, muscles_, &x[first], sink.count, Ts_, sink);
+  });
 }
 
 }  // namespace axo::ident

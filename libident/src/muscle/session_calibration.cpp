@@ -20,6 +20,22 @@ std::string printf_text(const char* format, auto... args) {
   return buf;
 }
 
+/// Removes a distributed run's start files (and the folder, if that leaves it empty): never
+/// anything else a user may keep there.
+std::size_t remove_start_checkpoints(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return 0;
+  std::size_t removed = 0;
+  for (const auto& f : fs::directory_iterator(folder)) {
+    const std::string name = f.path().filename().string();
+    if (name.rfind("start-", 0) == 0 && f.path().extension() == ".json")
+      removed += fs::remove(f.path()) ? 1 : 0;
+  }
+  if (fs::is_empty(folder, ec)) fs::remove(folder, ec);
+  return removed;
+}
+
 }  // namespace
 
 SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
@@ -34,26 +50,46 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
   if (!r.config_path.empty()) files.push_back(r.config_path);
   // Hashed once, before anything is read: the checkpoint's identity and the pack record the same.
   const std::vector<models::PackInput> inputs = hashed_inputs(files);
+  const StartDistribution& d = r.distribution ? *r.distribution : single_process();
+  const bool spread = d.size() > 1, root = d.rank() == 0;
+  const auto tell = [&](const std::string& line) {
+    if (root) say(line);
+  };
+  // One process: one checkpoint file; a job of several: a folder with one file per start.
   const std::string checkpoint_path =
-      r.checkpoint.empty() ? r.out + ".checkpoint.json" : r.checkpoint;
-  if (r.restart && std::filesystem::remove(checkpoint_path))
-    say("restart: removed the checkpoint " + checkpoint_path);
-  const CalibrationCheckpoint resume = read_calibration_checkpoint(
-      checkpoint_path, calibration_identity(s, r.model, r.thesis_emg_mode, config.source, inputs));
+      !r.checkpoint.empty() ? r.checkpoint : r.out + (spread ? ".checkpoints" : ".checkpoint.json");
+  const nlohmann::json identity =
+      calibration_identity(s, r.model, r.thesis_emg_mode, config.source, inputs);
+  if (r.restart) {
+    if (root && (spread ? remove_start_checkpoints(checkpoint_path) > 0
+                        : std::filesystem::remove(checkpoint_path)))
+      tell("restart: removed the checkpoint " + checkpoint_path);
+    d.barrier();  // no process reads a checkpoint before it is gone
+  }
+  const CalibrationCheckpoint resume =
+      spread ? CalibrationCheckpoint{} : read_calibration_checkpoint(checkpoint_path, identity);
   throw_if_stop_requested();
   const CalibrationData data = load_calibration_data(r.session, config.setup, config.alignment);
   for (const auto& e : data.exercises)
-    say(printf_text("%s (%s): Kin-Com start %.4f s after the first EMG sample (%s)", e.name.c_str(),
-                    e.fit ? "fit" : "validate", e.alignment.offset_s,
-                    e.offset_from_manifest ? "manifest"
-                                           : ("found, peak " + std::to_string(e.alignment.peak) +
-                                              ", margin " + std::to_string(e.alignment.margin))
-                                                 .c_str()));
+    tell(printf_text("%s (%s): Kin-Com start %.4f s after the first EMG sample (%s)",
+                     e.name.c_str(), e.fit ? "fit" : "validate", e.alignment.offset_s,
+                     e.offset_from_manifest ? "manifest"
+                                            : ("found, peak " + std::to_string(e.alignment.peak) +
+                                               ", margin " + std::to_string(e.alignment.margin))
+                                                  .c_str()));
   if (const std::string kept = checkpoint_summary(resume); !kept.empty())
-    say("resumed: " + kept + ", read from " + checkpoint_path);
+    tell("resumed: " + kept + ", read from " + checkpoint_path);
+  if (spread)
+    tell(printf_text("%d starts over %d processes (start k on rank k mod %d)", s.starts, d.size(),
+                     d.size()));
   const MuscleCalibrationProblem problem(data);
   const CalibrationRun run =
-      run_calibration(problem, s, resume, stop_flag(), progress_mode_for(2, r.quiet));
+      spread ? run_calibration_distributed(problem, s, checkpoint_path, identity, d, stop_flag(),
+                                           progress_mode_for(2, r.quiet))
+             : run_calibration(problem, s, resume, stop_flag(), progress_mode_for(2, r.quiet));
+  if (spread && run.resumed_from > 0)
+    tell(printf_text("resumed: %d finished start%s, read from %s", run.resumed_from,
+                     run.resumed_from == 1 ? "" : "s", checkpoint_path.c_str()));
   if (run.interrupted) {
     const bool kept = !run.starts.empty() || !run.interrupted_partial.empty();
     SessionCalibrationOutcome out{true, ""};
@@ -65,10 +101,15 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
              : std::string("; nothing had finished: the same command starts afresh");
     return out;
   }
+  if (!root) return {};  // rank 0 writes the pack
   const Provenance prov{"axo-fit-muscle", r.command, iso_time_now(), inputs};
   const nlohmann::json pack = muscle_pack(problem, run, s, prov);
   write_file_atomically(r.out, pack.dump(2) + "\n");
-  std::filesystem::remove(checkpoint_path);  // the run is finished: a rerun computes afresh
+  // The run is finished: a rerun computes afresh.
+  if (spread)
+    remove_start_checkpoints(checkpoint_path);
+  else
+    std::filesystem::remove(checkpoint_path);
   // NMSE to 4 decimals (the report's precision); null (no such exercises) as "none".
   const auto nmse_text = [](const nlohmann::json& v) {
     return v.is_number() ? printf_text("%.4f", v.get<double>()) : std::string("none");

@@ -51,6 +51,20 @@ CmaEsResult CmaEs::minimize(const BatchBlackBox& f, std::size_t batch,
                             const std::vector<double>& lo, const std::vector<double>& hi,
                             const std::function<void(long, const Evaluation&)>& on_gen,
                             const CmaEsControl& control) const {
+  if (batch < 1) throw std::invalid_argument("CmaEs::minimize: batch must be at least 1");
+  const int threads = s_.threads;
+  return minimize_population(
+      [&f, batch, threads](const std::vector<std::vector<double>>& x,
+                           std::vector<Evaluation>& out) {
+        evaluate_batched(f, batch, threads, x, out);
+      },
+      batch, lo, hi, on_gen, control);
+}
+
+CmaEsResult CmaEs::minimize_population(const PopulationEvaluator& f, std::size_t batch,
+                                       const std::vector<double>& lo, const std::vector<double>& hi,
+                                       const std::function<void(long, const Evaluation&)>& on_gen,
+                                       const CmaEsControl& control) const {
   if (lo.empty() || lo.size() != hi.size())
     throw std::invalid_argument("CmaEs::minimize: bounds empty or of different sizes");
   for (std::size_t d = 0; d < lo.size(); ++d)
@@ -167,7 +181,7 @@ CmaEsResult CmaEs::minimize(const BatchBlackBox& f, std::size_t batch,
         }
         pen[k] = dist;
       }
-      evaluate_batched(f, batch, s_.threads, xs, fx);
+      f(xs, fx);
       out.evaluations += lambda;
       // Ranking: Deb's rules on the penalised objective.
       std::vector<int> order(lambda);
@@ -243,8 +257,9 @@ OptimizerResult CmaEsOptimizer::minimize(const Problem& problem, const Optimizer
   std::vector<double> spent;
   if (run.resume) spent = run.resume->at("spent").get<std::vector<double>>();
   const CmaEsControl control{run.stop, run.resume ? &run.resume->at("state") : nullptr};
-  const CmaEsResult r = CmaEs(cs).minimize(
-      problem.batch_black_box(), problem.batch_size(), problem.lower(), problem.upper(),
+  const CmaEsResult r = CmaEs(cs).minimize_population(
+      problem.population_evaluator(run.threads), problem.batch_size(), problem.lower(),
+      problem.upper(),
       [&](long evaluations, const Evaluation& best) {
         spent.push_back(static_cast<double>(evaluations));
         if (run.on_progress)

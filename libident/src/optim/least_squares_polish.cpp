@@ -6,7 +6,6 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
-#include <thread>
 
 #include "axo/ident/run/interrupt.hpp"
 #include "motor/ceres_statistics.hpp"
@@ -57,29 +56,13 @@ class Residuals final : public ceres::DynamicCostFunction {
         step.push_back(h);
       }
     std::vector<std::vector<double>> r(points.size(), std::vector<double>(N));
-    const std::size_t lanes = obj_.batch_size();
-    const std::size_t batches = (points.size() + lanes - 1) / lanes;
-    auto work = [&](std::size_t t, std::size_t T) {
-      std::vector<const double*> xp(lanes);
-      std::vector<double*> out(lanes);
-      for (std::size_t b = t; b < batches; b += T) {
-        const std::size_t first = b * lanes;
-        const std::size_t count = std::min(lanes, points.size() - first);
-        for (std::size_t k = 0; k < count; ++k) {
-          xp[k] = points[first + k].data();
-          out[k] = r[first + k].data();
-        }
-        obj_.residuals(xp.data(), count, out.data());
-      }
-    };
-    const std::size_t T = std::min<std::size_t>(static_cast<std::size_t>(threads_), batches);
-    if (T <= 1) {
-      work(0, 1);
-    } else {
-      std::vector<std::thread> pool;
-      for (std::size_t t = 0; t < T; ++t) pool.emplace_back(work, t, T);
-      for (auto& th : pool) th.join();
+    std::vector<const double*> xp;
+    std::vector<double*> out;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      xp.push_back(points[k].data());
+      out.push_back(r[k].data());
     }
+    obj_.residuals_population(xp, out, threads_);
     evaluations_ += static_cast<long>(points.size());
     std::copy(r[0].begin(), r[0].end(), residuals);
     for (std::size_t c = 0; c < column.size(); ++c) {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/run/interrupt.hpp"
@@ -41,6 +40,18 @@ PsoResult ParticleSwarm::minimize(
     const std::vector<double>& hi,
     const std::function<void(int, const Evaluation&)>& on_generation) const {
   if (batch < 1) throw std::invalid_argument("ParticleSwarm::minimize: batch must be at least 1");
+  const int threads = s_.threads;
+  return minimize_population(
+      [&f, batch, threads](const std::vector<std::vector<double>>& x,
+                           std::vector<Evaluation>& out) {
+        evaluate_batched(f, batch, threads, x, out);
+      },
+      lo, hi, on_generation);
+}
+
+PsoResult ParticleSwarm::minimize_population(
+    const PopulationEvaluator& f, const std::vector<double>& lo, const std::vector<double>& hi,
+    const std::function<void(int, const Evaluation&)>& on_generation) const {
   if (lo.empty() || lo.size() != hi.size())
     throw std::invalid_argument("ParticleSwarm::minimize: bounds empty or of different sizes");
   for (std::size_t d = 0; d < lo.size(); ++d)
@@ -61,7 +72,7 @@ PsoResult ParticleSwarm::minimize(
   std::vector<Evaluation> fx(n), fp(n);
   PsoResult out;
   auto evaluate_all = [&]() {
-    evaluate_batched(f, batch, s_.threads, x, fx);
+    f(x, fx);
     out.evaluations += static_cast<long>(n);
   };
   evaluate_all();
@@ -128,8 +139,8 @@ OptimizerResult PsoOptimizer::minimize(const Problem& problem, const OptimizerRu
   ps.threads = run.threads;
   OptimizerResult out;
   try {
-    const PsoResult r = ParticleSwarm(ps).minimize(
-        problem.batch_black_box(), problem.batch_size(), problem.lower(), problem.upper(),
+    const PsoResult r = ParticleSwarm(ps).minimize_population(
+        problem.population_evaluator(run.threads), problem.lower(), problem.upper(),
         [&](int generation, const Evaluation& best) {
           if (run.on_progress)
             run.on_progress(generation + 1, best, "generation " + std::to_string(generation + 1));

@@ -1,7 +1,8 @@
 #include "axo/ident/optim/problem.hpp"
 
 #include <algorithm>
-#include <thread>
+
+#include "axo/ident/run/worker_pool.hpp"
 
 namespace axo::ident {
 
@@ -15,23 +16,35 @@ bool better(const Evaluation& a, const Evaluation& b) noexcept {
 void evaluate_batched(const BatchBlackBox& f, std::size_t batch, int threads,
                       const std::vector<std::vector<double>>& x, std::vector<Evaluation>& out) {
   const std::size_t n = x.size(), batches = (n + batch - 1) / batch;
-  const std::size_t T =
-      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), batches);
-  auto work = [&](std::size_t t) {
-    std::vector<const double*> ptr(batch);
-    for (std::size_t b = t; b < batches; b += T) {
-      const std::size_t first = b * batch, count = std::min(batch, n - first);
-      for (std::size_t k = 0; k < count; ++k) ptr[k] = x[first + k].data();
-      f(ptr.data(), count, &out[first]);
-    }
+  parallel_tasks(batches, threads, [&](std::size_t b) {
+    const double* ptr[64];
+    std::vector<const double*> many(batch > 64 ? batch : 0);
+    const double** p = batch > 64 ? many.data() : ptr;
+    const std::size_t first = b * batch, count = std::min(batch, n - first);
+    for (std::size_t k = 0; k < count; ++k) p[k] = x[first + k].data();
+    f(p, count, &out[first]);
+  });
+}
+
+void Problem::evaluate_population(const std::vector<std::vector<double>>& x,
+                                  std::vector<Evaluation>& out, int threads) const {
+  out.resize(x.size());
+  evaluate_batched(batch_black_box(), batch_size(), threads, x, out);
+}
+
+PopulationEvaluator Problem::population_evaluator(int threads) const {
+  return [this, threads](const std::vector<std::vector<double>>& x, std::vector<Evaluation>& out) {
+    evaluate_population(x, out, threads);
   };
-  if (T <= 1) {
-    work(0);
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (std::size_t t = 0; t < T; ++t) pool.emplace_back(work, t);
-  for (auto& th : pool) th.join();
+}
+
+void LeastSquaresProblem::residuals_population(const std::vector<const double*>& x,
+                                               const std::vector<double*>& out, int threads) const {
+  const std::size_t batch = batch_size(), n = x.size(), batches = (n + batch - 1) / batch;
+  parallel_tasks(batches, threads, [&](std::size_t b) {
+    const std::size_t first = b * batch, count = std::min(batch, n - first);
+    residuals(&x[first], count, &out[first]);
+  });
 }
 
 double Problem::violation(const double* x) const {

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "axo/ident/muscle/muscle_objective.hpp"
 #include "axo/ident/optim/methods.hpp"
 #include "axo/ident/run/progress_meter.hpp"
+#include "axo/ident/run/start_distribution.hpp"
 #include "axo/models/pack/pack_envelope.hpp"
 
 namespace axo::ident {
@@ -133,5 +135,31 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& problem,
                                const CalibrationCheckpoint& checkpoint,
                                const std::atomic<bool>& stop,
                                ProgressMode progress = ProgressMode::quiet);
+
+/// An error on some process of a distributed calibration, known to all of them after the gather
+/// (every process throws it; the tool prints it once, on rank 0).
+class DistributedRunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// run_calibration spread over the processes of `distribution` (run/start_distribution.hpp):
+/// each runs its starts (k mod K = rank), checkpointing each start in its own file
+/// `checkpoint_folder/start-<k>.json` (a checkpoint of `identity` holding that start, finished or
+/// under way; "" for none), so a killed job resumes with any process count; then all gather every
+/// start in start order. The result equals run_calibration's for the same settings (and so does
+/// the pack); `finished_at_s` and `best_after` stay empty. A problem on any process (a checkpoint
+/// refused, say) is thrown on every process as DistributedRunError naming the rank; a stop on
+/// any process makes the run interrupted on all.
+CalibrationRun run_calibration_distributed(const MuscleCalibrationProblem& problem,
+                                           const CalibrationRunSettings& s,
+                                           const std::string& checkpoint_folder,
+                                           const nlohmann::json& identity,
+                                           const StartDistribution& distribution,
+                                           const std::atomic<bool>& stop,
+                                           ProgressMode progress = ProgressMode::quiet);
+
+/// The file of start `start` in a distributed run's checkpoint folder.
+std::string start_checkpoint_path(const std::string& folder, int start);
 
 }  // namespace axo::ident

@@ -26,10 +26,17 @@ class MuscleFitProblem final : public LeastSquaresProblem {
     objective_.evaluate(x, count, out);
   }
   std::size_t batch_size() const override { return kObjectiveLanes; }
+  /// One task per (batch, fit exercise): even a single batch is shared by the threads.
+  void evaluate_population(const std::vector<std::vector<double>>& x, std::vector<Evaluation>& out,
+                           int threads) const override;
   double violation(const double* x) const override { return objective_.violation(x); }
   std::size_t residual_count() const override { return objective_.fit_samples(); }
   void residuals(const double* const* x, std::size_t count, double* const* out) const override {
     objective_.fit_residuals(x, count, out);
+  }
+  void residuals_population(const std::vector<const double*>& x, const std::vector<double*>& out,
+                            int threads) const override {
+    objective_.fit_residuals_population(x, out, threads);
   }
   std::vector<std::string> parameter_names() const override;
   bool held(std::size_t parameter) const override;

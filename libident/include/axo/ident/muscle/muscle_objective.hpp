@@ -59,6 +59,11 @@ class MuscleObjective {
   /// simulation). Thread-safe.
   void evaluate(const double* const* x, std::size_t count, Evaluation* out) const;
   Evaluation operator()(const std::vector<double>& x) const;
+  /// evaluate() for any number of candidates, out[k] for x[k], on `threads` workers of the pool:
+  /// one task per (batch of kObjectiveLanes feasible candidates, fit exercise), so that even one
+  /// batch is shared by the threads; each candidate's squared errors are summed over the
+  /// exercises in their order afterwards. Bit-identical to evaluate() for any thread count.
+  void evaluate_population(const std::vector<const double*>& x, Evaluation* out, int threads) const;
   /// The squared-error sum, not divided, per candidate, over the fit exercises.
   std::size_t fit_samples() const { return fit_samples_; }
   /// The modelled torque of exercise `exercise`'s window for one valid candidate.
@@ -66,6 +71,10 @@ class MuscleObjective {
   /// Residuals (model - measured) of all fit exercises' windows, for `count` valid candidates;
   /// out[k] holds fit_samples() values.
   void fit_residuals(const double* const* x, std::size_t count, double* const* out) const;
+  /// fit_residuals() for any number of valid candidates on `threads` workers, one task per
+  /// (batch, fit exercise); the same values.
+  void fit_residuals_population(const std::vector<const double*>& x,
+                                const std::vector<double*>& out, int threads) const;
   /// 0 when x is feasible and the model is defined there; otherwise the violation (> 0).
   double violation(const double* x) const;
   const std::vector<KernelExercise>& exercises() const { return exercises_; }
@@ -73,7 +82,11 @@ class MuscleObjective {
  private:
   std::size_t muscles_;
   double Ts_;
+  /// The squared-error sum of fit exercise exercises_[e] for `count` valid candidates, per lane.
+  void squared_errors(std::size_t e, const double* const* x, std::size_t count, double* se) const;
   std::vector<KernelExercise> exercises_;
+  std::vector<std::size_t> fit_exercises_;  ///< indices into exercises_, in order
+  std::vector<std::size_t> fit_offsets_;    ///< each fit exercise's first residual
   std::size_t fit_samples_{0};
 };
 

@@ -19,10 +19,15 @@ struct SessionCalibrationRequest {
   bool thesis_emg_mode{false};
   std::string config_path;  ///< merged over configs/fit-muscle.json; "" for none
   std::string out;          ///< the pack
-  std::string checkpoint;   ///< "" for OUT.checkpoint.json
-  bool restart{false};      ///< discard an existing checkpoint first
-  bool quiet{false};        ///< no progress lines
-  std::string command;      ///< recorded in the pack (leave out what the result does not depend on)
+  /// "" for OUT.checkpoint.json (one process) or the folder OUT.checkpoints (under MPI: one file
+  /// per start)
+  std::string checkpoint;
+  bool restart{false};  ///< discard an existing checkpoint first
+  bool quiet{false};    ///< no progress lines
+  std::string command;  ///< recorded in the pack (leave out what the result does not depend on)
+  /// The processes the starts are spread over (null: this one alone). Under a job of several,
+  /// only rank 0 says anything and writes the pack; every process returns the same outcome.
+  const StartDistribution* distribution{nullptr};
 };
 
 struct SessionCalibrationOutcome {

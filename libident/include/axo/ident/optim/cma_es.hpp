@@ -67,6 +67,13 @@ class CmaEs {
                        const std::vector<double>& upper,
                        const std::function<void(long, const Evaluation&)>& on_generation = {},
                        const CmaEsControl& control = {}) const;
+  /// The same, each generation handed to `f` at once (which spreads it over the worker pool); the
+  /// population is rounded up to a multiple of `batch` as above.
+  CmaEsResult minimize_population(
+      const PopulationEvaluator& f, std::size_t batch, const std::vector<double>& lower,
+      const std::vector<double>& upper,
+      const std::function<void(long, const Evaluation&)>& on_generation = {},
+      const CmaEsControl& control = {}) const;
   const CmaEsSettings& settings() const { return s_; }
 
  private:

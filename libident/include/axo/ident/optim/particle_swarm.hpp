@@ -59,6 +59,11 @@ class ParticleSwarm {
   PsoResult minimize(const BatchBlackBox& f, std::size_t batch, const std::vector<double>& lower,
                      const std::vector<double>& upper,
                      const std::function<void(int, const Evaluation&)>& on_generation = {}) const;
+  /// The same, the whole swarm handed to `f` at once (which spreads it over the worker pool).
+  PsoResult minimize_population(
+      const PopulationEvaluator& f, const std::vector<double>& lower,
+      const std::vector<double>& upper,
+      const std::function<void(int, const Evaluation&)>& on_generation = {}) const;
   const PsoSettings& settings() const { return s_; }
 
  private:

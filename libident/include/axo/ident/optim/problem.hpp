@@ -30,10 +30,16 @@ using BlackBox = std::function<Evaluation(const std::vector<double>& x)>;
 using BatchBlackBox =
     std::function<void(const double* const* x, std::size_t count, Evaluation* out)>;
 
-/// Evaluates x[k] into out[k], `batch` points per call of f, the batches dealt to `threads`
-/// threads in turn (out must have x's size). The one parallel loop of the population methods.
+/// Evaluates x[k] into out[k], `batch` points per call of f, the batches shared by `threads`
+/// workers of the persistent pool (run/worker_pool.hpp; out must have x's size).
 void evaluate_batched(const BatchBlackBox& f, std::size_t batch, int threads,
                       const std::vector<std::vector<double>>& x, std::vector<Evaluation>& out);
+
+/// A whole population at once: x[k] into out[k] (out has x's size), the work spread over threads
+/// as the evaluator sees fit; the results must not depend on how (the population methods' one
+/// parallel loop).
+using PopulationEvaluator =
+    std::function<void(const std::vector<std::vector<double>>& x, std::vector<Evaluation>& out)>;
 
 /// A bounded, constrained minimisation problem.
 class Problem {
@@ -52,6 +58,14 @@ class Problem {
   virtual double violation(const double* x) const;
   /// evaluate() as a BatchBlackBox.
   BatchBlackBox batch_black_box() const;
+  /// Every point of x into out on `threads` workers. By default batches of batch_size(), one task
+  /// each; a problem whose evaluation falls into independent parts (records) may override it to
+  /// spread even one batch over the threads. Results as evaluate()'s, bit for bit, for any
+  /// thread count.
+  virtual void evaluate_population(const std::vector<std::vector<double>>& x,
+                                   std::vector<Evaluation>& out, int threads) const;
+  /// evaluate_population() on `threads` workers as a PopulationEvaluator.
+  PopulationEvaluator population_evaluator(int threads) const;
 };
 
 /// A problem whose objective is the mean of squared residuals, for local least-squares methods.
@@ -60,6 +74,10 @@ class LeastSquaresProblem : public Problem {
   virtual std::size_t residual_count() const = 0;
   /// The residuals of `count` points (1..batch_size()); out[k] holds residual_count() values.
   virtual void residuals(const double* const* x, std::size_t count, double* const* out) const = 0;
+  /// The residuals of x.size() points (out[k] holds residual_count() values) on `threads`
+  /// workers; by default batches of batch_size(), one task each. The same values as residuals().
+  virtual void residuals_population(const std::vector<const double*>& x,
+                                    const std::vector<double*>& out, int threads) const;
   /// One name per parameter, for reports ("biceps.F_CEmax").
   virtual std::vector<std::string> parameter_names() const = 0;
   /// True for a parameter a local method must leave where it is (e.g. a delay of whole samples,

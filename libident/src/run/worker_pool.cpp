@@ -1,0 +1,47 @@
+#include "axo/ident/run/worker_pool.hpp"
+
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/partitioner.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <mutex>
+
+namespace axo::ident {
+
+namespace {
+
+/// One arena per thread count asked for, created on first use and kept: its workers come from
+/// oneTBB's process-wide pool, which persists between calls.
+tbb::task_arena& arena(int threads) {
+  static std::mutex mutex;
+  static std::map<int, std::unique_ptr<tbb::task_arena>> arenas;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& a = arenas[threads];
+  if (!a) a = std::make_unique<tbb::task_arena>(threads);
+  return *a;
+}
+
+}  // namespace
+
+void parallel_tasks(std::size_t n, int threads, const std::function<void(std::size_t)>& task) {
+  const int T =
+      static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), n));
+  if (T <= 1) {
+    for (std::size_t k = 0; k < n; ++k) task(k);
+    return;
+  }
+  arena(T).execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, n, 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t k = r.begin(); k != r.end(); ++k) task(k);
+        },
+        tbb::simple_partitioner());
+  });
+}
+
+}  // namespace axo::ident
