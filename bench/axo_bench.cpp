@@ -3,11 +3,13 @@
 // (issue 8). A benchmark, not a test: it prints figures and writes them as JSON.
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -17,6 +19,7 @@
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/parameter_estimate.hpp"
 #include "axo/ident/muscle/muscle_calibration_run.hpp"
+#include "axo/ident/muscle/muscle_fit_problem.hpp"
 #include "axo/ident/muscle/muscle_objective.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/run/interrupt.hpp"
@@ -118,6 +121,144 @@ struct Row {
   std::optional<double> time_to_pagmo_s;
 };
 
+/// Seconds per call of f, repeated for at least a second.
+double seconds_per_call(const std::function<void()>& f) {
+  f();  // warm (the pool's threads, the caches)
+  int reps = 0;
+  const auto t0 = Clock::now();
+  while (since(t0) < 1.0 || reps < 3) {
+    throw_if_stop_requested();
+    f();
+    ++reps;
+  }
+  return since(t0) / reps;
+}
+
+/// A simulated session written under `work` (true offsets), its manifest's path.
+std::string bench_session(const std::string& work, const std::string& name,
+                          const runtime::MuscleRuntimeConfig& truth,
+                          const std::vector<SessionExerciseSpec>& exercises, std::uint64_t seed) {
+  const fs::path dir = fs::path(work) / name;
+  fs::create_directories(dir);
+  const SyntheticSession s = simulate_session(truth, exercises, seed, "S-BENCH", true);
+  for (const auto& [file, text] : s.files) write_file_atomically((dir / file).string(), text);
+  return (dir / "session.json").string();
+}
+
+int parallel_efficiency(const std::string& work, int threads, const std::string& json_out) {
+  install_interrupt_handlers("axo-bench");
+  try {
+    nlohmann::json report = {{"threads", threads},
+                             {"hardware_concurrency", std::thread::hardware_concurrency()},
+                             {"cases", nlohmann::json::array()}};
+    std::printf("%-26s %-34s %10s %10s %8s %10s %s\n", "session / model", "work", "1 thread",
+                (std::to_string(threads) + " threads").c_str(), "speedup", "efficiency",
+                "identical");
+    const std::vector<std::pair<std::string, std::vector<SessionExerciseSpec>>> sessions = {
+        {"bundled", bundled_wearer_exercises()}, {"thesis-protocol", thesis_protocol_exercises()}};
+    for (const auto& [name, exercises] : sessions)
+      for (const std::string model : {"2-muscle", "4-muscle"}) {
+        runtime::MuscleRuntimeConfig truth = bundled_wearer_truth();
+        if (model == "2-muscle") truth = two_muscle_truth(truth);
+        const std::string manifest =
+            bench_session(work, "parallel-" + name + "-" + model, truth, exercises, 1);
+        const MuscleModelSetup setup = thesis_muscle_model(model);
+        const CalibrationData data = load_calibration_data(manifest, setup);
+        const MuscleCalibrationProblem problem(data);
+        const MuscleObjective obj(data);
+        const MuscleFitProblem fit(obj, setup);
+        RandomStream rng(5);
+        std::vector<std::vector<double>> xs;
+        while (xs.size() < 24) {
+          std::vector<double> x(problem.dimension());
+          for (std::size_t d = 0; d < x.size(); ++d)
+            x[d] = rng.uniform(problem.lower()[d], problem.upper()[d]);
+          if (obj.violation(x.data()) == 0) xs.push_back(x);
+        }
+        // The Jacobian's points: the centre and one step per parameter.
+        std::vector<std::vector<double>> jac(problem.dimension() + 1, xs[0]);
+        for (std::size_t d = 0; d < problem.dimension(); ++d)
+          jac[d + 1][d] += 1e-6 * (problem.upper()[d] - problem.lower()[d]);
+        struct Work {
+          std::string what;
+          std::function<std::string(int)> run;  ///< returns a digest of its result
+        };
+        const auto digest = [](const auto& values) {
+          std::string s;
+          for (double v : values) s += std::to_string(std::bit_cast<std::uint64_t>(v)) + ",";
+          return s;
+        };
+        std::vector<Work> works = {
+            {"CMA-ES generation (24 candidates)",
+             [&](int t) {
+               std::vector<Evaluation> out;
+               fit.evaluate_population(xs, out, t);
+               std::vector<double> v;
+               for (const auto& e : out) v.push_back(e.objective);
+               return digest(v);
+             }},
+            {"Jacobian (" + std::to_string(jac.size()) + " points)",
+             [&, r = std::vector<std::vector<double>>(
+                     jac.size(), std::vector<double>(obj.fit_samples()))](int t) mutable {
+               std::vector<const double*> p;
+               std::vector<double*> o;
+               for (std::size_t k = 0; k < jac.size(); ++k) {
+                 p.push_back(jac[k].data());
+                 o.push_back(r[k].data());
+               }
+               obj.fit_residuals_population(p, o, t);
+               std::vector<double> v;
+               for (const auto& rk : r) v.push_back(rk[rk.size() / 2]);
+               return digest(v);
+             }},
+            {"default calibration (cmaes-lm)", [&](int t) {
+               CalibrationRunSettings s = default_calibration_settings("cmaes-lm", model);
+               s.threads = t;
+               const CalibrationRun run = run_calibration(problem, s, {}, stop_flag());
+               if (run.interrupted) throw Interrupted();
+               return digest(run.starts[run.best].x);
+             }}};
+        for (const Work& w : works) {
+          std::string d1, dT;
+          const bool whole = w.what.rfind("default", 0) == 0;
+          double t1 = 0, tT = 0;
+          if (whole) {  // long: once each
+            auto t0 = Clock::now();
+            d1 = w.run(1);
+            t1 = since(t0);
+            t0 = Clock::now();
+            dT = w.run(threads);
+            tT = since(t0);
+          } else {
+            t1 = seconds_per_call([&] { d1 = w.run(1); });
+            tT = seconds_per_call([&] { dT = w.run(threads); });
+          }
+          const double speedup = t1 / tT;
+          std::printf("%-26s %-34s %9.4gs %9.4gs %7.2fx %9.0f%% %s\n",
+                      (name + " / " + model).c_str(), w.what.c_str(), t1, tT, speedup,
+                      100 * speedup / threads, d1 == dT ? "yes" : "NO");
+          std::fflush(stdout);
+          report["cases"].push_back({{"session", name},
+                                     {"model", model},
+                                     {"work", w.what},
+                                     {"one_thread_s", t1},
+                                     {"threads_s", tT},
+                                     {"speedup", speedup},
+                                     {"efficiency", speedup / threads},
+                                     {"bit_identical", d1 == dT}});
+        }
+      }
+    if (!json_out.empty()) write_file_atomically(json_out, report.dump(2) + "\n");
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "axo-bench: interrupted; nothing written\n");
+    return axo::cli::kInterrupted;
+  } catch (const std::exception& e) {
+    std::cerr << "axo-bench: " << e.what() << "\n";
+    return axo::cli::kBadInput;
+  }
+  return axo::cli::kSuccess;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -144,12 +285,25 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cal->add_option("--work", work, "Folder for the generated sessions")->capture_default_str();
   cal->add_flag("--skip-pagmo", skip_pagmo, "Only our optimizers");
+  auto* par = app.add_subcommand(
+      "parallel",
+      "Parallel efficiency of the persistent worker pool on this machine: a CMA-ES generation "
+      "(24 candidates), the polish's Jacobian (one point per parameter and the centre) and a whole "
+      "default calibration, on 1 and on --threads threads, on the bundled wearer and a "
+      "thesis-protocol session; checks that the results are bit-identical");
+  int par_threads = 2;
+  par->add_option("--threads", par_threads, "Threads to compare with one")
+      ->check(axo::cli::count_from(2, 1024))
+      ->capture_default_str();
+  par->add_option("--work", work, "Folder for the generated sessions")->capture_default_str();
+  par->add_option("--json", json_out, "Write the figures as JSON");
   app.require_subcommand(1);
   app.footer(axo::cli::exit_codes_footer());
   axo::cli::add_version_flag(app, "axo-bench");
   if (const int code = axo::cli::parse(app, argc, argv); code >= 0) return code;
   quiet_solver_logging();
   install_interrupt_handlers("axo-bench");
+  if (par->parsed()) return parallel_efficiency(work, par_threads, json_out);
   try {
     if (!json_out.empty()) {  // before minutes of work
       const fs::path parent = fs::path(json_out).parent_path();

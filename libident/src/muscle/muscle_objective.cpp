@@ -1,6 +1,8 @@
 #include "axo/ident/muscle/muscle_objective.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 #include "axo/ident/run/worker_pool.hpp"
@@ -39,6 +41,11 @@ MuscleObjective::MuscleObjective(const CalibrationData& data, double Ts)
     exercises_.push_back(std::move(e));
   }
   if (fit_samples_ == 0) throw std::invalid_argument("MuscleObjective: no fit exercise");
+  by_length_.resize(fit_exercises_.size());
+  std::iota(by_length_.begin(), by_length_.end(), std::size_t{0});
+  std::stable_sort(by_length_.begin(), by_length_.end(), [&](std::size_t a, std::size_t b) {
+    return exercises_[fit_exercises_[a]].samples > exercises_[fit_exercises_[b]].samples;
+  });
 }
 
 double MuscleObjective::violation(const double* x) const {
@@ -122,10 +129,11 @@ void MuscleObjective::evaluate_population(const std::vector<const double*>& x, E
   const std::size_t batches = (lanes.size() + kObjectiveLanes - 1) / kObjectiveLanes;
   const std::size_t E = fit_exercises_.size();
   std::vector<std::array<double, kObjectiveLanes>> se(batches * E);
+  // Task t: the (t / batches)-th longest fit exercise on batch t mod batches.
   parallel_tasks(batches * E, threads, [&](std::size_t t) {
-    const std::size_t b = t / E, first = b * kObjectiveLanes;
-    squared_errors(fit_exercises_[t % E], &lanes[first],
-                   std::min(kObjectiveLanes, lanes.size() - first), se[t].data());
+    const std::size_t f = by_length_[t / batches], b = t % batches, first = b * kObjectiveLanes;
+    squared_errors(fit_exercises_[f], &lanes[first],
+                   std::min(kObjectiveLanes, lanes.size() - first), se[b * E + f].data());
   });
   for (std::size_t j = 0; j < lanes.size(); ++j) {
     double sum = 0;
@@ -173,7 +181,7 @@ void MuscleObjective::fit_residuals_population(const std::vector<const double*>&
   const std::size_t batches = (x.size() + kObjectiveLanes - 1) / kObjectiveLanes;
   const std::size_t E = fit_exercises_.size();
   parallel_tasks(batches * E, threads, [&](std::size_t t) {
-    const std::size_t b = t / E, f = t % E, first = b * kObjectiveLanes;
+    const std::size_t f = by_length_[t / batches], b = t % batches, first = b * kObjectiveLanes;
     Residuals sink;
     sink.out = &out[first];
     sink.count = std::min(kObjectiveLanes, x.size() - first);

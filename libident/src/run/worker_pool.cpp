@@ -1,11 +1,12 @@
 #include "axo/ident/run/worker_pool.hpp"
 
-#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/partitioner.h>
 #include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -34,13 +35,16 @@ void parallel_tasks(std::size_t n, int threads, const std::function<void(std::si
     for (std::size_t k = 0; k < n; ++k) task(k);
     return;
   }
+  // T workers each take the next task as they free up (tasks in index order: a caller puts the
+  // longest first, and the short ones fill the gaps at the end).
+  std::atomic<std::size_t> next{0};
   arena(T).execute([&] {
     tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, n, 1),
-        [&](const tbb::blocked_range<std::size_t>& r) {
-          for (std::size_t k = r.begin(); k != r.end(); ++k) task(k);
+        0, T,
+        [&](int) {
+          for (std::size_t k = next++; k < n; k = next++) task(k);
         },
-        tbb::simple_partitioner());
+        tbb::static_partitioner());
   });
 }
 

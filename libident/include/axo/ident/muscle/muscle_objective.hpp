@@ -87,6 +87,7 @@ class MuscleObjective {
   std::vector<KernelExercise> exercises_;
   std::vector<std::size_t> fit_exercises_;  ///< indices into exercises_, in order
   std::vector<std::size_t> fit_offsets_;    ///< each fit exercise's first residual
+  std::vector<std::size_t> by_length_;      ///< fit exercises, longest first (the tasks' order)
   std::size_t fit_samples_{0};
 };
 

@@ -1,8 +1,9 @@
 // The persistent worker pool of the batch evaluations (issue 17): oneTBB's thread pool, kept for
 // the life of the process, so a population or a Jacobian is spread over threads without creating
 // or joining any. `parallel_tasks(n, threads, task)` runs task(0) ... task(n - 1) on at most
-// `threads` workers (the calling thread among them) and returns when all are done; tasks are
-// taken one at a time as workers free up, so uneven tasks still share the cores.
+// `threads` workers (the calling thread among them) and returns when all are done; each worker
+// takes the next task in index order as it frees up, so a caller that numbers its tasks longest
+// first gets the short ones filling the gaps at the end (uneven tasks still share the cores).
 //
 // Determinism: each task must write only its own output slot and read nothing another task
 // writes; whatever thread runs it, and in whatever order, the results are then bit-identical for
