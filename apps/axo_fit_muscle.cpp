@@ -90,6 +90,12 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path,
                  "JSON merged over configs/fit-muscle.json (channel map, bounds, alignment)")
       ->check(CLI::ExistingFile);
+  std::vector<std::string> prior;
+  app.add_option("--prior", prior,
+                 "Earlier wearers' muscle packs of the model: cmaes-lm's CMA-ES starts at their "
+                 "mean with their spread as its steps (a population prior; the objective is "
+                 "unchanged)")
+      ->check(CLI::ExistingFile);
   app.add_option("--out", out, "Muscle pack to write (atomically)")->required();
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::quiet_solver_logging();
@@ -117,6 +123,7 @@ int main(int argc, char** argv) {
     r.overrides = o;
     r.thesis_emg_mode = emg_mode == "thesis";
     r.config_path = config_path;
+    r.prior_packs = prior;
     r.out = out;
     r.checkpoint = checkpoint;
     r.restart = restart;

@@ -22,6 +22,7 @@
 #include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/ident/synth/emg_replay.hpp"
 #include "axo/ident/synth/escon_board_emulator.hpp"
+#include "axo/ident/synth/held_out_wearers.hpp"
 #include "axo/ident/synth/synthetic_lab.hpp"
 #include "axo/ident/synth/synthetic_session.hpp"
 #include "axo/models/pack/motor_parameters.hpp"
@@ -193,8 +194,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   session
       ->add_option("--wearer", session_wearer,
-                   "Built-in truth: the bundled wearer or a second one with other parameters")
-      ->check(CLI::IsMember({"bundled", "second"}))
+                   "Built-in truth: the bundled wearer, a second one with other parameters, or "
+                   "one of the held-out wearers (other body size, EMG and force noise, Kin-Com "
+                   "speed: 0.88 x, 45 deg/s; 1.12 x, 90 deg/s)")
+      ->check(CLI::IsMember({"bundled", "second", "held-out-1", "held-out-2"}))
       ->capture_default_str();
   session
       ->add_option("--model", session_model,
@@ -344,16 +347,23 @@ int main(int argc, char** argv) {
     if (session->parsed()) {
       runtime::MuscleRuntimeConfig truth =
           session_wearer == "second" ? ident::second_wearer_truth() : ident::bundled_wearer_truth();
+      std::vector<ident::SessionExerciseSpec> exercises = session_protocol == "thesis"
+                                                              ? ident::thesis_protocol_exercises()
+                                                              : ident::bundled_wearer_exercises();
+      ident::SessionNoise noise;
+      if (session_wearer.rfind("held-out-", 0) == 0) {
+        const ident::HeldOutWearer w = ident::held_out_wearer(session_wearer.back() - '0');
+        truth = w.truth;
+        exercises = ident::at_speed(exercises, w.speed_deg_s);
+        noise = w.noise;
+      }
       if (session_model == "2-muscle") truth = ident::two_muscle_truth(truth);
       if (!session_pack.empty())
         truth = *runtime::load_muscle_pack(ident::read_pack_file(session_pack), session_pack);
       fs::create_directories(session_out);
       ident::check_folder_writable(session_out);
-      const ident::SyntheticSession s =
-          ident::simulate_session(truth,
-                                  session_protocol == "thesis" ? ident::thesis_protocol_exercises()
-                                                               : ident::bundled_wearer_exercises(),
-                                  seed, "S-SYN", session_true_offsets);
+      const ident::SyntheticSession s = ident::simulate_session(
+          truth, exercises, seed, "S-SYN", session_true_offsets, std::nullopt, noise);
       for (const auto& [name, text] : s.files)
         ident::write_file_atomically((fs::path(session_out) / name).string(), text);
       ident::write_file_atomically((fs::path(session_out) / "truth.pack.json").string(),

@@ -15,14 +15,17 @@
 #include <thread>
 
 #include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/numeric_csv.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/parameter_estimate.hpp"
 #include "axo/ident/muscle/muscle_calibration_run.hpp"
 #include "axo/ident/muscle/muscle_fit_problem.hpp"
 #include "axo/ident/muscle/muscle_objective.hpp"
+#include "axo/ident/muscle/muscle_prior.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/run/interrupt.hpp"
+#include "axo/ident/synth/held_out_wearers.hpp"
 #include "axo/ident/synth/synthetic_session.hpp"
 #include "axo/models/nmse.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
@@ -49,6 +52,9 @@ double since(Clock::time_point t0) {
 struct Case {
   std::string label, manifest, model;
   std::optional<runtime::MuscleRuntimeConfig> truth;
+  std::string wearer;    ///< the person (a prior never comes from the same one)
+  std::string protocol;  ///< "bench" (1 + 1 fit exercises) or "thesis" (3 + 3)
+  bool held_out{false};  ///< not looked at while the defaults were designed
 };
 
 double validation_nmse(const MuscleObjective& obj, const CalibrationData& data,
@@ -118,8 +124,17 @@ struct Row {
   bool is_default{false};
   double wall_s{}, fit_mse{}, validation{};
   long evaluations{};
-  std::optional<double> time_to_pagmo_s;
+  std::optional<double> time_to_pagmo_s, time_to_floor_s;
+  std::vector<double> x;                ///< the result (ours)
+  std::vector<std::string> prior_from;  ///< the cases whose results made the prior
 };
+
+/// The first time the trace is at or below `level`.
+std::optional<double> time_to(const std::vector<std::pair<double, double>>& trace, double level) {
+  for (const auto& [t, v] : trace)
+    if (v <= level) return t;
+  return std::nullopt;
+}
 
 /// Seconds per call of f, repeated for at least a second.
 double seconds_per_call(const std::function<void()>& f) {
@@ -272,7 +287,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> models_wanted{"2-muscle", "4-muscle"};
   std::uint64_t seed = 1;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  bool skip_pagmo = false;
+  bool skip_pagmo = false, pagmo_cmaes = false, more = false, skip_prior = false,
+       skip_thesis = false, skip_held_out = false;
+  std::string pagmo_from;
   cal->add_option("--session", session,
                   "A session manifest (its truth.pack.json, if beside it "
                   "and of the model, gives the noise floor)")
@@ -285,6 +302,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cal->add_option("--work", work, "Folder for the generated sessions")->capture_default_str();
   cal->add_flag("--skip-pagmo", skip_pagmo, "Only our optimizers");
+  cal->add_option("--pagmo-from", pagmo_from,
+                  "Take PaGMO's rows from an earlier --json report of the same sessions (used "
+                  "only where the noise floor recomputed now is the same)")
+      ->check(CLI::ExistingFile);
+  cal->add_flag("--pagmo-cmaes", pagmo_cmaes, "Also PaGMO's CMA-ES");
+  bool pagmo_only = false;
+  cal->add_flag("--pagmo-only", pagmo_only,
+                "Only PaGMO's rows (for a later --pagmo-from: they do not depend on our code)");
+  cal->add_flag("--more", more, "Also our PSO with the thesis's settings, and pso-lm");
+  cal->add_flag("--skip-prior", skip_prior, "No runs with a prior from the other wearers");
+  cal->add_flag("--skip-thesis", skip_thesis, "No thesis-protocol sessions");
+  cal->add_flag("--skip-held-out", skip_held_out, "No held-out wearers");
   auto* par = app.add_subcommand(
       "parallel",
       "Parallel efficiency of the persistent worker pool on this machine: a CMA-ES generation "
@@ -313,7 +342,7 @@ int main(int argc, char** argv) {
     if (!session.empty()) {
       const fs::path truth_path = fs::path(session).parent_path() / "truth.pack.json";
       for (const auto& m : models_wanted) {
-        Case c{session, session, m, std::nullopt};
+        Case c{session, session, m, std::nullopt, session, "given", false};
         if (fs::exists(truth_path)) {
           const auto t =
               runtime::load_muscle_pack(read_pack_file(truth_path.string()), truth_path.string());
@@ -322,45 +351,167 @@ int main(int argc, char** argv) {
         cases.push_back(c);
       }
     } else {
-      for (const std::string wearer : {"bundled", "second"})
+      // The bench protocol (1 + 1 fit exercises) and the thesis's (3 + 3) on the bundled and the
+      // second wearer; then the held-out wearers (bench protocol at their own Kin-Com speed,
+      // their own noise), last, reported apart.
+      struct Spec {
+        std::string wearer, protocol;
+        bool held_out;
+      };
+      std::vector<Spec> specs = {{"bundled", "bench", false}, {"second", "bench", false}};
+      if (!skip_thesis) {
+        specs.push_back({"bundled", "thesis", false});
+        specs.push_back({"second", "thesis", false});
+      }
+      if (!skip_held_out)
+        for (const std::string& h : held_out_wearer_names()) specs.push_back({h, "bench", true});
+      for (const Spec& sp : specs)
         for (const auto& m : models_wanted) {
           runtime::MuscleRuntimeConfig truth =
-              wearer == "bundled" ? bundled_wearer_truth() : second_wearer_truth();
+              sp.wearer == "second" ? second_wearer_truth() : bundled_wearer_truth();
+          std::vector<SessionExerciseSpec> exercises =
+              sp.protocol == "thesis" ? thesis_protocol_exercises() : bundled_wearer_exercises();
+          SessionNoise noise;
+          if (sp.held_out) {
+            const HeldOutWearer w = held_out_wearer(sp.wearer.back() - '0');
+            truth = w.truth;
+            exercises = at_speed(exercises, w.speed_deg_s);
+            noise = w.noise;
+          }
           if (m == "2-muscle") truth = two_muscle_truth(truth);
           throw_if_stop_requested();
-          const fs::path dir = fs::path(work) / (wearer + "-" + m);
+          // The bench protocol's sessions keep the names and seeds they always had.
+          const std::string tag = sp.protocol == "thesis" ? sp.wearer + "-thesis" : sp.wearer;
+          const fs::path dir = fs::path(work) / (tag + "-" + m);
           fs::create_directories(dir);
           const SyntheticSession s = simulate_session(
-              truth, bundled_wearer_exercises(), derive_seed(seed, wearer + m), "S-BENCH", true);
+              truth, exercises, derive_seed(seed, tag == sp.wearer ? sp.wearer + m : tag + m),
+              "S-BENCH", true, std::nullopt, noise);
           for (const auto& [name, text] : s.files)
             write_file_atomically((dir / name).string(), text);
-          cases.push_back({wearer + "/" + m, (dir / "session.json").string(), m,
-                           *runtime::load_muscle_pack(s.truth_pack, "truth")});
+          cases.push_back({tag + "/" + m, (dir / "session.json").string(), m,
+                           *runtime::load_muscle_pack(s.truth_pack, "truth"), sp.wearer,
+                           sp.protocol, sp.held_out});
         }
+    }
+    // PaGMO's rows from an earlier report of the same sessions (its results do not depend on
+    // our code): by case, used only when the noise floor recomputed here is the same.
+    nlohmann::json pagmo_rows = nlohmann::json::object();
+    if (!pagmo_from.empty()) {
+      const nlohmann::json old = nlohmann::json::parse(read_text_file(pagmo_from));
+      for (const auto& r : old.at("runs"))
+        if (r.at("name").get<std::string>().rfind("pagmo", 0) == 0)
+          pagmo_rows[r.at("case").get<std::string>() + "|" + r.at("name").get<std::string>()] = r;
     }
     nlohmann::json report = {
         {"machine",
          {{"threads", threads}, {"hardware_concurrency", std::thread::hardware_concurrency()}}},
         {"seed", seed},
         {"ns_per_sample_muscle", nlohmann::json::object()},
+        {"targets",
+         {{"floor_ratio", 1.05},
+          {"two_muscle_s", 5.0},
+          {"four_muscle_s", 30.0},
+          {"pagmo_time_fraction", 0.1}}},
         {"runs", nlohmann::json::array()}};
-    std::printf("%-20s %-26s %8s %8s %12s %10s %8s %9s\n", "case", "optimizer", "wall_s", "evals",
-                "fit_mse", "/floor", "val_nmse", "t_to_pso");
+    std::printf("%-22s %-28s %8s %8s %11s %7s %8s %8s %8s\n", "case", "optimizer", "wall_s",
+                "evals", "fit_mse", "/floor", "val_nmse", "t_floor", "t_pso");
+    struct Done {
+      Case c;
+      double floor;
+      std::vector<Row> rows;
+      std::optional<double> pagmo_pso_final, pagmo_pso_wall;
+    };
+    std::vector<Done> done;
+    const auto print_row = [&](const Done& d, const Row& r) {
+      const auto opt = [](const std::optional<double>& v) {
+        return v ? std::to_string(*v).substr(0, 6) : std::string("-");
+      };
+      std::printf("%-22s %-28s %8.2f %8ld %11.5g %7.3f %8.4f %8s %8s%s\n", d.c.label.c_str(),
+                  r.name.c_str(), r.wall_s, r.evaluations, r.fit_mse, r.fit_mse / d.floor,
+                  r.validation, opt(r.time_to_floor_s).c_str(), opt(r.time_to_pagmo_s).c_str(),
+                  d.c.held_out ? "  (held out)" : "");
+      std::fflush(stdout);
+      report["runs"].push_back(
+          {{"case", d.c.label},
+           {"session", d.c.manifest},
+           {"wearer", d.c.wearer},
+           {"protocol", d.c.protocol},
+           {"held_out", d.c.held_out},
+           {"name", r.name},
+           {"model", d.c.model},
+           {"default", r.is_default},
+           {"wall_s", r.wall_s},
+           {"evaluations", r.evaluations},
+           {"fit_mse", std::isfinite(r.fit_mse) ? nlohmann::json(r.fit_mse) : nullptr},
+           {"noise_floor_mse", std::isfinite(d.floor) ? nlohmann::json(d.floor) : nullptr},
+           {"floor_ratio",
+            std::isfinite(r.fit_mse / d.floor) ? nlohmann::json(r.fit_mse / d.floor) : nullptr},
+           {"validation_nmse",
+            std::isfinite(r.validation) ? nlohmann::json(r.validation) : nullptr},
+           {"time_to_1.05_floor_s",
+            r.time_to_floor_s ? nlohmann::json(*r.time_to_floor_s) : nullptr},
+           {"time_to_pagmo_pso_final_s",
+            r.time_to_pagmo_s ? nlohmann::json(*r.time_to_pagmo_s) : nullptr},
+           {"pagmo_pso_wall_s", d.pagmo_pso_wall ? nlohmann::json(*d.pagmo_pso_wall) : nullptr},
+           {"prior_from", r.prior_from},
+           {"trace", r.trace}});
+    };
+    // Ours: a calibration with axo-fit-muscle's defaults (and, given, a prior), timed, traced.
+    const auto ours = [&](const Done& d, const MuscleCalibrationProblem& problem,
+                          const MuscleObjective& obj, const CalibrationData& data,
+                          CalibrationRunSettings s, const std::string& name) {
+      s.seed = seed;
+      s.threads = threads;
+      const auto t0 = Clock::now();
+      std::vector<std::pair<double, double>> trace;
+      s.on_generation = [&](double best) { trace.emplace_back(since(t0), best); };
+      const CalibrationRun run = run_calibration(problem, s, {}, stop_flag());
+      if (run.interrupted) throw Interrupted();
+      Row r;
+      r.name = name;
+      r.wall_s = since(t0);
+      for (const auto& st : run.starts) r.evaluations += st.evaluations;
+      const auto& best = run.starts[run.best];
+      r.fit_mse = best.best.violation > 0 ? NAN : best.best.objective;
+      r.validation = validation_nmse(obj, data, best.x);
+      r.x = best.x;
+      r.trace = std::move(trace);
+      r.trace.emplace_back(r.wall_s, r.fit_mse);
+      for (std::size_t k = 0; k < run.best_after.size(); ++k)  // the end of each start
+        r.trace.emplace_back(run.finished_at_s[k], run.best_after[k]);
+      std::stable_sort(r.trace.begin(), r.trace.end());
+      if (d.pagmo_pso_final) r.time_to_pagmo_s = time_to(r.trace, *d.pagmo_pso_final);
+      if (std::isfinite(d.floor)) r.time_to_floor_s = time_to(r.trace, 1.05 * d.floor);
+      return r;
+    };
     for (const Case& c : cases) {
       throw_if_stop_requested();
       const MuscleModelSetup setup = thesis_muscle_model(c.model);
       const CalibrationData data = load_calibration_data(c.manifest, setup);
       const MuscleCalibrationProblem problem(data);
       const MuscleObjective obj(data);
-      const double ns = kernel_cost(obj, problem, seed);
-      report["ns_per_sample_muscle"][c.model] = ns;
-      const double floor = c.truth ? obj(encode(*c.truth, setup)).objective : NAN;
-      std::vector<Row> rows;
-      std::optional<double> pagmo_pso_final;
+      report["ns_per_sample_muscle"][c.model] = kernel_cost(obj, problem, seed);
+      Done d{c, c.truth ? obj(encode(*c.truth, setup)).objective : NAN, {}, {}, {}};
+      std::vector<std::string> pagmo_algos;
+      if (!skip_pagmo) pagmo_algos.push_back("pagmo-pso");
+      if (!skip_pagmo && pagmo_cmaes) pagmo_algos.push_back("pagmo-cmaes");
+      for (const std::string& algo : pagmo_algos) {
+        Row r;
+        r.name = algo;
+        const std::string key = c.label + "|" + algo;
+        if (pagmo_rows.contains(key) && pagmo_rows[key]["noise_floor_mse"].is_number() &&
+            pagmo_rows[key]["noise_floor_mse"].get<double>() == d.floor) {
+          const auto& o = pagmo_rows[key];
+          r.wall_s = o["wall_s"];
+          r.evaluations = o["evaluations"];
+          r.fit_mse = o["fit_mse"].is_number() ? o["fit_mse"].get<double>() : NAN;
+          r.validation =
+              o["validation_nmse"].is_number() ? o["validation_nmse"].get<double>() : NAN;
+          r.name += " (earlier run)";
+        } else {
 #ifdef AXO_HAVE_PAGMO
-      if (!skip_pagmo) {
-        pagmo::problem prob{PagmoMuscleProblem{&problem}};
-        for (const std::string algo : {"pagmo-pso", "pagmo-cmaes"}) {
+          pagmo::problem prob{PagmoMuscleProblem{&problem}};
           const auto t0 = Clock::now();
           pagmo::population pop(prob, 25u, static_cast<unsigned>(seed));
           pagmo::algorithm a =
@@ -370,91 +521,92 @@ int main(int argc, char** argv) {
                   : pagmo::algorithm{pagmo::cmaes(500u, -1, -1, -1, -1, 0.5, 1e-6, 1e-6, false,
                                                   true, static_cast<unsigned>(seed))};
           pop = a.evolve(pop);
-          Row r;
-          r.name = algo;
           r.wall_s = since(t0);
           r.evaluations = static_cast<long>(pop.get_problem().get_fevals());
           const auto x = pop.champion_x();
           r.fit_mse = problem(x).violation > 0 ? NAN : problem(x).objective;
           r.validation = validation_nmse(obj, data, x);
-          if (algo == "pagmo-pso") pagmo_pso_final = r.fit_mse;
-          rows.push_back(r);
-        }
-      }
+#else
+          continue;
 #endif
-      // Ours: the default calibration (axo-fit-muscle's defaults), then our PSO with the
-      // thesis's settings (one start) for the like-for-like comparison.
-      for (const bool is_default : {true, false}) {
-        CalibrationRunSettings s =
-            default_calibration_settings(is_default ? "cmaes-lm" : "pso", c.model);
-        s.seed = seed;
-        s.threads = threads;
-        if (!is_default) s.starts = 1;
-        const auto t0 = Clock::now();
-        std::optional<double> reached;
-        std::vector<std::pair<double, double>> trace;
-        s.on_generation = [&](double best) {
-          trace.emplace_back(since(t0), best);
-          if (pagmo_pso_final && !reached && best <= *pagmo_pso_final) reached = since(t0);
-        };
-        const CalibrationRun run = run_calibration(problem, s, {}, stop_flag());
-        if (run.interrupted) throw Interrupted();
-        Row r;
-        r.name = is_default ? "axo default (cmaes-lm)" : "axo pso (thesis settings)";
-        r.is_default = is_default;
-        r.wall_s = since(t0);
-        for (const auto& st : run.starts) r.evaluations += st.evaluations;
-        const auto& best = run.starts[run.best];
-        r.fit_mse = best.best.violation > 0 ? NAN : best.best.objective;
-        r.validation = validation_nmse(obj, data, best.x);
-        r.time_to_pagmo_s = reached;
-        r.trace = std::move(trace);
-        r.trace.emplace_back(r.wall_s, r.fit_mse);
-        if (pagmo_pso_final && !reached)  // reached only by the polish: at the end of a start
-          for (std::size_t k = 0; k < run.best_after.size(); ++k)
-            if (run.best_after[k] <= *pagmo_pso_final) {
-              r.time_to_pagmo_s = run.finished_at_s[k];
-              break;
-            }
-        rows.push_back(r);
+        }
+        if (algo == "pagmo-pso") {
+          d.pagmo_pso_final = r.fit_mse;
+          d.pagmo_pso_wall = r.wall_s;
+        }
+        print_row(d, r);
+        d.rows.push_back(r);
       }
-      {  // pso-lm: our PSO with the thesis's settings, then the LM polish.
-        CalibrationRunSettings s = default_calibration_settings("pso-lm", c.model);
-        s.seed = seed;
-        s.threads = threads;
-        const auto t0 = Clock::now();
-        const CalibrationRun run = run_calibration(problem, s, {}, stop_flag());
-        if (run.interrupted) throw Interrupted();
-        Row r;
-        r.name = "axo pso-lm";
-        r.wall_s = since(t0);
-        r.evaluations = run.starts[run.best].evaluations;
-        r.fit_mse = run.starts[run.best].best.objective;
-        r.validation = validation_nmse(obj, data, run.starts[run.best].x);
-        rows.push_back(r);
+      if (pagmo_only) {
+        done.push_back(std::move(d));
+        continue;
       }
-      for (const Row& r : rows) {
-        std::printf(
-            "%-20s %-26s %8.2f %8ld %12.5g %10.3f %8.4f %9s\n", c.label.c_str(), r.name.c_str(),
-            r.wall_s, r.evaluations, r.fit_mse, r.fit_mse / floor, r.validation,
-            r.time_to_pagmo_s ? (std::to_string(*r.time_to_pagmo_s).substr(0, 6)).c_str() : "-");
-        report["runs"].push_back(
-            {{"case", c.label},
-             {"session", c.manifest},
-             {"name", r.name},
-             {"model", c.model},
-             {"default", r.is_default},
-             {"wall_s", r.wall_s},
-             {"evaluations", r.evaluations},
-             {"fit_mse", std::isfinite(r.fit_mse) ? nlohmann::json(r.fit_mse) : nullptr},
-             {"noise_floor_mse", std::isfinite(floor) ? nlohmann::json(floor) : nullptr},
-             {"validation_nmse",
-              std::isfinite(r.validation) ? nlohmann::json(r.validation) : nullptr},
-             {"time_to_pagmo_pso_final_s",
-              r.time_to_pagmo_s ? nlohmann::json(*r.time_to_pagmo_s) : nullptr},
-             {"trace", r.trace}});
+      Row def = ours(d, problem, obj, data, default_calibration_settings("cmaes-lm", c.model),
+                     "axo default (cmaes-lm)");
+      def.is_default = true;
+      print_row(d, def);
+      d.rows.push_back(def);
+      if (more) {
+        CalibrationRunSettings pso = default_calibration_settings("pso", c.model);
+        pso.starts = 1;
+        Row r = ours(d, problem, obj, data, pso, "axo pso (thesis settings)");
+        print_row(d, r);
+        r = ours(d, problem, obj, data, default_calibration_settings("pso-lm", c.model),
+                 "axo pso-lm");
+        print_row(d, r);
       }
-      std::fflush(stdout);
+      done.push_back(std::move(d));
+    }
+    // With a prior: each case again, the CMA-ES starting from the other wearers' results (the
+    // default rows above, same model, never the same person's other session).
+    if (!skip_prior && !pagmo_only && session.empty())
+      for (Done& d : done) {
+        throw_if_stop_requested();
+        const MuscleModelSetup setup = thesis_muscle_model(d.c.model);
+        const CalibrationData data = load_calibration_data(d.c.manifest, setup);
+        const MuscleCalibrationProblem problem(data);
+        const MuscleObjective obj(data);
+        std::vector<runtime::MuscleRuntimeConfig> configs;
+        std::vector<std::string> from;
+        for (const Done& o : done)
+          if (o.c.model == d.c.model && o.c.wearer != d.c.wearer)
+            for (const Row& r : o.rows)
+              if (r.is_default && std::isfinite(r.fit_mse)) {
+                const CalibrationData od = load_calibration_data(o.c.manifest, setup);
+                configs.push_back(MuscleCalibrationProblem(od).config(r.x));
+                from.push_back(o.c.label);
+              }
+        if (configs.empty()) continue;
+        const MusclePrior prior = muscle_prior(configs, from, setup);
+        CalibrationRunSettings s = default_calibration_settings("cmaes-lm", d.c.model);
+        s.cmaes.initial_mean = prior.mean;
+        s.cmaes.initial_steps = prior.spread;
+        Row r = ours(d, problem, obj, data, s, "axo default + prior");
+        r.prior_from = from;
+        print_row(d, r);
+        d.rows.push_back(r);
+      }
+    // The targets, case by case.
+    std::printf(
+        "\ntargets: <= 1.05 x floor within 5 s (2-muscle) / 30 s (4-muscle); PaGMO PSO's "
+        "final within 1/10 of its time\n");
+    for (const Done& d : done) {
+      const double budget = d.c.model == "2-muscle" ? 5.0 : 30.0;
+      for (const Row& r : d.rows) {
+        if (r.name.rfind("axo default", 0) != 0) continue;
+        const bool floor_met = r.time_to_floor_s && *r.time_to_floor_s <= budget;
+        const bool pagmo_met =
+            d.pagmo_pso_wall && r.time_to_pagmo_s && *r.time_to_pagmo_s <= 0.1 * *d.pagmo_pso_wall;
+        std::printf("%-22s %-22s floor: %-4s (%s)  pagmo/10: %s%s\n", d.c.label.c_str(),
+                    r.name.c_str() + 4, floor_met ? "met" : "NOT",
+                    r.time_to_floor_s
+                        ? (std::to_string(*r.time_to_floor_s).substr(0, 5) + " s").c_str()
+                        : "never",
+                    !d.pagmo_pso_wall ? "-"
+                    : pagmo_met       ? "met"
+                                      : "NOT",
+                    d.c.held_out ? "  (held out)" : "");
+      }
     }
     std::printf("kernel: %s ns per (sample x muscle), one core\n",
                 report["ns_per_sample_muscle"].dump().c_str());

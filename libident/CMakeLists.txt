@@ -39,6 +39,7 @@ add_library(axo_ident
   src/muscle/muscle_pack.cpp
   src/muscle/muscle_fit_problem.cpp
   src/muscle/muscle_polish.cpp
+  src/muscle/muscle_prior.cpp
   src/muscle/session_calibration.cpp
   src/optim/cma_es.cpp
   src/optim/least_squares_polish.cpp
@@ -61,6 +62,7 @@ add_library(axo_ident
   src/synth/emg_replay.cpp
   src/synth/escon_board_emulator.cpp
   src/synth/excitation_signals.cpp
+  src/synth/held_out_wearers.cpp
   src/synth/simulated_wearer.cpp
   src/synth/synthetic_lab.cpp
   src/synth/synthetic_session.cpp

@@ -127,3 +127,42 @@ TEST(CmaEs, AStoppedRunResumedFromItsStateEndsExactlyLikeAnUninterruptedOne) {
     EXPECT_EQ(rest.best_per_generation, whole.best_per_generation);
   }
 }
+
+TEST(CmaEs, APriorNearTheOptimumStartsTheFirstGenerationInItsBasin) {
+  // A multimodal function (Rastrigin, 4-D, in [-5, 5], global minimum at (1, 1, 1, 1)): with a
+  // prior 0.1 off in every coordinate (f = 4 (0.01 + 10 (1 - cos 0.2 pi)) = 7.7 there) and steps
+  // of 0.1, the first generation is drawn around the prior, inside the global basin; from a
+  // random start it is not. The run then converges to the global minimum.
+  const auto rastrigin = [](const double* const* x, std::size_t count, Evaluation* out) {
+    for (std::size_t k = 0; k < count; ++k) {
+      double f = 40;
+      for (int d = 0; d < 4; ++d) {
+        const double u = x[k][d] - 1.0;  // global minimum at (1, 1, 1, 1)
+        f += u * u - 10 * std::cos(2 * M_PI * u);
+      }
+      out[k] = {f, 0.0};
+    }
+  };
+  const std::vector<double> lo(4, -5.0), hi(4, 5.0);
+  CmaEsSettings s;
+  s.population = 16;
+  s.max_evaluations = 16;  // one generation
+  const double random_first = CmaEs(s).minimize(rastrigin, 8, lo, hi).best.objective;
+  s.initial_mean = std::vector<double>(4, 1.1);
+  s.initial_steps = std::vector<double>(4, 0.1);
+  const double prior_first = CmaEs(s).minimize(rastrigin, 8, lo, hi).best.objective;
+  EXPECT_LT(prior_first, 12.0);  // 7.7 at the mean; a uniform point in [-5, 5]^4 averages 75
+  EXPECT_LT(prior_first, random_first);
+  s.max_evaluations = 4000;
+  const CmaEsResult near = CmaEs(s).minimize(rastrigin, 8, lo, hi);
+  EXPECT_NEAR(near.best.objective, 0.0, 1e-6);
+  for (int d = 0; d < 4; ++d) EXPECT_NEAR(near.x[d], 1.0, 1e-3);
+  // Wrong sizes are refused, naming the setting.
+  s.initial_steps = {0.1};
+  try {
+    (void)CmaEs(s).minimize(rastrigin, 8, lo, hi);
+    ADD_FAILURE() << "accepted 1 step for 4 coordinates";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("initial_steps"), std::string::npos) << e.what();
+  }
+}

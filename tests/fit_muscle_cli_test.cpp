@@ -144,3 +144,35 @@ TEST(FitMuscleCli, BadConfigurationNamesTheField) {
   EXPECT_NE(log.find("field 'models.2-muscle[0].name'"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(out));
 }
+
+TEST(FitMuscleCli, APriorFromAnEarlierPackIsRecordedAndOnlyForCmaEs) {
+  TempDir t;
+  const std::string first = (t.path() / "first.json").string(),
+                    second = (t.path() / "second.json").string();
+  ASSERT_EQ(std::system(command(first, 1).c_str()), 0);
+  const std::string with_prior = kTool + " --session " + kWearer +
+                                 "/session.json --evaluations 200 --polish-iterations 5 --seed 5 "
+                                 "--prior " +
+                                 first + " --out " + second;
+  const auto r = axo::test::run_command(with_prior);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("prior: the CMA-ES starts from the mean and spread of 1 earlier pack"),
+            std::string::npos)
+      << r.output;
+  const auto pack = axo::ident::read_pack_file(second);
+  // The prior's mean is the earlier pack's values (one pack), recorded with the optimizer; the
+  // prior pack is an input, hashed.
+  ASSERT_TRUE(pack["optimizer"].contains("cmaes_start")) << pack["optimizer"].dump();
+  const auto& mean = pack["optimizer"]["cmaes_start"]["mean"];
+  const nlohmann::json biceps = axo::ident::read_pack_file(first)["parameters"]["muscles"][0];
+  EXPECT_DOUBLE_EQ(mean[7].get<double>(), biceps["F_CEmax"].get<double>());
+  bool listed = false;
+  for (const auto& in : pack["inputs"]) listed = listed || in["path"] == first;
+  EXPECT_TRUE(listed) << pack["inputs"].dump();
+  // A method without a CMA-ES refuses it, saying so.
+  const auto pso = axo::test::run_command(kTool + " --session " + kWearer +
+                                          "/session.json --optimizer pso --starts 1 --prior " +
+                                          first + " --out " + (t.path() / "p.json").string());
+  EXPECT_EQ(pso.exit_code(), 1) << pso.output;
+  EXPECT_NE(pso.output.find("--prior: only cmaes-lm"), std::string::npos) << pso.output;
+}

@@ -129,6 +129,11 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
   if (!at_bound.empty())
     notes.push_back(
         "some parameters sit on a bound (see at_bound): their values are limits, not estimates");
+  if (!s.cmaes.initial_mean.empty() && s.method == "cmaes-lm")
+    notes.push_back(
+        "the CMA-ES's first start began at a population prior of earlier wearers' packs (the "
+        "prior packs are among the inputs; optimizer.cmaes_start holds its mean and steps); the "
+        "objective was not changed by it");
   if (best.best.violation > 0)
     notes.push_back("NO FEASIBLE START: the best point violates the constraints");
   return models::seal(pack_envelope(prov, models::PackKind::muscle),

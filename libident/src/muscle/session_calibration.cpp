@@ -8,6 +8,7 @@
 #include "axo/ident/io/session_manifest.hpp"
 #include "axo/ident/io/value_checks.hpp"
 #include "axo/ident/muscle/muscle_pack.hpp"
+#include "axo/ident/muscle/muscle_prior.hpp"
 #include "axo/ident/run/interrupt.hpp"
 
 namespace axo::ident {
@@ -43,11 +44,19 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
   // Everything that can be refused is checked before the alignment and the calibration.
   const std::filesystem::path parent = std::filesystem::path(r.out).parent_path();
   check_folder_writable(parent.empty() ? "." : parent.string());
-  const CalibrationRunSettings s = calibration_settings(r.method, r.model, r.overrides);
+  CalibrationRunSettings s = calibration_settings(r.method, r.model, r.overrides);
   MuscleFitConfig config = load_muscle_fit_config(r.model, r.config_path);
   config.setup.thesis_emg_mode = r.thesis_emg_mode;
+  if (!r.prior_packs.empty()) {
+    if (s.method != "cmaes-lm")
+      throw std::invalid_argument("--prior: only cmaes-lm starts from a prior, not " + s.method);
+    const MusclePrior prior = muscle_prior_from_packs(r.prior_packs, config.setup);
+    s.cmaes.initial_mean = prior.mean;
+    s.cmaes.initial_steps = prior.spread;
+  }
   std::vector<std::string> files = session_files(read_session_manifest(r.session));
   if (!r.config_path.empty()) files.push_back(r.config_path);
+  files.insert(files.end(), r.prior_packs.begin(), r.prior_packs.end());
   // Hashed once, before anything is read: the checkpoint's identity and the pack record the same.
   const std::vector<models::PackInput> inputs = hashed_inputs(files);
   const StartDistribution& d = r.distribution ? *r.distribution : single_process();
@@ -79,6 +88,9 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
                                                   .c_str()));
   if (const std::string kept = checkpoint_summary(resume); !kept.empty())
     tell("resumed: " + kept + ", read from " + checkpoint_path);
+  if (!r.prior_packs.empty())
+    tell(printf_text("prior: the CMA-ES starts from the mean and spread of %zu earlier pack%s",
+                     r.prior_packs.size(), r.prior_packs.size() == 1 ? "" : "s"));
   if (spread)
     tell(printf_text("%d starts over %d processes (start k on rank k mod %d)", s.starts, d.size(),
                      d.size()));

@@ -72,6 +72,12 @@ CmaEsResult CmaEs::minimize_population(const PopulationEvaluator& f, std::size_t
       throw std::invalid_argument("CmaEs::minimize: bound " + std::to_string(d) +
                                   " needs lower < upper");
   if (batch < 1) throw std::invalid_argument("CmaEs::minimize: batch must be at least 1");
+  if (!s_.initial_mean.empty() &&
+      (s_.initial_mean.size() != lo.size() || s_.initial_steps.size() != lo.size()))
+    throw std::invalid_argument("CmaEs::minimize: initial_mean and initial_steps need " +
+                                std::to_string(lo.size()) + " values each");
+  for (double st : s_.initial_steps)
+    if (!(st > 0)) throw std::invalid_argument("CmaEs::minimize: initial_steps must be positive");
   using Eigen::MatrixXd;
   using Eigen::VectorXd;
   const int D = static_cast<int>(lo.size());
@@ -119,6 +125,18 @@ CmaEsResult CmaEs::minimize_population(const PopulationEvaluator& f, std::size_t
     VectorXd pc = VectorXd::Zero(D), ps = VectorXd::Zero(D);
     MatrixXd C = MatrixXd::Identity(D, D), B = C;
     VectorXd Dg = VectorXd::Ones(D);
+    if (restart == 0 && !s_.initial_mean.empty()) {
+      // The prior: its mean, and C diagonal with the prior's steps (sigma their largest).
+      VectorXd step(D);
+      for (int d = 0; d < D; ++d) {
+        const double range = hi[d] - lo[d];
+        mean[d] = std::clamp((s_.initial_mean[d] - lo[d]) / range, 0.0, 1.0);
+        step[d] = std::clamp(s_.initial_steps[d] / range, 1e-6, 1.0);
+      }
+      sigma = step.maxCoeff();
+      Dg = step / sigma;
+      C = Dg.cwiseAbs2().asDiagonal();
+    }
     Evaluation run_best{INFINITY, INFINITY};
     int since_improvement = 0, gen = 0;
     std::vector<VectorXd> z(lambda), y(lambda);
@@ -241,9 +259,13 @@ CmaEsOptimizer::CmaEsOptimizer(const CmaEsSettings& settings) : s_(settings) {
 }
 
 nlohmann::json CmaEsOptimizer::settings() const {
-  return {{"cmaes_population", s_.population},
-          {"cmaes_initial_step", s_.initial_step},
-          {"cmaes_evaluations", s_.max_evaluations}};
+  nlohmann::json out = {{"cmaes_population", s_.population},
+                        {"cmaes_initial_step", s_.initial_step},
+                        {"cmaes_evaluations", s_.max_evaluations}};
+  // Only with a prior: without one the record is what it always was.
+  if (!s_.initial_mean.empty())
+    out["cmaes_start"] = {{"mean", s_.initial_mean}, {"steps", s_.initial_steps}};
+  return out;
 }
 
 std::string CmaEsOptimizer::describe_state(const nlohmann::json& state) const {

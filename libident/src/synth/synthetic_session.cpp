@@ -122,7 +122,8 @@ std::vector<SessionExerciseSpec> thesis_protocol_exercises() {
 SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
                                   const std::vector<SessionExerciseSpec>& exercises,
                                   std::uint64_t seed, const std::string& subject, bool true_offsets,
-                                  const std::optional<Provenance>& provenance) {
+                                  const std::optional<Provenance>& provenance,
+                                  const SessionNoise& noise) {
   runtime::MuscleRuntimeConfig truth = truth_in;
   SyntheticSession out;
   // Both bands are always worn, whatever the model uses: the forearm band's IMU aligns the Kin-Com.
@@ -154,7 +155,7 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
           const double wave = 0.75 + 0.25 * std::sin(2 * std::numbers::pi * rep);
           std::array<int, 8> pods{};
           for (int p = 0; p < 8; ++p) {
-            double drive = 0.03;  // background
+            double drive = noise.emg_background;
             for (const auto& m : truth.muscles)
               if (m.band == b && m.pod == p + 1) {
                 const bool agonist = models::is_flexor(m.spec.muscle) == e.flexion;
@@ -202,8 +203,8 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
       const double sign = e.flexion ? 1.0 : -1.0;
       kc.angle_deg.push_back(r.angle[j]);
       kc.velocity_deg_s.push_back(vel);
-      kc.force_N.push_back(
-          std::max(0.0, sign * model.torque_Nm[j] / manifest.lever_arm_m + 0.5 * rng.normal()));
+      kc.force_N.push_back(std::max(0.0, sign * model.torque_Nm[j] / manifest.lever_arm_m +
+                                             noise.force_noise_N * rng.normal()));
     }
     out.files[e.name + "_kincom.txt"] = kincom_export_text(kc);
     SessionExercise ex;

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "axo/ident/muscle/muscle_calibration_run.hpp"
 
@@ -18,7 +19,10 @@ struct SessionCalibrationRequest {
   CalibrationOverrides overrides;
   bool thesis_emg_mode{false};
   std::string config_path;  ///< merged over configs/fit-muscle.json; "" for none
-  std::string out;          ///< the pack
+  /// Earlier wearers' muscle packs: the CMA-ES starts from their prior (muscle_prior.hpp);
+  /// cmaes-lm only. They are inputs: hashed into the checkpoint's identity and the pack.
+  std::vector<std::string> prior_packs;
+  std::string out;  ///< the pack
   /// "" for OUT.checkpoint.json (one process) or the folder OUT.checkpoints (under MPI: one file
   /// per start)
   std::string checkpoint;

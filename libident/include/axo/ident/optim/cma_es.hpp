@@ -37,6 +37,10 @@ struct CmaEsSettings {
   double penalty{1e3};
   std::uint64_t seed{1};
   int threads{1};
+  /// Where the first run starts (a population prior, muscle_prior.hpp): its mean and a step per
+  /// coordinate, in the problem's units; empty: a uniform random mean and initial_step in every
+  /// coordinate. Restarts after the first draw their mean at random, as without a prior.
+  std::vector<double> initial_mean, initial_steps;
 };
 
 struct CmaEsResult {

@@ -35,6 +35,13 @@ struct SessionExerciseSpec {
   double effort{0.5};     ///< agonist drive, 0..1
 };
 
+/// What the recording adds to the model: the EMG's background drive in every pod (a fraction of
+/// full activation; at rest and under the agonists' drive) and the Kin-Com force noise.
+struct SessionNoise {
+  double emg_background{0.03};
+  double force_noise_N{0.5};  ///< standard deviation, at the Kin-Com's lever arm
+};
+
 struct SyntheticSession {
   std::map<std::string, std::string> files;  ///< file name -> content (manifest included)
   nlohmann::json truth_pack;                 ///< the muscle pack behind the data (sealed)
@@ -51,7 +58,8 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth,
                                   const std::vector<SessionExerciseSpec>& exercises,
                                   std::uint64_t seed, const std::string& subject = "S-SYN",
                                   bool true_offsets = false,
-                                  const std::optional<Provenance>& provenance = std::nullopt);
+                                  const std::optional<Provenance>& provenance = std::nullopt,
+                                  const SessionNoise& noise = {});
 
 /// The bundled wearer: the thesis's 4-muscle values (`docs/reference/model.md#reference-values`,
 /// all admissible) on the thesis channel map; 2 flexion and 2 extension exercises, one of each for

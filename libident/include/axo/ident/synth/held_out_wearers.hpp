@@ -1,0 +1,35 @@
+// Wearers kept out of the calibration's design (issue 17): simulated people the defaults were not
+// tuned on, to show whether the calibration's speed and precision carry over. Each differs from
+// the bundled and the second wearer in anthropometry (a body scale: muscle and tendon lengths
+// times s, forces times s^2), in every Hill parameter (drawn, seeded, around the bundled wearer's
+// and kept admissible), in the EMG's background noise and the Kin-Com force noise, and in the
+// Kin-Com's speed. `axo-simulate session --wearer held-out-1` (or -2) records one.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "axo/ident/synth/synthetic_session.hpp"
+
+namespace axo::ident {
+
+struct HeldOutWearer {
+  std::string name;                    ///< "held-out-1"
+  runtime::MuscleRuntimeConfig truth;  ///< 4-muscle (two_muscle_truth gives the 2-muscle one)
+  double body_scale{1.0};              ///< relative to the bundled wearer
+  double speed_deg_s{60.0};            ///< of every Kin-Com exercise
+  SessionNoise noise;
+};
+
+/// Held-out wearer `k` (1 or 2); throws std::invalid_argument otherwise.
+HeldOutWearer held_out_wearer(int k);
+
+/// The names `held_out_wearer` knows ("held-out-1", "held-out-2").
+std::vector<std::string> held_out_wearer_names();
+
+/// `exercises` at another Kin-Com speed (the same ranges and repetitions: a faster exercise is
+/// shorter).
+std::vector<SessionExerciseSpec> at_speed(std::vector<SessionExerciseSpec> exercises,
+                                          double speed_deg_s);
+
+}  // namespace axo::ident

@@ -1,0 +1,78 @@
+#include "axo/ident/synth/held_out_wearers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "axo/ident/muscle/muscle_calibration.hpp"
+#include "axo/ident/optim/random_stream.hpp"
+#include "axo/models/hill_parameter_table.hpp"
+
+namespace axo::ident {
+
+namespace {
+
+struct Recipe {
+  double body_scale, speed_deg_s, emg_background, force_noise_N;
+  std::uint64_t seed;
+};
+
+constexpr Recipe kRecipes[] = {
+    {0.88, 45.0, 0.05, 0.8, 0x48454c44'4f555431ull},  // smaller, slower exercises, noisier
+    {1.12, 90.0, 0.02, 0.3, 0x48454c44'4f555432ull},  // larger, faster exercises, quieter
+};
+
+/// One muscle's parameters drawn around `base`: the poles moved by N(0, 0.15), the delay by
+/// N(0, 0.015) s, every other parameter times exp(N(0, 0.25)); lengths then times s and the force
+/// times s^2; all inside 2-98 % of the calibration bounds, redrawn until admissible.
+models::HillParameters draw(const models::HillParameters& base, double s, RandomStream& rng) {
+  using models::HillParameter;
+  double block[models::kHillParameterCount];
+  for (;;) {
+    models::write_hill_parameters(base, block);
+    for (std::size_t k = 0; k < models::kHillParameterCount; ++k) {
+      const auto id = static_cast<HillParameter>(k);
+      const double lo = models::kHillParameterTable[k].lower,
+                   hi = models::kHillParameterTable[k].upper;
+      double v = block[k];
+      if (id == HillParameter::C1 || id == HillParameter::C2)
+        v += 0.15 * rng.normal();
+      else if (id == HillParameter::d)
+        v += 0.015 * rng.normal();
+      else
+        v *= std::exp(0.25 * rng.normal());
+      if (id == HillParameter::L_max || id == HillParameter::L_CE0 || id == HillParameter::L_ts)
+        v *= s;
+      if (id == HillParameter::F_CEmax) v *= s * s;
+      block[k] = std::clamp(v, lo + 0.02 * (hi - lo), hi - 0.02 * (hi - lo));
+    }
+    if (muscle_constraint_violation(block) == 0) return models::hill_parameters_from(block);
+  }
+}
+
+}  // namespace
+
+HeldOutWearer held_out_wearer(int k) {
+  if (k < 1 || k > 2)
+    throw std::invalid_argument("held_out_wearer: " + std::to_string(k) + " is not 1 or 2");
+  const Recipe& r = kRecipes[k - 1];
+  HeldOutWearer w;
+  w.name = "held-out-" + std::to_string(k);
+  w.body_scale = r.body_scale;
+  w.speed_deg_s = r.speed_deg_s;
+  w.noise = {r.emg_background, r.force_noise_N};
+  w.truth = bundled_wearer_truth();
+  RandomStream rng(r.seed);
+  for (auto& m : w.truth.muscles) m.spec.hill = draw(m.spec.hill, r.body_scale, rng);
+  return w;
+}
+
+std::vector<std::string> held_out_wearer_names() { return {"held-out-1", "held-out-2"}; }
+
+std::vector<SessionExerciseSpec> at_speed(std::vector<SessionExerciseSpec> exercises,
+                                          double speed_deg_s) {
+  for (auto& e : exercises) e.speed_deg_s = speed_deg_s;
+  return exercises;
+}
+
+}  // namespace axo::ident
