@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 
 using namespace axo::ident;
@@ -114,11 +115,11 @@ TEST(CmaEs, AStoppedRunResumedFromItsStateEndsExactlyLikeAnUninterruptedOne) {
                                                 [&](long evaluations, const Evaluation&) {
                                                   if (evaluations >= stop_after) stop = true;
                                                 },
-                                                {&stop, nullptr});
+                                                {&stop, nullptr, {}});
     ASSERT_TRUE(first.interrupted);
     EXPECT_LT(first.evaluations, whole.evaluations);
     const nlohmann::json state = nlohmann::json::parse(first.state.dump());  // as from a file
-    const CmaEsResult rest = CmaEs(s).minimize(ellipsoid, 4, lo, hi, {}, {nullptr, &state});
+    const CmaEsResult rest = CmaEs(s).minimize(ellipsoid, 4, lo, hi, {}, {nullptr, &state, {}});
     EXPECT_FALSE(rest.interrupted);
     EXPECT_EQ(rest.x, whole.x) << "stopped after " << stop_after;
     EXPECT_EQ(rest.best.objective, whole.best.objective);
@@ -165,4 +166,28 @@ TEST(CmaEs, APriorNearTheOptimumStartsTheFirstGenerationInItsBasin) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("initial_steps"), std::string::npos) << e.what();
   }
+}
+
+TEST(CmaEs, RunsCutByTheirBudgetRestartAndEachGivesItsBestToThePolish) {
+  // run_evaluations 600 of 3000: five runs of the same population (not doubled: none converged),
+  // each run's best kept; stopped inside the third run and resumed, the same result.
+  CmaEsSettings s;
+  s.max_evaluations = 3000;
+  s.population = 12;
+  s.run_evaluations = 600;
+  s.seed = 3;
+  const std::vector<double> lo(6, -2.0), hi(6, 2.0);
+  const CmaEsResult whole = CmaEs(s).minimize(ellipsoid, 4, lo, hi);
+  EXPECT_EQ(whole.restarts, 4);
+  ASSERT_EQ(whole.restart_best.size(), 5u);
+  for (const auto& x : whole.restart_best) EXPECT_EQ(x.size(), 6u);
+  std::atomic<bool> stop{false};
+  const CmaEsResult first = CmaEs(s).minimize(
+      ellipsoid, 4, lo, hi, [&](long e, const Evaluation&) { stop = e >= 1500; }, {&stop, nullptr, {}});
+  ASSERT_TRUE(first.interrupted);
+  const nlohmann::json state = nlohmann::json::parse(first.state.dump());
+  const CmaEsResult rest = CmaEs(s).minimize(ellipsoid, 4, lo, hi, {}, {nullptr, &state, {}});
+  EXPECT_EQ(rest.x, whole.x);
+  EXPECT_EQ(rest.restart_best, whole.restart_best);
+  EXPECT_EQ(rest.evaluations, whole.evaluations);
 }

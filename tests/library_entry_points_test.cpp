@@ -39,7 +39,11 @@ TEST(LibraryEntryPoints, CalibrationSettingsAreTheMethodsDefaultsWithTheUsersOve
   EXPECT_EQ(d.method, "cmaes-lm");
   EXPECT_EQ(d.starts, 1);
   EXPECT_EQ(d.cmaes.max_evaluations, 5000);
-  EXPECT_EQ(calibration_settings("cmaes-lm", "4-muscle", {}).cmaes.max_evaluations, 20000);
+  EXPECT_EQ(d.cmaes.early_fit_samples, 8000u);
+  const CalibrationRunSettings four = calibration_settings("cmaes-lm", "4-muscle", {});
+  EXPECT_EQ(four.cmaes.max_evaluations, 40000);
+  EXPECT_EQ(four.cmaes.early_fit_samples, 4000u);
+  EXPECT_EQ(four.polish_screen_iterations, 10);
   EXPECT_EQ(calibration_settings("pso", "2-muscle", {}).starts, 200);
   CalibrationOverrides o;
   o.starts = 3;

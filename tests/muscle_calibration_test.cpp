@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
@@ -120,4 +122,37 @@ TEST(MuscleFitConfig, BoundsDefaultToTheTableAndAreOverriddenByNameOnly) {
   }
   const std::string inverted = d.write("inv.json", R"({"lower": {"xi": 1}})");
   EXPECT_THROW(load_muscle_fit_config("2-muscle", inverted), InputError);  // lower = upper
+}
+
+TEST(MuscleCalibration, TheEarlyObjectiveKeepsTheFirstPartOfEveryFitExercise) {
+  const MuscleModelSetup setup = thesis_muscle_model("2-muscle");
+  const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
+  std::size_t total = 0, fit = 0;
+  for (const auto& e : data.exercises)
+    if (e.fit) {
+      total += e.torque_Nm.size();
+      ++fit;
+    }
+  // No more than the data hold: the same data.
+  const CalibrationData same = early_calibration_data(data, total);
+  ASSERT_EQ(same.exercises.size(), data.exercises.size());
+  // A third: each fit exercise cut to the same fraction of its window, its lead-in kept, the
+  // first samples unchanged; no validation exercise.
+  const CalibrationData early = early_calibration_data(data, total / 3);
+  ASSERT_EQ(early.exercises.size(), fit);
+  std::size_t kept = 0, k = 0;
+  for (const auto& e : data.exercises) {
+    if (!e.fit) continue;
+    const CalibrationExercise& c = early.exercises[k++];
+    EXPECT_EQ(c.name, e.name);
+    EXPECT_NEAR(static_cast<double>(c.torque_Nm.size()),
+                static_cast<double>(e.torque_Nm.size()) / 3.0, 1.0);
+    EXPECT_EQ(c.window_start, e.window_start);
+    EXPECT_EQ(c.psi.size(), c.window_start + c.torque_Nm.size());
+    EXPECT_EQ(c.elbow_deg.size(), c.psi.size());
+    EXPECT_TRUE(std::equal(c.torque_Nm.begin(), c.torque_Nm.end(), e.torque_Nm.begin()));
+    kept += c.torque_Nm.size();
+  }
+  EXPECT_LE(kept, total / 3);
+  EXPECT_GE(kept, total / 3 - fit);
 }

@@ -1,5 +1,5 @@
 // The population prior (muscle_prior.hpp): per parameter the mean of the earlier wearers' values
-// and their sample standard deviation, floored at 5 % and capped at 50 % of the bound range;
+// and their sample standard deviation, floored at 20 % and capped at 50 % of the bound range;
 // refused without packs or when a pack lacks one of the model's muscles.
 #include "axo/ident/muscle/muscle_prior.hpp"
 
@@ -26,13 +26,13 @@ TEST(MusclePrior, MeanAndFlooredSampleSpreadPerParameter) {
     EXPECT_DOUBLE_EQ(p.mean[d], 0.5 * (xa[d] + xb[d])) << d;
     // Two values: the sample standard deviation is |a - b| / sqrt(2).
     const double sd = std::abs(xa[d] - xb[d]) / std::sqrt(2.0), range = hi[d] - lo[d];
-    EXPECT_DOUBLE_EQ(p.spread[d], std::clamp(sd, 0.05 * range, 0.5 * range)) << d;
+    EXPECT_DOUBLE_EQ(p.spread[d], std::clamp(sd, 0.2 * range, 0.5 * range)) << d;
   }
   // One pack: its values, and the floor everywhere.
   const MusclePrior one = muscle_prior({a}, {"a"}, setup);
   for (std::size_t d = 0; d < xa.size(); ++d) {
     EXPECT_DOUBLE_EQ(one.mean[d], xa[d]);
-    EXPECT_DOUBLE_EQ(one.spread[d], 0.05 * (hi[d] - lo[d]));
+    EXPECT_DOUBLE_EQ(one.spread[d], 0.2 * (hi[d] - lo[d]));
   }
   const nlohmann::json rec = prior_record(p, setup);
   EXPECT_EQ(rec["sources"], nlohmann::json({"a", "b"}));

@@ -132,3 +132,53 @@ TEST(OptimizationMethods, TheTableNamesEachMethodOnceAndItsAlgorithmsSettingsDoN
     EXPECT_STREQ(e.what(), "optimizer 'bfgs': expected cmaes-lm, pso-lm, pso or nlopt");
   }
 }
+
+namespace {
+
+/// Two residuals, sin(3 x) and 0.3 (x - 3), on [-2.5, 4]: the mean square has a local minimum
+/// near every multiple of pi / 3; the global one near 3.1 (about 0.0004), one near -2.1 at about
+/// 1.2 (0.09 (x - 3)^2 / 2 there).
+class ManyBasins final : public LeastSquaresProblem {
+ public:
+  std::size_t dimension() const override { return 1; }
+  std::vector<double> lower() const override { return {-2.5}; }
+  std::vector<double> upper() const override { return {4}; }
+  void evaluate(const double* const* x, std::size_t count, Evaluation* out) const override {
+    for (std::size_t k = 0; k < count; ++k) {
+      const double a = std::sin(3 * x[k][0]), b = 0.3 * (x[k][0] - 3);
+      out[k] = {(a * a + b * b) / 2, 0.0};
+    }
+  }
+  std::size_t residual_count() const override { return 2; }
+  void residuals(const double* const* x, std::size_t count, double* const* out) const override {
+    for (std::size_t k = 0; k < count; ++k) {
+      out[k][0] = std::sin(3 * x[k][0]);
+      out[k][1] = 0.3 * (x[k][0] - 3);
+    }
+  }
+  std::vector<std::string> parameter_names() const override { return {"x"}; }
+};
+
+}  // namespace
+
+TEST(OptimizerInterface, ThePolishScreensTheCandidatesAndGoesOnFromTheBest) {
+  // From -2.0 the polish alone ends in the local minimum near -2.1; given 3.3 as a candidate
+  // too, the screening (5 iterations each) finds the better basin and the polish ends near 3.1.
+  const ManyBasins p;
+  const std::vector<double> start{-2.0};
+  const std::vector<std::vector<double>> candidates{{-2.0}, {3.3}};
+  OptimizerRun r;
+  r.start = &start;
+  const OptimizerResult plain = LevenbergMarquardt(50).minimize(p, r);
+  EXPECT_GT(plain.best.objective, 0.5);
+  EXPECT_LT(plain.x[0], -1.5);
+  r.candidates = &candidates;
+  const OptimizerResult screened = LevenbergMarquardt(50, 5).minimize(p, r);
+  EXPECT_LT(screened.best.objective, 0.01);
+  EXPECT_NEAR(screened.x[0], 3.1, 0.1);
+  EXPECT_GT(screened.evaluations, plain.evaluations);  // the screening's iterations count
+  // Without screening iterations the candidates are not tried.
+  const OptimizerResult off = LevenbergMarquardt(50, 0).minimize(p, r);
+  EXPECT_EQ(off.x, plain.x);
+  EXPECT_THROW(LevenbergMarquardt(50, -1), std::invalid_argument);
+}

@@ -226,6 +226,27 @@ CalibrationData load_calibration_data(const std::string& manifest, const MuscleM
   return d;
 }
 
+CalibrationData early_calibration_data(const CalibrationData& data, std::size_t max_fit_samples) {
+  std::size_t total = 0;
+  for (const auto& e : data.exercises)
+    if (e.fit) total += e.torque_Nm.size();
+  if (total <= max_fit_samples) return data;
+  const double keep = static_cast<double>(max_fit_samples) / static_cast<double>(total);
+  CalibrationData out = data;
+  out.exercises.clear();
+  for (const auto& e : data.exercises) {
+    if (!e.fit) continue;
+    CalibrationExercise c = e;
+    const auto n = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::floor(keep * static_cast<double>(e.torque_Nm.size()))));
+    c.torque_Nm.resize(n);
+    c.psi.resize(e.window_start + n);
+    c.elbow_deg.resize(e.window_start + n);
+    out.exercises.push_back(std::move(c));
+  }
+  return out;
+}
+
 std::vector<double> MuscleModelSetup::vector_bounds(
     const std::array<double, models::kHillParameterCount>& b) const {
   std::vector<double> v;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
@@ -33,9 +34,18 @@ CalibrationRunSettings default_calibration_settings(const std::string& method,
   s.starts = optimization_method(method).default_starts;
   s.cmaes.population = 24;
   s.cmaes.initial_step = 0.5;
-  // Measured (README, "Calibration speed"): 5000 evaluations bring the 2-muscle model to its
-  // noise floor in about 4 s; the 4-muscle model needs more, 20000 fit inside 30 s.
-  s.cmaes.max_evaluations = model == "2-muscle" ? 5000 : 20000;
+  // Measured (docs/results/calibration-speed.md): 5000 evaluations bring the 2-muscle model to
+  // its noise floor in a few seconds. The CMA-ES searches on an early objective, at most 8000
+  // fit samples (what two Kin-Com exercises of ten repetitions hold; a thesis-protocol session's
+  // six are cut to their first part each), the polish on all of them, so the search's cost no
+  // longer grows with the session. The 4-muscle model's search is multimodal: twice the
+  // evaluations on half the samples (40000 on 4000) found better basins than 20000 on 8000 on
+  // every session tried, in the same time (issue 17).
+  s.cmaes.max_evaluations = model == "2-muscle" ? 5000 : 40000;
+  s.cmaes.early_fit_samples = model == "2-muscle" ? 8000 : 4000;
+  // Each CMA-ES restart's best is polished for 10 LM iterations first; the polish goes on from
+  // the best of them.
+  s.polish_screen_iterations = 10;
   s.pso.generations = 500;
   s.polish_iterations = 100;
   return s;
@@ -150,8 +160,32 @@ namespace {
 struct StartContext {
   const std::atomic<bool>& stop;
   ProgressMode mode;
-  std::string label;  ///< "start 1/1"
+  std::string label;                       ///< "start 1/1"
+  const MuscleFitProblem* early{nullptr};  ///< the cheaper early objective, if the method has one
 };
+
+/// The early objective an algorithm of the method asks for (optimizer.hpp early_fit_samples),
+/// built once per run; empty when none asks or the data hold no more samples.
+struct EarlyProblem {
+  std::unique_ptr<CalibrationData> data;
+  std::unique_ptr<MuscleObjective> objective;
+  std::unique_ptr<MuscleFitProblem> problem;
+};
+
+EarlyProblem early_problem(const CalibrationData& full, const OptimizerSequence& algorithms) {
+  std::size_t samples = 0;
+  for (const auto& a : algorithms)
+    if (a->early_fit_samples() > 0) samples = a->early_fit_samples();
+  EarlyProblem e;
+  std::size_t total = 0;
+  for (const auto& x : full.exercises)
+    if (x.fit) total += x.torque_Nm.size();
+  if (samples == 0 || total <= samples) return e;
+  e.data = std::make_unique<CalibrationData>(early_calibration_data(full, samples));
+  e.objective = std::make_unique<MuscleObjective>(*e.data);
+  e.problem = std::make_unique<MuscleFitProblem>(*e.objective, e.data->setup);
+  return e;
+}
 
 std::string objective_text(const Evaluation& best) {
   char b[96];
@@ -183,7 +217,7 @@ StartResult from_json(const nlohmann::json& j);
 StartResult run_start(const MuscleFitProblem& problem, const CalibrationRunSettings& s,
                       const OptimizerSequence& algorithms, int start, const StartContext& c,
                       const StartPartial* resume, std::optional<StartPartial>& stopped) {
-  StartResult acc{start, {}, {}, 0, {}, {}};
+  StartResult acc{start, {}, {}, 0, {}, {}, {}};
   bool have = false;
   std::size_t first = 0;
   if (resume) {
@@ -198,6 +232,8 @@ StartResult run_start(const MuscleFitProblem& problem, const CalibrationRunSetti
     if (have && acc.best.violation > 0) break;  // nothing feasible for a local method to polish
     ProgressMeter meter(c.label + ", " + algorithm.label(), algorithm.budget(),
                         algorithm.budget_unit(), c.mode);
+    // An algorithm that searches on the early objective: its result is rescored on the whole.
+    const bool early = c.early && algorithm.early_fit_samples() > 0;
     OptimizerRun run;
     run.seed = derive_seed(s.seed, "start " + std::to_string(start));
     run.threads = s.threads;
@@ -205,17 +241,40 @@ StartResult run_start(const MuscleFitProblem& problem, const CalibrationRunSetti
     run.start = have ? &acc.x : nullptr;
     run.resume =
         resume && a == resume->algorithm && !resume->state.is_null() ? &resume->state : nullptr;
+    run.candidates = acc.candidates.empty() ? nullptr : &acc.candidates;
+    // Time-to-precision figures (axo-bench) need the whole objective: during an early search its
+    // best point is rescored on all the samples twice a second (not part of the result).
+    auto last_rescore = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+    if (early && s.on_generation)
+      run.on_best_point = [&](const std::vector<double>& x) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_rescore < std::chrono::milliseconds(500)) return;
+        last_rescore = now;
+        const double* p = x.data();
+        Evaluation full;
+        problem.evaluate(&p, 1, &full);
+        s.on_generation(full.objective);
+      };
+    run.screen = c.early;
     run.on_progress = [&](double done, const Evaluation& best, const std::string& status) {
-      if (s.on_generation) s.on_generation(best.objective);
-      meter.update(done, (status.empty() ? "" : status + ", ") + objective_text(best));
+      if (s.on_generation && !early) s.on_generation(best.objective);
+      meter.update(done, (status.empty() ? "" : status + ", ") +
+                             (early ? "early objective, " : "") + objective_text(best));
     };
-    const OptimizerResult r = algorithm.minimize(problem, run);
+    OptimizerResult r =
+        algorithm.minimize(early ? static_cast<const Problem&>(*c.early) : problem, run);
+    if (early && !r.interrupted && !r.x.empty()) {
+      const double* p = r.x.data();
+      problem.evaluate(&p, 1, &r.best);
+      if (s.on_generation) s.on_generation(r.best.objective);
+    }
     if (r.interrupted) {
       stopped = StartPartial{start, a, r.state, have ? to_json(acc) : nlohmann::json()};
       return acc;
     }
     if (!have) {
-      acc = {start, r.x, r.best, r.evaluations, r.convergence, r.convergence_evaluations};
+      acc = {start,       r.x, r.best, r.evaluations, r.convergence, r.convergence_evaluations,
+             r.candidates};
       have = true;
       continue;
     }
@@ -228,6 +287,7 @@ StartResult run_start(const MuscleFitProblem& problem, const CalibrationRunSetti
     acc.evaluations += r.evaluations;
     acc.convergence.insert(acc.convergence.end(), r.convergence.begin(), r.convergence.end());
   }
+  acc.candidates.clear();  // the start is finished: only the polish needed them
   return acc;
 }
 
@@ -238,7 +298,8 @@ nlohmann::json to_json(const StartResult& r) {
           {"violation", r.best.violation},
           {"evaluations", r.evaluations},
           {"convergence", r.convergence},
-          {"convergence_evaluations", r.convergence_evaluations}};
+          {"convergence_evaluations", r.convergence_evaluations},
+          {"candidates", r.candidates}};
 }
 
 StartResult from_json(const nlohmann::json& j) {
@@ -250,6 +311,8 @@ StartResult from_json(const nlohmann::json& j) {
   r.convergence = numbers_or_infinity(j["convergence"]);
   if (j.contains("convergence_evaluations"))
     r.convergence_evaluations = numbers_or_infinity(j["convergence_evaluations"]);
+  if (j.contains("candidates"))
+    r.candidates = j["candidates"].get<std::vector<std::vector<double>>>();
   return r;
 }
 
@@ -362,6 +425,7 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
   const MuscleObjective fast(p.data());
   const MuscleFitProblem problem(fast, p.data().setup);
   const OptimizerSequence algorithms = optimization_method(s.method).build(s);
+  const EarlyProblem early = early_problem(p.data(), algorithms);
   run.starts = checkpoint.finished;
   if (static_cast<int>(run.starts.size()) > s.starts) run.starts.resize(s.starts);
   run.resumed_from = static_cast<int>(run.starts.size());
@@ -378,7 +442,8 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
       break;
     }
     const StartContext c{stop, progress,
-                         "start " + std::to_string(k + 1) + "/" + std::to_string(s.starts)};
+                         "start " + std::to_string(k + 1) + "/" + std::to_string(s.starts),
+                         early.problem.get()};
     // An interrupted algorithm keeps its state (CMA-ES) or starts again (the others), after the
     // results of the algorithms before it: the rerun continues where this one stopped.
     const std::optional<StartPartial> resume =
@@ -427,6 +492,7 @@ CalibrationRun run_calibration_distributed(const MuscleCalibrationProblem& p,
   const MuscleObjective fast(p.data());
   const MuscleFitProblem problem(fast, p.data().setup);
   const OptimizerSequence algorithms = optimization_method(s.method).build(s);
+  const EarlyProblem early = early_problem(p.data(), algorithms);
   // What this process sends the others: its finished starts, how many were read back, whether it
   // stopped and where, or its error.
   nlohmann::json mine = {{"starts", nlohmann::json::array()},
@@ -457,7 +523,8 @@ CalibrationRun run_calibration_distributed(const MuscleCalibrationProblem& p,
         resume = partial_from_json(c.partial);
       const StartContext ctx{stop, progress,
                              "start " + std::to_string(k + 1) + "/" + std::to_string(s.starts) +
-                                 " (" + d.label() + ")"};
+                                 " (" + d.label() + ")",
+                             early.problem.get()};
       std::optional<StartPartial> stopped;
       const StartResult r =
           run_start(problem, s, algorithms, k, ctx, resume ? &*resume : nullptr, stopped);

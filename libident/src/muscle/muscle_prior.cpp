@@ -28,7 +28,7 @@ MusclePrior muscle_prior(const std::vector<runtime::MuscleRuntimeConfig>& config
     const double sd = xs.size() > 1 ? std::sqrt(var / (n - 1)) : 0.0;
     const double range = hi[d] - lo[d];
     p.mean.push_back(std::clamp(mean, lo[d], hi[d]));
-    p.spread.push_back(std::clamp(sd, 0.05 * range, 0.5 * range));
+    p.spread.push_back(std::clamp(sd, 0.2 * range, 0.5 * range));
   }
   return p;
 }

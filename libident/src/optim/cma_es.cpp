@@ -94,17 +94,23 @@ CmaEsResult CmaEs::minimize_population(const PopulationEvaluator& f, std::size_t
   };
   const nlohmann::json* resume = control.resume;
   int first_restart = 0;
+  int doublings = 0;  // IPOP: the population doubles after a run that converged or stalled
   if (resume) {
     const nlohmann::json& r = *resume;
     first_restart = r.at("restart");
+    doublings = r.value("doublings", first_restart);
     out.best = evaluation_of(r.at("best"));
     out.x = r.at("x").get<std::vector<double>>();
     out.evaluations = r.at("evaluations");
     out.restarts = r.at("restarts");
     out.best_per_generation = numbers_or_infinity(r.at("best_per_generation"));
+    if (r.contains("restart_best"))
+      out.restart_best = r.at("restart_best").get<std::vector<std::vector<double>>>();
   }
   for (int restart = first_restart; out.evaluations < s_.max_evaluations; ++restart) {
-    const int lambda = lambda0 << std::min(restart, 6);
+    const int lambda = lambda0 << std::min(doublings, 6);
+    long run_start_evaluations = out.evaluations;
+    bool cut = false;  // this run ended on its own budget (run_evaluations), not converged
     const int mu = lambda / 2;
     VectorXd w(mu);
     for (int i = 0; i < mu; ++i) w[i] = std::log((lambda + 1) / 2.0) - std::log(i + 1.0);
@@ -138,6 +144,7 @@ CmaEsResult CmaEs::minimize_population(const PopulationEvaluator& f, std::size_t
       C = Dg.cwiseAbs2().asDiagonal();
     }
     Evaluation run_best{INFINITY, INFINITY};
+    std::vector<double> run_best_x;
     int since_improvement = 0, gen = 0;
     std::vector<VectorXd> z(lambda), y(lambda);
     std::vector<std::vector<double>> xs(lambda);
@@ -146,9 +153,11 @@ CmaEsResult CmaEs::minimize_population(const PopulationEvaluator& f, std::size_t
     if (resume) {  // the restart's constants are recomputed; its state comes from the snapshot
       const nlohmann::json& r = *resume;
       gen = r.at("generation");
+      run_start_evaluations = r.value("run_start_evaluations", run_start_evaluations);
       since_improvement = r.at("since_improvement");
       sigma = r.at("sigma");
       run_best = evaluation_of(r.at("run_best"));
+      if (r.contains("run_best_x")) run_best_x = r.at("run_best_x").get<std::vector<double>>();
       MatrixXd m(D, 1);
       from_json(r.at("mean"), m);
       mean = m;
@@ -168,10 +177,14 @@ CmaEsResult CmaEs::minimize_population(const PopulationEvaluator& f, std::size_t
         out.interrupted = true;
         out.restarts = restart;
         out.state = {{"restart", restart},
+                     {"doublings", doublings},
+                     {"run_start_evaluations", run_start_evaluations},
                      {"generation", gen},
                      {"since_improvement", since_improvement},
                      {"sigma", sigma},
                      {"run_best", to_json(run_best)},
+                     {"run_best_x", run_best_x},
+                     {"restart_best", out.restart_best},
                      {"mean", to_json(mean)},
                      {"pc", to_json(pc)},
                      {"ps", to_json(ps)},
@@ -217,12 +230,16 @@ CmaEsResult CmaEs::minimize_population(const PopulationEvaluator& f, std::size_t
           out.x = xs[k];
         }
       const double before = run_best.objective;
-      if (better(fx[order[0]], run_best)) run_best = fx[order[0]];
+      if (better(fx[order[0]], run_best)) {
+        run_best = fx[order[0]];
+        run_best_x = xs[order[0]];
+      }
       since_improvement = run_best.objective < before - 1e-6 * std::abs(before) || gen == 0
                               ? 0
                               : since_improvement + 1;
       out.best_per_generation.push_back(out.best.objective);
       if (on_gen) on_gen(out.evaluations, out.best);
+      if (control.on_best_point && !out.x.empty()) control.on_best_point(out.x);
       // Recombination and adaptation.
       VectorXd yw = VectorXd::Zero(D);
       for (int i = 0; i < mu; ++i) yw += w[i] * y[order[i]];
@@ -248,8 +265,14 @@ CmaEsResult CmaEs::minimize_population(const PopulationEvaluator& f, std::size_t
       if (max_step < s_.min_step || since_improvement >= stall ||
           Dg.maxCoeff() > 1e7 * Dg.minCoeff())
         break;
+      if (s_.run_evaluations > 0 && out.evaluations - run_start_evaluations >= s_.run_evaluations) {
+        cut = true;
+        break;
+      }
     }
     out.restarts = restart;
+    if (run_best.violation <= 0 && !run_best_x.empty()) out.restart_best.push_back(run_best_x);
+    if (!cut) ++doublings;
   }
   return out;
 }
@@ -262,6 +285,8 @@ nlohmann::json CmaEsOptimizer::settings() const {
   nlohmann::json out = {{"cmaes_population", s_.population},
                         {"cmaes_initial_step", s_.initial_step},
                         {"cmaes_evaluations", s_.max_evaluations}};
+  if (s_.early_fit_samples > 0) out["cmaes_early_fit_samples"] = s_.early_fit_samples;
+  if (s_.run_evaluations > 0) out["cmaes_run_evaluations"] = s_.run_evaluations;
   // Only with a prior: without one the record is what it always was.
   if (!s_.initial_mean.empty())
     out["cmaes_start"] = {{"mean", s_.initial_mean}, {"steps", s_.initial_steps}};
@@ -278,7 +303,8 @@ OptimizerResult CmaEsOptimizer::minimize(const Problem& problem, const Optimizer
   cs.threads = run.threads;
   std::vector<double> spent;
   if (run.resume) spent = run.resume->at("spent").get<std::vector<double>>();
-  const CmaEsControl control{run.stop, run.resume ? &run.resume->at("state") : nullptr};
+  const CmaEsControl control{run.stop, run.resume ? &run.resume->at("state") : nullptr,
+                             run.on_best_point};
   const CmaEsResult r = CmaEs(cs).minimize_population(
       problem.population_evaluator(run.threads), problem.batch_size(), problem.lower(),
       problem.upper(),
@@ -289,7 +315,8 @@ OptimizerResult CmaEsOptimizer::minimize(const Problem& problem, const Optimizer
                           "generation " + std::to_string(spent.size()));
       },
       control);
-  OptimizerResult out{r.x, r.best, r.evaluations, r.best_per_generation, spent, r.interrupted, {}};
+  OptimizerResult out{r.x,           r.best, r.evaluations, r.best_per_generation, spent,
+                      r.interrupted, {},     r.restart_best};
   if (r.interrupted) out.state = {{"state", r.state}, {"spent", spent}};
   return out;
 }

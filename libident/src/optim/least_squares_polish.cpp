@@ -274,10 +274,20 @@ PolishResult polish_least_squares(const LeastSquaresProblem& obj, const std::vec
   return out;
 }
 
-LevenbergMarquardt::LevenbergMarquardt(int max_iterations) : iterations_(max_iterations) {
+LevenbergMarquardt::LevenbergMarquardt(int max_iterations, int screen_iterations)
+    : iterations_(max_iterations), screen_(screen_iterations) {
   if (max_iterations < 1)
     throw std::invalid_argument("LevenbergMarquardt: max_iterations must be at least 1, got " +
                                 std::to_string(max_iterations));
+  if (screen_iterations < 0)
+    throw std::invalid_argument("LevenbergMarquardt: screen_iterations must be at least 0, got " +
+                                std::to_string(screen_iterations));
+}
+
+nlohmann::json LevenbergMarquardt::settings() const {
+  nlohmann::json out = {{"polish_iterations", iterations_}};
+  if (screen_ > 0) out["polish_screen_iterations"] = screen_;
+  return out;
 }
 
 OptimizerResult LevenbergMarquardt::minimize(const Problem& problem,
@@ -294,15 +304,40 @@ OptimizerResult LevenbergMarquardt::minimize(const Problem& problem,
   };
   OptimizerResult out;
   PolishResult pr;
+  std::vector<double> from = *run.start;
+  long screening = 0;
   try {
-    pr = polish_least_squares(*ls, *run.start, ps);
+    if (screen_ > 0 && run.candidates && !run.candidates->empty()) {
+      // The start and every other candidate, a few iterations each; the best goes on.
+      const auto* sp = run.screen ? dynamic_cast<const LeastSquaresProblem*>(run.screen) : ls;
+      if (!sp)
+        throw std::invalid_argument("LevenbergMarquardt: the screen problem has no residuals");
+      std::vector<std::vector<double>> tries{*run.start};
+      for (const auto& c : *run.candidates)
+        if (c != *run.start) tries.push_back(c);
+      if (tries.size() > 1) {
+        PolishSettings q = ps;
+        q.max_iterations = screen_;
+        q.on_iteration = nullptr;
+        Evaluation best{INFINITY, INFINITY};
+        for (const auto& t : tries) {
+          const PolishResult s = polish_least_squares(*sp, t, q);
+          screening += s.evaluations;
+          if (better(s.best, best)) {
+            best = s.best;
+            from = s.x;
+          }
+        }
+      }
+    }
+    pr = polish_least_squares(*ls, from, ps);
   } catch (const Interrupted&) {
     out.interrupted = true;  // no state: a rerun polishes again from the same start
     return out;
   }
   out.x = pr.x;
   out.best = pr.best;
-  out.evaluations = pr.evaluations;
+  out.evaluations = pr.evaluations + screening;
   out.convergence = pr.history;
   // About one Jacobian per iteration: one evaluation per free parameter and the base point.
   double jacobian = 1;

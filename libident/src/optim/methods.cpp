@@ -23,7 +23,8 @@ const std::vector<OptimizationMethod>& optimization_methods() {
   static const std::vector<OptimizationMethod> table{
       {"cmaes-lm", "our CMA-ES, then Ceres LM polish", 1,
        [](const OptimizerSettings& s) {
-         return sequence(CmaEsOptimizer(s.cmaes), LevenbergMarquardt(s.polish_iterations));
+         return sequence(CmaEsOptimizer(s.cmaes),
+                         LevenbergMarquardt(s.polish_iterations, s.polish_screen_iterations));
        }},
       {"pso-lm", "our PSO, then Ceres LM polish", 1,
        [](const OptimizerSettings& s) {

@@ -44,6 +44,8 @@ struct StartResult {
   long evaluations{};
   std::vector<double> convergence;  ///< best objective after each generation / evaluation block
   std::vector<double> convergence_evaluations;  ///< evaluations spent at each convergence entry
+  /// A global algorithm's best of each restart, for the polish to screen (not in the pack).
+  std::vector<std::vector<double>> candidates;
 };
 
 struct CalibrationRun {

@@ -1,8 +1,11 @@
 // A population prior for the muscle calibration (issue 17): labs calibrate wearer after wearer, so
 // a new wearer's search may start where earlier wearers ended. From earlier wearers' muscle packs
 // (or their configurations), per calibration parameter of the setup's muscles: the mean over the
-// packs and a spread, the sample standard deviation, floored at 5 % of the parameter's bound
-// range (one or two packs still give the search room) and capped at half of it.
+// packs and a spread, the sample standard deviation, floored at 20 % of the parameter's bound
+// range and capped at half of it: a few packs understate how much wearers differ, and a search
+// held too close to their mean stays in its basin (measured: with a 5 % floor the prior made two
+// of four bench wearers end further from the floor; with 20 % none, and it reached the floor
+// sooner or as soon on all four, docs/results/calibration-speed.md).
 //
 // The default calibration's CMA-ES then starts its first run at the prior's mean with the spreads
 // as its steps per coordinate (restarts draw at random as without a prior); the objective is not

@@ -41,6 +41,13 @@ struct CmaEsSettings {
   /// coordinate, in the problem's units; empty: a uniform random mean and initial_step in every
   /// coordinate. Restarts after the first draw their mean at random, as without a prior.
   std::vector<double> initial_mean, initial_steps;
+  /// As a method's algorithm (CmaEsOptimizer): search on at most this many fit samples, the first
+  /// part of every fit record (0: all of them); optim/optimizer.hpp early_fit_samples.
+  std::size_t early_fit_samples{0};
+  /// At most this many evaluations per run (0: a run goes on until it converges or stalls); a run
+  /// cut by it restarts with the same population (several shorter runs give several candidates
+  /// for the polish), one that converged or stalled with twice the population (IPOP).
+  long run_evaluations{0};
 };
 
 struct CmaEsResult {
@@ -48,6 +55,8 @@ struct CmaEsResult {
   Evaluation best;
   long evaluations{};
   int restarts{};
+  /// The best point of each run (the first and every restart), feasible ones only.
+  std::vector<std::vector<double>> restart_best;
   std::vector<double> best_per_generation;
   bool interrupted{false};  ///< stopped on request before the budget was spent
   /// When interrupted: the strategy between two generations (mean, step, paths, covariance, the
@@ -60,6 +69,8 @@ struct CmaEsResult {
 struct CmaEsControl {
   const std::atomic<bool>* stop{nullptr};
   const nlohmann::json* resume{nullptr};
+  /// Optional, not part of the result: the best point so far, after every generation.
+  std::function<void(const std::vector<double>& x)> on_best_point;
 };
 
 class CmaEs {
@@ -98,6 +109,7 @@ class CmaEsOptimizer final : public Optimizer {
   std::string budget_unit() const override { return "evaluations"; }
   std::string describe_state(const nlohmann::json& state) const override;
   OptimizerResult minimize(const Problem& problem, const OptimizerRun& run) const override;
+  std::size_t early_fit_samples() const override { return s_.early_fit_samples; }
 
  private:
   CmaEsSettings s_;

@@ -76,19 +76,22 @@ PolishResult polish_least_squares(const LeastSquaresProblem& problem, const std:
 /// when it is feasible. The problem must be a LeastSquaresProblem.
 class LevenbergMarquardt final : public Optimizer {
  public:
-  /// Throws std::invalid_argument unless max_iterations >= 1.
-  explicit LevenbergMarquardt(int max_iterations);
+  /// Throws std::invalid_argument unless max_iterations >= 1 and screen_iterations >= 0. With
+  /// screen_iterations > 0 and a run's candidates (a global method's best of each restart), each
+  /// candidate is first polished for that many iterations (on the run's `screen` problem, a
+  /// cheaper early objective, if given) and the full polish goes on from the best of them.
+  explicit LevenbergMarquardt(int max_iterations, int screen_iterations = 0);
   std::string name() const override { return "lm"; }
   std::string description() const override { return "Ceres LM polish"; }
   std::string label() const override { return "LM polish"; }
-  nlohmann::json settings() const override { return {{"polish_iterations", iterations_}}; }
+  nlohmann::json settings() const override;
   double budget() const override { return iterations_; }
   std::string budget_unit() const override { return "iterations"; }
   std::string describe_state(const nlohmann::json&) const override { return "its LM polish"; }
   OptimizerResult minimize(const Problem& problem, const OptimizerRun& run) const override;
 
  private:
-  int iterations_;
+  int iterations_, screen_;
 };
 
 }  // namespace axo::ident

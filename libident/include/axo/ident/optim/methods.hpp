@@ -22,6 +22,9 @@ struct OptimizerSettings {
   CmaEsSettings cmaes{};       ///< seed and threads are set per start
   long evaluations{2000};      ///< the budget of the methods counted in evaluations (NLopt)
   int polish_iterations{100};  ///< Levenberg-Marquardt iterations per start
+  /// cmaes-lm: LM iterations on each CMA-ES restart's best before the polish goes on from the
+  /// best of them (0: only from the CMA-ES's best)
+  int polish_screen_iterations{0};
 };
 
 using OptimizerSequence = std::vector<std::unique_ptr<Optimizer>>;

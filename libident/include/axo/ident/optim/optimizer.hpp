@@ -32,6 +32,13 @@ struct OptimizerRun {
   /// Optional: after each generation or iteration, the work done (in budget units), the best so
   /// far, and a short status ("generation 12").
   std::function<void(double done, const Evaluation& best, const std::string& status)> on_progress;
+  /// Other points a local method may try first (a global method's best of each restart): it
+  /// screens them with a few iterations on `screen` (or the problem) and goes on from the best.
+  const std::vector<std::vector<double>>* candidates{nullptr};
+  const Problem* screen{nullptr};
+  /// Optional, not part of the result: a global method's best point so far, after each
+  /// generation (for time-to-precision figures when it searches on an early objective).
+  std::function<void(const std::vector<double>& x)> on_best_point;
 };
 
 struct OptimizerResult {
@@ -42,6 +49,8 @@ struct OptimizerResult {
   std::vector<double> convergence_evaluations;  ///< evaluations spent at each entry
   bool interrupted{false};
   nlohmann::json state;  ///< when interrupted: what `resume` needs (null: the run starts afresh)
+  /// A global method's distinct results (its best of each restart), for a local method after it.
+  std::vector<std::vector<double>> candidates;
 };
 
 class Optimizer {
@@ -61,6 +70,9 @@ class Optimizer {
   /// Where an interrupted run stood, in words ("CMA-ES evaluation 4008").
   virtual std::string describe_state(const nlohmann::json& state) const;
   virtual OptimizerResult minimize(const Problem& problem, const OptimizerRun& run) const = 0;
+  /// At most this many fit samples scored (a cheaper early objective the caller builds, e.g. the
+  /// first part of every record); 0: the whole objective. The result is rescored on the whole.
+  virtual std::size_t early_fit_samples() const { return 0; }
 };
 
 }  // namespace axo::ident
