@@ -182,8 +182,9 @@ TEST(CmaEs, RunsCutByTheirBudgetRestartAndEachGivesItsBestToThePolish) {
   ASSERT_EQ(whole.restart_best.size(), 5u);
   for (const auto& x : whole.restart_best) EXPECT_EQ(x.size(), 6u);
   std::atomic<bool> stop{false};
-  const CmaEsResult first = CmaEs(s).minimize(
-      ellipsoid, 4, lo, hi, [&](long e, const Evaluation&) { stop = e >= 1500; }, {&stop, nullptr, {}});
+  const CmaEsResult first =
+      CmaEs(s).minimize(ellipsoid, 4, lo, hi, [&](long e, const Evaluation&) { stop = e >= 1500; },
+                        {&stop, nullptr, {}});
   ASSERT_TRUE(first.interrupted);
   const nlohmann::json state = nlohmann::json::parse(first.state.dump());
   const CmaEsResult rest = CmaEs(s).minimize(ellipsoid, 4, lo, hi, {}, {nullptr, &state, {}});
