@@ -577,7 +577,7 @@ int main(int argc, char** argv) {
                 from.push_back(o.c.label);
               }
         if (configs.empty()) continue;
-        const MusclePrior prior = muscle_prior(configs, from, setup);
+        const MusclePrior prior = muscle_prior(configs, setup);
         CalibrationRunSettings s = default_calibration_settings("cmaes-lm", d.c.model);
         s.cmaes.initial_mean = prior.mean;
         s.cmaes.initial_steps = prior.spread;

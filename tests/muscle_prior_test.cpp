@@ -17,7 +17,7 @@ TEST(MusclePrior, MeanAndFlooredSampleSpreadPerParameter) {
   const MuscleModelSetup setup = thesis_muscle_model("2-muscle");
   const runtime::MuscleRuntimeConfig a = two_muscle_truth(bundled_wearer_truth());
   const runtime::MuscleRuntimeConfig b = two_muscle_truth(second_wearer_truth());
-  const MusclePrior p = muscle_prior({a, b}, {"a", "b"}, setup);
+  const MusclePrior p = muscle_prior({a, b}, setup);
   const std::vector<double> xa = encode(a, setup), xb = encode(b, setup);
   const std::vector<double> lo = setup.vector_bounds(setup.lower),
                             hi = setup.vector_bounds(setup.upper);
@@ -29,21 +29,17 @@ TEST(MusclePrior, MeanAndFlooredSampleSpreadPerParameter) {
     EXPECT_DOUBLE_EQ(p.spread[d], std::clamp(sd, 0.2 * range, 0.5 * range)) << d;
   }
   // One pack: its values, and the floor everywhere.
-  const MusclePrior one = muscle_prior({a}, {"a"}, setup);
+  const MusclePrior one = muscle_prior({a}, setup);
   for (std::size_t d = 0; d < xa.size(); ++d) {
     EXPECT_DOUBLE_EQ(one.mean[d], xa[d]);
     EXPECT_DOUBLE_EQ(one.spread[d], 0.2 * (hi[d] - lo[d]));
   }
-  const nlohmann::json rec = prior_record(p, setup);
-  EXPECT_EQ(rec["sources"], nlohmann::json({"a", "b"}));
-  EXPECT_DOUBLE_EQ(rec["parameters"]["biceps.F_CEmax"]["mean"].get<double>(),
-                   p.mean[models::hill_index(0, models::HillParameter::F_CEmax)]);
 }
 
 TEST(MusclePrior, RefusesNoPacksAndPacksWithoutTheModelsMuscles) {
   const MuscleModelSetup four = thesis_muscle_model("4-muscle");
-  EXPECT_THROW(muscle_prior({}, {}, four), std::invalid_argument);
+  EXPECT_THROW(muscle_prior({}, four), std::invalid_argument);
   // A 2-muscle configuration has no brachialis for the 4-muscle model.
-  EXPECT_THROW(muscle_prior({two_muscle_truth(bundled_wearer_truth())}, {"two"}, four),
+  EXPECT_THROW(muscle_prior({two_muscle_truth(bundled_wearer_truth())}, four),
                std::invalid_argument);
 }

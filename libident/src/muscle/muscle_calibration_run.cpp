@@ -172,15 +172,13 @@ struct EarlyProblem {
   std::unique_ptr<MuscleFitProblem> problem;
 };
 
-EarlyProblem early_problem(const CalibrationData& full, const OptimizerSequence& algorithms) {
+EarlyProblem early_problem(const CalibrationData& full, const MuscleObjective& whole,
+                           const OptimizerSequence& algorithms) {
   std::size_t samples = 0;
   for (const auto& a : algorithms)
     if (a->early_fit_samples() > 0) samples = a->early_fit_samples();
   EarlyProblem e;
-  std::size_t total = 0;
-  for (const auto& x : full.exercises)
-    if (x.fit) total += x.torque_Nm.size();
-  if (samples == 0 || total <= samples) return e;
+  if (samples == 0 || whole.fit_samples() <= samples) return e;
   e.data = std::make_unique<CalibrationData>(early_calibration_data(full, samples));
   e.objective = std::make_unique<MuscleObjective>(*e.data);
   e.problem = std::make_unique<MuscleFitProblem>(*e.objective, e.data->setup);
@@ -425,7 +423,7 @@ CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const Calibrat
   const MuscleObjective fast(p.data());
   const MuscleFitProblem problem(fast, p.data().setup);
   const OptimizerSequence algorithms = optimization_method(s.method).build(s);
-  const EarlyProblem early = early_problem(p.data(), algorithms);
+  const EarlyProblem early = early_problem(p.data(), fast, algorithms);
   run.starts = checkpoint.finished;
   if (static_cast<int>(run.starts.size()) > s.starts) run.starts.resize(s.starts);
   run.resumed_from = static_cast<int>(run.starts.size());
@@ -492,7 +490,7 @@ CalibrationRun run_calibration_distributed(const MuscleCalibrationProblem& p,
   const MuscleObjective fast(p.data());
   const MuscleFitProblem problem(fast, p.data().setup);
   const OptimizerSequence algorithms = optimization_method(s.method).build(s);
-  const EarlyProblem early = early_problem(p.data(), algorithms);
+  const EarlyProblem early = early_problem(p.data(), fast, algorithms);
   // What this process sends the others: its finished starts, how many were read back, whether it
   // stopped and where, or its error.
   nlohmann::json mine = {{"starts", nlohmann::json::array()},

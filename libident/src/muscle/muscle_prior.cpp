@@ -6,19 +6,17 @@
 
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/pack_file.hpp"
-#include "axo/ident/muscle/muscle_fit_problem.hpp"
 
 namespace axo::ident {
 
 MusclePrior muscle_prior(const std::vector<runtime::MuscleRuntimeConfig>& configs,
-                         const std::vector<std::string>& sources, const MuscleModelSetup& setup) {
+                         const MuscleModelSetup& setup) {
   if (configs.empty()) throw std::invalid_argument("muscle_prior: no pack to make a prior from");
   std::vector<std::vector<double>> xs;
   for (const auto& c : configs) xs.push_back(encode(c, setup));
   const std::vector<double> lo = setup.vector_bounds(setup.lower),
                             hi = setup.vector_bounds(setup.upper);
   MusclePrior p;
-  p.sources = sources;
   const double n = static_cast<double>(xs.size());
   for (std::size_t d = 0; d < lo.size(); ++d) {
     double mean = 0;
@@ -49,19 +47,7 @@ MusclePrior muscle_prior_from_packs(const std::vector<std::string>& paths,
     }
     configs.push_back(*c);
   }
-  return muscle_prior(configs, paths, setup);
-}
-
-nlohmann::json prior_record(const MusclePrior& prior, const MuscleModelSetup& setup) {
-  nlohmann::json params = nlohmann::json::object();
-  const std::vector<std::string> names = muscle_parameter_names(setup);
-  for (std::size_t d = 0; d < names.size(); ++d)
-    params[names[d]] = {{"mean", prior.mean[d]}, {"spread", prior.spread[d]}};
-  return {{"sources", prior.sources},
-          {"use",
-           "the CMA-ES's first start: mean and per-parameter steps; the objective is "
-           "unchanged"},
-          {"parameters", params}};
+  return muscle_prior(configs, setup);
 }
 
 }  // namespace axo::ident

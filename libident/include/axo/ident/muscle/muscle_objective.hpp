@@ -10,7 +10,7 @@
 // safeguarded Newton of hill_muscle.hpp, the same template) on one SIMD lane per candidate, and
 // accumulates the squared torque error in the Kin-Com window. Lanes are independent, so a
 // candidate's objective does not depend on which lane or batch it runs in, nor on the thread
-// count. Nothing is allocated during an evaluation.
+// count. Nothing is allocated inside the sample loop (a population allocates its task table once).
 //
 // The only numerical difference from the reference path is the exponential (a branch-free
 // Cody-Waite/Taylor exp accurate to about 2 ulp, instead of std::exp) and floating-point

@@ -18,7 +18,6 @@
 // population's differences in size.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -27,22 +26,18 @@
 namespace axo::ident {
 
 struct MusclePrior {
-  std::vector<std::string> sources;  ///< the packs (or labels) it was made from
-  std::vector<double> mean;          ///< per calibration parameter (setup's order), in its unit
-  std::vector<double> spread;        ///< the same
+  std::vector<double> mean;    ///< per calibration parameter (setup's order), in its unit
+  std::vector<double> spread;  ///< the same
 };
 
 /// The prior of configurations, each holding the setup's muscles (throws std::invalid_argument
 /// naming the missing muscle otherwise, or when `configs` is empty).
 MusclePrior muscle_prior(const std::vector<runtime::MuscleRuntimeConfig>& configs,
-                         const std::vector<std::string>& sources, const MuscleModelSetup& setup);
+                         const MuscleModelSetup& setup);
 
 /// The prior of muscle packs read from `paths` (refused as the runtime refuses a pack; a pack
 /// without one of the setup's muscles refused naming the file).
 MusclePrior muscle_prior_from_packs(const std::vector<std::string>& paths,
                                     const MuscleModelSetup& setup);
-
-/// The prior for a pack's record: its sources and, per parameter name, mean and spread.
-nlohmann::json prior_record(const MusclePrior& prior, const MuscleModelSetup& setup);
 
 }  // namespace axo::ident
