@@ -27,6 +27,7 @@ class ScriptedLink final : public ArmLink {
     ArmLink::Wait what{ArmLink::Wait::sample};
     std::array<double, 2> theta{0.2, 0.5}, dtheta{0.0, 0.0};
     std::array<int, 2> velocity_counts{511, 511};
+    double time_s{-1};  ///< the link's clock; -1: 10 ms after the previous step
   };
   std::vector<Step> script;
   std::function<void(std::size_t)> on_step;  ///< called before step k is returned
@@ -41,7 +42,7 @@ class ScriptedLink final : public ArmLink {
     const Step& s = script[k_++];
     if (s.what == Wait::malformed) error = "line 7: garbage";
     if (s.what != Wait::sample) return s.what;
-    out.time_s = 0.01 * static_cast<double>(k_);
+    out.time_s = s.time_s >= 0 ? s.time_s : 0.01 * static_cast<double>(k_);
     for (int j = 0; j < 2; ++j) {
       out.joint[j] = {s.theta[j], s.dtheta[j], 0.0};
       out.counts[j] = {500, s.velocity_counts[j], 512};
@@ -104,7 +105,9 @@ TEST(ArmProgram, EachFaultCommandsZeroAndExitsTwo) {
     std::string words;
   };
   ScriptedLink::Step silence{ArmLink::Wait::timeout}, garbage{ArmLink::Wait::malformed},
-      failed{ArmLink::Wait::failed}, nan_angle, rail, too_far, shoulder_low;
+      failed{ArmLink::Wait::failed}, nan_angle, rail, too_far, shoulder_low, repeated, restarted;
+  repeated.time_s = 0.10;  // the same time as the tenth step's
+  restarted.time_s = 0.0;  // a board that restarted its clock
   nan_angle.theta = {0.2, NAN};
   rail.velocity_counts = {511, 1023};
   too_far.theta = {0.2, 152.5 * M_PI / 180};  // 150 deg + 2.5: beyond the 2 deg tolerance
@@ -117,6 +120,10 @@ TEST(ArmProgram, EachFaultCommandsZeroAndExitsTwo) {
       {rail, StopReason::out_of_range, "elbow: velocity"},
       {too_far, StopReason::beyond_joint_range, "elbow: angle 152.5"},
       {shoulder_low, StopReason::beyond_joint_range, "shoulder: angle -62.5"},
+      {repeated, StopReason::malformed,
+       "the link's clock did not advance: a measurement at 0.090 s after one at 0.090 s"},
+      {restarted, StopReason::malformed,
+       "the link's clock did not advance: a measurement at -0.010 s after one at 0.090 s"},
   };
   for (const auto& c : cases) {
     axo::test::TempDir d("prog-fault");

@@ -5,6 +5,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -128,7 +129,9 @@ EsconBoardSummary EsconBoardEmulator::run(const std::atomic<bool>& stop) {
     const double t = now_s();
     next += o_.period_s;
     if (next < t) next = t + o_.period_s;  // we fell behind: skip, do not burst
-    board_ms = static_cast<long>(std::lround((t - start) * 1000.0));
+    // The board's millisecond clock at this tick; a tick that came late by most of a period
+    // (a loaded machine) must still be stamped after the previous one, as a microcontroller's is.
+    board_ms = std::max(board_ms + 1, static_cast<long>(std::lround((t - start) * 1000.0)));
 
     // The arm: held until released, then the plant.
     if (released) plant.step(o_.period_s, applied);

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <mutex>
@@ -260,8 +261,20 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
     }
     last_sample = t_in;
     last_good = t_in;
-    if (!t_link0) t_link0 = s.time_s;
+    const bool first = !t_link0;
+    if (first) t_link0 = s.time_s;
     const double t = s.time_s - *t_link0;
+    // The link's clock must advance: a measurement stamped at or before the previous one is a
+    // repeated block or a board that restarted; the log's times stay strictly increasing.
+    if (!first && !(t > last_t)) {
+      char why[160];
+      std::snprintf(why, sizeof why,
+                    "the link's clock did not advance: a measurement at %.3f s after one at %.3f s "
+                    "(a repeated block, or the board restarted)",
+                    t, last_t);
+      stop(StopReason::malformed, why);
+      break;
+    }
     last_t = t;
 
     // 2. Check the reading.
