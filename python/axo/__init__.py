@@ -93,7 +93,7 @@ def calibrate_muscles(session: str, model: str = "2-muscle", method: str = "cmae
                       seed: int = 1, starts: int = 0, evaluations: int = 0, particles: int = 0,
                       generations: int = 0, polish_iterations: int = 0, threads: int = 0,
                       emg_mode: str = "causal", config: str = "", out: str = "",
-                      checkpoint: str = "", restart: bool = False,
+                      checkpoint: str = "", restart: bool = False, prior: Sequence[str] = (),
                       progress: Progress = None) -> Dict[str, Any]:
     """Calibrates a wearer's Hill muscle parameters, as ``axo-fit-muscle`` does.
 
@@ -102,12 +102,15 @@ def calibrate_muscles(session: str, model: str = "2-muscle", method: str = "cmae
     ``threads`` means the method's default (threads: all cores; the result does not depend on
     it). With ``out`` the pack is also written there (and a
     checkpoint beside it, so an interrupted call resumes); without, nothing is left on disk.
+    ``prior`` is the command's ``--prior``: earlier wearers' muscle packs of the same model, whose
+    mean and spread the CMA-ES starts from (cmaes-lm only; recorded in the pack).
     Returns ``{"pack": dict, "lines": [...], "records": [...]}``, the records being every exercise
     re-simulated with the pack.
     """
     return _axo.calibrate_muscles(str(session), model, method, seed, starts, evaluations,
                                   particles, generations, polish_iterations, threads, emg_mode,
-                                  str(config), str(out), str(checkpoint), restart, progress)
+                                  str(config), str(out), str(checkpoint), restart,
+                                  [str(p) for p in prior], progress)
 
 
 def validate(packs: Sequence[str], motor_logs: Sequence[str] = (), arm_pairs: Sequence[str] = (),

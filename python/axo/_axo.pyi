@@ -34,7 +34,8 @@ def calibrate_muscles(session: str, model: str = ..., method: str = ..., seed: i
                       starts: int = ..., evaluations: int = ..., particles: int = ...,
                       generations: int = ..., polish_iterations: int = ..., threads: int = ...,
                       emg_mode: str = ..., config: str = ..., out: str = ..., checkpoint: str = ...,
-                      restart: bool = ..., progress: Optional[Callable[[str], Any]] = ...) -> Dict[str, Any]: ...
+                      restart: bool = ..., prior: List[str] = ...,
+                      progress: Optional[Callable[[str], Any]] = ...) -> Dict[str, Any]: ...
 def validate(packs: List[str], motor_logs: List[str] = ..., arm_pairs: List[str] = ...,
              sessions: List[str] = ..., all_exercises: bool = ...,
              progress: Optional[Callable[[str], Any]] = ...) -> List[Dict[str, Any]]: ...

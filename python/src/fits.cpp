@@ -135,7 +135,7 @@ py::dict calibrate_muscles(const std::string& session, const std::string& model,
                            long evaluations, int particles, int generations, int polish_iterations,
                            int threads, const std::string& emg_mode, const std::string& config_path,
                            const std::string& out, const std::string& checkpoint, bool restart,
-                           const py::object& progress) {
+                           const std::vector<std::string>& prior, const py::object& progress) {
   if (emg_mode != "causal" && emg_mode != "thesis")
     throw py::value_error("emg_mode: '" + emg_mode + "' is not one of causal, thesis");
   if (threads < 0 || starts < 0 || evaluations < 0 || particles < 0 || generations < 0 ||
@@ -181,6 +181,7 @@ py::dict calibrate_muscles(const std::string& session, const std::string& model,
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
           req.thesis_emg_mode = emg_mode == "thesis";
           req.config_path = config_path;
+          req.prior_packs = prior;
           req.out = pack_path;
           req.checkpoint = checkpoint;
           req.restart = restart;
@@ -283,7 +284,8 @@ void bind_fits(py::module_& m) {
         py::arg("evaluations") = 0, py::arg("particles") = 0, py::arg("generations") = 0,
         py::arg("polish_iterations") = 0, py::arg("threads") = 0, py::arg("emg_mode") = "causal",
         py::arg("config") = "", py::arg("out") = "", py::arg("checkpoint") = "",
-        py::arg("restart") = false, py::arg("progress") = py::none());
+        py::arg("restart") = false, py::arg("prior") = std::vector<std::string>{},
+        py::arg("progress") = py::none());
   m.def("validate", &validate, py::arg("packs"), py::arg("motor_logs") = std::vector<std::string>{},
         py::arg("arm_pairs") = std::vector<std::string>{},
         py::arg("sessions") = std::vector<std::string>{}, py::arg("all_exercises") = false,

@@ -156,6 +156,23 @@ def test_the_calibrations_settings_reach_the_optimizer(data):
         axo.calibrate_muscles(str(data / "wearer" / "session.json"), particles=-1)
 
 
+def test_a_prior_reaches_the_cmaes_and_is_refused_elsewhere(data, tmp_path):
+    # The command's --prior as an argument: the CMA-ES's start is the earlier pack's values (one
+    # pack: the mean is that pack), recorded in the optimizer block; the prior pack is a hashed
+    # input; a method without a CMA-ES refuses it.
+    session = str(data / "wearer" / "session.json")
+    first = tmp_path / "first.pack.json"
+    axo.calibrate_muscles(session, evaluations=200, polish_iterations=5, out=str(first))
+    r = axo.calibrate_muscles(session, evaluations=200, polish_iterations=5, seed=5,
+                              prior=[first])
+    start = r["pack"]["optimizer"]["cmaes_start"]
+    biceps = json.loads(first.read_text())["parameters"]["muscles"][0]
+    assert start["mean"][7] == biceps["F_CEmax"]
+    assert str(first) in [i["path"] for i in r["pack"]["inputs"]]
+    with pytest.raises(ValueError, match="only cmaes-lm"):
+        axo.calibrate_muscles(session, method="pso", starts=1, prior=[str(first)])
+
+
 def test_ctrl_c_stops_a_calibration_with_keyboard_interrupt(data):
     # SIGINT half a second into a calibration that would run for minutes (PSO, 200 starts): the
     # call raises KeyboardInterrupt soon after; the latency is printed, not asserted (speed is for
