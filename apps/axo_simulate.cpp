@@ -352,7 +352,7 @@ int main(int argc, char** argv) {
                                                               : ident::bundled_wearer_exercises();
       ident::SessionNoise noise;
       if (session_wearer.rfind("held-out-", 0) == 0) {
-        const ident::HeldOutWearer w = ident::held_out_wearer(session_wearer.back() - '0');
+        const ident::HeldOutWearer w = ident::held_out_wearer(session_wearer);
         truth = w.truth;
         exercises = ident::at_speed(exercises, w.speed_deg_s);
         noise = w.noise;

@@ -373,7 +373,7 @@ int main(int argc, char** argv) {
               sp.protocol == "thesis" ? thesis_protocol_exercises() : bundled_wearer_exercises();
           SessionNoise noise;
           if (sp.held_out) {
-            const HeldOutWearer w = held_out_wearer(sp.wearer.back() - '0');
+            const HeldOutWearer w = held_out_wearer(sp.wearer);
             truth = w.truth;
             exercises = at_speed(exercises, w.speed_deg_s);
             noise = w.noise;

@@ -151,15 +151,47 @@ class ManyBasins final : public LeastSquaresProblem {
   }
   std::size_t residual_count() const override { return 2; }
   void residuals(const double* const* x, std::size_t count, double* const* out) const override {
+    points += static_cast<long>(count);
     for (std::size_t k = 0; k < count; ++k) {
       out[k][0] = std::sin(3 * x[k][0]);
       out[k][1] = 0.3 * (x[k][0] - 3);
     }
   }
   std::vector<std::string> parameter_names() const override { return {"x"}; }
+  mutable std::atomic<long> points{0};  ///< residual vectors computed, counted here
 };
 
 }  // namespace
+
+TEST(OptimizerInterface, ThePolishsConvergenceCountsTheEvaluationsTheProblemSaw) {
+  // The evaluations at each polish iteration are counted, not estimated: after the screening's,
+  // rising, never more than the problem computed, and the result's total is exactly that.
+  const ManyBasins p;
+  const std::vector<double> start{-2.0};
+  const std::vector<std::vector<double>> candidates{{-2.0}, {3.3}};
+  OptimizerRun r;
+  r.start = &start;
+  r.candidates = &candidates;
+  const OptimizerResult screened = LevenbergMarquardt(50, 5).minimize(p, r);
+  ASSERT_FALSE(screened.convergence_evaluations.empty());
+  EXPECT_EQ(screened.convergence.size(), screened.convergence_evaluations.size());
+  // (Ceres may try a step after its last iteration's callback: the last entry is at most the
+  // whole count.)
+  EXPECT_LE(static_cast<long>(screened.convergence_evaluations.back()), p.points.load());
+  EXPECT_EQ(screened.evaluations, p.points.load());
+  for (std::size_t k = 1; k < screened.convergence_evaluations.size(); ++k)
+    EXPECT_GE(screened.convergence_evaluations[k], screened.convergence_evaluations[k - 1]);
+  // The first entry (Ceres's iteration 0: the start's residuals and one Jacobian, 2 points in
+  // one dimension) comes right after the screening, which costs what its two 5-iteration polishes
+  // cost on their own.
+  const long before = p.points.load();
+  PolishSettings five;
+  five.max_iterations = 5;
+  for (const auto& c : candidates) polish_least_squares(p, c, five);
+  const long screening = p.points.load() - before;
+  EXPECT_GT(screened.convergence_evaluations.front(), static_cast<double>(screening));
+  EXPECT_LE(screened.convergence_evaluations.front(), static_cast<double>(screening + 3));
+}
 
 TEST(OptimizerInterface, ThePolishScreensTheCandidatesAndGoesOnFromTheBest) {
   // From -2.0 the polish alone ends in the local minimum near -2.1; given 3.3 as a candidate

@@ -82,15 +82,20 @@ class Residuals final : public ceres::DynamicCostFunction {
 
 class History final : public ceres::IterationCallback {
  public:
-  History(std::vector<double>& h, double n, const PolishSettings& s) : h_(h), n_(n), s_(s) {}
+  History(std::vector<double>& h, std::vector<long>& spent, const std::atomic<long>& evaluations,
+          double n, const PolishSettings& s)
+      : h_(h), spent_(spent), evaluations_(evaluations), n_(n), s_(s) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     h_.push_back(2.0 * s.cost / n_);
+    spent_.push_back(evaluations_.load());
     if (s_.on_iteration) s_.on_iteration(s.iteration, h_.back());
     return s_.stop && s_.stop->load() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
   }
 
  private:
   std::vector<double>& h_;
+  std::vector<long>& spent_;
+  const std::atomic<long>& evaluations_;
   double n_;
   const PolishSettings& s_;
 };
@@ -261,7 +266,8 @@ PolishResult polish_least_squares(const LeastSquaresProblem& obj, const std::vec
   opt.parameter_tolerance = 1e-12;
   opt.num_threads = 1;  // the cost function threads itself
   opt.logging_type = ceres::SILENT;
-  History history(out.history, static_cast<double>(obj.residual_count()), s);
+  History history(out.history, out.history_evaluations, evaluations,
+                  static_cast<double>(obj.residual_count()), s);
   opt.callbacks.push_back(&history);
   ceres::Solver::Summary summary;
   ceres::Solve(opt, pp.problem.get(), &summary);
@@ -339,11 +345,9 @@ OptimizerResult LevenbergMarquardt::minimize(const Problem& problem,
   out.best = pr.best;
   out.evaluations = pr.evaluations + screening;
   out.convergence = pr.history;
-  // About one Jacobian per iteration: one evaluation per free parameter and the base point.
-  double jacobian = 1;
-  for (std::size_t j = 0; j < ls->dimension(); ++j) jacobian += ls->held(j) ? 0 : 1;
-  for (std::size_t k = 0; k < pr.history.size(); ++k)
-    out.convergence_evaluations.push_back(jacobian * static_cast<double>(k + 1));
+  // The evaluations counted at each iteration, after the screening's.
+  for (long spent : pr.history_evaluations)
+    out.convergence_evaluations.push_back(static_cast<double>(screening + spent));
   return out;
 }
 

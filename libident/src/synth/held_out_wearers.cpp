@@ -52,12 +52,15 @@ models::HillParameters draw(const models::HillParameters& base, double s, Random
 
 }  // namespace
 
-HeldOutWearer held_out_wearer(int k) {
-  if (k < 1 || k > 2)
-    throw std::invalid_argument("held_out_wearer: " + std::to_string(k) + " is not 1 or 2");
-  const Recipe& r = kRecipes[k - 1];
+HeldOutWearer held_out_wearer(const std::string& name) {
+  const std::vector<std::string> names = held_out_wearer_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end())
+    throw std::invalid_argument("held_out_wearer: '" + name +
+                                "' is not one of held-out-1, held-out-2");
+  const Recipe& r = kRecipes[it - names.begin()];
   HeldOutWearer w;
-  w.name = "held-out-" + std::to_string(k);
+  w.name = name;
   w.body_scale = r.body_scale;
   w.speed_deg_s = r.speed_deg_s;
   w.noise = {r.emg_background, r.force_noise_N};

@@ -42,6 +42,9 @@ struct PolishResult {
   int iterations{};
   std::string termination;
   std::vector<double> history;  ///< fit MSE after each iteration
+  /// Objective evaluations spent by the end of each iteration (counted: the trust region's line
+  /// search on a bounded problem takes more than one Jacobian in some iterations)
+  std::vector<long> history_evaluations;
 };
 
 /// How well the data pin each parameter down at x (no solve), from the forward-difference

@@ -21,8 +21,9 @@ struct HeldOutWearer {
   SessionNoise noise;
 };
 
-/// Held-out wearer `k` (1 or 2); throws std::invalid_argument otherwise.
-HeldOutWearer held_out_wearer(int k);
+/// The held-out wearer of that name; throws std::invalid_argument naming the known ones
+/// otherwise.
+HeldOutWearer held_out_wearer(const std::string& name);
 
 /// The names `held_out_wearer` knows ("held-out-1", "held-out-2").
 std::vector<std::string> held_out_wearer_names();

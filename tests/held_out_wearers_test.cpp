@@ -1,0 +1,56 @@
+// The held-out wearers (synth/held_out_wearers.hpp): what their header and the docs promise of
+// them (Kin-Com speeds and noise of the recipes, admissible Hill parameters inside the bounds,
+// other than the bundled wearer's), the same for every call, and an unknown name refused.
+#include "axo/ident/synth/held_out_wearers.hpp"
+
+#include <gtest/gtest.h>
+
+#include "axo/ident/muscle/muscle_calibration.hpp"
+#include "axo/models/hill_parameter_table.hpp"
+
+using namespace axo;
+using namespace axo::ident;
+
+TEST(HeldOutWearers, EachIsAdmissibleOtherThanTheBundledWearerAndRepeats) {
+  const std::vector<std::string> names = held_out_wearer_names();
+  ASSERT_EQ(names, (std::vector<std::string>{"held-out-1", "held-out-2"}));
+  // The recipes as docs/results/calibration-speed.md states them.
+  const double speed[] = {45.0, 90.0}, scale[] = {0.88, 1.12}, background[] = {0.05, 0.02},
+               force[] = {0.8, 0.3};
+  const runtime::MuscleRuntimeConfig bundled = bundled_wearer_truth();
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const HeldOutWearer w = held_out_wearer(names[k]);
+    EXPECT_EQ(w.name, names[k]);
+    EXPECT_EQ(w.speed_deg_s, speed[k]);
+    EXPECT_EQ(w.body_scale, scale[k]);
+    EXPECT_EQ(w.noise.emg_background, background[k]);
+    EXPECT_EQ(w.noise.force_noise_N, force[k]);
+    ASSERT_EQ(w.truth.muscles.size(), bundled.muscles.size());
+    for (std::size_t m = 0; m < w.truth.muscles.size(); ++m) {
+      double block[models::kHillParameterCount], base[models::kHillParameterCount];
+      models::write_hill_parameters(w.truth.muscles[m].spec.hill, block);
+      models::write_hill_parameters(bundled.muscles[m].spec.hill, base);
+      EXPECT_EQ(muscle_constraint_violation(block), 0.0) << names[k] << " muscle " << m;
+      int differ = 0;
+      for (std::size_t p = 0; p < models::kHillParameterCount; ++p) {
+        EXPECT_GT(block[p], models::kHillParameterTable[p].lower);
+        EXPECT_LT(block[p], models::kHillParameterTable[p].upper);
+        differ += block[p] != base[p];
+      }
+      EXPECT_EQ(differ, static_cast<int>(models::kHillParameterCount)) << names[k];
+    }
+    const HeldOutWearer again = held_out_wearer(names[k]);
+    for (std::size_t m = 0; m < w.truth.muscles.size(); ++m)
+      EXPECT_EQ(again.truth.muscles[m].spec.hill.F_CEmax_N, w.truth.muscles[m].spec.hill.F_CEmax_N);
+  }
+  try {
+    held_out_wearer("held-out-3");
+    ADD_FAILURE() << "an unknown held-out wearer was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "held_out_wearer: 'held-out-3' is not one of held-out-1, held-out-2");
+  }
+  // A faster Kin-Com: the same exercises, every one at the new speed.
+  const auto fast = at_speed(bundled_wearer_exercises(), 90.0);
+  ASSERT_EQ(fast.size(), bundled_wearer_exercises().size());
+  for (const auto& e : fast) EXPECT_EQ(e.speed_deg_s, 90.0);
+}
