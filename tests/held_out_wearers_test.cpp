@@ -13,10 +13,11 @@ using namespace axo::ident;
 
 TEST(HeldOutWearers, EachIsAdmissibleOtherThanTheBundledWearerAndRepeats) {
   const std::vector<std::string> names = held_out_wearer_names();
-  ASSERT_EQ(names, (std::vector<std::string>{"held-out-1", "held-out-2"}));
+  ASSERT_EQ(names,
+            (std::vector<std::string>{"held-out-1", "held-out-2", "held-out-3", "held-out-4"}));
   // The recipes as docs/results/calibration-speed.md states them.
-  const double speed[] = {45.0, 90.0}, scale[] = {0.88, 1.12}, background[] = {0.05, 0.02},
-               force[] = {0.8, 0.3};
+  const double speed[] = {45.0, 90.0, 120.0, 75.0}, scale[] = {0.88, 1.12, 0.94, 1.06},
+               background[] = {0.05, 0.02, 0.035, 0.045}, force[] = {0.8, 0.3, 0.6, 1.0};
   const runtime::MuscleRuntimeConfig bundled = bundled_wearer_truth();
   for (std::size_t k = 0; k < names.size(); ++k) {
     const HeldOutWearer w = held_out_wearer(names[k]);
@@ -44,10 +45,12 @@ TEST(HeldOutWearers, EachIsAdmissibleOtherThanTheBundledWearerAndRepeats) {
       EXPECT_EQ(again.truth.muscles[m].spec.hill.F_CEmax_N, w.truth.muscles[m].spec.hill.F_CEmax_N);
   }
   try {
-    held_out_wearer("held-out-3");
+    held_out_wearer("held-out-5");
     ADD_FAILURE() << "an unknown held-out wearer was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "held_out_wearer: 'held-out-3' is not one of held-out-1, held-out-2");
+    EXPECT_STREQ(e.what(),
+                 "held_out_wearer: 'held-out-5' is not one of held-out-1, held-out-2, held-out-3, "
+                 "held-out-4");
   }
   // A faster Kin-Com: the same exercises, every one at the new speed.
   const auto fast = at_speed(bundled_wearer_exercises(), 90.0);

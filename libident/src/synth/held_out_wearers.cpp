@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 #include "axo/ident/muscle/muscle_calibration.hpp"
@@ -20,6 +21,10 @@ struct Recipe {
 constexpr Recipe kRecipes[] = {
     {0.88, 45.0, 0.05, 0.8, 0x48454c44'4f555431ull},  // smaller, slower exercises, noisier
     {1.12, 90.0, 0.02, 0.3, 0x48454c44'4f555432ull},  // larger, faster exercises, quieter
+    // Added in session 10 of issue 17, before its second design change, and not run until that
+    // design was fixed: a little smaller and much faster; a little larger, noisier force.
+    {0.94, 120.0, 0.035, 0.6, 0x48454c44'4f555443ull},  // (seed ...33 left xi at the bundled 0.99)
+    {1.06, 75.0, 0.045, 1.0, 0x48454c44'4f555434ull},
 };
 
 /// One muscle's parameters drawn around `base`: the poles moved by N(0, 0.15), the delay by
@@ -55,9 +60,11 @@ models::HillParameters draw(const models::HillParameters& base, double s, Random
 HeldOutWearer held_out_wearer(const std::string& name) {
   const std::vector<std::string> names = held_out_wearer_names();
   const auto it = std::find(names.begin(), names.end(), name);
-  if (it == names.end())
-    throw std::invalid_argument("held_out_wearer: '" + name +
-                                "' is not one of held-out-1, held-out-2");
+  if (it == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("held_out_wearer: '" + name + "' is not one of " + known);
+  }
   const Recipe& r = kRecipes[it - names.begin()];
   HeldOutWearer w;
   w.name = name;
@@ -70,7 +77,12 @@ HeldOutWearer held_out_wearer(const std::string& name) {
   return w;
 }
 
-std::vector<std::string> held_out_wearer_names() { return {"held-out-1", "held-out-2"}; }
+std::vector<std::string> held_out_wearer_names() {
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < std::size(kRecipes); ++k)
+    names.push_back("held-out-" + std::to_string(k + 1));
+  return names;
+}
 
 std::vector<SessionExerciseSpec> at_speed(std::vector<SessionExerciseSpec> exercises,
                                           double speed_deg_s) {
