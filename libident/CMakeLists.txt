@@ -41,6 +41,7 @@ add_library(axo_ident
   src/muscle/muscle_polish.cpp
   src/muscle/muscle_prior.cpp
   src/muscle/session_calibration.cpp
+  src/optim/box_least_squares.cpp
   src/optim/cma_es.cpp
   src/optim/least_squares_polish.cpp
   src/optim/methods.cpp

@@ -226,19 +226,28 @@ CalibrationData load_calibration_data(const std::string& manifest, const MuscleM
   return d;
 }
 
-CalibrationData early_calibration_data(const CalibrationData& data, std::size_t max_fit_samples) {
+CalibrationData early_calibration_data(const CalibrationData& data, std::size_t max_fit_samples,
+                                       std::size_t min_exercise) {
   std::size_t total = 0;
   for (const auto& e : data.exercises)
     if (e.fit) total += e.torque_Nm.size();
   if (total <= max_fit_samples) return data;
   const double keep = static_cast<double>(max_fit_samples) / static_cast<double>(total);
+  std::size_t fit_count = 0;
+  for (const auto& e : data.exercises) fit_count += e.fit;
+  const std::size_t kept =
+      min_exercise == 0 ? fit_count
+                        : std::clamp<std::size_t>(max_fit_samples / min_exercise, 1, fit_count);
   CalibrationData out = data;
   out.exercises.clear();
   for (const auto& e : data.exercises) {
     if (!e.fit) continue;
+    if (out.exercises.size() == kept) break;
     CalibrationExercise c = e;
-    const auto n = std::max<std::size_t>(
-        1, static_cast<std::size_t>(std::floor(keep * static_cast<double>(e.torque_Nm.size()))));
+    const auto n = min_exercise == 0 ? std::max<std::size_t>(
+                                           1, static_cast<std::size_t>(std::floor(
+                                                  keep * static_cast<double>(e.torque_Nm.size()))))
+                                     : std::min(e.torque_Nm.size(), max_fit_samples / kept);
     c.torque_Nm.resize(n);
     c.psi.resize(e.window_start + n);
     c.elbow_deg.resize(e.window_start + n);

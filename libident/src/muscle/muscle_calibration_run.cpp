@@ -38,11 +38,18 @@ CalibrationRunSettings default_calibration_settings(const std::string& method,
   // its noise floor in a few seconds. The CMA-ES searches on an early objective, at most 8000
   // fit samples (what two Kin-Com exercises of ten repetitions hold; a thesis-protocol session's
   // six are cut to their first part each), the polish on all of them, so the search's cost no
-  // longer grows with the session. The 4-muscle model's search is multimodal: twice the
-  // evaluations on half the samples (40000 on 4000) found better basins than 20000 on 8000 on
-  // every session tried, in the same time (issue 17).
-  s.cmaes.max_evaluations = model == "2-muscle" ? 5000 : 40000;
-  s.cmaes.early_fit_samples = model == "2-muscle" ? 8000 : 4000;
+  // longer grows with the session.
+  s.cmaes.max_evaluations = model == "2-muscle" ? 5000 : 80000;
+  s.cmaes.early_fit_samples = model == "2-muscle" ? 8000 : 2000;
+  // The 4-muscle model's search is multimodal (issue 17, second design): eight runs of 10000
+  // evaluations each, on 1000 samples of each of the first two fit exercises (a flexion and an
+  // extension), with the four forces projected out (the torque is linear in them), found the
+  // floor's basin on 7 of 10 (session, seed) pairs where the first design found it on none.
+  if (model == "4-muscle") {
+    s.cmaes.run_evaluations = 10000;
+    s.cmaes.early_min_record_samples = 1000;
+    s.cmaes.early_projection = true;
+  }
   // Each CMA-ES restart's best is polished for 10 LM iterations first; the polish goes on from
   // the best of them.
   s.polish_screen_iterations = 10;
@@ -174,14 +181,21 @@ struct EarlyProblem {
 
 EarlyProblem early_problem(const CalibrationData& full, const MuscleObjective& whole,
                            const OptimizerSequence& algorithms) {
-  std::size_t samples = 0;
+  std::size_t samples = 0, min_exercise = 0;
+  bool project = false;
   for (const auto& a : algorithms)
-    if (a->early_fit_samples() > 0) samples = a->early_fit_samples();
+    if (a->early_fit_samples() > 0) {
+      samples = a->early_fit_samples();
+      min_exercise = a->early_min_record_samples();
+      project = a->early_projects_linear_parameters();
+    }
   EarlyProblem e;
-  if (samples == 0 || whole.fit_samples() <= samples) return e;
-  e.data = std::make_unique<CalibrationData>(early_calibration_data(full, samples));
+  // A projected search needs its own problem even on data no larger than the early cut.
+  if (samples == 0 || (whole.fit_samples() <= samples && !project)) return e;
+  e.data = std::make_unique<CalibrationData>(early_calibration_data(full, samples, min_exercise));
   e.objective = std::make_unique<MuscleObjective>(*e.data);
-  e.problem = std::make_unique<MuscleFitProblem>(*e.objective, e.data->setup);
+  e.problem = std::make_unique<MuscleFitProblem>(
+      *e.objective, e.data->setup, project ? ForceHandling::projected : ForceHandling::as_given);
   return e;
 }
 
@@ -248,7 +262,9 @@ StartResult run_start(const MuscleFitProblem& problem, const CalibrationRunSetti
         const auto now = std::chrono::steady_clock::now();
         if (now - last_rescore < std::chrono::milliseconds(500)) return;
         last_rescore = now;
-        const double* p = x.data();
+        std::vector<double> point = x;
+        c.early->complete(point);
+        const double* p = point.data();
         Evaluation full;
         problem.evaluate(&p, 1, &full);
         s.on_generation(full.objective);
@@ -262,6 +278,9 @@ StartResult run_start(const MuscleFitProblem& problem, const CalibrationRunSetti
     OptimizerResult r =
         algorithm.minimize(early ? static_cast<const Problem&>(*c.early) : problem, run);
     if (early && !r.interrupted && !r.x.empty()) {
+      // A projected early objective chose the forces: the points stand for those.
+      c.early->complete(r.x);
+      for (auto& candidate : r.candidates) c.early->complete(candidate);
       const double* p = r.x.data();
       problem.evaluate(&p, 1, &r.best);
       if (s.on_generation) s.on_generation(r.best.objective);

@@ -12,15 +12,44 @@ std::vector<std::string> muscle_parameter_names(const MuscleModelSetup& setup) {
   return out;
 }
 
-MuscleFitProblem::MuscleFitProblem(const MuscleObjective& objective, const MuscleModelSetup& setup)
-    : objective_(objective), setup_(setup) {}
+MuscleFitProblem::MuscleFitProblem(const MuscleObjective& objective, const MuscleModelSetup& setup,
+                                   ForceHandling forces)
+    : objective_(objective), setup_(setup), forces_(forces) {
+  const std::vector<double> lo = lower(), hi = upper();
+  for (std::size_t m = 0; m < objective_.muscles(); ++m) {
+    force_lower_.push_back(lo[models::hill_index(m, models::HillParameter::F_CEmax)]);
+    force_upper_.push_back(hi[models::hill_index(m, models::HillParameter::F_CEmax)]);
+  }
+}
+
+void MuscleFitProblem::evaluate(const double* const* x, std::size_t count, Evaluation* out) const {
+  if (forces_ == ForceHandling::as_given) return objective_.evaluate(x, count, out);
+  std::vector<double> F(count * objective_.muscles());
+  objective_.evaluate_projected_population(std::vector<const double*>(x, x + count),
+                                           force_lower_.data(), force_upper_.data(), out, F.data(),
+                                           1);
+}
 
 void MuscleFitProblem::evaluate_population(const std::vector<std::vector<double>>& x,
                                            std::vector<Evaluation>& out, int threads) const {
   std::vector<const double*> p;
   for (const auto& xi : x) p.push_back(xi.data());
   out.resize(x.size());
-  objective_.evaluate_population(p, out.data(), threads);
+  if (forces_ == ForceHandling::as_given)
+    return objective_.evaluate_population(p, out.data(), threads);
+  std::vector<double> F(x.size() * objective_.muscles());
+  objective_.evaluate_projected_population(p, force_lower_.data(), force_upper_.data(), out.data(),
+                                           F.data(), threads);
+}
+
+void MuscleFitProblem::complete(std::vector<double>& x) const {
+  if (forces_ == ForceHandling::as_given || x.size() != dimension()) return;
+  std::vector<double> F(objective_.muscles());
+  Evaluation e;
+  objective_.evaluate_projected_population({x.data()}, force_lower_.data(), force_upper_.data(), &e,
+                                           F.data(), 1);
+  for (std::size_t m = 0; m < F.size(); ++m)
+    x[models::hill_index(m, models::HillParameter::F_CEmax)] = F[m];
 }
 
 std::vector<double> MuscleFitProblem::lower() const { return setup_.vector_bounds(setup_.lower); }

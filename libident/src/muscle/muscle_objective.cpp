@@ -5,6 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "axo/ident/optim/box_least_squares.hpp"
 #include "axo/ident/run/worker_pool.hpp"
 #include "axo/models/emg_chain.hpp"
 #include "axo/models/muscle_geometry.hpp"
@@ -91,6 +92,27 @@ struct Residuals final : LaneTorqueSink {
   }
 };
 
+/// The normal equations of the forces' least squares, per lane: G = sum t t', b = sum t y over
+/// the window (t each muscle's torque share), and sum y^2.
+struct ForceGram final : LaneTorqueSink {
+  static constexpr std::size_t M = models::kMaxMuscles;
+  const std::vector<double>* measured{};
+  std::size_t muscles{};
+  double G[kObjectiveLanes][M * M]{}, b[kObjectiveLanes][M]{}, yy{};
+  bool per_muscle() const override { return true; }
+  void operator()(std::size_t n, const double* tau) override {
+    const double y = (*measured)[n];
+    yy += y * y;
+    for (std::size_t l = 0; l < kObjectiveLanes; ++l)
+      for (std::size_t i = 0; i < muscles; ++i) {
+        const double ti = tau[i * kObjectiveLanes + l];
+        b[l][i] += ti * y;
+        for (std::size_t j = i; j < muscles; ++j)
+          G[l][i * muscles + j] += ti * tau[j * kObjectiveLanes + l];
+      }
+  }
+};
+
 struct Torque final : LaneTorqueSink {
   double* out{};
   void operator()(std::size_t n, const double* tau) override { out[n] = tau[0]; }
@@ -140,6 +162,60 @@ void MuscleObjective::evaluate_population(const std::vector<const double*>& x, E
     for (std::size_t e = 0; e < E; ++e)
       sum += se[(j / kObjectiveLanes) * E + e][j % kObjectiveLanes];
     out[of[j]].objective = sum / static_cast<double>(fit_samples_);
+  }
+}
+
+void MuscleObjective::evaluate_projected_population(const std::vector<const double*>& x,
+                                                    const double* force_lower,
+                                                    const double* force_upper, Evaluation* out,
+                                                    double* forces, int threads) const {
+  using models::HillParameter;
+  std::vector<const double*> lanes;
+  std::vector<std::size_t> of;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const double v = violation(x[k]);
+    out[k] = v > 0 ? Evaluation{INFINITY, v} : Evaluation{0.0, 0.0};
+    for (std::size_t m = 0; m < muscles_; ++m)
+      forces[k * muscles_ + m] = x[k][models::hill_index(m, HillParameter::F_CEmax)];
+    if (v <= 0) {
+      lanes.push_back(x[k]);
+      of.push_back(k);
+    }
+  }
+  if (lanes.empty()) return;
+  const std::size_t batches = (lanes.size() + kObjectiveLanes - 1) / kObjectiveLanes;
+  const std::size_t E = fit_exercises_.size();
+  std::vector<ForceGram> gram(batches * E);
+  parallel_tasks(batches * E, threads, [&](std::size_t t) {
+    const std::size_t f = by_length_[t / batches], b = t % batches, first = b * kObjectiveLanes;
+    ForceGram& sink = gram[b * E + f];
+    const KernelExercise& e = exercises_[fit_exercises_[f]];
+    sink.measured = &e.torque_Nm;
+    sink.muscles = muscles_;
+    run_kernel_exercise(e, muscles_, &lanes[first], std::min(kObjectiveLanes, lanes.size() - first),
+                        Ts_, sink);
+  });
+  const std::size_t M = muscles_;
+  for (std::size_t j = 0; j < lanes.size(); ++j) {
+    const std::size_t l = j % kObjectiveLanes;
+    double G[ForceGram::M * ForceGram::M]{}, b[ForceGram::M]{}, c = 0;
+    for (std::size_t e = 0; e < E; ++e) {  // in exercise order, as evaluate_population
+      const ForceGram& g = gram[(j / kObjectiveLanes) * E + e];
+      for (std::size_t i = 0; i < M * M; ++i) G[i] += g.G[l][i];
+      for (std::size_t i = 0; i < M; ++i) b[i] += g.b[l][i];
+      c += g.yy;
+    }
+    // The shares were computed at x's own forces F: the unknowns are the factors s = F* / F.
+    double lo[ForceGram::M], hi[ForceGram::M], F[ForceGram::M];
+    for (std::size_t m = 0; m < M; ++m) {
+      F[m] = lanes[j][models::hill_index(m, HillParameter::F_CEmax)];
+      lo[m] = force_lower[m] / F[m];
+      hi[m] = force_upper[m] / F[m];
+    }
+    const BoxLeastSquaresResult r = box_least_squares(M, G, b, c, lo, hi);
+    out[of[j]].objective = r.q / static_cast<double>(fit_samples_);
+    for (std::size_t m = 0; m < M; ++m)
+      forces[of[j] * M + m] = std::clamp(r.s[m] * F[m], force_lower[m], force_upper[m]);
   }
 }
 

@@ -109,7 +109,8 @@ void run_kernel_exercise(const KernelExercise& e, std::size_t muscles, const dou
   LaneState st[models::kMaxMuscles];
   for (std::size_t m = 0; m < muscles; ++m) lm[m] = lane_muscle(x, count, m, Ts);
   const vd zero{}, one = splat(1.0);
-  double tau_out[L];
+  const bool per_muscle = sink.per_muscle();
+  double tau_out[models::kMaxMuscles * L];
   for (std::size_t n = 0; n < e.samples; ++n) {
     const double inv_Ts = n == 0 ? 0.0 : 1.0 / Ts;
     vd tau{};
@@ -162,12 +163,16 @@ void run_kernel_exercise(const KernelExercise& e, std::size_t muscles, const dou
       xx = on ? xx : dlv;
       F_CE = on ? F_CE : zero;
       const vd F_PE = p.c.pe_gain * (vexp(p.c.pe_rate * dl) - 1.0);
-      tau += (F_PE + F_CE) * e.arm_m[m][n];
+      const vd tau_m = (F_PE + F_CE) * e.arm_m[m][n];
+      tau += tau_m;
+      if (per_muscle && n >= e.window_start)
+        for (std::size_t l = 0; l < L; ++l) tau_out[m * L + l] = tau_m[l];
       s.x = xx;
       s.dl = dlv;
     }
     if (n >= e.window_start) {
-      for (std::size_t l = 0; l < L; ++l) tau_out[l] = tau[l];
+      if (!per_muscle)
+        for (std::size_t l = 0; l < L; ++l) tau_out[l] = tau[l];
       sink(n - e.window_start, tau_out);
     }
   }

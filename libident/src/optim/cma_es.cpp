@@ -286,6 +286,9 @@ nlohmann::json CmaEsOptimizer::settings() const {
                         {"cmaes_initial_step", s_.initial_step},
                         {"cmaes_evaluations", s_.max_evaluations}};
   if (s_.early_fit_samples > 0) out["cmaes_early_fit_samples"] = s_.early_fit_samples;
+  if (s_.early_min_record_samples > 0)
+    out["cmaes_early_min_exercise_samples"] = s_.early_min_record_samples;
+  if (s_.early_projection) out["cmaes_early_projected_forces"] = true;
   if (s_.run_evaluations > 0) out["cmaes_run_evaluations"] = s_.run_evaluations;
   // Only with a prior: without one the record is what it always was.
   if (!s_.initial_mean.empty())

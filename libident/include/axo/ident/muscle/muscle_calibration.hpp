@@ -80,10 +80,14 @@ struct CalibrationData {
 CalibrationData load_calibration_data(const std::string& manifest, const MuscleModelSetup& setup,
                                       const AlignmentOptions& alignment = {});
 
-/// A cheaper early objective's data: the first part of every fit exercise, each cut to the same
-/// fraction of its Kin-Com window so that at most `max_fit_samples` samples remain in all (its
-/// lead-in kept), validation exercises left out. The same data when they hold no more.
-CalibrationData early_calibration_data(const CalibrationData& data, std::size_t max_fit_samples);
+/// A cheaper early objective's data, at most `max_fit_samples` Kin-Com samples (lead-ins kept,
+/// validation exercises left out; the same data when they hold no more). With
+/// `min_exercise_samples` 0: the first part of every fit exercise, each cut to the same fraction
+/// of its window. Otherwise the first k fit exercises, k = max_fit_samples / min_exercise_samples
+/// (at least 1, at most all), each cut to its first max_fit_samples / k samples: a few
+/// repetitions of the first flexion and extension rather than a sliver of every exercise.
+CalibrationData early_calibration_data(const CalibrationData& data, std::size_t max_fit_samples,
+                                       std::size_t min_exercise_samples = 0);
 
 /// Sum of the constraint violations of one muscle's (C1, C2, L_max, L_CE0, L_ts); 0 if feasible.
 double muscle_constraint_violation(double C1, double C2, double L_max, double L_CE0,

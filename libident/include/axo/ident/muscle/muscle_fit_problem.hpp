@@ -15,16 +15,20 @@ namespace axo::ident {
 /// Parameter names in x's order, e.g. "biceps.F_CEmax".
 std::vector<std::string> muscle_parameter_names(const MuscleModelSetup& setup);
 
+/// Whether the problem's objective is the model's at x (`as_given`) or the best over the muscles'
+/// forces F_CEmax inside their bounds, the others as in x (`projected`: variable projection,
+/// MuscleObjective::evaluate_projected_population; complete() then writes those forces).
+enum class ForceHandling { as_given, projected };
+
 class MuscleFitProblem final : public LeastSquaresProblem {
  public:
   /// Both must outlive the problem.
-  MuscleFitProblem(const MuscleObjective& objective, const MuscleModelSetup& setup);
+  MuscleFitProblem(const MuscleObjective& objective, const MuscleModelSetup& setup,
+                   ForceHandling forces = ForceHandling::as_given);
   std::size_t dimension() const override { return objective_.dimension(); }
   std::vector<double> lower() const override;
   std::vector<double> upper() const override;
-  void evaluate(const double* const* x, std::size_t count, Evaluation* out) const override {
-    objective_.evaluate(x, count, out);
-  }
+  void evaluate(const double* const* x, std::size_t count, Evaluation* out) const override;
   std::size_t batch_size() const override { return kObjectiveLanes; }
   /// One task per (batch, fit exercise): even a single batch is shared by the threads.
   void evaluate_population(const std::vector<std::vector<double>>& x, std::vector<Evaluation>& out,
@@ -42,10 +46,14 @@ class MuscleFitProblem final : public LeastSquaresProblem {
   bool held(std::size_t parameter) const override;
   std::vector<std::size_t> record_sizes() const override;
   const MuscleObjective& objective() const { return objective_; }
+  ForceHandling force_handling() const { return forces_; }
+  void complete(std::vector<double>& x) const override;
 
  private:
   const MuscleObjective& objective_;
   const MuscleModelSetup& setup_;
+  ForceHandling forces_;
+  std::vector<double> force_lower_, force_upper_;  ///< per muscle
 };
 
 }  // namespace axo::ident

@@ -41,9 +41,12 @@ struct KernelExercise {
 
 /// The kernel: the modelled torque of one exercise for `count` (1..kObjectiveLanes) candidates,
 /// each `13 * muscles` doubles, all assumed valid (see MuscleObjective). sink(n, tau) receives the
-/// torque of every window sample n (0-based in the window) with tau[lane].
+/// torque of every window sample n (0-based in the window) with tau[lane]; a sink whose
+/// per_muscle() is true receives instead each muscle's share, tau[m * kObjectiveLanes + lane]
+/// (their sum is the torque).
 struct LaneTorqueSink {
   virtual void operator()(std::size_t n, const double* tau) = 0;
+  virtual bool per_muscle() const { return false; }
   virtual ~LaneTorqueSink() = default;
 };
 void run_kernel_exercise(const KernelExercise& e, std::size_t muscles, const double* const* x,
@@ -64,6 +67,16 @@ class MuscleObjective {
   /// batch is shared by the threads; each candidate's squared errors are summed over the
   /// exercises in their order afterwards. Bit-identical to evaluate() for any thread count.
   void evaluate_population(const std::vector<const double*>& x, Evaluation* out, int threads) const;
+  /// Variable projection of the forces (issue 17). Every force of the Hill muscle scales with
+  /// its F_CEmax and the equilibrium does not move, so the torque is linear in the muscles'
+  /// F_CEmax: for the other parameters of x[k], the forces inside [force_lower, force_upper]
+  /// (one bound per muscle) that fit best follow from a least squares of muscles() unknowns
+  /// (optim/box_least_squares.hpp). out[k] is the fit MSE at those forces, written to
+  /// forces[k * muscles() + m]; x[k]'s own F_CEmax only sets the scale the kernel runs at.
+  /// Infeasible candidates as evaluate_population (their forces are left as they are in x).
+  void evaluate_projected_population(const std::vector<const double*>& x, const double* force_lower,
+                                     const double* force_upper, Evaluation* out, double* forces,
+                                     int threads) const;
   /// The squared-error sum, not divided, per candidate, over the fit exercises.
   std::size_t fit_samples() const { return fit_samples_; }
   /// The modelled torque of exercise `exercise`'s window for one valid candidate.

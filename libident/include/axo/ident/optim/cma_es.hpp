@@ -44,6 +44,12 @@ struct CmaEsSettings {
   /// As a method's algorithm (CmaEsOptimizer): search on at most this many fit samples, the first
   /// part of every fit record (0: all of them); optim/optimizer.hpp early_fit_samples.
   std::size_t early_fit_samples{0};
+  /// With early_fit_samples: as few records as leave each at least this many samples (0: every
+  /// record's first part); optim/optimizer.hpp early_min_record_samples.
+  std::size_t early_min_record_samples{0};
+  /// With early_fit_samples: search on the objective with its linear parameters projected out
+  /// (the muscles' forces; optim/optimizer.hpp early_projects_linear_parameters).
+  bool early_projection{false};
   /// At most this many evaluations per run (0: a run goes on until it converges or stalls); a run
   /// cut by it restarts with the same population (several shorter runs give several candidates
   /// for the polish), one that converged or stalled with twice the population (IPOP).
@@ -110,6 +116,8 @@ class CmaEsOptimizer final : public Optimizer {
   std::string describe_state(const nlohmann::json& state) const override;
   OptimizerResult minimize(const Problem& problem, const OptimizerRun& run) const override;
   std::size_t early_fit_samples() const override { return s_.early_fit_samples; }
+  std::size_t early_min_record_samples() const override { return s_.early_min_record_samples; }
+  bool early_projects_linear_parameters() const override { return s_.early_projection; }
 
  private:
   CmaEsSettings s_;

@@ -73,6 +73,12 @@ class Optimizer {
   /// At most this many fit samples scored (a cheaper early objective the caller builds, e.g. the
   /// first part of every record); 0: the whole objective. The result is rescored on the whole.
   virtual std::size_t early_fit_samples() const { return 0; }
+  /// With early_fit_samples: spread them over as many records from the first as leave each at
+  /// least this many (0: the first part of every record).
+  virtual std::size_t early_min_record_samples() const { return 0; }
+  /// With early_fit_samples: the early objective projects out the parameters on which the
+  /// residuals depend linearly (variable projection; Problem::complete writes them).
+  virtual bool early_projects_linear_parameters() const { return false; }
 };
 
 }  // namespace axo::ident

@@ -66,6 +66,10 @@ class Problem {
                                    std::vector<Evaluation>& out, int threads) const;
   /// evaluate_population() on `threads` workers as a PopulationEvaluator.
   PopulationEvaluator population_evaluator(int threads) const;
+  /// A problem that chooses some coordinates itself (variable projection: its objective at x is
+  /// the best over them) writes the ones it chose for x into x, so that x then stands for the
+  /// point that was scored. By default nothing to do.
+  virtual void complete(std::vector<double>& /*x*/) const {}
 };
 
 /// A problem whose objective is the mean of squared residuals, for local least-squares methods.
