@@ -156,3 +156,38 @@ TEST(MuscleCalibration, TheEarlyObjectiveKeepsTheFirstPartOfEveryFitExercise) {
   EXPECT_LE(kept, total / 3);
   EXPECT_GE(kept, total / 3 - fit);
 }
+
+TEST(MuscleCalibration, AnEarlyObjectiveWithAMinimumPerExerciseKeepsTheFirstExercisesOnly) {
+  const MuscleModelSetup setup = thesis_muscle_model("2-muscle");
+  const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
+  std::vector<const CalibrationExercise*> fit;
+  std::size_t total = 0;
+  for (const auto& e : data.exercises)
+    if (e.fit) {
+      fit.push_back(&e);
+      total += e.torque_Nm.size();
+    }
+  ASSERT_GE(fit.size(), 2u);
+  const std::size_t budget = total / 3;
+  // Room for two exercises of budget / 2: the first two fit exercises, budget / 2 samples each.
+  const CalibrationData two = early_calibration_data(data, budget, budget / 2);
+  ASSERT_EQ(two.exercises.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(two.exercises[k].name, fit[k]->name);
+    EXPECT_EQ(two.exercises[k].torque_Nm.size(), budget / 2);
+    EXPECT_EQ(two.exercises[k].window_start, fit[k]->window_start);
+    EXPECT_EQ(two.exercises[k].psi.size(), fit[k]->window_start + budget / 2);
+    EXPECT_TRUE(std::equal(two.exercises[k].torque_Nm.begin(), two.exercises[k].torque_Nm.end(),
+                           fit[k]->torque_Nm.begin()));
+  }
+  // A minimum above the budget: one exercise, the first, with the whole budget.
+  const CalibrationData one = early_calibration_data(data, budget, budget + 1);
+  ASSERT_EQ(one.exercises.size(), 1u);
+  EXPECT_EQ(one.exercises[0].name, fit[0]->name);
+  EXPECT_EQ(one.exercises[0].torque_Nm.size(), std::min(budget, fit[0]->torque_Nm.size()));
+  // Room for more exercises than there are: all of them, none longer than it was.
+  const CalibrationData all = early_calibration_data(data, budget, 1);
+  ASSERT_EQ(all.exercises.size(), fit.size());
+  for (std::size_t k = 0; k < fit.size(); ++k)
+    EXPECT_LE(all.exercises[k].torque_Nm.size(), fit[k]->torque_Nm.size());
+}

@@ -1,13 +1,17 @@
 // The fast objective (issue 8) against the straightforward reference (MuscleCalibrationProblem,
 // which steps libmodels' MuscleTorqueModel): equal to a relative 1e-9 on random parameter sets
-// inside the bounds, for both models, whatever lane or batch a candidate runs in.
+// inside the bounds, for both models, whatever lane or batch a candidate runs in; the projection
+// of the forces against direct evaluations.
 #include "axo/ident/muscle/muscle_objective.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "axo/ident/muscle/muscle_fit_problem.hpp"
 #include "axo/ident/optim/random_stream.hpp"
+#include "axo/models/hill_parameter_table.hpp"
 #include "support/golden.hpp"
 
 using namespace axo;
@@ -155,4 +159,72 @@ TEST(MuscleObjective, PopulationOnThePoolIsBitIdenticalForAnyThreadCount) {
   double se = 0;
   for (double r : want[0]) se += r * r;
   EXPECT_NEAR(se / static_cast<double>(N), by_batch[0].objective, 1e-12 * by_batch[0].objective);
+}
+
+TEST(MuscleObjective, ProjectedForcesFitBestAndScoreAsTheirPoint) {
+  // Variable projection of the forces: the projected objective of x is the direct objective of x
+  // with the forces it chose, no choice of forces inside the bounds scores lower, and x's own
+  // forces do not matter (the torque is linear in them).
+  const MuscleModelSetup setup = thesis_muscle_model("4-muscle");
+  const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
+  const MuscleCalibrationProblem reference(data);
+  const MuscleObjective fast(data);
+  const MuscleFitProblem given(fast, setup), projected(fast, setup, ForceHandling::projected);
+  const auto lo = given.lower(), hi = given.upper();
+  std::vector<double> F_lo, F_hi;
+  std::vector<std::size_t> at;
+  for (std::size_t m = 0; m < 4; ++m) {
+    at.push_back(models::hill_index(m, models::HillParameter::F_CEmax));
+    F_lo.push_back(lo[at.back()]);
+    F_hi.push_back(hi[at.back()]);
+  }
+  RandomStream rng(5);
+  for (int k = 0; k < 6; ++k) {
+    std::vector<double> x = random_feasible(reference, rng);
+    Evaluation e;
+    double F[4];
+    fast.evaluate_projected_population({x.data()}, F_lo.data(), F_hi.data(), &e, F, 2);
+    std::vector<double> chosen = x;
+    for (std::size_t m = 0; m < 4; ++m) {
+      chosen[at[m]] = F[m];
+      EXPECT_GE(F[m], F_lo[m]);
+      EXPECT_LE(F[m], F_hi[m]);
+    }
+    const double direct = fast(chosen).objective;
+    EXPECT_NEAR(e.objective, direct, 1e-9 * direct) << k;
+    // complete() writes the same forces; the projected problem scores x as the given one the
+    // completed point.
+    std::vector<double> completed = x;
+    projected.complete(completed);
+    EXPECT_EQ(completed, chosen);
+    const double* px = x.data();
+    Evaluation via_problem;
+    projected.evaluate(&px, 1, &via_problem);
+    EXPECT_EQ(via_problem.objective, e.objective);
+    // No other forces do better.
+    for (int t = 0; t < 20; ++t) {
+      std::vector<double> other = chosen;
+      for (std::size_t m = 0; m < 4; ++m)
+        other[at[m]] = std::clamp(F[m] * std::exp(0.3 * rng.normal()), F_lo[m], F_hi[m]);
+      EXPECT_GE(fast(other).objective, e.objective * (1 - 1e-9)) << k << ", " << t;
+    }
+    // Starting from other forces: the same choice.
+    std::vector<double> moved = x;
+    for (std::size_t m = 0; m < 4; ++m) moved[at[m]] = rng.uniform(F_lo[m], F_hi[m]);
+    Evaluation e2;
+    double F2[4];
+    fast.evaluate_projected_population({moved.data()}, F_lo.data(), F_hi.data(), &e2, F2, 1);
+    EXPECT_NEAR(e2.objective, e.objective, 1e-9 * e.objective) << k;
+    for (std::size_t m = 0; m < 4; ++m) EXPECT_NEAR(F2[m], F[m], 1e-6 * F[m]) << k;
+  }
+  // An infeasible point: infinite objective, its forces left as they were.
+  std::vector<double> bad = random_feasible(reference, rng);
+  bad[0] = 0.5;
+  bad[1] = 0.4;
+  Evaluation e;
+  double F[4];
+  fast.evaluate_projected_population({bad.data()}, F_lo.data(), F_hi.data(), &e, F, 1);
+  EXPECT_GT(e.violation, 0);
+  EXPECT_TRUE(std::isinf(e.objective));
+  EXPECT_EQ(F[2], bad[at[2]]);
 }

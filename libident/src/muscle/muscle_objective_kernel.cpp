@@ -103,13 +103,18 @@ struct LaneState {
 
 }  // namespace
 
-void run_kernel_exercise(const KernelExercise& e, std::size_t muscles, const double* const* x,
-                         std::size_t count, double Ts, LaneTorqueSink& sink) {
+namespace {
+
+/// The kernel, instantiated twice: without the per-muscle shares it is the very code it was
+/// before they existed (the torque's sum contracts into fused multiply-adds, so keeping it apart
+/// keeps every earlier result to the last bit).
+template <bool kPerMuscle>
+void kernel_exercise(const KernelExercise& e, std::size_t muscles, const double* const* x,
+                     std::size_t count, double Ts, LaneTorqueSink& sink) {
   LaneMuscle lm[models::kMaxMuscles];
   LaneState st[models::kMaxMuscles];
   for (std::size_t m = 0; m < muscles; ++m) lm[m] = lane_muscle(x, count, m, Ts);
   const vd zero{}, one = splat(1.0);
-  const bool per_muscle = sink.per_muscle();
   double tau_out[models::kMaxMuscles * L];
   for (std::size_t n = 0; n < e.samples; ++n) {
     const double inv_Ts = n == 0 ? 0.0 : 1.0 / Ts;
@@ -163,19 +168,32 @@ void run_kernel_exercise(const KernelExercise& e, std::size_t muscles, const dou
       xx = on ? xx : dlv;
       F_CE = on ? F_CE : zero;
       const vd F_PE = p.c.pe_gain * (vexp(p.c.pe_rate * dl) - 1.0);
-      const vd tau_m = (F_PE + F_CE) * e.arm_m[m][n];
-      tau += tau_m;
-      if (per_muscle && n >= e.window_start)
-        for (std::size_t l = 0; l < L; ++l) tau_out[m * L + l] = tau_m[l];
+      if constexpr (kPerMuscle) {
+        const vd tau_m = (F_PE + F_CE) * e.arm_m[m][n];
+        if (n >= e.window_start)
+          for (std::size_t l = 0; l < L; ++l) tau_out[m * L + l] = tau_m[l];
+      } else {
+        tau += (F_PE + F_CE) * e.arm_m[m][n];
+      }
       s.x = xx;
       s.dl = dlv;
     }
     if (n >= e.window_start) {
-      if (!per_muscle)
+      if constexpr (!kPerMuscle)
         for (std::size_t l = 0; l < L; ++l) tau_out[l] = tau[l];
       sink(n - e.window_start, tau_out);
     }
   }
+}
+
+}  // namespace
+
+void run_kernel_exercise(const KernelExercise& e, std::size_t muscles, const double* const* x,
+                         std::size_t count, double Ts, LaneTorqueSink& sink) {
+  if (sink.per_muscle())
+    kernel_exercise<true>(e, muscles, x, count, Ts, sink);
+  else
+    kernel_exercise<false>(e, muscles, x, count, Ts, sink);
 }
 
 }  // namespace axo::ident
