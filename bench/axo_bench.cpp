@@ -399,9 +399,16 @@ int main(int argc, char** argv) {
     nlohmann::json pagmo_rows = nlohmann::json::object();
     if (!pagmo_from.empty()) {
       const nlohmann::json old = nlohmann::json::parse(read_text_file(pagmo_from));
-      for (const auto& r : old.at("runs"))
-        if (r.at("name").get<std::string>().rfind("pagmo", 0) == 0)
-          pagmo_rows[r.at("case").get<std::string>() + "|" + r.at("name").get<std::string>()] = r;
+      for (const auto& r : old.at("runs")) {
+        // A report that itself reused rows names them "pagmo-pso (earlier run)": the same rows.
+        std::string name = r.at("name").get<std::string>();
+        const std::string reused = " (earlier run)";
+        if (name.size() > reused.size() &&
+            name.compare(name.size() - reused.size(), reused.size(), reused) == 0)
+          name.resize(name.size() - reused.size());
+        if (name.rfind("pagmo", 0) == 0)
+          pagmo_rows[r.at("case").get<std::string>() + "|" + name] = r;
+      }
     }
     nlohmann::json report = {
         {"machine",

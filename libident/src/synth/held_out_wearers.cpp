@@ -24,7 +24,7 @@ constexpr Recipe kRecipes[] = {
     // Added in session 10 of issue 17, before its second design change, and not run until that
     // design was fixed: a little smaller and much faster; a little larger, noisier force.
     {0.94, 120.0, 0.035, 0.6, 0x48454c44'4f555443ull},  // (seed ...33 left xi at the bundled 0.99)
-    {1.06, 75.0, 0.045, 1.0, 0x48454c44'4f555434ull},
+    {1.06, 75.0, 0.045, 1.0, 0x48454c44'4f555444ull},   // (...34 drew forces over 5000 N)
 };
 
 /// One muscle's parameters drawn around `base`: the poles moved by N(0, 0.15), the delay by
