@@ -217,6 +217,17 @@ TEST(MuscleObjective, ProjectedForcesFitBestAndScoreAsTheirPoint) {
     EXPECT_NEAR(e2.objective, e.objective, 1e-9 * e.objective) << k;
     for (std::size_t m = 0; m < 4; ++m) EXPECT_NEAR(F2[m], F[m], 1e-6 * F[m]) << k;
   }
+  // A population on any number of threads: the same values to the last bit.
+  std::vector<std::vector<double>> pop;
+  for (int k = 0; k < 11; ++k) pop.push_back(random_feasible(reference, rng));
+  std::vector<const double*> ptr;
+  for (const auto& x : pop) ptr.push_back(x.data());
+  std::vector<Evaluation> one(pop.size()), many(pop.size());
+  std::vector<double> F1(pop.size() * 4), Fn(pop.size() * 4);
+  fast.evaluate_projected_population(ptr, F_lo.data(), F_hi.data(), one.data(), F1.data(), 1);
+  fast.evaluate_projected_population(ptr, F_lo.data(), F_hi.data(), many.data(), Fn.data(), 3);
+  for (std::size_t k = 0; k < pop.size(); ++k) EXPECT_EQ(one[k].objective, many[k].objective);
+  EXPECT_EQ(F1, Fn);
   // An infeasible point: infinite objective, its forces left as they were.
   std::vector<double> bad = random_feasible(reference, rng);
   bad[0] = 0.5;
