@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <stdexcept>
 
@@ -128,17 +129,9 @@ void MuscleObjective::squared_errors(std::size_t e, const double* const* x, std:
   std::copy(sink.se, sink.se + count, se);
 }
 
-void MuscleObjective::evaluate(const double* const* x, std::size_t count, Evaluation* out) const {
-  if (count == 0 || count > kObjectiveLanes)
-    throw std::invalid_argument("MuscleObjective::evaluate: count must be 1..8");
-  evaluate_population(std::vector<const double*>(x, x + count), out, 1);
-}
-
-void MuscleObjective::evaluate_population(const std::vector<const double*>& x, Evaluation* out,
-                                          int threads) const {
-  // Infeasible candidates are not simulated; the feasible ones are packed into the lanes.
-  std::vector<const double*> lanes;
-  std::vector<std::size_t> of;
+void MuscleObjective::screen_feasible(const std::vector<const double*>& x, Evaluation* out,
+                                      std::vector<const double*>& lanes,
+                                      std::vector<std::size_t>& of) const {
   for (std::size_t k = 0; k < x.size(); ++k) {
     const double v = violation(x[k]);
     out[k] = v > 0 ? Evaluation{INFINITY, v} : Evaluation{0.0, 0.0};
@@ -147,13 +140,34 @@ void MuscleObjective::evaluate_population(const std::vector<const double*>& x, E
       of.push_back(k);
     }
   }
+}
+
+void MuscleObjective::for_each_batch_and_exercise(
+    std::size_t candidates, int threads,
+    const std::function<void(std::size_t fit_exercise, std::size_t batch)>& task) const {
+  const std::size_t batches = (candidates + kObjectiveLanes - 1) / kObjectiveLanes;
+  // Task t: the (t / batches)-th longest fit exercise on batch t mod batches.
+  parallel_tasks(batches * fit_exercises_.size(), threads,
+                 [&](std::size_t t) { task(by_length_[t / batches], t % batches); });
+}
+
+void MuscleObjective::evaluate(const double* const* x, std::size_t count, Evaluation* out) const {
+  if (count == 0 || count > kObjectiveLanes)
+    throw std::invalid_argument("MuscleObjective::evaluate: count must be 1..8");
+  evaluate_population(std::vector<const double*>(x, x + count), out, 1);
+}
+
+void MuscleObjective::evaluate_population(const std::vector<const double*>& x, Evaluation* out,
+                                          int threads) const {
+  std::vector<const double*> lanes;
+  std::vector<std::size_t> of;
+  screen_feasible(x, out, lanes, of);
   if (lanes.empty()) return;
   const std::size_t batches = (lanes.size() + kObjectiveLanes - 1) / kObjectiveLanes;
   const std::size_t E = fit_exercises_.size();
   std::vector<std::array<double, kObjectiveLanes>> se(batches * E);
-  // Task t: the (t / batches)-th longest fit exercise on batch t mod batches.
-  parallel_tasks(batches * E, threads, [&](std::size_t t) {
-    const std::size_t f = by_length_[t / batches], b = t % batches, first = b * kObjectiveLanes;
+  for_each_batch_and_exercise(lanes.size(), threads, [&](std::size_t f, std::size_t b) {
+    const std::size_t first = b * kObjectiveLanes;
     squared_errors(fit_exercises_[f], &lanes[first],
                    std::min(kObjectiveLanes, lanes.size() - first), se[b * E + f].data());
   });
@@ -170,24 +184,18 @@ void MuscleObjective::evaluate_projected_population(const std::vector<const doub
                                                     const double* force_upper, Evaluation* out,
                                                     double* forces, int threads) const {
   using models::HillParameter;
-  std::vector<const double*> lanes;
-  std::vector<std::size_t> of;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    const double v = violation(x[k]);
-    out[k] = v > 0 ? Evaluation{INFINITY, v} : Evaluation{0.0, 0.0};
+  for (std::size_t k = 0; k < x.size(); ++k)
     for (std::size_t m = 0; m < muscles_; ++m)
       forces[k * muscles_ + m] = x[k][models::hill_index(m, HillParameter::F_CEmax)];
-    if (v <= 0) {
-      lanes.push_back(x[k]);
-      of.push_back(k);
-    }
-  }
+  std::vector<const double*> lanes;
+  std::vector<std::size_t> of;
+  screen_feasible(x, out, lanes, of);
   if (lanes.empty()) return;
   const std::size_t batches = (lanes.size() + kObjectiveLanes - 1) / kObjectiveLanes;
   const std::size_t E = fit_exercises_.size();
   std::vector<ForceGram> gram(batches * E);
-  parallel_tasks(batches * E, threads, [&](std::size_t t) {
-    const std::size_t f = by_length_[t / batches], b = t % batches, first = b * kObjectiveLanes;
+  for_each_batch_and_exercise(lanes.size(), threads, [&](std::size_t f, std::size_t b) {
+    const std::size_t first = b * kObjectiveLanes;
     ForceGram& sink = gram[b * E + f];
     const KernelExercise& e = exercises_[fit_exercises_[f]];
     sink.measured = &e.torque_Nm;
@@ -254,10 +262,8 @@ void MuscleObjective::fit_residuals_population(const std::vector<const double*>&
                                                const std::vector<double*>& out, int threads) const {
   if (out.size() != x.size())
     throw std::invalid_argument("MuscleObjective::fit_residuals_population: one output per point");
-  const std::size_t batches = (x.size() + kObjectiveLanes - 1) / kObjectiveLanes;
-  const std::size_t E = fit_exercises_.size();
-  parallel_tasks(batches * E, threads, [&](std::size_t t) {
-    const std::size_t f = by_length_[t / batches], b = t % batches, first = b * kObjectiveLanes;
+  for_each_batch_and_exercise(x.size(), threads, [&](std::size_t f, std::size_t b) {
+    const std::size_t first = b * kObjectiveLanes;
     Residuals sink;
     sink.out = &out[first];
     sink.count = std::min(kObjectiveLanes, x.size() - first);

@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "axo/ident/muscle/muscle_calibration.hpp"
@@ -97,6 +98,15 @@ class MuscleObjective {
   double Ts_;
   /// The squared-error sum of fit exercise exercises_[e] for `count` valid candidates, per lane.
   void squared_errors(std::size_t e, const double* const* x, std::size_t count, double* se) const;
+  /// out[k] for the infeasible candidates (inf, their violation) and 0 for the others, which are
+  /// appended to `lanes` (their indices to `of`): only those are simulated.
+  void screen_feasible(const std::vector<const double*>& x, Evaluation* out,
+                       std::vector<const double*>& lanes, std::vector<std::size_t>& of) const;
+  /// One pool task per (batch of kObjectiveLanes of `candidates`, fit exercise), the longest
+  /// exercises first; task(f, b) gets the index into fit_exercises_ and the batch.
+  void for_each_batch_and_exercise(
+      std::size_t candidates, int threads,
+      const std::function<void(std::size_t fit_exercise, std::size_t batch)>& task) const;
   std::vector<KernelExercise> exercises_;
   std::vector<std::size_t> fit_exercises_;  ///< indices into exercises_, in order
   std::vector<std::size_t> fit_offsets_;    ///< each fit exercise's first residual
