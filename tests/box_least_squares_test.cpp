@@ -82,7 +82,8 @@ TEST(BoxLeastSquares, WithActiveBoundsItMatchesProjectedGradientDescent) {
       hi[i] = lo[i] + rng.uniform(0.1, 1.0);
     }
     const BoxLeastSquaresResult r = box_least_squares(n, G, b, c, lo, hi);
-    // Projected gradient with step 1 / (trace G) >= 1 / lambda_max, to convergence.
+    // Projected gradient, to convergence; step 0.5 / trace G <= 1 / (2 lambda_max), below the
+    // 1 / L of the gradient 2 G s - 2 b.
     double step = 0;
     for (std::size_t i = 0; i < n; ++i) step += G[i * n + i];
     step = 0.5 / step;

@@ -1,5 +1,8 @@
 #include "axo/ident/muscle/muscle_fit_problem.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include "axo/models/hill_parameter_table.hpp"
 
 namespace axo::ident {
@@ -43,7 +46,10 @@ void MuscleFitProblem::evaluate_population(const std::vector<std::vector<double>
 }
 
 void MuscleFitProblem::complete(std::vector<double>& x) const {
-  if (forces_ == ForceHandling::as_given || x.size() != dimension()) return;
+  if (x.size() != dimension())
+    throw std::invalid_argument("MuscleFitProblem::complete: x has " + std::to_string(x.size()) +
+                                " values, expected " + std::to_string(dimension()));
+  if (forces_ == ForceHandling::as_given) return;
   std::vector<double> F(objective_.muscles());
   Evaluation e;
   objective_.evaluate_projected_population({x.data()}, force_lower_.data(), force_upper_.data(), &e,

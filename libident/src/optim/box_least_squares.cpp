@@ -43,7 +43,10 @@ BoxLeastSquaresResult box_least_squares(std::size_t n, const double* G, const do
         s[i] = code % 3 == 1 ? lower[i] : upper[i];
     }
     if (k > 0) {
-      // Normal equations of the free unknowns: G_FF s_F = b_F - G_FB s_B, by Cholesky.
+      // Normal equations of the free unknowns: G_FF s_F = b_F - G_FB s_B, by Cholesky. (Written
+      // out rather than Eigen's LLT, which rounds differently: the default calibration's
+      // published figures are reproduced by this one; measured, the bundled bench 4-muscle
+      // result moves from 1.014 x to 1.074 x the floor with Eigen's.)
       double A[kMaxBoxUnknowns][kMaxBoxUnknowns], r[kMaxBoxUnknowns];
       for (std::size_t u = 0; u < k; ++u) {
         r[u] = b[free[u]];

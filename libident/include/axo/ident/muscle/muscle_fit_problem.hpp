@@ -46,7 +46,7 @@ class MuscleFitProblem final : public LeastSquaresProblem {
   bool held(std::size_t parameter) const override;
   std::vector<std::size_t> record_sizes() const override;
   const MuscleObjective& objective() const { return objective_; }
-  ForceHandling force_handling() const { return forces_; }
+  /// Throws std::invalid_argument when x does not have dimension() values.
   void complete(std::vector<double>& x) const override;
 
  private:
