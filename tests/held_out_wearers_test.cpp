@@ -13,11 +13,13 @@ using namespace axo::ident;
 
 TEST(HeldOutWearers, EachIsAdmissibleOtherThanTheBundledWearerAndRepeats) {
   const std::vector<std::string> names = held_out_wearer_names();
-  ASSERT_EQ(names,
-            (std::vector<std::string>{"held-out-1", "held-out-2", "held-out-3", "held-out-4"}));
+  ASSERT_EQ(names, (std::vector<std::string>{"held-out-1", "held-out-2", "held-out-3", "held-out-4",
+                                             "held-out-5", "held-out-6"}));
   // The recipes as docs/results/calibration-speed.md states them.
-  const double speed[] = {45.0, 90.0, 120.0, 75.0}, scale[] = {0.88, 1.12, 0.94, 1.06},
-               background[] = {0.05, 0.02, 0.035, 0.045}, force[] = {0.8, 0.3, 0.6, 1.0};
+  const double speed[] = {45.0, 90.0, 120.0, 75.0, 60.0, 50.0},
+               scale[] = {0.88, 1.12, 0.94, 1.06, 0.84, 1.16},
+               background[] = {0.05, 0.02, 0.035, 0.045, 0.04, 0.025},
+               force[] = {0.8, 0.3, 0.6, 1.0, 0.7, 0.9};
   const runtime::MuscleRuntimeConfig bundled = bundled_wearer_truth();
   for (std::size_t k = 0; k < names.size(); ++k) {
     const HeldOutWearer w = held_out_wearer(names[k]);
@@ -32,25 +34,24 @@ TEST(HeldOutWearers, EachIsAdmissibleOtherThanTheBundledWearerAndRepeats) {
       models::write_hill_parameters(w.truth.muscles[m].spec.hill, block);
       models::write_hill_parameters(bundled.muscles[m].spec.hill, base);
       EXPECT_EQ(muscle_constraint_violation(block), 0.0) << names[k] << " muscle " << m;
-      int differ = 0;
       for (std::size_t p = 0; p < models::kHillParameterCount; ++p) {
-        EXPECT_GT(block[p], models::kHillParameterTable[p].lower);
-        EXPECT_LT(block[p], models::kHillParameterTable[p].upper);
-        differ += block[p] != base[p];
+        const char* what = models::kHillParameterTable[p].name;
+        EXPECT_GT(block[p], models::kHillParameterTable[p].lower) << names[k] << " " << what;
+        EXPECT_LT(block[p], models::kHillParameterTable[p].upper) << names[k] << " " << what;
+        EXPECT_NE(block[p], base[p]) << names[k] << " muscle " << m << " " << what;
       }
-      EXPECT_EQ(differ, static_cast<int>(models::kHillParameterCount)) << names[k];
     }
     const HeldOutWearer again = held_out_wearer(names[k]);
     for (std::size_t m = 0; m < w.truth.muscles.size(); ++m)
       EXPECT_EQ(again.truth.muscles[m].spec.hill.F_CEmax_N, w.truth.muscles[m].spec.hill.F_CEmax_N);
   }
   try {
-    held_out_wearer("held-out-5");
+    held_out_wearer("held-out-7");
     ADD_FAILURE() << "an unknown held-out wearer was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
-                 "held_out_wearer: 'held-out-5' is not one of held-out-1, held-out-2, held-out-3, "
-                 "held-out-4");
+                 "held_out_wearer: 'held-out-7' is not one of held-out-1, held-out-2, held-out-3, "
+                 "held-out-4, held-out-5, held-out-6");
   }
   // A faster Kin-Com: the same exercises, every one at the new speed.
   const auto fast = at_speed(bundled_wearer_exercises(), 90.0);

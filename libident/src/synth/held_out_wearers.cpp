@@ -25,6 +25,12 @@ constexpr Recipe kRecipes[] = {
     // design was fixed: a little smaller and much faster; a little larger, noisier force.
     {0.94, 120.0, 0.035, 0.6, 0x48454c44'4f555443ull},  // (seed ...33 left xi at the bundled 0.99)
     {1.06, 75.0, 0.045, 1.0, 0x48454c44'4f555444ull},   // (...34 drew forces over 5000 N)
+    // Added in session 11, before its design change, and not run until that design was fixed:
+    // the smallest wearer at the thesis's speed; the largest, slow, with a quiet band. (Seeds
+    // ...45 to ...76 left xi of the third muscle at the bundled 0.99, as the clamp at 98 % of its
+    // range does half the time; replaced before any session was simulated.)
+    {0.84, 60.0, 0.04, 0.7, 0x48454c44'4f555480ull},
+    {1.16, 50.0, 0.025, 0.9, 0x48454c44'4f555481ull},
 };
 
 /// One muscle's parameters drawn around `base`: the poles moved by N(0, 0.15), the delay by
