@@ -26,9 +26,10 @@ constexpr Recipe kRecipes[] = {
     {0.94, 120.0, 0.035, 0.6, 0x48454c44'4f555443ull},  // (seed ...33 left xi at the bundled 0.99)
     {1.06, 75.0, 0.045, 1.0, 0x48454c44'4f555444ull},   // (...34 drew forces over 5000 N)
     // Added in session 11, before its design change, and not run until that design was fixed:
-    // the smallest wearer at the thesis's speed; the largest, slow, with a quiet band. (Seeds
-    // ...45 to ...76 left xi of the third muscle at the bundled 0.99, as the clamp at 98 % of its
-    // range does half the time; replaced before any session was simulated.)
+    // the smallest wearer at the thesis's speed; the largest, slow, with a quiet band. (Four
+    // earlier seed pairs, ...45/46 to ...75/76, left xi of the third muscle at the bundled 0.99, as
+    // the clamp at 98 % of its range does half the time; replaced before any session was
+    // simulated.)
     {0.84, 60.0, 0.04, 0.7, 0x48454c44'4f555480ull},
     {1.16, 50.0, 0.025, 0.9, 0x48454c44'4f555481ull},
 };
