@@ -192,3 +192,59 @@ TEST(CmaEs, RunsCutByTheirBudgetRestartAndEachGivesItsBestToThePolish) {
   EXPECT_EQ(rest.restart_best, whole.restart_best);
   EXPECT_EQ(rest.evaluations, whole.evaluations);
 }
+
+namespace {
+/// A separable ellipsoid in 40 dimensions, axis weights 1 to 1e4, minimum at x_d = 0.01 d.
+void separable_ellipsoid(const double* const* x, std::size_t count, Evaluation* out) {
+  for (std::size_t k = 0; k < count; ++k) {
+    double s = 0;
+    for (int d = 0; d < 40; ++d)
+      s += std::pow(1e4, d / 39.0) * (x[k][d] - 0.01 * d) * (x[k][d] - 0.01 * d);
+    out[k] = {s, 0.0};
+  }
+}
+}  // namespace
+
+TEST(CmaEs, TheDiagonalVariantLearnsASeparableEllipsoidsScalesAndKeepsItsCovarianceDiagonal) {
+  // sep-CMA-ES (Ros and Hansen 2008): a diagonal covariance learnt (D + 2) / 3 times faster
+  // finds the minimum of a separable ill-conditioned ellipsoid in 40 dimensions well inside
+  // a budget of 30000 evaluations; its state's covariance has no off-diagonal entry and its
+  // rotation is the identity; stopped and resumed, it ends where the uninterrupted run ends.
+  CmaEsSettings s;
+  s.max_evaluations = 30000;
+  s.population = 16;
+  s.initial_step = 0.3;
+  s.diagonal = true;
+  s.seed = 5;
+  const std::vector<double> lo(40, -1.0), hi(40, 1.0);
+  const CmaEsResult whole = CmaEs(s).minimize(separable_ellipsoid, 8, lo, hi);
+  for (int d = 0; d < 40; ++d) EXPECT_NEAR(whole.x[d], 0.01 * d, 1e-3) << d;
+  EXPECT_EQ(CmaEsOptimizer(s).settings().value("cmaes_covariance", ""), "diagonal");
+  EXPECT_FALSE(CmaEsOptimizer(CmaEsSettings{}).settings().contains("cmaes_covariance"));
+  std::atomic<bool> stop{false};
+  const CmaEsResult first =
+      CmaEs(s).minimize(separable_ellipsoid, 8, lo, hi,
+                        [&](long e, const Evaluation&) { stop = e >= 8000; }, {&stop, nullptr, {}});
+  ASSERT_TRUE(first.interrupted);
+  const std::vector<double> c = first.state.at("C").get<std::vector<double>>();
+  const std::vector<double> b = first.state.at("B").get<std::vector<double>>();
+  ASSERT_EQ(c.size(), 1600u);
+  ASSERT_EQ(b.size(), 1600u);
+  double diagonal_sum = 0;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) {
+      if (i == j) {
+        diagonal_sum += c[40 * j + i];
+        EXPECT_EQ(b[40 * j + i], 1.0);
+      } else {
+        EXPECT_EQ(c[40 * j + i], 0.0) << i << ", " << j;
+        EXPECT_EQ(b[40 * j + i], 0.0) << i << ", " << j;
+      }
+    }
+  EXPECT_GT(diagonal_sum, 0.0);
+  const nlohmann::json state = nlohmann::json::parse(first.state.dump());
+  const CmaEsResult rest =
+      CmaEs(s).minimize(separable_ellipsoid, 8, lo, hi, {}, {nullptr, &state, {}});
+  EXPECT_EQ(rest.x, whole.x);
+  EXPECT_EQ(rest.evaluations, whole.evaluations);
+}

@@ -42,7 +42,9 @@ TEST(LibraryEntryPoints, CalibrationSettingsAreTheMethodsDefaultsWithTheUsersOve
   EXPECT_EQ(d.cmaes.early_fit_samples, 8000u);
   const CalibrationRunSettings four = calibration_settings("cmaes-lm", "4-muscle", {});
   EXPECT_EQ(four.cmaes.max_evaluations, 80000);
-  EXPECT_EQ(four.cmaes.run_evaluations, 10000);
+  EXPECT_EQ(four.cmaes.run_evaluations, 20000);
+  EXPECT_TRUE(four.cmaes.diagonal);
+  EXPECT_FALSE(d.cmaes.diagonal);
   EXPECT_EQ(four.cmaes.early_fit_samples, 2000u);
   EXPECT_EQ(four.cmaes.early_min_record_samples, 1000u);
   EXPECT_TRUE(four.cmaes.early_projection);

@@ -140,12 +140,14 @@ namespace {
 /// 1.2 (0.09 (x - 3)^2 / 2 there).
 class ManyBasins final : public LeastSquaresProblem {
  public:
+  /// With another centre c (0.3 (x - c) the second residual) the global minimum moves next to c.
+  explicit ManyBasins(double centre = 3) : c_(centre) {}
   std::size_t dimension() const override { return 1; }
   std::vector<double> lower() const override { return {-2.5}; }
   std::vector<double> upper() const override { return {4}; }
   void evaluate(const double* const* x, std::size_t count, Evaluation* out) const override {
     for (std::size_t k = 0; k < count; ++k) {
-      const double a = std::sin(3 * x[k][0]), b = 0.3 * (x[k][0] - 3);
+      const double a = std::sin(3 * x[k][0]), b = 0.3 * (x[k][0] - c_);
       out[k] = {(a * a + b * b) / 2, 0.0};
     }
   }
@@ -154,11 +156,14 @@ class ManyBasins final : public LeastSquaresProblem {
     points += static_cast<long>(count);
     for (std::size_t k = 0; k < count; ++k) {
       out[k][0] = std::sin(3 * x[k][0]);
-      out[k][1] = 0.3 * (x[k][0] - 3);
+      out[k][1] = 0.3 * (x[k][0] - c_);
     }
   }
   std::vector<std::string> parameter_names() const override { return {"x"}; }
   mutable std::atomic<long> points{0};  ///< residual vectors computed, counted here
+
+ private:
+  double c_;
 };
 
 }  // namespace
@@ -209,6 +214,14 @@ TEST(OptimizerInterface, ThePolishScreensTheCandidatesAndGoesOnFromTheBest) {
   EXPECT_LT(screened.best.objective, 0.01);
   EXPECT_NEAR(screened.x[0], 3.1, 0.1);
   EXPECT_GT(screened.evaluations, plain.evaluations);  // the screening's iterations count
+  // Screened on a cheaper problem whose best basin is the other one (centre -2.1), the
+  // candidates are still judged on the problem itself: the polish goes on from near 3.1.
+  const ManyBasins misleading(-2.1);
+  r.screen = &misleading;
+  const OptimizerResult judged = LevenbergMarquardt(50, 5).minimize(p, r);
+  EXPECT_LT(judged.best.objective, 0.01);
+  EXPECT_NEAR(judged.x[0], 3.1, 0.1);
+  r.screen = nullptr;
   // Without screening iterations the candidates are not tried.
   const OptimizerResult off = LevenbergMarquardt(50, 0).minimize(p, r);
   EXPECT_EQ(off.x, plain.x);

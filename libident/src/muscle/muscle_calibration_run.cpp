@@ -41,12 +41,15 @@ CalibrationRunSettings default_calibration_settings(const std::string& method,
   // longer grows with the session.
   s.cmaes.max_evaluations = model == "2-muscle" ? 5000 : 80000;
   s.cmaes.early_fit_samples = model == "2-muscle" ? 8000 : 2000;
-  // The 4-muscle model's search is multimodal (issue 17, second design): eight runs of 10000
-  // evaluations each, on 1000 samples of each of the first two fit exercises (a flexion and an
-  // extension), with the four forces projected out (the torque is linear in them), found the
-  // floor's basin on 7 of 10 (session, seed) pairs where the first design found it on none.
+  // The 4-muscle model's search is multimodal (issue 17): on 1000 samples of each of the first
+  // two fit exercises (a flexion and an extension), with the four forces projected out (the
+  // torque is linear in them; second design), a diagonal covariance (sep-CMA-ES, third design:
+  // learnt in a run's few hundred generations where the full one in 52 dimensions is not), four
+  // runs of 20000 evaluations. The third design found the floor's basin on 19 of 21 (session,
+  // seed) pairs, the second on 7 of 10 of the bench's and 4 of 9 on all.
   if (model == "4-muscle") {
-    s.cmaes.run_evaluations = 10000;
+    s.cmaes.diagonal = true;
+    s.cmaes.run_evaluations = 20000;
     s.cmaes.early_min_record_samples = 1000;
     s.cmaes.early_projection = true;
   }

@@ -118,9 +118,10 @@ CmaEsResult CmaEs::minimize_population(const PopulationEvaluator& f, std::size_t
     const double mueff = 1.0 / w.squaredNorm();
     const double cc = (4 + mueff / Dd) / (Dd + 4 + 2 * mueff / Dd);
     const double cs = (mueff + 2) / (Dd + mueff + 5);
-    const double c1 = 2 / ((Dd + 1.3) * (Dd + 1.3) + mueff);
+    const double sep = s_.diagonal ? (Dd + 2) / 3 : 1.0;  // sep-CMA-ES (Ros & Hansen 2008)
+    const double c1 = std::min(1.0, sep * 2 / ((Dd + 1.3) * (Dd + 1.3) + mueff));
     const double cmu =
-        std::min(1 - c1, 2 * (mueff - 2 + 1 / mueff) / ((Dd + 2) * (Dd + 2) + mueff));
+        std::min(1 - c1, sep * 2 * (mueff - 2 + 1 / mueff) / ((Dd + 2) * (Dd + 2) + mueff));
     const double damps = 1 + 2 * std::max(0.0, std::sqrt((mueff - 1) / (Dd + 1)) - 1) + cs;
     const double chiN = std::sqrt(Dd) * (1 - 1 / (4 * Dd) + 1 / (21 * Dd * Dd));
     const int stall =
@@ -256,10 +257,16 @@ CmaEsResult CmaEs::minimize_population(const PopulationEvaluator& f, std::size_t
           cmu * rank_mu;
       sigma *= std::exp((cs / damps) * (ps_norm / chiN - 1));
       sigma = std::min(sigma, 1.0);
-      C = 0.5 * (C + C.transpose());
-      Eigen::SelfAdjointEigenSolver<MatrixXd> es(C);
-      B = es.eigenvectors();
-      Dg = es.eigenvalues().cwiseMax(1e-30).cwiseSqrt();
+      if (s_.diagonal) {
+        const VectorXd diag = C.diagonal();
+        C = diag.asDiagonal();
+        Dg = diag.cwiseMax(1e-30).cwiseSqrt();
+      } else {
+        C = 0.5 * (C + C.transpose());
+        Eigen::SelfAdjointEigenSolver<MatrixXd> es(C);
+        B = es.eigenvectors();
+        Dg = es.eigenvalues().cwiseMax(1e-30).cwiseSqrt();
+      }
       ++gen;
       const double max_step = sigma * Dg.maxCoeff();
       if (max_step < s_.min_step || since_improvement >= stall ||
@@ -290,6 +297,7 @@ nlohmann::json CmaEsOptimizer::settings() const {
     out["cmaes_early_min_exercise_samples"] = s_.early_min_record_samples;
   if (s_.early_projection) out["cmaes_early_projected_forces"] = true;
   if (s_.run_evaluations > 0) out["cmaes_run_evaluations"] = s_.run_evaluations;
+  if (s_.diagonal) out["cmaes_covariance"] = "diagonal";
   // Only with a prior: without one the record is what it always was.
   if (!s_.initial_mean.empty())
     out["cmaes_start"] = {{"mean", s_.initial_mean}, {"steps", s_.initial_steps}};

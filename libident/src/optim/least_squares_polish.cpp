@@ -329,8 +329,16 @@ OptimizerResult LevenbergMarquardt::minimize(const Problem& problem,
         for (const auto& t : tries) {
           const PolishResult s = polish_least_squares(*sp, t, q);
           screening += s.evaluations;
-          if (better(s.best, best)) {
-            best = s.best;
+          // Judged on the problem the polish goes on with: a cheaper screen problem's best need
+          // not be the whole one's.
+          Evaluation whole = s.best;
+          if (sp != ls) {
+            const double* x = s.x.data();
+            ls->evaluate(&x, 1, &whole);
+            ++screening;
+          }
+          if (better(whole, best)) {
+            best = whole;
             from = s.x;
           }
         }

@@ -10,6 +10,9 @@
 // Constraints: Deb's feasibility rules order the samples (as in our PSO). Restarts: when the step
 // size collapses or the best stalls for `stall_generations`, the strategy restarts from a new
 // random mean with twice the population (IPOP), until the evaluation budget is spent.
+// `diagonal` makes it sep-CMA-ES (Ros and Hansen, PPSN 2008): the covariance kept diagonal, its
+// learning rates c1 and c_mu times (D + 2) / 3, so that a short run in many dimensions learns the
+// coordinates' scales (the full matrix needs on the order of D^2 / mu_eff generations).
 //
 // The population is evaluated `batch` at a time on `threads` threads; all random numbers are
 // drawn serially from the seed, so the result is the same for any thread count. A run stopped on
@@ -54,6 +57,8 @@ struct CmaEsSettings {
   /// cut by it restarts with the same population (several shorter runs give several candidates
   /// for the polish), one that converged or stalled with twice the population (IPOP).
   long run_evaluations{0};
+  /// sep-CMA-ES: a diagonal covariance, learnt (D + 2) / 3 times faster.
+  bool diagonal{false};
 };
 
 struct CmaEsResult {

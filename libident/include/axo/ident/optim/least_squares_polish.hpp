@@ -82,7 +82,8 @@ class LevenbergMarquardt final : public Optimizer {
   /// Throws std::invalid_argument unless max_iterations >= 1 and screen_iterations >= 0. With
   /// screen_iterations > 0 and a run's candidates (a global method's best of each restart), each
   /// candidate is first polished for that many iterations (on the run's `screen` problem, a
-  /// cheaper early objective, if given) and the full polish goes on from the best of them.
+  /// cheaper early objective, if given) and the full polish goes on from the best of them on the
+  /// problem itself (a screen problem's best need not be its best).
   explicit LevenbergMarquardt(int max_iterations, int screen_iterations = 0);
   std::string name() const override { return "lm"; }
   std::string description() const override { return "Ceres LM polish"; }
