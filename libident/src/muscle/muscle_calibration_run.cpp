@@ -45,8 +45,8 @@ CalibrationRunSettings default_calibration_settings(const std::string& method,
   // two fit exercises (a flexion and an extension), with the four forces projected out (the
   // torque is linear in them; second design), a diagonal covariance (sep-CMA-ES, third design:
   // learnt in a run's few hundred generations where the full one in 52 dimensions is not), four
-  // runs of 20000 evaluations. The third design found the floor's basin on 19 of 21 (session,
-  // seed) pairs, the second on 7 of 10 of the bench's and 4 of 9 on all.
+  // runs of 20000 evaluations. The third design reached the floor within 30 s on 19 of 21
+  // (session, seed) pairs of seven sessions; the second design on 4 of the same 7 at seed 1.
   if (model == "4-muscle") {
     s.cmaes.diagonal = true;
     s.cmaes.run_evaluations = 20000;
