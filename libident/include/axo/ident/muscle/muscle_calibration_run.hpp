@@ -63,8 +63,7 @@ struct CalibrationRun {
 /// pso and nlopt as the thesis (200 starts; PSO 25 x 500); pso-lm one PSO of 25 x 500, cmaes-lm
 /// one CMA-ES (population 24, sigma_0 0.5) of 5000 evaluations for the 2-muscle and 80000 for the
 /// 4-muscle model (four runs of 20000 with a diagonal covariance, on an early objective with the
-/// forces projected out),
-/// each polished by up to 100 LM iterations (measured: README). Throws
+/// forces projected out), each polished by up to 100 LM iterations (measured: README). Throws
 /// std::invalid_argument for an unknown method or model.
 CalibrationRunSettings default_calibration_settings(const std::string& method,
                                                     const std::string& model);
