@@ -188,6 +188,8 @@ int main(int argc, char** argv) {
                                      "bands' EMG and IMU, the manifest and "
                                      "the truth pack (the bundled wearer's exercises)");
   session->add_option("--out", session_out, "Output folder (created)")->required();
+  std::vector<std::string> known_wearers = {"bundled", "second"};
+  for (const std::string& h : ident::held_out_wearer_names()) known_wearers.push_back(h);
   session
       ->add_option("--muscle-pack", session_pack,
                    "Muscle pack to simulate (instead of --wearer and --model)")
@@ -197,9 +199,9 @@ int main(int argc, char** argv) {
                    "Built-in truth: the bundled wearer, a second one with other parameters, or "
                    "one of the held-out wearers (other body size, EMG and force noise, Kin-Com "
                    "speed: 0.88 x, 45 deg/s; 1.12 x, 90 deg/s; 0.94 x, 120 deg/s; 1.06 x, 75 "
-                   "deg/s; 0.84 x, 60 deg/s; 1.16 x, 50 deg/s)")
-      ->check(CLI::IsMember({"bundled", "second", "held-out-1", "held-out-2", "held-out-3",
-                             "held-out-4", "held-out-5", "held-out-6"}))
+                   "deg/s; 0.84 x, 60 deg/s; 1.16 x, 50 deg/s; 0.91 x, 105 deg/s; 1.09 x, 40 "
+                   "deg/s)")
+      ->check(CLI::IsMember(known_wearers))
       ->capture_default_str();
   session
       ->add_option("--model", session_model,

@@ -32,6 +32,12 @@ constexpr Recipe kRecipes[] = {
     // simulated.)
     {0.84, 60.0, 0.04, 0.7, 0x48454c44'4f555480ull},
     {1.16, 50.0, 0.025, 0.9, 0x48454c44'4f555481ull},
+    // Added in session 12, before the 2-muscle design change, and not run until that design was
+    // fixed: a little small, fast, with a quiet force; a little large, the slowest, noisy EMG.
+    // (Seeds ...90, ...92 and ...94 left xi of the third muscle at the bundled 0.99; replaced
+    // before any session was simulated.)
+    {0.91, 105.0, 0.03, 0.45, 0x48454c44'4f555496ull},
+    {1.09, 40.0, 0.055, 0.55, 0x48454c44'4f555491ull},
 };
 
 /// One muscle's parameters drawn around `base`: the poles moved by N(0, 0.15), the delay by
