@@ -38,18 +38,19 @@ TEST(LibraryEntryPoints, CalibrationSettingsAreTheMethodsDefaultsWithTheUsersOve
   const CalibrationRunSettings d = calibration_settings("cmaes-lm", "2-muscle", {});
   EXPECT_EQ(d.method, "cmaes-lm");
   EXPECT_EQ(d.starts, 1);
-  EXPECT_EQ(d.cmaes.max_evaluations, 5000);
-  EXPECT_EQ(d.cmaes.early_fit_samples, 8000u);
+  EXPECT_EQ(d.cmaes.max_evaluations, 10000);
+  EXPECT_EQ(d.cmaes.run_evaluations, 5000);
+  EXPECT_EQ(d.cmaes.early_fit_samples, 4000u);
+  EXPECT_EQ(d.cmaes.early_min_record_samples, 2000u);
   const CalibrationRunSettings four = calibration_settings("cmaes-lm", "4-muscle", {});
   EXPECT_EQ(four.cmaes.max_evaluations, 80000);
   EXPECT_EQ(four.cmaes.run_evaluations, 20000);
   EXPECT_TRUE(four.cmaes.diagonal);
-  EXPECT_FALSE(d.cmaes.diagonal);
+  EXPECT_TRUE(d.cmaes.diagonal);
   EXPECT_EQ(four.cmaes.early_fit_samples, 2000u);
   EXPECT_EQ(four.cmaes.early_min_record_samples, 1000u);
   EXPECT_TRUE(four.cmaes.early_projection);
-  EXPECT_FALSE(d.cmaes.early_projection);  // the 2-muscle search is as it was
-  EXPECT_EQ(d.cmaes.early_min_record_samples, 0u);
+  EXPECT_TRUE(d.cmaes.early_projection);
   EXPECT_EQ(four.polish_screen_iterations, 10);
   EXPECT_EQ(calibration_settings("pso", "2-muscle", {}).starts, 200);
   CalibrationOverrides o;

@@ -34,25 +34,24 @@ CalibrationRunSettings default_calibration_settings(const std::string& method,
   s.starts = optimization_method(method).default_starts;
   s.cmaes.population = 24;
   s.cmaes.initial_step = 0.5;
-  // Measured (docs/results/calibration-speed.md): 5000 evaluations bring the 2-muscle model to
-  // its noise floor in a few seconds. The CMA-ES searches on an early objective, at most 8000
-  // fit samples (what two Kin-Com exercises of ten repetitions hold; a thesis-protocol session's
-  // six are cut to their first part each), the polish on all of them, so the search's cost no
-  // longer grows with the session.
-  s.cmaes.max_evaluations = model == "2-muscle" ? 5000 : 80000;
-  s.cmaes.early_fit_samples = model == "2-muscle" ? 8000 : 2000;
-  // The 4-muscle model's search is multimodal (issue 17): on 1000 samples of each of the first
-  // two fit exercises (a flexion and an extension), with the four forces projected out (the
-  // torque is linear in them; second design), a diagonal covariance (sep-CMA-ES, third design:
-  // learnt in a run's few hundred generations where the full one in 52 dimensions is not), four
-  // runs of 20000 evaluations. The third design reached the floor within 30 s on 19 of 21
-  // (session, seed) pairs of seven sessions; the second design on 4 of the same 7 at seed 1.
-  if (model == "4-muscle") {
-    s.cmaes.diagonal = true;
-    s.cmaes.run_evaluations = 20000;
-    s.cmaes.early_min_record_samples = 1000;
-    s.cmaes.early_projection = true;
-  }
+  // Both models' search (issue 17; docs/results/calibration-speed.md): sep-CMA-ES (a diagonal
+  // covariance, learnt in a run's few hundred generations where the full one is not) on an early
+  // objective, the first part of each of the first two fit exercises (a flexion and an extension),
+  // with the muscles' forces projected out (the torque is linear in them), in runs that each give
+  // the polish a candidate; the polish runs on all the fit samples, so the search's cost does not
+  // grow with the session. 4-muscle (third design): 1000 samples from each exercise, four runs of
+  // 20000 evaluations; it reached the floor within 30 s on 19 of 21 (session, seed) pairs of seven
+  // sessions, the second design on 4 of the same 7 at seed 1. 2-muscle (session 12): the same
+  // sample x muscle count per evaluation, 2000 samples from each, two runs of 5000; it reached the
+  // floor within 5 s on all 30 pairs of ten sessions (seeds 1-3), the full covariance's 5000
+  // evaluations on 8000 samples on 24 of them.
+  const bool four = model == "4-muscle";
+  s.cmaes.diagonal = true;
+  s.cmaes.early_projection = true;
+  s.cmaes.max_evaluations = four ? 80000 : 10000;
+  s.cmaes.run_evaluations = four ? 20000 : 5000;
+  s.cmaes.early_fit_samples = four ? 2000 : 4000;
+  s.cmaes.early_min_record_samples = four ? 1000 : 2000;
   // Each CMA-ES restart's best is polished for 10 LM iterations first; the polish goes on from
   // the best of them.
   s.polish_screen_iterations = 10;
