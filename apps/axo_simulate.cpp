@@ -189,7 +189,15 @@ int main(int argc, char** argv) {
                                      "the truth pack (the bundled wearer's exercises)");
   session->add_option("--out", session_out, "Output folder (created)")->required();
   std::vector<std::string> known_wearers = {"bundled", "second"};
-  for (const std::string& h : ident::held_out_wearer_names()) known_wearers.push_back(h);
+  std::string held_out_recipes;  // "0.88 x, 45 deg/s; ...", from the recipes themselves
+  for (const std::string& h : ident::held_out_wearer_names()) {
+    known_wearers.push_back(h);
+    const ident::HeldOutWearer w = ident::held_out_wearer(h);
+    char recipe[64];
+    std::snprintf(recipe, sizeof recipe, "%s%.2f x, %.0f deg/s",
+                  held_out_recipes.empty() ? "" : "; ", w.body_scale, w.speed_deg_s);
+    held_out_recipes += recipe;
+  }
   session
       ->add_option("--muscle-pack", session_pack,
                    "Muscle pack to simulate (instead of --wearer and --model)")
@@ -198,9 +206,8 @@ int main(int argc, char** argv) {
       ->add_option("--wearer", session_wearer,
                    "Built-in truth: the bundled wearer, a second one with other parameters, or "
                    "one of the held-out wearers (other body size, EMG and force noise, Kin-Com "
-                   "speed: 0.88 x, 45 deg/s; 1.12 x, 90 deg/s; 0.94 x, 120 deg/s; 1.06 x, 75 "
-                   "deg/s; 0.84 x, 60 deg/s; 1.16 x, 50 deg/s; 0.91 x, 105 deg/s; 1.09 x, 40 "
-                   "deg/s)")
+                   "speed: " +
+                       held_out_recipes + ")")
       ->check(CLI::IsMember(known_wearers))
       ->capture_default_str();
   session

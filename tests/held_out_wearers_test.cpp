@@ -13,14 +13,14 @@ using namespace axo::ident;
 
 TEST(HeldOutWearers, EachIsAdmissibleOtherThanTheBundledWearerAndRepeats) {
   const std::vector<std::string> names = held_out_wearer_names();
-  ASSERT_EQ(names,
-            (std::vector<std::string>{"held-out-1", "held-out-2", "held-out-3", "held-out-4",
-                                      "held-out-5", "held-out-6", "held-out-7", "held-out-8"}));
+  ASSERT_EQ(names, (std::vector<std::string>{"held-out-1", "held-out-2", "held-out-3", "held-out-4",
+                                             "held-out-5", "held-out-6", "held-out-7", "held-out-8",
+                                             "held-out-9", "held-out-10"}));
   // The recipes as docs/results/calibration-speed.md states them.
-  const double speed[] = {45.0, 90.0, 120.0, 75.0, 60.0, 50.0, 105.0, 40.0},
-               scale[] = {0.88, 1.12, 0.94, 1.06, 0.84, 1.16, 0.91, 1.09},
-               background[] = {0.05, 0.02, 0.035, 0.045, 0.04, 0.025, 0.03, 0.055},
-               force[] = {0.8, 0.3, 0.6, 1.0, 0.7, 0.9, 0.45, 0.55};
+  const double speed[] = {45.0, 90.0, 120.0, 75.0, 60.0, 50.0, 105.0, 40.0, 80.0, 55.0},
+               scale[] = {0.88, 1.12, 0.94, 1.06, 0.84, 1.16, 0.91, 1.09, 0.97, 1.03},
+               background[] = {0.05, 0.02, 0.035, 0.045, 0.04, 0.025, 0.03, 0.055, 0.06, 0.015},
+               force[] = {0.8, 0.3, 0.6, 1.0, 0.7, 0.9, 0.45, 0.55, 0.35, 0.75};
   const runtime::MuscleRuntimeConfig bundled = bundled_wearer_truth();
   for (std::size_t k = 0; k < names.size(); ++k) {
     const HeldOutWearer w = held_out_wearer(names[k]);
@@ -47,12 +47,13 @@ TEST(HeldOutWearers, EachIsAdmissibleOtherThanTheBundledWearerAndRepeats) {
       EXPECT_EQ(again.truth.muscles[m].spec.hill.F_CEmax_N, w.truth.muscles[m].spec.hill.F_CEmax_N);
   }
   try {
-    held_out_wearer("held-out-9");
+    held_out_wearer("held-out-11");
     ADD_FAILURE() << "an unknown held-out wearer was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
-                 "held_out_wearer: 'held-out-9' is not one of held-out-1, held-out-2, held-out-3, "
-                 "held-out-4, held-out-5, held-out-6, held-out-7, held-out-8");
+                 "held_out_wearer: 'held-out-11' is not one of held-out-1, held-out-2, held-out-3, "
+                 "held-out-4, held-out-5, held-out-6, held-out-7, held-out-8, held-out-9, "
+                 "held-out-10");
   }
   // A faster Kin-Com: the same exercises, every one at the new speed.
   const auto fast = at_speed(bundled_wearer_exercises(), 90.0);

@@ -38,6 +38,12 @@ constexpr Recipe kRecipes[] = {
     // before any session was simulated.)
     {0.91, 105.0, 0.03, 0.45, 0x48454c44'4f555496ull},
     {1.09, 40.0, 0.055, 0.55, 0x48454c44'4f555491ull},
+    // Added in session 13, before any change to the calibration, and not run until the change
+    // was fixed: nearly the bundled size with the noisiest EMG and a quiet force, fast; a little
+    // large with the quietest EMG, slow. (The seed pairs ...a0/a1 to ...a4/a5 each left xi of the
+    // third muscle at the bundled 0.99; replaced before any session was simulated.)
+    {0.97, 80.0, 0.06, 0.35, 0x48454c44'4f5554a6ull},
+    {1.03, 55.0, 0.015, 0.75, 0x48454c44'4f5554a7ull},
 };
 
 /// One muscle's parameters drawn around `base`: the poles moved by N(0, 0.15), the delay by

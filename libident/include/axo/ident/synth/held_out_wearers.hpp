@@ -3,7 +3,7 @@
 // the bundled and the second wearer in anthropometry (a body scale: muscle and tendon lengths
 // times s, forces times s^2), in every Hill parameter (drawn, seeded, around the bundled wearer's
 // and kept admissible), in the EMG's background noise and the Kin-Com force noise, and in the
-// Kin-Com's speed. `axo-simulate session --wearer held-out-1` (to -8) records one.
+// Kin-Com's speed. `axo-simulate session --wearer held-out-1` (to -10) records one.
 #pragma once
 
 #include <string>
@@ -25,7 +25,7 @@ struct HeldOutWearer {
 /// otherwise.
 HeldOutWearer held_out_wearer(const std::string& name);
 
-/// The names `held_out_wearer` knows ("held-out-1" to "held-out-8").
+/// The names `held_out_wearer` knows ("held-out-1" to "held-out-10").
 std::vector<std::string> held_out_wearer_names();
 
 /// `exercises` at another Kin-Com speed (the same ranges and repetitions: a faster exercise is
