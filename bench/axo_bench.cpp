@@ -390,6 +390,8 @@ int main(int argc, char** argv) {
               "S-BENCH", true, std::nullopt, noise);
           for (const auto& [name, text] : s.files)
             write_file_atomically((dir / name).string(), text);
+          // Beside the session, so that `--session` reruns one case with its noise floor.
+          write_file_atomically((dir / "truth.pack.json").string(), s.truth_pack.dump(2) + "\n");
           cases.push_back({tag + "/" + m, (dir / "session.json").string(), m,
                            *runtime::load_muscle_pack(s.truth_pack, "truth"), sp.wearer,
                            sp.protocol, sp.held_out});
