@@ -1,8 +1,11 @@
 // The calibration objective's cost per (Kin-Com-grid sample x muscle), reference path against the
-// batched kernel, on the bundled wearer (issue 8).
+// batched kernel, on the bundled wearer (issue 8); and the polish's forward-difference Jacobian at
+// one point, every moved point simulated whole against each from its own muscle's share alone
+// (one thread each).
 #include <benchmark/benchmark.h>
 
 #include "axo/ident/io/provenance.hpp"
+#include "axo/ident/muscle/muscle_fit_problem.hpp"
 #include "axo/ident/muscle/muscle_objective.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 
@@ -60,8 +63,50 @@ void BM_Kernel(benchmark::State& state, const std::string& model) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+/// One Jacobian of the polish at the first point: every free parameter (the delays held) moved
+/// by 1e-7 of its range, forward where that stays feasible.
+void BM_Jacobian(benchmark::State& state, const std::string& model, bool whole) {
+  Fixture& f = fixture(model);
+  const MuscleObjective obj(f.data);
+  const MuscleFitProblem problem(obj, f.data.setup);
+  const std::vector<double>& x = f.xs[0];
+  const auto lo = problem.lower(), hi = problem.upper();
+  std::vector<std::size_t> columns;
+  std::vector<double> steps;
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    if (problem.held(j)) continue;
+    std::vector<double> moved = x;
+    double h = 1e-7 * (hi[j] - lo[j]);
+    moved[j] += h;
+    if (moved[j] > hi[j] || problem.violation(moved.data()) > 0) h = -h;
+    columns.push_back(j);
+    steps.push_back(h);
+  }
+  std::vector<double> r(obj.fit_samples());
+  std::vector<std::vector<double>> J(columns.size(), std::vector<double>(obj.fit_samples()));
+  std::vector<double*> out;
+  for (auto& c : J) out.push_back(c.data());
+  for (auto _ : state) {
+    if (whole)
+      problem.LeastSquaresProblem::residuals_and_differences(x.data(), columns, steps, r.data(),
+                                                             out, 1);
+    else
+      problem.residuals_and_differences(x.data(), columns, steps, r.data(), out, 1);
+    benchmark::DoNotOptimize(r.data());
+  }
+  state.counters["columns"] = static_cast<double>(columns.size());
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(BM_Jacobian, two_whole_points, std::string("2-muscle"), true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Jacobian, two_muscle_shares, std::string("2-muscle"), false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Jacobian, four_whole_points, std::string("4-muscle"), true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Jacobian, four_muscle_shares, std::string("4-muscle"), false)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Reference, two, std::string("2-muscle"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Reference, four, std::string("4-muscle"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Kernel, two, std::string("2-muscle"))->Unit(benchmark::kMillisecond);

@@ -161,6 +161,96 @@ TEST(MuscleObjective, PopulationOnThePoolIsBitIdenticalForAnyThreadCount) {
   EXPECT_NEAR(se / static_cast<double>(N), by_batch[0].objective, 1e-12 * by_batch[0].objective);
 }
 
+TEST(MuscleObjective, JacobianFromOneMusclesShareIsTheWholePointsDifference) {
+  // The polish's forward differences from one-muscle kernel runs (fit_residuals_and_differences)
+  // against the independent path, the problem's default that simulates every moved point whole:
+  // the residuals at x to rounding (the shares' sum), each column to the rounding of the
+  // whole-point difference; bit-identical for any thread count; bad columns and steps refused.
+  for (const std::string model : {"2-muscle", "4-muscle"}) {
+    const MuscleModelSetup setup = thesis_muscle_model(model);
+    const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
+    const MuscleCalibrationProblem reference(data);
+    const MuscleObjective fast(data);
+    const MuscleFitProblem problem(fast, setup);
+    RandomStream rng(model == "2-muscle" ? 21 : 22);
+    const std::vector<double> x = random_feasible(reference, rng);
+    const auto lo = problem.lower(), hi = problem.upper();
+    std::vector<std::size_t> columns;
+    std::vector<double> steps;
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      if (problem.held(j)) continue;
+      double h = 1e-6 * (hi[j] - lo[j]);
+      std::vector<double> moved = x;
+      moved[j] += h;
+      if (moved[j] > hi[j] || problem.violation(moved.data()) > 0) h = -h;
+      moved[j] = x[j] + h;
+      if (moved[j] < lo[j] || problem.violation(moved.data()) > 0) continue;
+      columns.push_back(j);
+      steps.push_back(h);
+    }
+    ASSERT_GT(columns.size(), x.size() / 2) << model;
+    const std::size_t N = fast.fit_samples(), K = columns.size();
+    const auto run = [&](bool whole, int threads, std::vector<double>& r,
+                         std::vector<std::vector<double>>& J) {
+      r.assign(N, NAN);
+      J.assign(K, std::vector<double>(N, NAN));
+      std::vector<double*> out;
+      for (auto& c : J) out.push_back(c.data());
+      if (whole)
+        problem.LeastSquaresProblem::residuals_and_differences(x.data(), columns, steps, r.data(),
+                                                               out, threads);
+      else
+        problem.residuals_and_differences(x.data(), columns, steps, r.data(), out, threads);
+    };
+    std::vector<double> r_whole, r_share;
+    std::vector<std::vector<double>> J_whole, J_share;
+    run(true, 2, r_whole, J_whole);
+    run(false, 1, r_share, J_share);
+    std::vector<double> r_direct(N);
+    double* out = r_direct.data();
+    const double* p = x.data();
+    fast.fit_residuals(&p, 1, &out);
+    EXPECT_EQ(r_whole, r_direct) << model;
+    double r_max = 0;
+    for (double v : r_direct) r_max = std::max(r_max, std::abs(v));
+    for (std::size_t n = 0; n < N; ++n)  // the shares' sum: a few roundings of the torque
+      ASSERT_NEAR(r_share[n], r_direct[n], 16 * 2.2e-16 * (r_max + 100.0)) << model << " " << n;
+    std::size_t nonzero = 0;
+    for (std::size_t k = 0; k < K; ++k) {
+      double col_max = 0, diff_max = 0;
+      for (std::size_t n = 0; n < N; ++n) {
+        col_max = std::max(col_max, std::abs(J_whole[k][n]));
+        diff_max = std::max(diff_max, std::abs(J_share[k][n] - J_whole[k][n]));
+      }
+      if (col_max > 0) ++nonzero;
+      // The whole-point difference carries the rounding of torques of up to |r| + |y| (a few
+      // ulps of the largest residual, over the step); the share's is smaller.
+      const double rounding = 64 * 2.2e-16 * (r_max + 100.0) / std::abs(steps[k]);
+      EXPECT_LE(diff_max, 1e-9 * col_max + rounding)
+          << model << " column " << problem.parameter_names()[columns[k]];
+    }
+    EXPECT_GT(nonzero, K / 2) << model;  // the comparison is not between zeros
+    for (int threads : {2, 3, 7}) {
+      std::vector<double> r;
+      std::vector<std::vector<double>> J;
+      run(false, threads, r, J);
+      EXPECT_EQ(r, r_share) << model << ", threads " << threads;
+      EXPECT_EQ(J, J_share) << model << ", threads " << threads;
+    }
+  }
+  const MuscleModelSetup setup = thesis_muscle_model("2-muscle");
+  const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
+  const MuscleObjective fast(data);
+  std::vector<double> r(fast.fit_samples()), c(fast.fit_samples());
+  const std::vector<double> x(fast.dimension(), 0.5);
+  EXPECT_THROW(fast.fit_residuals_and_differences(x.data(), {26}, {1e-6}, r.data(), {c.data()}, 1),
+               std::invalid_argument);
+  EXPECT_THROW(fast.fit_residuals_and_differences(x.data(), {3}, {0.0}, r.data(), {c.data()}, 1),
+               std::invalid_argument);
+  EXPECT_THROW(fast.fit_residuals_and_differences(x.data(), {3}, {}, r.data(), {c.data()}, 1),
+               std::invalid_argument);
+}
+
 TEST(MuscleObjective, ProjectedForcesFitBestAndScoreAsTheirPoint) {
   // Variable projection of the forces: the projected objective of x is the direct objective of x
   // with the forces it chose, no choice of forces inside the bounds scores lower, and x's own

@@ -114,6 +114,15 @@ struct ForceGram final : LaneTorqueSink {
   }
 };
 
+/// One muscle's torque share per lane (run_kernel_exercise_muscle), out[lane][n].
+struct Shares final : LaneTorqueSink {
+  double* const* out{};
+  std::size_t count{};
+  void operator()(std::size_t n, const double* tau) override {
+    for (std::size_t l = 0; l < count; ++l) out[l][n] = tau[l];
+  }
+};
+
 struct Torque final : LaneTorqueSink {
   double* out{};
   void operator()(std::size_t n, const double* tau) override { out[n] = tau[0]; }
@@ -272,6 +281,80 @@ void MuscleObjective::fit_residuals_population(const std::vector<const double*>&
     sink.measured = &e.torque_Nm;
     run_kernel_exercise(e, muscles_, &x[first], sink.count, Ts_, sink);
   });
+}
+
+void MuscleObjective::fit_residuals_and_differences(const double* x,
+                                                    const std::vector<std::size_t>& columns,
+                                                    const std::vector<double>& steps, double* r,
+                                                    const std::vector<double*>& J,
+                                                    int threads) const {
+  const std::size_t D = dimension(), K = columns.size();
+  if (steps.size() != K || J.size() != K)
+    throw std::invalid_argument(
+        "MuscleObjective::fit_residuals_and_differences: one step and one column per parameter");
+  for (std::size_t k = 0; k < K; ++k)
+    if (columns[k] >= D || !(steps[k] != 0.0) || !std::isfinite(steps[k]))
+      throw std::invalid_argument("MuscleObjective::fit_residuals_and_differences: column " +
+                                  std::to_string(columns[k]) + " with step " +
+                                  std::to_string(steps[k]) + " (need a parameter index below " +
+                                  std::to_string(D) + " and a finite step other than 0)");
+  std::vector<std::vector<double>> moved(K, std::vector<double>(x, x + D));
+  for (std::size_t k = 0; k < K; ++k) moved[k][columns[k]] += steps[k];
+  // Per muscle, batches of its moved points behind x itself in lane 0 (a muscle without a moved
+  // point still gets one batch: its share at x is part of the residuals).
+  struct Batch {
+    std::size_t muscle;
+    std::vector<std::size_t> points;  ///< indices into columns
+  };
+  std::vector<Batch> batches;
+  for (std::size_t m = 0; m < muscles_; ++m) {
+    std::vector<std::size_t> mine;
+    for (std::size_t k = 0; k < K; ++k)
+      if (columns[k] / models::kHillParameterCount == m) mine.push_back(k);
+    std::size_t i = 0;
+    do {
+      const std::size_t end = std::min(mine.size(), i + kObjectiveLanes - 1);
+      batches.push_back(
+          {m, std::vector<std::size_t>(mine.begin() + static_cast<std::ptrdiff_t>(i),
+                                       mine.begin() + static_cast<std::ptrdiff_t>(end))});
+      i = end;
+    } while (i < mine.size());
+  }
+  // The muscles' shares at x, per fit exercise, from each muscle's first batch.
+  const std::size_t E = fit_exercises_.size();
+  std::vector<std::vector<std::vector<double>>> at_x(E, std::vector<std::vector<double>>(muscles_));
+  // One task per (fit exercise, batch), the longest exercises first.
+  parallel_tasks(batches.size() * E, threads, [&](std::size_t t) {
+    const std::size_t f = by_length_[t / batches.size()];
+    const Batch& batch = batches[t % batches.size()];
+    const KernelExercise& e = exercises_[fit_exercises_[f]];
+    const std::size_t N = e.torque_Nm.size(), offset = fit_offsets_[f];
+    std::vector<const double*> lanes{x};
+    for (std::size_t k : batch.points) lanes.push_back(moved[k].data());
+    std::vector<std::vector<double>> share(lanes.size(), std::vector<double>(N));
+    std::vector<double*> out;
+    for (auto& v : share) out.push_back(v.data());
+    Shares sink;
+    sink.out = out.data();
+    sink.count = lanes.size();
+    run_kernel_exercise_muscle(e, batch.muscle, lanes.data(), lanes.size(), Ts_, sink);
+    for (std::size_t i = 0; i < batch.points.size(); ++i) {
+      const std::size_t k = batch.points[i];
+      double* column = J[k] + offset;
+      for (std::size_t n = 0; n < N; ++n) column[n] = (share[i + 1][n] - share[0][n]) / steps[k];
+    }
+    if (&batch == &batches.front() || batches[t % batches.size() - 1].muscle != batch.muscle)
+      at_x[f][batch.muscle] = std::move(share[0]);
+  });
+  // The residuals: the shares summed in muscle order, less the measured torque.
+  for (std::size_t f = 0; f < E; ++f) {
+    const std::vector<double>& y = exercises_[fit_exercises_[f]].torque_Nm;
+    for (std::size_t n = 0; n < y.size(); ++n) {
+      double tau = 0;
+      for (std::size_t m = 0; m < muscles_; ++m) tau += at_x[f][m][n];
+      r[fit_offsets_[f] + n] = tau - y[n];
+    }
+  }
 }
 
 }  // namespace axo::ident

@@ -109,17 +109,17 @@ namespace {
 /// before they existed (the torque's sum contracts into fused multiply-adds, so keeping it apart
 /// keeps every earlier result to the last bit).
 template <bool kPerMuscle>
-void kernel_exercise(const KernelExercise& e, std::size_t muscles, const double* const* x,
-                     std::size_t count, double Ts, LaneTorqueSink& sink) {
+void kernel_exercise(const KernelExercise& e, std::size_t first, std::size_t last,
+                     const double* const* x, std::size_t count, double Ts, LaneTorqueSink& sink) {
   LaneMuscle lm[models::kMaxMuscles];
   LaneState st[models::kMaxMuscles];
-  for (std::size_t m = 0; m < muscles; ++m) lm[m] = lane_muscle(x, count, m, Ts);
+  for (std::size_t m = first; m < last; ++m) lm[m] = lane_muscle(x, count, m, Ts);
   const vd zero{}, one = splat(1.0);
   double tau_out[models::kMaxMuscles * L];
   for (std::size_t n = 0; n < e.samples; ++n) {
     const double inv_Ts = n == 0 ? 0.0 : 1.0 / Ts;
     vd tau{};
-    for (std::size_t m = 0; m < muscles; ++m) {
+    for (std::size_t m = first; m < last; ++m) {
       const LaneMuscle& p = lm[m];
       LaneState& s = st[m];
       // Excitation filter: v = alpha psi[n - d] - beta1 v1 - beta2 v2.
@@ -191,9 +191,14 @@ void kernel_exercise(const KernelExercise& e, std::size_t muscles, const double*
 void run_kernel_exercise(const KernelExercise& e, std::size_t muscles, const double* const* x,
                          std::size_t count, double Ts, LaneTorqueSink& sink) {
   if (sink.per_muscle())
-    kernel_exercise<true>(e, muscles, x, count, Ts, sink);
+    kernel_exercise<true>(e, 0, muscles, x, count, Ts, sink);
   else
-    kernel_exercise<false>(e, muscles, x, count, Ts, sink);
+    kernel_exercise<false>(e, 0, muscles, x, count, Ts, sink);
+}
+
+void run_kernel_exercise_muscle(const KernelExercise& e, std::size_t muscle, const double* const* x,
+                                std::size_t count, double Ts, LaneTorqueSink& sink) {
+  kernel_exercise<false>(e, muscle, muscle + 1, x, count, Ts, sink);
 }
 
 }  // namespace axo::ident

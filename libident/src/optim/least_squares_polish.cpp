@@ -55,21 +55,15 @@ class Residuals final : public ceres::DynamicCostFunction {
         column.push_back(j);
         step.push_back(h);
       }
-    std::vector<std::vector<double>> r(points.size(), std::vector<double>(N));
-    std::vector<const double*> xp;
-    std::vector<double*> out;
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      xp.push_back(points[k].data());
-      out.push_back(r[k].data());
-    }
-    obj_.residuals_population(xp, out, threads_);
+    // Each moved point counts as an evaluation, however little of it the problem recomputes.
     evaluations_ += static_cast<long>(points.size());
-    std::copy(r[0].begin(), r[0].end(), residuals);
-    for (std::size_t c = 0; c < column.size(); ++c) {
-      double* J = jacobians[column[c]];
-      const std::vector<double>& rp = r[c + 1];
-      for (std::size_t n = 0; n < N; ++n) J[n] = (rp[n] - r[0][n]) / step[c];
+    if (column.empty()) {
+      obj_.residuals_population({x.data()}, {residuals}, threads_);
+      return true;
     }
+    std::vector<double*> J;
+    for (std::size_t j : column) J.push_back(jacobians[j]);
+    obj_.residuals_and_differences(x.data(), column, step, residuals, J, threads_);
     return true;
   }
 

@@ -1,6 +1,8 @@
 #include "axo/ident/optim/problem.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "axo/ident/run/worker_pool.hpp"
 
@@ -45,6 +47,35 @@ void LeastSquaresProblem::residuals_population(const std::vector<const double*>&
     const std::size_t first = b * batch, count = std::min(batch, n - first);
     residuals(&x[first], count, &out[first]);
   });
+}
+
+void LeastSquaresProblem::residuals_and_differences(const double* x,
+                                                    const std::vector<std::size_t>& columns,
+                                                    const std::vector<double>& steps, double* r,
+                                                    const std::vector<double*>& J,
+                                                    int threads) const {
+  const std::size_t D = dimension(), N = residual_count(), K = columns.size();
+  if (steps.size() != K || J.size() != K)
+    throw std::invalid_argument("residuals_and_differences: one step and one column per parameter");
+  std::vector<std::vector<double>> points(K + 1, std::vector<double>(x, x + D)), rp(K + 1);
+  std::vector<const double*> xp;
+  std::vector<double*> out;
+  for (std::size_t k = 0; k <= K; ++k) {
+    if (k > 0) {
+      if (columns[k - 1] >= D)
+        throw std::invalid_argument("residuals_and_differences: column " +
+                                    std::to_string(columns[k - 1]) + " of " + std::to_string(D) +
+                                    " parameters");
+      points[k][columns[k - 1]] += steps[k - 1];
+    }
+    rp[k].resize(N);
+    xp.push_back(points[k].data());
+    out.push_back(rp[k].data());
+  }
+  residuals_population(xp, out, threads);
+  std::copy(rp[0].begin(), rp[0].end(), r);
+  for (std::size_t k = 0; k < K; ++k)
+    for (std::size_t n = 0; n < N; ++n) J[k][n] = (rp[k + 1][n] - rp[0][n]) / steps[k];
 }
 
 double Problem::violation(const double* x) const {

@@ -42,6 +42,13 @@ class MuscleFitProblem final : public LeastSquaresProblem {
                             int threads) const override {
     objective_.fit_residuals_population(x, out, threads);
   }
+  /// Each column from its own muscle's torque share alone
+  /// (MuscleObjective::fit_residuals_and_differences).
+  void residuals_and_differences(const double* x, const std::vector<std::size_t>& columns,
+                                 const std::vector<double>& steps, double* r,
+                                 const std::vector<double*>& J, int threads) const override {
+    objective_.fit_residuals_and_differences(x, columns, steps, r, J, threads);
+  }
   std::vector<std::string> parameter_names() const override;
   bool held(std::size_t parameter) const override;
   std::vector<std::size_t> record_sizes() const override;

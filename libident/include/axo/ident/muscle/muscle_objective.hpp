@@ -52,6 +52,11 @@ struct LaneTorqueSink {
 };
 void run_kernel_exercise(const KernelExercise& e, std::size_t muscles, const double* const* x,
                          std::size_t count, double sample_period_s, LaneTorqueSink& sink);
+/// The kernel for one muscle alone: sink(n, tau) receives that muscle's torque share, tau[lane]
+/// (x[l] is still a whole candidate). A parameter of one muscle moves only its share, so a
+/// Jacobian column needs no more.
+void run_kernel_exercise_muscle(const KernelExercise& e, std::size_t muscle, const double* const* x,
+                                std::size_t count, double sample_period_s, LaneTorqueSink& sink);
 
 class MuscleObjective {
  public:
@@ -89,6 +94,17 @@ class MuscleObjective {
   /// (batch, fit exercise); the same values.
   void fit_residuals_population(const std::vector<const double*>& x,
                                 const std::vector<double*>& out, int threads) const;
+  /// The fit residuals at one valid x (r, fit_samples() values) and forward differences along
+  /// parameter axes: J[k][n] = (r_n(x + steps[k] e_columns[k]) - r_n(x)) / steps[k], every moved
+  /// point valid. The torque is a sum of the muscles' shares and a parameter moves only its own
+  /// muscle's, so each column is that share's difference, from one-muscle kernel runs (seven moved
+  /// points and x in each batch): a third of the work of whole points on 4 muscles, half on 2, and
+  /// free of the cancellation against the other shares. r is the sum of the shares at x (equal to
+  /// fit_residuals' to rounding, not to the bit). One task per (fit exercise, batch);
+  /// bit-identical for any thread count.
+  void fit_residuals_and_differences(const double* x, const std::vector<std::size_t>& columns,
+                                     const std::vector<double>& steps, double* r,
+                                     const std::vector<double*>& J, int threads) const;
   /// 0 when x is feasible and the model is defined there; otherwise the violation (> 0).
   double violation(const double* x) const;
   const std::vector<KernelExercise>& exercises() const { return exercises_; }

@@ -82,6 +82,15 @@ class LeastSquaresProblem : public Problem {
   /// workers; by default batches of batch_size(), one task each. The same values as residuals().
   virtual void residuals_population(const std::vector<const double*>& x,
                                     const std::vector<double*>& out, int threads) const;
+  /// The residuals at x (r, residual_count() values) and forward differences along parameter
+  /// axes, J[k][n] = (r_n(x + steps[k] e_columns[k]) - r_n(x)) / steps[k], every moved point
+  /// valid, on `threads` workers: the Jacobian of a local method. By default from
+  /// residuals_population of x and every moved point; a problem whose residuals are a sum of parts
+  /// that each depend on a few parameters (MuscleFitProblem: the muscles' torque shares) may
+  /// compute a column from the one part that moves.
+  virtual void residuals_and_differences(const double* x, const std::vector<std::size_t>& columns,
+                                         const std::vector<double>& steps, double* r,
+                                         const std::vector<double*>& J, int threads) const;
   /// One name per parameter, for reports ("biceps.F_CEmax").
   virtual std::vector<std::string> parameter_names() const = 0;
   /// True for a parameter a local method must leave where it is (e.g. a delay of whole samples,
