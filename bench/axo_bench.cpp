@@ -190,10 +190,19 @@ int parallel_efficiency(const std::string& work, int threads, const std::string&
             x[d] = rng.uniform(problem.lower()[d], problem.upper()[d]);
           if (obj.violation(x.data()) == 0) xs.push_back(x);
         }
-        // The Jacobian's points: the centre and one step per parameter.
-        std::vector<std::vector<double>> jac(problem.dimension() + 1, xs[0]);
-        for (std::size_t d = 0; d < problem.dimension(); ++d)
-          jac[d + 1][d] += 1e-6 * (problem.upper()[d] - problem.lower()[d]);
+        // The polish's Jacobian at the first candidate: one column per free parameter (the delays
+        // held), each stepped by 1e-6 of its range where that stays feasible.
+        std::vector<std::size_t> columns;
+        std::vector<double> steps;
+        for (std::size_t d = 0; d < problem.dimension(); ++d) {
+          std::vector<double> moved = xs[0];
+          const double h = 1e-6 * (problem.upper()[d] - problem.lower()[d]);
+          moved[d] += h;
+          if (fit.held(d) || moved[d] > problem.upper()[d] || obj.violation(moved.data()) > 0)
+            continue;
+          columns.push_back(d);
+          steps.push_back(h);
+        }
         struct Work {
           std::string what;
           std::function<std::string(int)> run;  ///< returns a digest of its result
@@ -212,18 +221,15 @@ int parallel_efficiency(const std::string& work, int threads, const std::string&
                for (const auto& e : out) v.push_back(e.objective);
                return digest(v);
              }},
-            {"Jacobian (" + std::to_string(jac.size()) + " points)",
-             [&, r = std::vector<std::vector<double>>(
-                     jac.size(), std::vector<double>(obj.fit_samples()))](int t) mutable {
-               std::vector<const double*> p;
+            {"polish Jacobian (" + std::to_string(columns.size()) + " columns)",
+             [&, r = std::vector<double>(obj.fit_samples()),
+              J = std::vector<std::vector<double>>(
+                  columns.size(), std::vector<double>(obj.fit_samples()))](int t) mutable {
                std::vector<double*> o;
-               for (std::size_t k = 0; k < jac.size(); ++k) {
-                 p.push_back(jac[k].data());
-                 o.push_back(r[k].data());
-               }
-               obj.fit_residuals_population(p, o, t);
-               std::vector<double> v;
-               for (const auto& rk : r) v.push_back(rk[rk.size() / 2]);
+               for (auto& c : J) o.push_back(c.data());
+               fit.residuals_and_differences(xs[0].data(), columns, steps, r.data(), o, t);
+               std::vector<double> v{r[r.size() / 2]};
+               for (const auto& c : J) v.push_back(c[c.size() / 2]);
                return digest(v);
              }},
             {"default calibration (cmaes-lm)", [&](int t) {
@@ -318,7 +324,7 @@ int main(int argc, char** argv) {
   auto* par = app.add_subcommand(
       "parallel",
       "Parallel efficiency of the persistent worker pool on this machine: a CMA-ES generation "
-      "(24 candidates), the polish's Jacobian (one point per parameter and the centre) and a whole "
+      "(24 candidates), the polish's Jacobian (one column per free parameter) and a whole "
       "default calibration, on 1 and on --threads threads, on the bundled wearer and a "
       "thesis-protocol session; checks that the results are bit-identical");
   int par_threads = 2;
