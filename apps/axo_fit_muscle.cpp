@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   app.add_option("--evaluations", o.evaluations,
                  "Evaluations per start: cmaes-lm's CMA-ES (default 10000 for 2-muscle in runs "
-                 "of 5000, 80000 for 4-muscle in runs of 20000) or the methods counted in "
+                 "of 5000, 120000 for 4-muscle in runs of 20000) or the methods counted in "
                  "evaluations, NLopt (default 2000)")
       ->check(cli::count_from(1, 1000000000));
   app.add_option("--checkpoint", checkpoint,

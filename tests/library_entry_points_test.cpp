@@ -43,7 +43,7 @@ TEST(LibraryEntryPoints, CalibrationSettingsAreTheMethodsDefaultsWithTheUsersOve
   EXPECT_EQ(d.cmaes.early_fit_samples, 4000u);
   EXPECT_EQ(d.cmaes.early_min_record_samples, 2000u);
   const CalibrationRunSettings four = calibration_settings("cmaes-lm", "4-muscle", {});
-  EXPECT_EQ(four.cmaes.max_evaluations, 80000);
+  EXPECT_EQ(four.cmaes.max_evaluations, 120000);
   EXPECT_EQ(four.cmaes.run_evaluations, 20000);
   EXPECT_TRUE(four.cmaes.diagonal);
   EXPECT_TRUE(d.cmaes.diagonal);

@@ -39,16 +39,17 @@ CalibrationRunSettings default_calibration_settings(const std::string& method,
   // objective, the first part of each of the first two fit exercises (a flexion and an extension),
   // with the muscles' forces projected out (the torque is linear in them), in runs that each give
   // the polish a candidate; the polish runs on all the fit samples, so the search's cost does not
-  // grow with the session. 4-muscle (third design): 1000 samples from each exercise, four runs of
-  // 20000 evaluations; it reached the floor within 30 s on 19 of 21 (session, seed) pairs of seven
-  // sessions, the second design on 4 of the same 7 at seed 1. 2-muscle (session 12): the same
+  // grow with the session. 4-muscle (third design, six runs since session 13): 1000 samples from
+  // each exercise, six runs of 20000 evaluations; with the polish's cheaper Jacobian the two more
+  // runs fit in the 30 s, and reached the floor within 30 s on 35 of 36 (session, seed) pairs of
+  // twelve sessions (seeds 1-3), four runs on 31 of them. 2-muscle (session 12): the same
   // sample x muscle count per evaluation, 2000 samples from each, two runs of 5000; it reached the
   // floor within 5 s on all 30 pairs of ten sessions (seeds 1-3), the full covariance's 5000
   // evaluations on 8000 samples on 24 of them.
   const bool four = model == "4-muscle";
   s.cmaes.diagonal = true;
   s.cmaes.early_projection = true;
-  s.cmaes.max_evaluations = four ? 80000 : 10000;
+  s.cmaes.max_evaluations = four ? 120000 : 10000;
   s.cmaes.run_evaluations = four ? 20000 : 5000;
   s.cmaes.early_fit_samples = four ? 2000 : 4000;
   s.cmaes.early_min_record_samples = four ? 1000 : 2000;
