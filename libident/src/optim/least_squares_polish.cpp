@@ -29,8 +29,7 @@ class Residuals final : public ceres::DynamicCostFunction {
     std::vector<double> x(D);
     for (std::size_t j = 0; j < D; ++j) x[j] = parameters[j][0];
     if (obj_.violation(x.data()) > 0) return false;
-    // Points: the base, then one forward point per parameter whose Jacobian is wanted.
-    std::vector<std::vector<double>> points{x};
+    // One forward step per parameter whose Jacobian is wanted, where it stays feasible.
     std::vector<std::size_t> column;
     std::vector<double> step;
     if (jacobians)
@@ -51,12 +50,11 @@ class Residuals final : public ceres::DynamicCostFunction {
           std::fill(jacobians[j], jacobians[j] + N, 0.0);
           continue;
         }
-        points.push_back(std::move(xp));
         column.push_back(j);
         step.push_back(h);
       }
-    // Each moved point counts as an evaluation, however little of it the problem recomputes.
-    evaluations_ += static_cast<long>(points.size());
+    // x and each moved point count as an evaluation, however little of it the problem recomputes.
+    evaluations_ += 1 + static_cast<long>(column.size());
     if (column.empty()) {
       obj_.residuals_population({x.data()}, {residuals}, threads_);
       return true;

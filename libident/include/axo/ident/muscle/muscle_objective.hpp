@@ -98,7 +98,7 @@ class MuscleObjective {
   /// parameter axes: J[k][n] = (r_n(x + steps[k] e_columns[k]) - r_n(x)) / steps[k], every moved
   /// point valid. The torque is a sum of the muscles' shares and a parameter moves only its own
   /// muscle's, so each column is that share's difference, from one-muscle kernel runs (seven moved
-  /// points and x in each batch): a third of the work of whole points on 4 muscles, half on 2, and
+  /// points and x in each batch): 2/7 of the work of whole points on 4 muscles, 1/2 on 2, and
   /// free of the cancellation against the other shares. r is the sum of the shares at x (equal to
   /// fit_residuals' to rounding, not to the bit). One task per (fit exercise, batch);
   /// bit-identical for any thread count.
