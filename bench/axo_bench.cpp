@@ -23,6 +23,7 @@
 #include "axo/ident/muscle/muscle_fit_problem.hpp"
 #include "axo/ident/muscle/muscle_objective.hpp"
 #include "axo/ident/muscle/muscle_prior.hpp"
+#include "axo/ident/optim/least_squares_polish.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/run/interrupt.hpp"
 #include "axo/ident/synth/held_out_wearers.hpp"
@@ -190,19 +191,16 @@ int parallel_efficiency(const std::string& work, int threads, const std::string&
             x[d] = rng.uniform(problem.lower()[d], problem.upper()[d]);
           if (obj.violation(x.data()) == 0) xs.push_back(x);
         }
-        // The polish's Jacobian at the first candidate: one column per free parameter (the delays
-        // held), each stepped by 1e-6 of its range where that stays feasible.
+        // The polish's Jacobian at the first candidate, with the polish's steps: one column per
+        // free parameter (the delays held).
         std::vector<std::size_t> columns;
         std::vector<double> steps;
-        for (std::size_t d = 0; d < problem.dimension(); ++d) {
-          std::vector<double> moved = xs[0];
-          const double h = 1e-6 * (problem.upper()[d] - problem.lower()[d]);
-          moved[d] += h;
-          if (fit.held(d) || moved[d] > problem.upper()[d] || obj.violation(moved.data()) > 0)
-            continue;
-          columns.push_back(d);
-          steps.push_back(h);
-        }
+        const std::vector<double> h = forward_difference_steps(fit, xs[0]);
+        for (std::size_t d = 0; d < h.size(); ++d)
+          if (h[d] != 0) {
+            columns.push_back(d);
+            steps.push_back(h[d]);
+          }
         struct Work {
           std::string what;
           std::function<std::string(int)> run;  ///< returns a digest of its result

@@ -7,6 +7,7 @@
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/muscle/muscle_fit_problem.hpp"
 #include "axo/ident/muscle/muscle_objective.hpp"
+#include "axo/ident/optim/least_squares_polish.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 
 using namespace axo::ident;
@@ -63,25 +64,21 @@ void BM_Kernel(benchmark::State& state, const std::string& model) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-/// One Jacobian of the polish at the first point: every free parameter (the delays held) moved
-/// by 1e-7 of its range, forward where that stays feasible.
+/// One Jacobian of the polish at the first point, with the polish's steps
+/// (forward_difference_steps: every free parameter, the delays held).
 void BM_Jacobian(benchmark::State& state, const std::string& model, bool whole) {
   Fixture& f = fixture(model);
   const MuscleObjective obj(f.data);
   const MuscleFitProblem problem(obj, f.data.setup);
   const std::vector<double>& x = f.xs[0];
-  const auto lo = problem.lower(), hi = problem.upper();
   std::vector<std::size_t> columns;
   std::vector<double> steps;
-  for (std::size_t j = 0; j < x.size(); ++j) {
-    if (problem.held(j)) continue;
-    std::vector<double> moved = x;
-    double h = 1e-7 * (hi[j] - lo[j]);
-    moved[j] += h;
-    if (moved[j] > hi[j] || problem.violation(moved.data()) > 0) h = -h;
-    columns.push_back(j);
-    steps.push_back(h);
-  }
+  const std::vector<double> h = forward_difference_steps(problem, x);
+  for (std::size_t j = 0; j < x.size(); ++j)
+    if (h[j] != 0) {
+      columns.push_back(j);
+      steps.push_back(h[j]);
+    }
   std::vector<double> r(obj.fit_samples());
   std::vector<std::vector<double>> J(columns.size(), std::vector<double>(obj.fit_samples()));
   std::vector<double*> out;

@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "axo/ident/muscle/muscle_fit_problem.hpp"
+#include "axo/ident/optim/least_squares_polish.hpp"
 #include "axo/ident/optim/random_stream.hpp"
 #include "axo/models/hill_parameter_table.hpp"
 #include "support/golden.hpp"
@@ -174,20 +175,15 @@ TEST(MuscleObjective, JacobianFromOneMusclesShareIsTheWholePointsDifference) {
     const MuscleFitProblem problem(fast, setup);
     RandomStream rng(model == "2-muscle" ? 21 : 22);
     const std::vector<double> x = random_feasible(reference, rng);
-    const auto lo = problem.lower(), hi = problem.upper();
+    // The polish's step rule, at a coarser fraction so that rounding is a smaller share.
     std::vector<std::size_t> columns;
     std::vector<double> steps;
-    for (std::size_t j = 0; j < x.size(); ++j) {
-      if (problem.held(j)) continue;
-      double h = 1e-6 * (hi[j] - lo[j]);
-      std::vector<double> moved = x;
-      moved[j] += h;
-      if (moved[j] > hi[j] || problem.violation(moved.data()) > 0) h = -h;
-      moved[j] = x[j] + h;
-      if (moved[j] < lo[j] || problem.violation(moved.data()) > 0) continue;
-      columns.push_back(j);
-      steps.push_back(h);
-    }
+    const std::vector<double> h = forward_difference_steps(problem, x, 1e-6);
+    for (std::size_t j = 0; j < x.size(); ++j)
+      if (h[j] != 0) {
+        columns.push_back(j);
+        steps.push_back(h[j]);
+      }
     ASSERT_GT(columns.size(), x.size() / 2) << model;
     const std::size_t N = fast.fit_samples(), K = columns.size();
     const auto run = [&](bool whole, int threads, std::vector<double>& r,

@@ -227,3 +227,48 @@ TEST(OptimizerInterface, ThePolishScreensTheCandidatesAndGoesOnFromTheBest) {
   EXPECT_EQ(off.x, plain.x);
   EXPECT_THROW(LevenbergMarquardt(50, -1), std::invalid_argument);
 }
+
+namespace {
+
+/// Box [-1, 2]^4; x_0 + x_1 <= 1.5, and x_3 >= 2 - 1e-7 (pinned next to its upper bound); x_2 held.
+class StepRule final : public LeastSquaresProblem {
+ public:
+  std::size_t dimension() const override { return 4; }
+  std::vector<double> lower() const override { return {-1, -1, -1, -1}; }
+  std::vector<double> upper() const override { return {2, 2, 2, 2}; }
+  void evaluate(const double* const* x, std::size_t count, Evaluation* out) const override {
+    for (std::size_t k = 0; k < count; ++k) out[k] = {0.0, violation(x[k])};
+  }
+  double violation(const double* x) const override {
+    return std::max(0.0, x[0] + x[1] - 1.5) + std::max(0.0, 2 - 1e-7 - x[3]);
+  }
+  std::size_t residual_count() const override { return 1; }
+  void residuals(const double* const* x, std::size_t count, double* const* out) const override {
+    for (std::size_t k = 0; k < count; ++k) out[k][0] = x[k][0];
+  }
+  std::vector<std::string> parameter_names() const override { return {"a", "b", "c", "d"}; }
+  bool held(std::size_t j) const override { return j == 2; }
+};
+
+}  // namespace
+
+TEST(OptimizerInterface, ForwardDifferenceStepsStepInwardAtABoundOrAConstraintAndSkipTheHeld) {
+  // The rule stated in least_squares_polish.hpp, worked by hand on the box [-1, 2] (range 3):
+  // fraction x range forward; backward at the upper bound or where forward breaks a constraint;
+  // none for a held parameter or where neither direction is feasible (x_3 is pinned within 1e-7
+  // of its bound, and a backward step of 3e-7 leaves the pin).
+  const StepRule p;
+  const double h = 1e-7 * 3.0;
+  EXPECT_EQ(forward_difference_steps(p, {0.5, 0.25, 0, 2}), (std::vector<double>{h, h, 0, 0}));
+  EXPECT_EQ(forward_difference_steps(p, {1.0, 0.5, 0, 2}), (std::vector<double>{-h, -h, 0, 0}));
+  EXPECT_EQ(forward_difference_steps(p, {2, -1, 0, 2}), (std::vector<double>{-h, h, 0, 0}));
+  const std::vector<double> coarse = forward_difference_steps(p, {0.5, 0.25, 0, 2}, 1e-3);
+  EXPECT_DOUBLE_EQ(coarse[0], 3e-3);
+  EXPECT_DOUBLE_EQ(coarse[1], 3e-3);
+  EXPECT_EQ(coarse[2], 0.0);
+  EXPECT_EQ(coarse[3], 0.0);
+  EXPECT_EQ(kPolishStepFraction, 1e-7);  // the polish's own, stated in its header
+  EXPECT_THROW(forward_difference_steps(p, {0.5, 0.25, 0}), std::invalid_argument);
+  for (double bad : {0.0, 1.0, -1e-7, double(NAN)})
+    EXPECT_THROW(forward_difference_steps(p, {0.5, 0.25, 0, 2}, bad), std::invalid_argument);
+}

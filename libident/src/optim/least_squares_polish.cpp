@@ -12,13 +12,37 @@
 
 namespace axo::ident {
 
+std::vector<double> forward_difference_steps(const LeastSquaresProblem& problem,
+                                             const std::vector<double>& x, double fraction) {
+  const std::size_t D = problem.dimension();
+  if (x.size() != D)
+    throw std::invalid_argument("forward_difference_steps: x has " + std::to_string(x.size()) +
+                                " values, expected " + std::to_string(D));
+  if (!(fraction > 0 && fraction < 1))
+    throw std::invalid_argument("forward_difference_steps: fraction must be in (0, 1), got " +
+                                std::to_string(fraction));
+  const std::vector<double> lo = problem.lower(), hi = problem.upper();
+  std::vector<double> steps(D, 0.0), moved = x;
+  for (std::size_t j = 0; j < D; ++j) {
+    if (problem.held(j)) continue;
+    double h = fraction * (hi[j] - lo[j]);
+    moved[j] = x[j] + h;
+    if (moved[j] > hi[j] || problem.violation(moved.data()) > 0) {
+      h = -h;
+      moved[j] = x[j] + h;
+    }
+    if (!(moved[j] < lo[j]) && problem.violation(moved.data()) <= 0) steps[j] = h;
+    moved[j] = x[j];
+  }
+  return steps;
+}
+
 namespace {
 
 class Residuals final : public ceres::DynamicCostFunction {
  public:
-  Residuals(const LeastSquaresProblem& obj, const std::vector<double>& lo,
-            const std::vector<double>& hi, int threads, std::atomic<long>& evaluations)
-      : obj_(obj), lo_(lo), hi_(hi), threads_(std::max(1, threads)), evaluations_(evaluations) {
+  Residuals(const LeastSquaresProblem& obj, int threads, std::atomic<long>& evaluations)
+      : obj_(obj), threads_(std::max(1, threads)), evaluations_(evaluations) {
     for (std::size_t j = 0; j < obj.dimension(); ++j) AddParameterBlock(1);
     SetNumResiduals(static_cast<int>(obj.residual_count()));
   }
@@ -32,27 +56,18 @@ class Residuals final : public ceres::DynamicCostFunction {
     // One forward step per parameter whose Jacobian is wanted, where it stays feasible.
     std::vector<std::size_t> column;
     std::vector<double> step;
-    if (jacobians)
+    if (jacobians) {
+      const std::vector<double> h = forward_difference_steps(obj_, x);
       for (std::size_t j = 0; j < D; ++j) {
         if (!jacobians[j]) continue;
-        if (obj_.held(j)) {
-          std::fill(jacobians[j], jacobians[j] + N, 0.0);
-          continue;
-        }
-        double h = 1e-7 * (hi_[j] - lo_[j]);
-        std::vector<double> xp = x;
-        xp[j] = x[j] + h;
-        if (xp[j] > hi_[j] || obj_.violation(xp.data()) > 0) {
-          h = -h;
-          xp[j] = x[j] + h;
-        }
-        if (xp[j] < lo_[j] || obj_.violation(xp.data()) > 0) {
+        if (h[j] == 0) {
           std::fill(jacobians[j], jacobians[j] + N, 0.0);
           continue;
         }
         column.push_back(j);
-        step.push_back(h);
+        step.push_back(h[j]);
       }
+    }
     // x and each moved point count as an evaluation, however little of it the problem recomputes.
     evaluations_ += 1 + static_cast<long>(column.size());
     if (column.empty()) {
@@ -67,7 +82,6 @@ class Residuals final : public ceres::DynamicCostFunction {
 
  private:
   const LeastSquaresProblem& obj_;
-  std::vector<double> lo_, hi_;
   int threads_;
   std::atomic<long>& evaluations_;
 };
@@ -121,8 +135,7 @@ PolishProblem build_problem(const LeastSquaresProblem& obj, std::vector<double>&
   pp.problem = std::make_unique<ceres::Problem>(po);
   std::vector<double*> blocks;
   for (std::size_t j = 0; j < D; ++j) blocks.push_back(&x[j]);
-  pp.problem->AddResidualBlock(new Residuals(obj, pp.lo, pp.hi, threads, evaluations), nullptr,
-                               blocks);
+  pp.problem->AddResidualBlock(new Residuals(obj, threads, evaluations), nullptr, blocks);
   const std::vector<std::string> names = obj.parameter_names();
   for (std::size_t j = 0; j < D; ++j) {
     pp.params.push_back({names[j], &x[j], pp.lo[j], pp.hi[j]});
@@ -156,7 +169,7 @@ LeastSquaresUncertainty least_squares_uncertainty(const LeastSquaresProblem& obj
     if (!obj.held(j) && u.at_bound[j].empty()) free.push_back(j);
   }
   // Residuals and the Jacobian columns of the free parameters.
-  Residuals cost(obj, pp.lo, pp.hi, threads, evaluations);
+  Residuals cost(obj, threads, evaluations);
   std::vector<const double*> params(D);
   for (std::size_t j = 0; j < D; ++j) params[j] = &x[j];
   std::vector<double> r(N);

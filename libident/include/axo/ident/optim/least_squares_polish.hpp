@@ -4,9 +4,9 @@
 // muscle/muscle_fit_problem.hpp).
 //
 // Each parameter is its own scalar block. The Jacobian is by forward differences through the
-// problem's batched residuals: the perturbed points go through them batch_size() at a time on
-// `threads` threads (the 4-muscle model's Jacobian costs 7 batched evaluations). Steps are 1e-7 of
-// each parameter's range, taken inward at an upper bound or where the forward point would break a
+// problem's residuals_and_differences (problem.hpp; the muscle problem moves only the parameter's
+// own muscle), on `threads` threads. Steps are forward_difference_steps below: 1e-7 of each
+// parameter's range, taken inward at an upper bound or where the forward point would break a
 // constraint. Parameters the problem holds (the muscle delays, integers of grid samples) stay at
 // the start's values. A trial point that breaks a constraint is refused as a failed step, so the
 // result stays feasible.
@@ -46,6 +46,19 @@ struct PolishResult {
   /// search on a bounded problem takes more than one Jacobian in some iterations)
   std::vector<long> history_evaluations;
 };
+
+/// The fraction of each parameter's range the polish steps by in its forward differences.
+inline constexpr double kPolishStepFraction = 1e-7;
+
+/// The polish's forward-difference step of each parameter at a feasible x: `fraction` of its
+/// range, forward, or backward where the forward point leaves the box or breaks a constraint; 0
+/// (no column: the Jacobian's column is zero) for a held parameter and where neither direction is
+/// feasible. The one rule the polish, the uncertainty and the benchmarks that time the polish's
+/// Jacobian use. Throws std::invalid_argument when x is of the wrong size or fraction is not in
+/// (0, 1).
+std::vector<double> forward_difference_steps(const LeastSquaresProblem& problem,
+                                             const std::vector<double>& x,
+                                             double fraction = kPolishStepFraction);
 
 /// How well the data pin each parameter down at x (no solve), from the forward-difference
 /// Jacobian J of the fit residuals with columns scaled by each parameter's search range:
