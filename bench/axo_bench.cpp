@@ -2,6 +2,7 @@
 // settings) and CMA-ES on exactly our objective, plus the kernel's cost per (sample x muscle)
 // (issue 8). A benchmark, not a test: it prints figures and writes them as JSON.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <bit>
 #include <chrono>
@@ -53,10 +54,17 @@ double since(Clock::time_point t0) {
 struct Case {
   std::string label, manifest, model;
   std::optional<runtime::MuscleRuntimeConfig> truth;
-  std::string wearer;    ///< the person (a prior never comes from the same one)
-  std::string protocol;  ///< "bench" (1 + 1 fit exercises) or "thesis" (3 + 3)
-  bool held_out{false};  ///< not looked at while the defaults were designed
+  std::string wearer;       ///< the person (a prior never comes from the same one)
+  std::string protocol;     ///< "bench" (1 + 1 fit exercises) or "thesis" (3 + 3)
+  bool held_out{false};     ///< not looked at while the defaults were designed
+  std::string implausible;  ///< a held-out draw that is not a person: why (reported, no target)
 };
+
+/// The mark after a case's rows: held out, and implausible (then not one of the targets).
+std::string case_mark(const Case& c) {
+  if (!c.held_out) return "";
+  return c.implausible.empty() ? "  (held out)" : "  (held out; implausible, not a target)";
+}
 
 double validation_nmse(const MuscleObjective& obj, const CalibrationData& data,
                        const std::vector<double>& x) {
@@ -319,6 +327,10 @@ int main(int argc, char** argv) {
   cal->add_flag("--skip-prior", skip_prior, "No runs with a prior from the other wearers");
   cal->add_flag("--skip-thesis", skip_thesis, "No thesis-protocol sessions");
   cal->add_flag("--skip-held-out", skip_held_out, "No held-out wearers");
+  std::vector<std::string> wearers_wanted;
+  cal->add_option("--wearer", wearers_wanted,
+                  "Only these wearers' cases (bundled, second, held-out-N; a prior then comes from "
+                  "the other wearers run)");
   auto* par = app.add_subcommand(
       "parallel",
       "Parallel efficiency of the persistent worker pool on this machine: a CMA-ES generation "
@@ -347,7 +359,7 @@ int main(int argc, char** argv) {
     if (!session.empty()) {
       const fs::path truth_path = fs::path(session).parent_path() / "truth.pack.json";
       for (const auto& m : models_wanted) {
-        Case c{session, session, m, std::nullopt, session, "given", false};
+        Case c{session, session, m, std::nullopt, session, "given", false, ""};
         if (fs::exists(truth_path)) {
           const auto t =
               runtime::load_muscle_pack(read_pack_file(truth_path.string()), truth_path.string());
@@ -370,6 +382,16 @@ int main(int argc, char** argv) {
       }
       if (!skip_held_out)
         for (const std::string& h : held_out_wearer_names()) specs.push_back({h, "bench", true});
+      if (!wearers_wanted.empty()) {
+        for (const std::string& w : wearers_wanted)
+          if (std::none_of(specs.begin(), specs.end(),
+                           [&](const Spec& sp) { return sp.wearer == w; }))
+            throw std::invalid_argument("--wearer " + w + ": not one of this run's wearers");
+        std::erase_if(specs, [&](const Spec& sp) {
+          return std::find(wearers_wanted.begin(), wearers_wanted.end(), sp.wearer) ==
+                 wearers_wanted.end();
+        });
+      }
       for (const Spec& sp : specs)
         for (const auto& m : models_wanted) {
           runtime::MuscleRuntimeConfig truth =
@@ -377,8 +399,10 @@ int main(int argc, char** argv) {
           std::vector<SessionExerciseSpec> exercises =
               sp.protocol == "thesis" ? thesis_protocol_exercises() : bundled_wearer_exercises();
           SessionNoise noise;
+          std::string implausible;
           if (sp.held_out) {
             const HeldOutWearer w = held_out_wearer(sp.wearer);
+            implausible = w.implausible;
             truth = w.truth;
             exercises = at_speed(exercises, w.speed_deg_s);
             noise = w.noise;
@@ -398,7 +422,7 @@ int main(int argc, char** argv) {
           write_file_atomically((dir / "truth.pack.json").string(), s.truth_pack.dump(2) + "\n");
           cases.push_back({tag + "/" + m, (dir / "session.json").string(), m,
                            *runtime::load_muscle_pack(s.truth_pack, "truth"), sp.wearer,
-                           sp.protocol, sp.held_out});
+                           sp.protocol, sp.held_out, implausible});
         }
     }
     // PaGMO's rows from an earlier report of the same sessions (its results do not depend on
@@ -444,7 +468,7 @@ int main(int argc, char** argv) {
       std::printf("%-22s %-28s %8.2f %8ld %11.5g %7.3f %8.4f %8s %8s%s\n", d.c.label.c_str(),
                   r.name.c_str(), r.wall_s, r.evaluations, r.fit_mse, r.fit_mse / d.floor,
                   r.validation, opt(r.time_to_floor_s).c_str(), opt(r.time_to_pagmo_s).c_str(),
-                  d.c.held_out ? "  (held out)" : "");
+                  case_mark(d.c).c_str());
       std::fflush(stdout);
       report["runs"].push_back(
           {{"case", d.c.label},
@@ -452,6 +476,8 @@ int main(int argc, char** argv) {
            {"wearer", d.c.wearer},
            {"protocol", d.c.protocol},
            {"held_out", d.c.held_out},
+           {"implausible",
+            d.c.implausible.empty() ? nlohmann::json(nullptr) : nlohmann::json(d.c.implausible)},
            {"name", r.name},
            {"model", d.c.model},
            {"default", r.is_default},
@@ -619,7 +645,7 @@ int main(int argc, char** argv) {
                     !d.pagmo_pso_wall ? "-"
                     : pagmo_met       ? "met"
                                       : "NOT",
-                    d.c.held_out ? "  (held out)" : "");
+                    case_mark(d.c).c_str());
       }
     }
     std::printf("kernel: %s ns per (sample x muscle), one core\n",

@@ -16,6 +16,7 @@ namespace {
 struct Recipe {
   double body_scale, speed_deg_s, emg_background, force_noise_N;
   std::uint64_t seed;
+  const char* implausible{nullptr};  ///< why the draw is not a person; kept as it was run
 };
 
 constexpr Recipe kRecipes[] = {
@@ -43,7 +44,17 @@ constexpr Recipe kRecipes[] = {
     // large with the quietest EMG, slow. (The seed pairs ...a0/a1 to ...a4/a5 each left xi of the
     // third muscle at the bundled 0.99; replaced before any session was simulated.)
     {0.97, 80.0, 0.06, 0.35, 0x48454c44'4f5554a6ull},
-    {1.03, 55.0, 0.015, 0.75, 0x48454c44'4f5554a7ull},
+    // Found after its blind run: the draw's Kin-Com force reaches 1600 N in extension.
+    {1.03, 55.0, 0.015, 0.75, 0x48454c44'4f5554a7ull,
+     "its simulated Kin-Com force reaches 1600 N in extension (350 N m at the 0.22 m lever, "
+     "beyond any person; the bundled wearer's about 180 N), so the fit's floor is not the noise's"},
+    // Added in session 14, with the plausibility check (the Kin-Com force below
+    // kPlausibleKinComForceN) in the test, before any run: the smallest wearer, fast, with the
+    // noisiest EMG and the quietest force; the largest, with the quietest EMG and the noisiest
+    // force. (Seeds ...b0/b1 to ...b6/b7 left xi of the third muscle at the bundled 0.99, and
+    // ...b6 drew a Kin-Com force over the bound; replaced before any session was calibrated.)
+    {0.80, 100.0, 0.07, 0.25, 0x48454c44'4f5554b8ull},
+    {1.20, 70.0, 0.01, 1.2, 0x48454c44'4f5554b9ull},
 };
 
 /// One muscle's parameters drawn around `base`: the poles moved by N(0, 0.15), the delay by
@@ -90,6 +101,7 @@ HeldOutWearer held_out_wearer(const std::string& name) {
   w.body_scale = r.body_scale;
   w.speed_deg_s = r.speed_deg_s;
   w.noise = {r.emg_background, r.force_noise_N};
+  if (r.implausible) w.implausible = r.implausible;
   w.truth = bundled_wearer_truth();
   RandomStream rng(r.seed);
   for (auto& m : w.truth.muscles) m.spec.hill = draw(m.spec.hill, r.body_scale, rng);

@@ -3,7 +3,13 @@
 // the bundled and the second wearer in anthropometry (a body scale: muscle and tendon lengths
 // times s, forces times s^2), in every Hill parameter (drawn, seeded, around the bundled wearer's
 // and kept admissible), in the EMG's background noise and the Kin-Com force noise, and in the
-// Kin-Com's speed. `axo-simulate session --wearer held-out-1` (to -10) records one.
+// Kin-Com's speed. `axo-simulate session --wearer held-out-1` (to -12) records one.
+//
+// Plausible: each wearer's simulated Kin-Com force (2- and 4-muscle, every exercise) stays below
+// kPlausibleKinComForceN, an elbow torque of 110 N m at the 0.22 m lever, above what strong adults
+// reach isokinetically; the recipes' test checks it. A draw found implausible after its run keeps
+// its name and recipe (its runs are on record) and says why in `implausible`; the bench reports it
+// apart, not as a target.
 #pragma once
 
 #include <string>
@@ -19,13 +25,17 @@ struct HeldOutWearer {
   double body_scale{1.0};              ///< relative to the bundled wearer
   double speed_deg_s{60.0};            ///< of every Kin-Com exercise
   SessionNoise noise;
+  std::string implausible;  ///< empty for a plausible wearer; otherwise why it is not a person
 };
+
+/// The largest Kin-Com force a plausible held-out wearer's session reaches.
+inline constexpr double kPlausibleKinComForceN = 500.0;
 
 /// The held-out wearer of that name; throws std::invalid_argument naming the known ones
 /// otherwise.
 HeldOutWearer held_out_wearer(const std::string& name);
 
-/// The names `held_out_wearer` knows ("held-out-1" to "held-out-10").
+/// The names `held_out_wearer` knows ("held-out-1" to "held-out-12").
 std::vector<std::string> held_out_wearer_names();
 
 /// `exercises` at another Kin-Com speed (the same ranges and repetitions: a faster exercise is
