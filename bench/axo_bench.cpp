@@ -169,10 +169,18 @@ std::string bench_session(const std::string& work, const std::string& name,
   return (dir / "session.json").string();
 }
 
-int parallel_efficiency(const std::string& work, int threads, const std::string& json_out) {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+int parallel_efficiency(const std::string& work, int threads, int repeats,
+                        const std::string& json_out) {
   install_interrupt_handlers("axo-bench");
   try {
     nlohmann::json report = {{"threads", threads},
+                             {"repeats", repeats},
                              {"hardware_concurrency", std::thread::hardware_concurrency()},
                              {"cases", nlohmann::json::array()}};
     std::printf("%-26s %-34s %10s %10s %8s %10s %s\n", "session / model", "work", "1 thread",
@@ -249,13 +257,25 @@ int parallel_efficiency(const std::string& work, int threads, const std::string&
           std::string d1, dT;
           const bool whole = w.what.rfind("default", 0) == 0;
           double t1 = 0, tT = 0;
-          if (whole) {  // long: once each
-            auto t0 = Clock::now();
-            d1 = w.run(1);
-            t1 = since(t0);
-            t0 = Clock::now();
-            dT = w.run(threads);
-            tT = since(t0);
+          std::vector<double> runs1, runsT;
+          if (whole) {  // long: `repeats` times each, alternating, the medians
+            bool same = true;
+            for (int k = 0; k < repeats; ++k) {
+              auto t0 = Clock::now();
+              const std::string a = w.run(1);
+              runs1.push_back(since(t0));
+              t0 = Clock::now();
+              const std::string b = w.run(threads);
+              runsT.push_back(since(t0));
+              if (k == 0) {
+                d1 = a;
+                dT = b;
+              }
+              same = same && a == d1 && b == dT;
+            }
+            if (!same) dT = "differs between repeats";
+            t1 = median(runs1);
+            tT = median(runsT);
           } else {
             t1 = seconds_per_call([&] { d1 = w.run(1); });
             tT = seconds_per_call([&] { dT = w.run(threads); });
@@ -272,7 +292,9 @@ int parallel_efficiency(const std::string& work, int threads, const std::string&
                                      {"threads_s", tT},
                                      {"speedup", speedup},
                                      {"efficiency", speedup / threads},
-                                     {"bit_identical", d1 == dT}});
+                                     {"bit_identical", d1 == dT},
+                                     {"one_thread_runs_s", runs1},
+                                     {"threads_runs_s", runsT}});
         }
       }
     if (!json_out.empty()) write_file_atomically(json_out, report.dump(2) + "\n");
@@ -342,6 +364,12 @@ int main(int argc, char** argv) {
       ->check(axo::cli::count_from(2, 1024))
       ->capture_default_str();
   par->add_option("--work", work, "Folder for the generated sessions")->capture_default_str();
+  int par_repeats = 3;
+  par->add_option("--repeats", par_repeats,
+                  "Whole calibrations timed this many times on each thread count, alternating; "
+                  "the medians are printed (one run of a few seconds varies by 10 % here)")
+      ->check(axo::cli::count_from(1, 100))
+      ->capture_default_str();
   par->add_option("--json", json_out, "Write the figures as JSON");
   app.require_subcommand(1);
   app.footer(axo::cli::exit_codes_footer());
@@ -349,7 +377,7 @@ int main(int argc, char** argv) {
   if (const int code = axo::cli::parse(app, argc, argv); code >= 0) return code;
   quiet_solver_logging();
   install_interrupt_handlers("axo-bench");
-  if (par->parsed()) return parallel_efficiency(work, par_threads, json_out);
+  if (par->parsed()) return parallel_efficiency(work, par_threads, par_repeats, json_out);
   try {
     if (!json_out.empty()) {  // before minutes of work
       const fs::path parent = fs::path(json_out).parent_path();
