@@ -349,10 +349,11 @@ int main(int argc, char** argv) {
   cal->add_flag("--skip-prior", skip_prior, "No runs with a prior from the other wearers");
   cal->add_flag("--skip-thesis", skip_thesis, "No thesis-protocol sessions");
   cal->add_flag("--skip-held-out", skip_held_out, "No held-out wearers");
-  std::vector<std::string> wearers_wanted;
+  std::vector<std::string> wearers_wanted, known_wearers = {"bundled", "second"};
+  for (const std::string& h : held_out_wearer_names()) known_wearers.push_back(h);
   cal->add_option("--wearer", wearers_wanted,
-                  "Only these wearers' cases (bundled, second, held-out-N; a prior then comes from "
-                  "the other wearers run)");
+                  "Only these wearers' cases (a prior then comes from the other wearers run)")
+      ->check(CLI::IsMember(known_wearers));
   auto* par = app.add_subcommand(
       "parallel",
       "Parallel efficiency of the persistent worker pool on this machine: a CMA-ES generation "

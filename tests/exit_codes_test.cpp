@@ -88,6 +88,14 @@ TEST(ExitCodes, UsageErrorsAreTwo) {
   EXPECT_LT(threads.err.size(), 200u) << "a range of 300 digits again?";
   const auto missing = run({kApps + "axo-validate", "--out", t / "r"}, t);
   EXPECT_EQ(missing.code, 2) << missing.err;
+  // A wearer the bench does not know, before any session is simulated: the known ones named.
+  const auto wearer = run({std::string(AXO_TEST_BINARY_DIR) + "/bench/axo-bench", "calibration",
+                           "--wearer", "held-out-99", "--work", t / "work"},
+                          t);
+  EXPECT_EQ(wearer.code, 2) << wearer.err;
+  EXPECT_NE(wearer.err.find("held-out-99"), std::string::npos) << wearer.err;
+  EXPECT_NE(wearer.err.find("held-out-12"), std::string::npos) << wearer.err;
+  EXPECT_FALSE(fs::exists(t / "work"));
 }
 
 TEST(ExitCodes, BadInputIsOne) {
