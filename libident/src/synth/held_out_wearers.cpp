@@ -47,7 +47,7 @@ constexpr Recipe kRecipes[] = {
     // Found after its blind run: the draw's Kin-Com force reaches 1600 N in extension.
     {1.03, 55.0, 0.015, 0.75, 0x48454c44'4f5554a7ull,
      "its simulated Kin-Com force reaches 1600 N in extension (350 N m at the 0.22 m lever, "
-     "beyond any person; the bundled wearer's about 180 N), so the fit's floor is not the noise's"},
+     "beyond any person), so the fit's floor is not the noise's"},
     // Added in session 14, with the plausibility check (the Kin-Com force below
     // kPlausibleKinComForceN) in the test, before any run: the smallest wearer, fast, with the
     // noisiest EMG and the quietest force; the largest, with the quietest EMG and the noisiest
