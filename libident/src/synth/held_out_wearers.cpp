@@ -17,6 +17,7 @@ struct Recipe {
   double body_scale, speed_deg_s, emg_background, force_noise_N;
   std::uint64_t seed;
   const char* implausible{nullptr};  ///< why the draw is not a person; kept as it was run
+  bool thesis_protocol{false};       ///< the bench runs it on the thesis's protocol
 };
 
 constexpr Recipe kRecipes[] = {
@@ -55,6 +56,15 @@ constexpr Recipe kRecipes[] = {
     // ...b6 drew a Kin-Com force over the bound; replaced before any session was calibrated.)
     {0.80, 100.0, 0.07, 0.25, 0x48454c44'4f5554b8ull},
     {1.20, 70.0, 0.01, 1.2, 0x48454c44'4f5554b9ull},
+    // Added in session 15, before the recombination of the screened candidates was tried, and
+    // not run until the design was fixed: the first held-out wearers on the thesis's protocol
+    // (3 + 3 fit exercises), since every design change since session 11 aimed at the bundled
+    // wearer's thesis-protocol session. A little small, medium EMG and force noise; a little
+    // large and faster, quiet EMG. (Seeds ...c0 and ...c2/c3 left xi of the third muscle at the
+    // bundled 0.99, and ...c0/c1 drew a Kin-Com force over 5000 N; replaced before any session was
+    // calibrated.)
+    {0.92, 65.0, 0.045, 0.6, 0x48454c44'4f5554c4ull, nullptr, true},
+    {1.08, 85.0, 0.025, 0.9, 0x48454c44'4f5554c5ull, nullptr, true},
 };
 
 /// One muscle's parameters drawn around `base`: the poles moved by N(0, 0.15), the delay by
@@ -102,6 +112,7 @@ HeldOutWearer held_out_wearer(const std::string& name) {
   w.speed_deg_s = r.speed_deg_s;
   w.noise = {r.emg_background, r.force_noise_N};
   if (r.implausible) w.implausible = r.implausible;
+  w.thesis_protocol = r.thesis_protocol;
   w.truth = bundled_wearer_truth();
   RandomStream rng(r.seed);
   for (auto& m : w.truth.muscles) m.spec.hill = draw(m.spec.hill, r.body_scale, rng);

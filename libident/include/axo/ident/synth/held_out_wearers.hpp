@@ -3,7 +3,8 @@
 // the bundled and the second wearer in anthropometry (a body scale: muscle and tendon lengths
 // times s, forces times s^2), in every Hill parameter (drawn, seeded, around the bundled wearer's
 // and kept admissible), in the EMG's background noise and the Kin-Com force noise, and in the
-// Kin-Com's speed. `axo-simulate session --wearer held-out-1` (to -12) records one.
+// Kin-Com's speed. `axo-simulate session --wearer held-out-1` (to -14) records one (`--protocol
+// thesis` for the thesis-protocol ones, as the bench runs them).
 //
 // Plausible: each wearer's simulated Kin-Com force (2- and 4-muscle, every exercise) stays below
 // kPlausibleKinComForceN, an elbow torque of 110 N m at the 0.22 m lever, above what strong adults
@@ -26,6 +27,9 @@ struct HeldOutWearer {
   double speed_deg_s{60.0};            ///< of every Kin-Com exercise
   SessionNoise noise;
   std::string implausible;  ///< empty for a plausible wearer; otherwise why it is not a person
+  /// The bench runs this wearer on the thesis's protocol (appendix B: 3 + 3 fit and 2 + 2
+  /// validation exercises) at its speed, instead of the bench protocol (1 + 1 and 1 + 1).
+  bool thesis_protocol{false};
 };
 
 /// The largest Kin-Com force a plausible held-out wearer's session reaches.
@@ -35,7 +39,7 @@ inline constexpr double kPlausibleKinComForceN = 500.0;
 /// otherwise.
 HeldOutWearer held_out_wearer(const std::string& name);
 
-/// The names `held_out_wearer` knows ("held-out-1" to "held-out-12").
+/// The names `held_out_wearer` knows ("held-out-1" to "held-out-14").
 std::vector<std::string> held_out_wearer_names();
 
 /// `exercises` at another Kin-Com speed (the same ranges and repetitions: a faster exercise is
