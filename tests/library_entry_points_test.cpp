@@ -52,6 +52,7 @@ TEST(LibraryEntryPoints, CalibrationSettingsAreTheMethodsDefaultsWithTheUsersOve
   EXPECT_TRUE(four.cmaes.early_projection);
   EXPECT_TRUE(d.cmaes.early_projection);
   EXPECT_EQ(four.polish_screen_iterations, 10);
+  EXPECT_TRUE(four.polish_recombination);
   EXPECT_EQ(calibration_settings("pso", "2-muscle", {}).starts, 200);
   CalibrationOverrides o;
   o.starts = 3;

@@ -49,7 +49,8 @@ TEST_P(ObjectiveAgainstReference, EqualToRelativeOneInABillion) {
   std::vector<double> bad = xs[0];
   bad[0] = 0.5;
   bad[1] = 0.4;  // both poles positive
-  xs.insert(xs.begin() + 3, bad);
+  xs.push_back(bad);  // into place 3 (insert() trips GCC 12's -Warray-bounds here)
+  std::rotate(xs.begin() + 3, xs.end() - 1, xs.end());
   std::vector<Evaluation> batched(xs.size());
   for (std::size_t start = 0; start < xs.size(); start += kObjectiveLanes) {
     const std::size_t count = std::min(kObjectiveLanes, xs.size() - start);
@@ -120,7 +121,8 @@ TEST(MuscleObjective, PopulationOnThePoolIsBitIdenticalForAnyThreadCount) {
   std::vector<double> bad = xs[2];
   bad[0] = 0.5;
   bad[1] = 0.4;
-  xs.insert(xs.begin() + 5, bad);
+  xs.push_back(bad);  // into place 5 (insert() trips GCC 12's -Warray-bounds here)
+  std::rotate(xs.begin() + 5, xs.end() - 1, xs.end());
   std::vector<const double*> ptr;
   for (const auto& x : xs) ptr.push_back(x.data());
   std::vector<Evaluation> by_batch(xs.size());
@@ -324,4 +326,80 @@ TEST(MuscleObjective, ProjectedForcesFitBestAndScoreAsTheirPoint) {
   EXPECT_GT(e.violation, 0);
   EXPECT_TRUE(std::isinf(e.objective));
   EXPECT_EQ(F[2], bad[at[2]]);
+}
+
+TEST(MuscleObjective, RecombinationIsTheBestOfEveryChoiceScoredWhole) {
+  // Muscle by muscle recombination (issue 17): every choice of one point per muscle, built as a
+  // whole point and scored by the whole-point kernel with the forces projected, against the one
+  // Gram matrix of the shares that best_muscle_combination scores them from.
+  const MuscleModelSetup setup = thesis_muscle_model("4-muscle");
+  const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
+  const MuscleCalibrationProblem reference(data);
+  const MuscleObjective fast(data);
+  const MuscleFitProblem given(fast, setup);
+  const auto lo = given.lower(), hi = given.upper();
+  std::vector<double> F_lo, F_hi;
+  for (std::size_t m = 0; m < 4; ++m) {
+    F_lo.push_back(lo[models::hill_index(m, models::HillParameter::F_CEmax)]);
+    F_hi.push_back(hi[models::hill_index(m, models::HillParameter::F_CEmax)]);
+  }
+  RandomStream rng(11);
+  std::vector<std::vector<double>> points;
+  for (int k = 0; k < 3; ++k) points.push_back(random_feasible(reference, rng));
+  std::vector<const double*> ptr;
+  for (const auto& p : points) ptr.push_back(p.data());
+  const std::size_t B = models::kHillParameterCount;
+  double best = INFINITY;
+  std::vector<std::size_t> argmin;
+  std::vector<double> best_forces(4);
+  for (std::size_t choice = 0; choice < 81; ++choice) {
+    std::vector<std::size_t> from{choice / 27, choice / 9 % 3, choice / 3 % 3, choice % 3};
+    std::vector<double> x(4 * B);
+    for (std::size_t m = 0; m < 4; ++m)
+      std::copy(points[from[m]].begin() + static_cast<std::ptrdiff_t>(m * B),
+                points[from[m]].begin() + static_cast<std::ptrdiff_t>((m + 1) * B),
+                x.begin() + static_cast<std::ptrdiff_t>(m * B));
+    Evaluation e;
+    double F[4];
+    fast.evaluate_projected_population({x.data()}, F_lo.data(), F_hi.data(), &e, F, 1);
+    if (e.objective < best) {
+      best = e.objective;
+      argmin = from;
+      best_forces.assign(F, F + 4);
+    }
+  }
+  const auto c = fast.best_muscle_combination(ptr, F_lo.data(), F_hi.data(), 1);
+  EXPECT_NEAR(c.mse, best, 1e-9 * best);
+  EXPECT_EQ(c.from, argmin);
+  for (std::size_t m = 0; m < 4; ++m) EXPECT_NEAR(c.forces[m], best_forces[m], 1e-6 * F_hi[m]);
+  // No point alone does as well as the best mix of these random points (they are far apart).
+  EXPECT_FALSE(argmin[0] == argmin[1] && argmin[1] == argmin[2] && argmin[2] == argmin[3]);
+  // The same to the last bit on any number of threads.
+  const auto c3 = fast.best_muscle_combination(ptr, F_lo.data(), F_hi.data(), 3);
+  EXPECT_EQ(c3.mse, c.mse);
+  EXPECT_EQ(c3.from, c.from);
+  EXPECT_EQ(c3.forces, c.forces);
+  // Through the problem: the combined point itself, with those forces, scores the MSE.
+  std::vector<double> x;
+  Evaluation e;
+  ASSERT_TRUE(given.recombine_blocks(points, 2, x, e));
+  EXPECT_NEAR(e.objective, c.mse, 1e-9 * c.mse);
+  EXPECT_NEAR(fast(x).objective, c.mse, 1e-9 * c.mse);
+  for (std::size_t m = 0; m < 4; ++m) {
+    EXPECT_EQ(x[m * B + 3], points[c.from[m]][m * B + 3]);  // a block's other parameters as given
+    EXPECT_EQ(x[models::hill_index(m, models::HillParameter::F_CEmax)], c.forces[m]);
+  }
+  // Refused or declined: an infeasible point is left out, and one feasible point is no mix.
+  std::vector<double> bad = points[0];
+  bad[0] = 0.5;
+  bad[1] = 0.4;  // both poles positive
+  const std::vector<std::vector<double>> one_feasible{points[1], bad},
+      short_point{points[0], std::vector<double>(5, 0.0)};
+  EXPECT_FALSE(given.recombine_blocks(one_feasible, 1, x, e));
+  const std::vector<const double*> infeasible{bad.data()}, none;
+  EXPECT_THROW(fast.best_muscle_combination(infeasible, F_lo.data(), F_hi.data(), 1),
+               std::invalid_argument);
+  EXPECT_THROW(fast.best_muscle_combination(none, F_lo.data(), F_hi.data(), 1),
+               std::invalid_argument);
+  EXPECT_THROW(given.recombine_blocks(short_point, 1, x, e), std::invalid_argument);
 }

@@ -230,6 +230,81 @@ TEST(OptimizerInterface, ThePolishScreensTheCandidatesAndGoesOnFromTheBest) {
 
 namespace {
 
+/// Two independent ManyBasins, one per coordinate (each coordinate a block of its own): the
+/// residuals are a sum of parts, each moved by its own block, as recombine_blocks wants.
+class TwoBlockBasins final : public LeastSquaresProblem {
+ public:
+  std::size_t dimension() const override { return 2; }
+  std::vector<double> lower() const override { return {-2.5, -2.5}; }
+  std::vector<double> upper() const override { return {4, 4}; }
+  static double block_sse(double x) {
+    const double a = std::sin(3 * x), b = 0.3 * (x - 3);
+    return a * a + b * b;
+  }
+  void evaluate(const double* const* x, std::size_t count, Evaluation* out) const override {
+    for (std::size_t k = 0; k < count; ++k)
+      out[k] = {(block_sse(x[k][0]) + block_sse(x[k][1])) / 4, 0.0};
+  }
+  std::size_t residual_count() const override { return 4; }
+  void residuals(const double* const* x, std::size_t count, double* const* out) const override {
+    for (std::size_t k = 0; k < count; ++k)
+      for (std::size_t j = 0; j < 2; ++j) {
+        out[k][2 * j] = std::sin(3 * x[k][j]);
+        out[k][2 * j + 1] = 0.3 * (x[k][j] - 3);
+      }
+  }
+  /// Each block from the point whose block fits best (exact: the blocks do not interact).
+  bool recombine_blocks(const std::vector<std::vector<double>>& points, int, std::vector<double>& x,
+                        Evaluation& e) const override {
+    ++recombined;
+    if (points.size() < 2) return false;
+    x = points[0];
+    for (const auto& p : points)
+      for (std::size_t j = 0; j < 2; ++j)
+        if (block_sse(p[j]) < block_sse(x[j])) x[j] = p[j];
+    const double* px = x.data();
+    evaluate(&px, 1, &e);
+    return true;
+  }
+  std::vector<std::string> parameter_names() const override { return {"a", "b"}; }
+  mutable int recombined{0};
+};
+
+}  // namespace
+
+TEST(OptimizerInterface, ThePolishCanGoOnFromTheBestRecombinationOfTheScreenedCandidates) {
+  // Each candidate has one coordinate in the better basin (near 3.1) and one in a worse one (near
+  // -2.1): screened, neither reaches the minimum, and the polish from either stays in its basins.
+  // Recombined block by block, the screened candidates give a start in both better basins.
+  const TwoBlockBasins p;
+  const std::vector<double> start{3.3, -2.0};
+  const std::vector<std::vector<double>> candidates{{3.3, -2.0}, {-2.0, 3.3}};
+  OptimizerRun r;
+  r.start = &start;
+  r.candidates = &candidates;
+  const OptimizerResult screened = LevenbergMarquardt(50, 5).minimize(p, r);
+  EXPECT_GT(screened.best.objective, 0.1);
+  EXPECT_EQ(p.recombined, 0);
+  const LevenbergMarquardt recombining(50, 5, true);
+  EXPECT_EQ(recombining.settings().value("polish_recombination", ""), "blocks");
+  EXPECT_FALSE(LevenbergMarquardt(50, 5).settings().contains("polish_recombination"));
+  const OptimizerResult mixed = recombining.minimize(p, r);
+  EXPECT_EQ(p.recombined, 1);
+  EXPECT_LT(mixed.best.objective, 0.01);
+  EXPECT_NEAR(mixed.x[0], 3.1, 0.1);
+  EXPECT_NEAR(mixed.x[1], 3.1, 0.1);
+  EXPECT_GT(mixed.evaluations, 0);
+  // A problem without blocks (the default recombine_blocks): the screening's result as before.
+  const ManyBasins one;
+  const std::vector<double> s1{-2.0};
+  const std::vector<std::vector<double>> c1{{-2.0}, {3.3}};
+  r.start = &s1;
+  r.candidates = &c1;
+  EXPECT_EQ(recombining.minimize(one, r).x, LevenbergMarquardt(50, 5).minimize(one, r).x);
+}
+
+namespace {
+
 /// Box [-1, 2]^4; x_0 + x_1 <= 1.5, and x_3 >= 2 - 1e-7 (pinned next to its upper bound); x_2 held.
 class StepRule final : public LeastSquaresProblem {
  public:

@@ -56,6 +56,13 @@ CalibrationRunSettings default_calibration_settings(const std::string& method,
   // Each CMA-ES restart's best is polished for 10 LM iterations first; the polish goes on from
   // the best of them.
   s.polish_screen_iterations = 10;
+  // 4-muscle (session 15): the screened candidates' best recombination muscle by muscle
+  // (MuscleFitProblem::recombine_blocks) is polished too, before the best candidate, and the
+  // better end kept; it reached the floor within 30 s on the one session of the table that six
+  // runs did not (the bundled wearer's thesis-protocol session, seed 1) and lowered most final
+  // ratios. Not for 2-muscle: there it changed the final ratios by at most 0.012 and doubled some
+  // runs' wall time (docs/results/calibration-speed.md).
+  s.polish_recombination = four;
   s.pso.generations = 500;
   s.polish_iterations = 100;
   return s;

@@ -58,6 +58,32 @@ void MuscleFitProblem::complete(std::vector<double>& x) const {
     x[models::hill_index(m, models::HillParameter::F_CEmax)] = F[m];
 }
 
+bool MuscleFitProblem::recombine_blocks(const std::vector<std::vector<double>>& points, int threads,
+                                        std::vector<double>& x, Evaluation& e) const {
+  std::vector<const double*> feasible;
+  for (const auto& p : points) {
+    if (p.size() != dimension())
+      throw std::invalid_argument("MuscleFitProblem::recombine_blocks: a point has " +
+                                  std::to_string(p.size()) + " values, expected " +
+                                  std::to_string(dimension()));
+    if (objective_.violation(p.data()) <= 0) feasible.push_back(p.data());
+  }
+  if (feasible.size() < 2) return false;
+  const MuscleObjective::MuscleCombination c = objective_.best_muscle_combination(
+      feasible, force_lower_.data(), force_upper_.data(), threads);
+  x.assign(dimension(), 0.0);
+  for (std::size_t m = 0; m < objective_.muscles(); ++m) {
+    const double* block = feasible[c.from[m]] + models::hill_index(m, models::HillParameter::C1);
+    std::copy(
+        block, block + models::kHillParameterCount,
+        x.begin() + static_cast<std::ptrdiff_t>(models::hill_index(m, models::HillParameter::C1)));
+    x[models::hill_index(m, models::HillParameter::F_CEmax)] = c.forces[m];
+  }
+  const double* p = x.data();
+  evaluate(&p, 1, &e);
+  return true;
+}
+
 std::vector<double> MuscleFitProblem::lower() const { return setup_.vector_bounds(setup_.lower); }
 
 std::vector<double> MuscleFitProblem::upper() const { return setup_.vector_bounds(setup_.upper); }

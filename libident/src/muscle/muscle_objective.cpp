@@ -123,6 +123,18 @@ struct Shares final : LaneTorqueSink {
   }
 };
 
+/// Every muscle's torque share per lane, out[lane * muscles + m][n].
+struct AllShares final : LaneTorqueSink {
+  double* const* out{};
+  std::size_t count{}, muscles{};
+  bool per_muscle() const override { return true; }
+  void operator()(std::size_t n, const double* tau) override {
+    for (std::size_t l = 0; l < count; ++l)
+      for (std::size_t m = 0; m < muscles; ++m)
+        out[l * muscles + m][n] = tau[m * kObjectiveLanes + l];
+  }
+};
+
 struct Torque final : LaneTorqueSink {
   double* out{};
   void operator()(std::size_t n, const double* tau) override { out[n] = tau[0]; }
@@ -234,6 +246,85 @@ void MuscleObjective::evaluate_projected_population(const std::vector<const doub
     for (std::size_t m = 0; m < M; ++m)
       forces[of[j] * M + m] = std::clamp(r.s[m] * F[m], force_lower[m], force_upper[m]);
   }
+}
+
+MuscleObjective::MuscleCombination MuscleObjective::best_muscle_combination(
+    const std::vector<const double*>& points, const double* force_lower, const double* force_upper,
+    int threads) const {
+  using models::HillParameter;
+  const std::size_t P = points.size(), M = muscles_;
+  if (P == 0) throw std::invalid_argument("MuscleObjective::best_muscle_combination: no points");
+  if (std::pow(static_cast<double>(P), static_cast<double>(M)) > 1e6)
+    throw std::invalid_argument("MuscleObjective::best_muscle_combination: " + std::to_string(P) +
+                                " points give more than 10^6 combinations");
+  for (std::size_t k = 0; k < P; ++k)
+    if (violation(points[k]) > 0)
+      throw std::invalid_argument("MuscleObjective::best_muscle_combination: point " +
+                                  std::to_string(k) + " is not a valid candidate");
+  // Every point's every share on all the fit samples: vector v = p * M + m.
+  const std::size_t V = P * M, N = fit_samples_;
+  std::vector<std::vector<double>> share(V, std::vector<double>(N));
+  for_each_batch_and_exercise(P, threads, [&](std::size_t f, std::size_t b) {
+    const std::size_t first = b * kObjectiveLanes, count = std::min(kObjectiveLanes, P - first);
+    std::vector<double*> out(count * M);
+    for (std::size_t l = 0; l < count; ++l)
+      for (std::size_t m = 0; m < M; ++m)
+        out[l * M + m] = share[(first + l) * M + m].data() + fit_offsets_[f];
+    AllShares sink;
+    sink.out = out.data();
+    sink.count = count;
+    sink.muscles = M;
+    run_kernel_exercise(exercises_[fit_exercises_[f]], M, &points[first], count, Ts_, sink);
+  });
+  std::vector<double> y(N);
+  for (std::size_t f = 0; f < fit_exercises_.size(); ++f) {
+    const std::vector<double>& t = exercises_[fit_exercises_[f]].torque_Nm;
+    std::copy(t.begin(), t.end(), y.begin() + static_cast<std::ptrdiff_t>(fit_offsets_[f]));
+  }
+  const auto dot = [N](const std::vector<double>& a, const std::vector<double>& b) {
+    double sum = 0;
+    for (std::size_t n = 0; n < N; ++n) sum += a[n] * b[n];
+    return sum;
+  };
+  // The Gram matrix of the shares (upper triangle; two points' shares of one muscle are never
+  // combined), their products with the measured torque, and its square.
+  std::vector<double> G(V * V, 0.0), by(V);
+  parallel_tasks(V, threads, [&](std::size_t i) {
+    by[i] = dot(share[i], y);
+    for (std::size_t j = i; j < V; ++j)
+      if (j == i || j % M != i % M) G[i * V + j] = dot(share[i], share[j]);
+  });
+  const double yy = dot(y, y);
+  MuscleCombination best{{}, {}, INFINITY};
+  std::vector<std::size_t> from(M, 0);
+  double g[ForceGram::M * ForceGram::M]{}, b[ForceGram::M]{}, lo[ForceGram::M]{},
+      hi[ForceGram::M]{}, F[ForceGram::M]{};
+  for (;;) {
+    for (std::size_t a = 0; a < M; ++a) {
+      const std::size_t va = from[a] * M + a;
+      b[a] = by[va];
+      F[a] = points[from[a]][models::hill_index(a, HillParameter::F_CEmax)];
+      lo[a] = force_lower[a] / F[a];
+      hi[a] = force_upper[a] / F[a];
+      for (std::size_t c = a; c < M; ++c) {
+        const std::size_t vc = from[c] * M + c;
+        g[a * M + c] = G[std::min(va, vc) * V + std::max(va, vc)];
+      }
+    }
+    const BoxLeastSquaresResult r = box_least_squares(M, g, b, yy, lo, hi);
+    if (r.q < best.mse) {
+      best.mse = r.q;
+      best.from = from;
+      best.forces.assign(M, 0.0);
+      for (std::size_t a = 0; a < M; ++a)
+        best.forces[a] = std::clamp(r.s[a] * F[a], force_lower[a], force_upper[a]);
+    }
+    std::size_t a = M;  // the next choice, the last muscle's point fastest
+    while (a > 0 && ++from[a - 1] == P) from[--a] = 0;
+    if (a == 0) break;
+  }
+  best.mse /= static_cast<double>(N);
+  return best;
 }
 
 Evaluation MuscleObjective::operator()(const std::vector<double>& x) const {

@@ -285,8 +285,8 @@ PolishResult polish_least_squares(const LeastSquaresProblem& obj, const std::vec
   return out;
 }
 
-LevenbergMarquardt::LevenbergMarquardt(int max_iterations, int screen_iterations)
-    : iterations_(max_iterations), screen_(screen_iterations) {
+LevenbergMarquardt::LevenbergMarquardt(int max_iterations, int screen_iterations, bool recombine)
+    : iterations_(max_iterations), screen_(screen_iterations), recombine_(recombine) {
   if (max_iterations < 1)
     throw std::invalid_argument("LevenbergMarquardt: max_iterations must be at least 1, got " +
                                 std::to_string(max_iterations));
@@ -298,6 +298,7 @@ LevenbergMarquardt::LevenbergMarquardt(int max_iterations, int screen_iterations
 nlohmann::json LevenbergMarquardt::settings() const {
   nlohmann::json out = {{"polish_iterations", iterations_}};
   if (screen_ > 0) out["polish_screen_iterations"] = screen_;
+  if (recombine_) out["polish_recombination"] = "blocks";
   return out;
 }
 
@@ -314,9 +315,13 @@ OptimizerResult LevenbergMarquardt::minimize(const Problem& problem,
     if (run.on_progress) run.on_progress(iteration, Evaluation{mse, 0.0}, "");
   };
   OptimizerResult out;
-  PolishResult pr;
   std::vector<double> from = *run.start;
+  // A recombination of the screened candidates, when it is better than the best of them: it is
+  // polished first, then the best candidate itself, and the better result is kept (a start that
+  // fits better need not polish to the better end).
+  std::vector<double> combined;
   long screening = 0;
+  PolishResult pr;
   try {
     if (screen_ > 0 && run.candidates && !run.candidates->empty()) {
       // The start and every other candidate, a few iterations each; the best goes on.
@@ -331,9 +336,11 @@ OptimizerResult LevenbergMarquardt::minimize(const Problem& problem,
         q.max_iterations = screen_;
         q.on_iteration = nullptr;
         Evaluation best{INFINITY, INFINITY};
+        std::vector<std::vector<double>> screened;
         for (const auto& t : tries) {
           const PolishResult s = polish_least_squares(*sp, t, q);
           screening += s.evaluations;
+          screened.push_back(s.x);
           // Judged on the problem the polish goes on with: a cheaper screen problem's best need
           // not be the whole one's.
           Evaluation whole = s.best;
@@ -347,9 +354,37 @@ OptimizerResult LevenbergMarquardt::minimize(const Problem& problem,
             from = s.x;
           }
         }
+        Evaluation e;
+        if (recombine_ && ls->recombine_blocks(screened, run.threads, combined, e)) {
+          screening += static_cast<long>(screened.size()) + 1;
+          if (!better(e, best)) combined.clear();
+        }
       }
     }
-    pr = polish_least_squares(*ls, from, ps);
+    if (combined.empty()) {
+      pr = polish_least_squares(*ls, from, ps);
+    } else {
+      pr = polish_least_squares(*ls, combined, ps);
+      // The second polish's progress goes on from the first's, with the best so far.
+      PolishSettings second = ps;
+      const int first_iterations = pr.iterations;
+      const double first_best = pr.best.objective;
+      second.on_iteration = [&](int iteration, double mse) {
+        if (ps.on_iteration)
+          ps.on_iteration(first_iterations + iteration, std::min(mse, first_best));
+      };
+      PolishResult other = polish_least_squares(*ls, from, second);
+      const long spent = pr.evaluations;
+      for (std::size_t k = 0; k < other.history.size(); ++k) {
+        pr.history.push_back(std::min(other.history[k], first_best));
+        pr.history_evaluations.push_back(spent + other.history_evaluations[k]);
+      }
+      pr.evaluations += other.evaluations;
+      if (better(other.best, pr.best)) {
+        pr.x = std::move(other.x);
+        pr.best = other.best;
+      }
+    }
   } catch (const Interrupted&) {
     out.interrupted = true;  // no state: a rerun polishes again from the same start
     return out;

@@ -24,7 +24,8 @@ const std::vector<OptimizationMethod>& optimization_methods() {
       {"cmaes-lm", "our CMA-ES, then Ceres LM polish", 1,
        [](const OptimizerSettings& s) {
          return sequence(CmaEsOptimizer(s.cmaes),
-                         LevenbergMarquardt(s.polish_iterations, s.polish_screen_iterations));
+                         LevenbergMarquardt(s.polish_iterations, s.polish_screen_iterations,
+                                            s.polish_recombination));
        }},
       {"pso-lm", "our PSO, then Ceres LM polish", 1,
        [](const OptimizerSettings& s) {

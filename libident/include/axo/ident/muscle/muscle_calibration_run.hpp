@@ -63,8 +63,9 @@ struct CalibrationRun {
 /// pso and nlopt as the thesis (200 starts; PSO 25 x 500); pso-lm one PSO of 25 x 500, cmaes-lm
 /// one CMA-ES (population 24, sigma_0 0.5, a diagonal covariance, on an early objective with the
 /// forces projected out) of 10000 evaluations for the 2-muscle model (two runs of 5000) and 120000
-/// for the 4-muscle one (six runs of 20000), each polished by up to 100 LM iterations (measured:
-/// README). Throws std::invalid_argument for an unknown method or model.
+/// for the 4-muscle one (six runs of 20000), each polished by up to 100 LM iterations (4-muscle:
+/// from the best recombination of the screened candidates muscle by muscle, when it fits better,
+/// and from the best candidate; measured: README). Throws std::invalid_argument for an unknown method or model.
 CalibrationRunSettings default_calibration_settings(const std::string& method,
                                                     const std::string& model);
 

@@ -49,6 +49,11 @@ class MuscleFitProblem final : public LeastSquaresProblem {
                                  const std::vector<double*>& J, int threads) const override {
     objective_.fit_residuals_and_differences(x, columns, steps, r, J, threads);
   }
+  /// Muscle by muscle (MuscleObjective::best_muscle_combination), the forces chosen inside their
+  /// bounds; x is then a point of this problem whatever its ForceHandling. Infeasible points are
+  /// left out.
+  bool recombine_blocks(const std::vector<std::vector<double>>& points, int threads,
+                        std::vector<double>& x, Evaluation& e) const override;
   std::vector<std::string> parameter_names() const override;
   bool held(std::size_t parameter) const override;
   std::vector<std::size_t> record_sizes() const override;

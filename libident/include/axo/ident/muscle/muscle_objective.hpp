@@ -83,6 +83,24 @@ class MuscleObjective {
   void evaluate_projected_population(const std::vector<const double*>& x, const double* force_lower,
                                      const double* force_upper, Evaluation* out, double* forces,
                                      int threads) const;
+  /// The best recombination of points muscle by muscle (issue 17). The torque is the sum of the
+  /// muscles' shares, a muscle's share depends only on its own 13 parameters and scales with its
+  /// F_CEmax, and the constraints are per muscle: so any choice of one point per muscle is a
+  /// feasible candidate, scored exactly from each point's shares (simulated once, on all the fit
+  /// samples) with the forces projected as in evaluate_projected_population. Every one of the
+  /// P^muscles() choices is scored (its forces' least squares, from one Gram matrix of all the
+  /// shares); `from[m]` is the point muscle m comes from in the best (the first such in
+  /// lexicographic order of `from`, so that ties keep the earlier points), `forces` its forces,
+  /// `mse` its fit MSE. Every point must be valid; P^muscles() at most 10^6. Bit-identical for any
+  /// thread count.
+  struct MuscleCombination {
+    std::vector<std::size_t> from;
+    std::vector<double> forces;
+    double mse{};
+  };
+  MuscleCombination best_muscle_combination(const std::vector<const double*>& points,
+                                            const double* force_lower, const double* force_upper,
+                                            int threads) const;
   /// The squared-error sum, not divided, per candidate, over the fit exercises.
   std::size_t fit_samples() const { return fit_samples_; }
   /// The modelled torque of exercise `exercise`'s window for one valid candidate.

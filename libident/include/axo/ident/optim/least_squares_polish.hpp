@@ -96,19 +96,25 @@ class LevenbergMarquardt final : public Optimizer {
   /// screen_iterations > 0 and a run's candidates (a global method's best of each restart), each
   /// candidate is first polished for that many iterations (on the run's `screen` problem, a
   /// cheaper early objective, if given) and the full polish goes on from the best of them on the
-  /// problem itself (a screen problem's best need not be its best).
-  explicit LevenbergMarquardt(int max_iterations, int screen_iterations = 0);
+  /// problem itself (a screen problem's best need not be its best). With `recombine` as well, the
+  /// best recombination of the screened candidates block by block
+  /// (LeastSquaresProblem::recombine_blocks), when it fits better than the best of them, is
+  /// polished first and the best of them after it, and the better end is the result (a start
+  /// that fits better need not polish to the better end): up to twice max_iterations.
+  explicit LevenbergMarquardt(int max_iterations, int screen_iterations = 0,
+                              bool recombine = false);
   std::string name() const override { return "lm"; }
   std::string description() const override { return "Ceres LM polish"; }
   std::string label() const override { return "LM polish"; }
   nlohmann::json settings() const override;
-  double budget() const override { return iterations_; }
+  double budget() const override { return recombine_ ? 2.0 * iterations_ : iterations_; }
   std::string budget_unit() const override { return "iterations"; }
   std::string describe_state(const nlohmann::json&) const override { return "its LM polish"; }
   OptimizerResult minimize(const Problem& problem, const OptimizerRun& run) const override;
 
  private:
   int iterations_, screen_;
+  bool recombine_;
 };
 
 }  // namespace axo::ident

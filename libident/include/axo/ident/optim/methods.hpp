@@ -25,6 +25,9 @@ struct OptimizerSettings {
   /// cmaes-lm: LM iterations on each CMA-ES restart's best before the polish goes on from the
   /// best of them (0: only from the CMA-ES's best)
   int polish_screen_iterations{0};
+  /// cmaes-lm: after the screening, the best recombination of the screened candidates block by
+  /// block (LeastSquaresProblem::recombine_blocks: muscle by muscle) may start the polish instead.
+  bool polish_recombination{false};
 };
 
 using OptimizerSequence = std::vector<std::unique_ptr<Optimizer>>;

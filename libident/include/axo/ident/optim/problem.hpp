@@ -91,6 +91,16 @@ class LeastSquaresProblem : public Problem {
   virtual void residuals_and_differences(const double* x, const std::vector<std::size_t>& columns,
                                          const std::vector<double>& steps, double* r,
                                          const std::vector<double*>& J, int threads) const;
+  /// A problem whose residuals are a sum of parts, each moved only by its own block of parameters
+  /// and with constraints only within a block (MuscleFitProblem: each muscle's torque share), may
+  /// recombine feasible points block by block: x becomes the best point whose every block comes
+  /// from one of `points` (complete()d, as a projection would choose its coordinates), e its
+  /// evaluation. Returns false when the problem has no such structure (the default) or fewer than
+  /// two points are given.
+  virtual bool recombine_blocks(const std::vector<std::vector<double>>& /*points*/, int /*threads*/,
+                                std::vector<double>& /*x*/, Evaluation& /*e*/) const {
+    return false;
+  }
   /// One name per parameter, for reports ("biceps.F_CEmax").
   virtual std::vector<std::string> parameter_names() const = 0;
   /// True for a parameter a local method must leave where it is (e.g. a delay of whole samples,
