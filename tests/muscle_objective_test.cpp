@@ -48,7 +48,7 @@ TEST_P(ObjectiveAgainstReference, EqualToRelativeOneInABillion) {
   // An infeasible one in the middle of a batch: refused the same way, neighbours unaffected.
   std::vector<double> bad = xs[0];
   bad[0] = 0.5;
-  bad[1] = 0.4;  // both poles positive
+  bad[1] = 0.4;       // both poles positive
   xs.push_back(bad);  // into place 3 (insert() trips GCC 12's -Warray-bounds here)
   std::rotate(xs.begin() + 3, xs.end() - 1, xs.end());
   std::vector<Evaluation> batched(xs.size());

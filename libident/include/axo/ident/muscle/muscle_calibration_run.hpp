@@ -65,7 +65,8 @@ struct CalibrationRun {
 /// forces projected out) of 10000 evaluations for the 2-muscle model (two runs of 5000) and 120000
 /// for the 4-muscle one (six runs of 20000), each polished by up to 100 LM iterations (4-muscle:
 /// from the best recombination of the screened candidates muscle by muscle, when it fits better,
-/// and from the best candidate; measured: README). Throws std::invalid_argument for an unknown method or model.
+/// and from the best candidate; measured: README). Throws std::invalid_argument for an unknown
+/// method or model.
 CalibrationRunSettings default_calibration_settings(const std::string& method,
                                                     const std::string& model);
 
