@@ -54,7 +54,9 @@ int main(int argc, char** argv) {
                  "thesis)")
       ->check(cli::count_from(1, 100000));
   app.add_option("--polish-iterations", o.polish_iterations,
-                 "cmaes-lm, pso-lm: Levenberg-Marquardt iterations per start")
+                 "cmaes-lm, pso-lm: Levenberg-Marquardt iterations per polish (a 4-muscle "
+                 "cmaes-lm start polishes twice when the recombination of its candidates muscle "
+                 "by muscle fits better than the best of them, and keeps the better end)")
       ->check(cli::count_from(1, 100000))
       ->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of the whole run")->capture_default_str();
