@@ -410,9 +410,10 @@ int main(int argc, char** argv) {
         specs.push_back({"second", "thesis", false});
       }
       if (!skip_held_out)
-        for (const std::string& h : held_out_wearer_names())
-          if (!held_out_wearer(h).thesis_protocol || !skip_thesis)
-            specs.push_back({h, held_out_wearer(h).thesis_protocol ? "thesis" : "bench", true});
+        for (const std::string& h : held_out_wearer_names()) {
+          const bool thesis = held_out_wearer(h).thesis_protocol;
+          if (!thesis || !skip_thesis) specs.push_back({h, thesis ? "thesis" : "bench", true});
+        }
       if (!wearers_wanted.empty()) {
         for (const std::string& w : wearers_wanted)
           if (std::none_of(specs.begin(), specs.end(),

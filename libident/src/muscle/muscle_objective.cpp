@@ -140,6 +140,22 @@ struct Torque final : LaneTorqueSink {
   void operator()(std::size_t n, const double* tau) override { out[n] = tau[0]; }
 };
 
+/// The forces' box least squares from the normal equations of shares computed at forces F (the
+/// unknowns are the factors F* / F): the squared-error sum at the best forces inside
+/// [force_lower, force_upper], written to forces.
+double project_forces(std::size_t M, const double* G, const double* b, double yy, const double* F,
+                      const double* force_lower, const double* force_upper, double* forces) {
+  double lo[ForceGram::M]{}, hi[ForceGram::M]{};
+  for (std::size_t m = 0; m < M; ++m) {
+    lo[m] = force_lower[m] / F[m];
+    hi[m] = force_upper[m] / F[m];
+  }
+  const BoxLeastSquaresResult r = box_least_squares(M, G, b, yy, lo, hi);
+  for (std::size_t m = 0; m < M; ++m)
+    forces[m] = std::clamp(r.s[m] * F[m], force_lower[m], force_upper[m]);
+  return r.q;
+}
+
 }  // namespace
 
 void MuscleObjective::squared_errors(std::size_t e, const double* const* x, std::size_t count,
@@ -234,17 +250,13 @@ void MuscleObjective::evaluate_projected_population(const std::vector<const doub
       for (std::size_t i = 0; i < M; ++i) b[i] += g.b[l][i];
       c += g.yy;
     }
-    // The shares were computed at x's own forces F: the unknowns are the factors s = F* / F.
-    double lo[ForceGram::M], hi[ForceGram::M], F[ForceGram::M];
-    for (std::size_t m = 0; m < M; ++m) {
-      F[m] = lanes[j][models::hill_index(m, HillParameter::F_CEmax)];
-      lo[m] = force_lower[m] / F[m];
-      hi[m] = force_upper[m] / F[m];
-    }
-    const BoxLeastSquaresResult r = box_least_squares(M, G, b, c, lo, hi);
-    out[of[j]].objective = r.q / static_cast<double>(fit_samples_);
+    // The shares were computed at x's own forces F.
+    double F[ForceGram::M];
     for (std::size_t m = 0; m < M; ++m)
-      forces[of[j] * M + m] = std::clamp(r.s[m] * F[m], force_lower[m], force_upper[m]);
+      F[m] = lanes[j][models::hill_index(m, HillParameter::F_CEmax)];
+    out[of[j]].objective =
+        project_forces(M, G, b, c, F, force_lower, force_upper, &forces[of[j] * M]) /
+        static_cast<double>(fit_samples_);
   }
 }
 
@@ -297,27 +309,23 @@ MuscleObjective::MuscleCombination MuscleObjective::best_muscle_combination(
   const double yy = dot(y, y);
   MuscleCombination best{{}, {}, INFINITY};
   std::vector<std::size_t> from(M, 0);
-  double g[ForceGram::M * ForceGram::M]{}, b[ForceGram::M]{}, lo[ForceGram::M]{},
-      hi[ForceGram::M]{}, F[ForceGram::M]{};
+  double g[ForceGram::M * ForceGram::M]{}, b[ForceGram::M]{}, F[ForceGram::M]{},
+      forces[ForceGram::M]{};
   for (;;) {
     for (std::size_t a = 0; a < M; ++a) {
       const std::size_t va = from[a] * M + a;
       b[a] = by[va];
       F[a] = points[from[a]][models::hill_index(a, HillParameter::F_CEmax)];
-      lo[a] = force_lower[a] / F[a];
-      hi[a] = force_upper[a] / F[a];
       for (std::size_t c = a; c < M; ++c) {
         const std::size_t vc = from[c] * M + c;
         g[a * M + c] = G[std::min(va, vc) * V + std::max(va, vc)];
       }
     }
-    const BoxLeastSquaresResult r = box_least_squares(M, g, b, yy, lo, hi);
-    if (r.q < best.mse) {
-      best.mse = r.q;
+    const double q = project_forces(M, g, b, yy, F, force_lower, force_upper, forces);
+    if (q < best.mse) {
+      best.mse = q;
       best.from = from;
-      best.forces.assign(M, 0.0);
-      for (std::size_t a = 0; a < M; ++a)
-        best.forces[a] = std::clamp(r.s[a] * F[a], force_lower[a], force_upper[a]);
+      best.forces.assign(forces, forces + M);
     }
     std::size_t a = M;  // the next choice, the last muscle's point fastest
     while (a > 0 && ++from[a - 1] == P) from[--a] = 0;
