@@ -20,6 +20,7 @@
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/parameter_estimate.hpp"
+#include "axo/ident/muscle/kincom_zero_readings.hpp"
 #include "axo/ident/muscle/muscle_calibration_run.hpp"
 #include "axo/ident/muscle/muscle_fit_problem.hpp"
 #include "axo/ident/muscle/muscle_objective.hpp"
@@ -54,10 +55,11 @@ double since(Clock::time_point t0) {
 struct Case {
   std::string label, manifest, model;
   std::optional<runtime::MuscleRuntimeConfig> truth;
-  std::string wearer;       ///< the person (a prior never comes from the same one)
-  std::string protocol;     ///< "bench" (1 + 1 fit exercises) or "thesis" (3 + 3)
-  bool held_out{false};     ///< not looked at while the defaults were designed
-  std::string implausible;  ///< a held-out draw that is not a person: why (reported, no target)
+  std::string wearer;        ///< the person (a prior never comes from the same one)
+  std::string protocol;      ///< "bench" (1 + 1 fit exercises) or "thesis" (3 + 3)
+  bool held_out{false};      ///< not looked at while the defaults were designed
+  std::string implausible;   ///< a held-out draw that is not a person: why (reported, no target)
+  double force_noise_Nm2{};  ///< (sigma_F l)^2: the floor of the force noise alone
 };
 
 /// The mark after a case's rows: held out, and implausible (then not one of the targets).
@@ -134,8 +136,9 @@ struct Row {
   double wall_s{}, fit_mse{}, validation{};
   long evaluations{};
   std::optional<double> time_to_pagmo_s, time_to_floor_s;
-  std::vector<double> x;                ///< the result (ours)
-  std::vector<std::string> prior_from;  ///< the cases whose results made the prior
+  std::vector<double> x;                  ///< the result (ours)
+  std::optional<ZeroReadingSplit> zeros;  ///< the result's fit MSE at and off the zero readings
+  std::vector<std::string> prior_from;    ///< the cases whose results made the prior
 };
 
 /// The first time the trace is at or below `level`.
@@ -388,7 +391,7 @@ int main(int argc, char** argv) {
     if (!session.empty()) {
       const fs::path truth_path = fs::path(session).parent_path() / "truth.pack.json";
       for (const auto& m : models_wanted) {
-        Case c{session, session, m, std::nullopt, session, "given", false, ""};
+        Case c{session, session, m, std::nullopt, session, "given", false, "", NAN};
         if (fs::exists(truth_path)) {
           const auto t =
               runtime::load_muscle_pack(read_pack_file(truth_path.string()), truth_path.string());
@@ -452,9 +455,10 @@ int main(int argc, char** argv) {
             write_file_atomically((dir / name).string(), text);
           // Beside the session, so that `--session` reruns one case with its noise floor.
           write_file_atomically((dir / "truth.pack.json").string(), s.truth_pack.dump(2) + "\n");
+          const double noise_Nm = noise.force_noise_N * kSimulatedLeverArm_m;
           cases.push_back({tag + "/" + m, (dir / "session.json").string(), m,
                            *runtime::load_muscle_pack(s.truth_pack, "truth"), sp.wearer,
-                           sp.protocol, sp.held_out, implausible});
+                           sp.protocol, sp.held_out, implausible, noise_Nm * noise_Nm});
         }
     }
     // PaGMO's rows from an earlier report of the same sessions (its results do not depend on
@@ -489,10 +493,26 @@ int main(int argc, char** argv) {
     struct Done {
       Case c;
       double floor;
+      std::optional<ZeroReadingSplit> floor_zeros;  ///< the truth's: what the floor is made of
       std::vector<Row> rows;
       std::optional<double> pagmo_pso_final, pagmo_pso_wall;
     };
     std::vector<Done> done;
+    // What the floor and the fit MSE are made of: the samples the Kin-Com read as zero
+    // (kincom_zero_readings.hpp) and the others, with the force noise's own floor beside them.
+    const auto zero_readings_json = [](const Done& d, const Row& r) {
+      if (!d.floor_zeros) return nlohmann::json(nullptr);
+      const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; };
+      nlohmann::json j = {{"fraction", d.floor_zeros->zero_fraction()},
+                          {"floor_at_zeros_mse", d.floor_zeros->zero_part_Nm2},
+                          {"floor_where_read_mse", d.floor_zeros->read_mse_Nm2},
+                          {"force_noise_mse", num(d.c.force_noise_Nm2)}};
+      if (r.zeros) {
+        j["fit_at_zeros_mse"] = r.zeros->zero_part_Nm2;
+        j["fit_where_read_mse"] = r.zeros->read_mse_Nm2;
+      }
+      return j;
+    };
     const auto print_row = [&](const Done& d, const Row& r) {
       const auto opt = [](const std::optional<double>& v) {
         return v ? std::to_string(*v).substr(0, 6) : std::string("-");
@@ -527,6 +547,7 @@ int main(int argc, char** argv) {
             r.time_to_pagmo_s ? nlohmann::json(*r.time_to_pagmo_s) : nullptr},
            {"pagmo_pso_wall_s", d.pagmo_pso_wall ? nlohmann::json(*d.pagmo_pso_wall) : nullptr},
            {"prior_from", r.prior_from},
+           {"zero_readings", zero_readings_json(d, r)},
            {"trace", r.trace}});
     };
     // Ours: a calibration with axo-fit-muscle's defaults (and, given, a prior), timed, traced.
@@ -548,6 +569,7 @@ int main(int argc, char** argv) {
       r.fit_mse = best.best.violation > 0 ? NAN : best.best.objective;
       r.validation = validation_nmse(obj, data, best.x);
       r.x = best.x;
+      if (best.best.violation <= 0) r.zeros = split_at_zero_readings(obj, r.x);
       r.trace = std::move(trace);
       r.trace.emplace_back(r.wall_s, r.fit_mse);
       for (std::size_t k = 0; k < run.best_after.size(); ++k)  // the end of each start
@@ -564,7 +586,8 @@ int main(int argc, char** argv) {
       const MuscleCalibrationProblem problem(data);
       const MuscleObjective obj(data);
       report["ns_per_sample_muscle"][c.model] = kernel_cost(obj, problem, seed);
-      Done d{c, c.truth ? obj(encode(*c.truth, setup)).objective : NAN, {}, {}, {}};
+      Done d{c, c.truth ? obj(encode(*c.truth, setup)).objective : NAN, {}, {}, {}, {}};
+      if (c.truth) d.floor_zeros = split_at_zero_readings(obj, encode(*c.truth, setup));
       std::vector<std::string> pagmo_algos;
       if (!skip_pagmo) pagmo_algos.push_back("pagmo-pso");
       if (!skip_pagmo && pagmo_cmaes) pagmo_algos.push_back("pagmo-cmaes");
@@ -679,6 +702,32 @@ int main(int argc, char** argv) {
                                       : "NOT",
                     case_mark(d.c).c_str());
       }
+    }
+    // The floor is the truth's fit MSE; where the Kin-Com reads zero the truth's torque against
+    // the effort counts in full, so the floor can be far above the force noise's.
+    std::printf(
+        "\nwhat the floor is made of (N^2 m^2): the truth's and our default's fit MSE at the "
+        "samples the Kin-Com read as zero (their part of the MSE) and where it read (the MSE "
+        "there), beside the force noise's (sigma_F l)^2\n%-22s %6s %10s %10s %10s %10s %10s "
+        "%10s\n",
+        "case", "zeros", "floor", "at zeros", "where read", "noise", "ours: at 0", "where read");
+    for (const Done& d : done) {
+      if (!d.floor_zeros) continue;
+      const Row* def = nullptr;
+      for (const Row& r : d.rows)
+        if (r.is_default) def = &r;
+      const auto opt = [](const std::optional<ZeroReadingSplit>& z, bool at_zeros) {
+        if (!z) return std::string("-");
+        char b[32];
+        std::snprintf(b, sizeof b, "%.4g", at_zeros ? z->zero_part_Nm2 : z->read_mse_Nm2);
+        return std::string(b);
+      };
+      const std::optional<ZeroReadingSplit> none;
+      std::printf("%-22s %5.1f%% %10.4g %10.4g %10.4g %10.4g %10s %10s%s\n", d.c.label.c_str(),
+                  100 * d.floor_zeros->zero_fraction(), d.floor, d.floor_zeros->zero_part_Nm2,
+                  d.floor_zeros->read_mse_Nm2, d.c.force_noise_Nm2,
+                  opt(def ? def->zeros : none, true).c_str(),
+                  opt(def ? def->zeros : none, false).c_str(), case_mark(d.c).c_str());
     }
     std::printf("kernel: %s ns per (sample x muscle), one core\n",
                 report["ns_per_sample_muscle"].dump().c_str());

@@ -31,6 +31,7 @@ add_library(axo_ident
   src/motor/parameter_estimate.cpp
   src/muscle/fourier_resample.cpp
   src/muscle/kincom_alignment.cpp
+  src/muscle/kincom_zero_readings.cpp
   src/muscle/muscle_calibration.cpp
   src/muscle/muscle_calibration_run.cpp
   src/muscle/muscle_exercise_model.cpp

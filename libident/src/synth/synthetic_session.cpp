@@ -185,7 +185,7 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
   // 3. Files.
   SessionManifest manifest;
   manifest.subject = subject;
-  manifest.lever_arm_m = 0.22;
+  manifest.lever_arm_m = kSimulatedLeverArm_m;
   manifest.bands = {{0, "upper-arm"}, {1, "forearm"}};
   for (std::size_t k = 0; k < exercises.size(); ++k) {
     const auto& e = exercises[k];

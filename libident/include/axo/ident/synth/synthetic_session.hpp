@@ -35,6 +35,10 @@ struct SessionExerciseSpec {
   double effort{0.5};     ///< agonist drive, 0..1
 };
 
+/// The Kin-Com lever arm of every simulated session (the thesis's, B.1), in its manifest and
+/// exports.
+inline constexpr double kSimulatedLeverArm_m = 0.22;
+
 /// What the recording adds to the model: the EMG's background drive in every pod (a fraction of
 /// full activation; at rest and under the agonists' drive) and the Kin-Com force noise.
 struct SessionNoise {
