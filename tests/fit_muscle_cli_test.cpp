@@ -11,6 +11,7 @@
 #include <fstream>
 #include <thread>
 
+#include "axo/ident/io/kincom_export.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/optim/random_stream.hpp"
@@ -54,6 +55,39 @@ TEST(FitMuscleCli, WritesASealedPackAndResumesToTheSameResult) {
   ASSERT_EQ(rerun.status, 0) << log;
   EXPECT_EQ(log.find("resumed:"), std::string::npos) << log;
   EXPECT_EQ(axo::ident::read_pack_file(a)["parameters"], pa["parameters"]);
+}
+
+TEST(FitMuscleCli, ThePackSaysHowMuchOfTheObjectiveTheKinComsZeroReadingsMake) {
+  TempDir t;
+  const std::string a = (t.path() / "a.json").string();
+  ASSERT_EQ(std::system(command(a, 1).c_str()), 0);
+  const auto pack = axo::ident::read_pack_file(a);
+  // The zero readings counted in the fit exercises' Kin-Com exports, read by the reader.
+  std::ifstream in(kWearer + "/session.json");
+  const nlohmann::json manifest = nlohmann::json::parse(in);
+  std::size_t samples = 0, zeros = 0;
+  for (const auto& e : manifest["exercises"]) {
+    if (e["role"] != "fit") continue;
+    const auto k = axo::ident::read_kincom_export(kWearer + "/" + e["kincom"].get<std::string>());
+    for (double f : k.force_N) zeros += f == 0.0;
+    samples += k.force_N.size();
+  }
+  ASSERT_GT(zeros, 0u);
+  const nlohmann::json& z = pack["kincom_zero_readings"];
+  EXPECT_EQ(z["fit_samples"], samples);
+  EXPECT_EQ(z["zero_samples"], zeros);
+  EXPECT_DOUBLE_EQ(z["fraction"].get<double>(),
+                   static_cast<double>(zeros) / static_cast<double>(samples));
+  // Its two parts make the objective.
+  const double f = z["fraction"].get<double>();
+  EXPECT_NEAR(
+      z["fit_mse_at_zeros_Nm2"].get<double>() + (1 - f) * z["fit_mse_where_read_Nm2"].get<double>(),
+      pack["objective_mse_Nm2"].get<double>(), 1e-8 * pack["objective_mse_Nm2"].get<double>());
+  bool noted = false;
+  for (const auto& n : pack["notes"])
+    noted =
+        noted || n.get<std::string>().rfind("kincom_zero_readings: the Kin-Com read 0 N", 0) == 0;
+  EXPECT_TRUE(noted) << pack["notes"].dump(1);
 }
 
 TEST(FitMuscleCli, SigintStopsAfterSavingAndTheSameCommandResumes) {

@@ -301,6 +301,18 @@ TEST(OptimizerInterface, ThePolishCanGoOnFromTheBestRecombinationOfTheScreenedCa
   r.start = &s1;
   r.candidates = &c1;
   EXPECT_EQ(recombining.minimize(one, r).x, LevenbergMarquardt(50, 5).minimize(one, r).x);
+  // The progress's total: two polishes' iterations (budget()), one polish's when no
+  // recombination is polished (on_budget), and nothing said when both run.
+  EXPECT_EQ(recombining.budget(), 100.0);
+  std::vector<double> budgets;
+  r.on_budget = [&](double b) { budgets.push_back(b); };
+  recombining.minimize(one, r);
+  EXPECT_EQ(budgets, std::vector<double>{50.0});
+  r.start = &start;
+  r.candidates = &candidates;
+  budgets.clear();
+  recombining.minimize(p, r);
+  EXPECT_TRUE(budgets.empty());
 }
 
 namespace {

@@ -49,6 +49,13 @@ TEST(ProgressMeter, ShowsDoneOfBudgetStatusRateElapsedAndTimeLeft) {
   EXPECT_NE(line.find(" elapsed, ~"), std::string::npos) << line;
   EXPECT_NE(line.find(" left"), std::string::npos) << line;
   EXPECT_THROW(ProgressMeter("x", 0, "u", ProgressMode::quiet), std::invalid_argument);
+  // A total that turned out smaller: the same work is a larger part of it.
+  ProgressMeter lm("start 1/1, LM polish", 200, "iterations", ProgressMode::quiet);
+  EXPECT_EQ(lm.line(30, "").rfind("start 1/1, LM polish: 30/200 iterations ( 15%)", 0), 0u);
+  lm.set_budget(100);
+  EXPECT_EQ(lm.line(30, "").rfind("start 1/1, LM polish: 30/100 iterations ( 30%)", 0), 0u)
+      << lm.line(30, "");
+  EXPECT_THROW(lm.set_budget(0), std::invalid_argument);
 }
 
 TEST(ProgressMeter, QuietWritesNothingAndATerminalEndsItsLine) {

@@ -280,6 +280,7 @@ StartResult run_start(const MuscleFitProblem& problem, const CalibrationRunSetti
         s.on_generation(full.objective);
       };
     run.screen = c.early;
+    run.on_budget = [&](double budget) { meter.set_budget(budget); };
     run.on_progress = [&](double done, const Evaluation& best, const std::string& status) {
       if (s.on_generation && !early) s.on_generation(best.objective);
       meter.update(done, (status.empty() ? "" : status + ", ") +

@@ -1,8 +1,10 @@
 #include "axo/ident/muscle/muscle_pack.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "axo/ident/io/provenance.hpp"
+#include "axo/ident/muscle/kincom_zero_readings.hpp"
 #include "axo/ident/muscle/muscle_polish.hpp"
 #include "axo/models/hill_parameter_table.hpp"
 #include "axo/models/nmse.hpp"
@@ -136,6 +138,31 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
         "objective was not changed by it");
   if (best.best.violation > 0)
     notes.push_back("NO FEASIBLE START: the best point violates the constraints");
+  // Where the Kin-Com read zero (kincom_zero_readings.hpp): how much of the objective they make.
+  nlohmann::json zero_readings = nullptr;
+  if (best.best.violation <= 0) {
+    const ZeroReadingSplit z = split_at_zero_readings(MuscleObjective(problem.data()), best.x);
+    zero_readings = {{"fit_samples", z.samples},
+                     {"zero_samples", z.zero_samples},
+                     {"fraction", z.zero_fraction()},
+                     {"fit_mse_at_zeros_Nm2", z.zero_part_Nm2},
+                     {"fit_mse_where_read_Nm2", z.read_mse_Nm2}};
+    if (z.zero_samples > 0) {
+      char text[512];
+      std::snprintf(text, sizeof text,
+                    "kincom_zero_readings: the Kin-Com read 0 N on %.1f %% of the fit samples "
+                    "(the wearer did not push the pad); the objective compares the model's torque "
+                    "with 0 there, %.4g of its %.4g N^2 m^2; where the Kin-Com read, the MSE is "
+                    "%.4g N^2 m^2",
+                    100 * z.zero_fraction(), z.zero_part_Nm2, z.mse_Nm2, z.read_mse_Nm2);
+      notes.push_back(text);
+      if (z.zero_part_Nm2 > 0.5 * z.mse_Nm2)
+        notes.push_back(
+            "most of the objective comes from the zero readings: the fit may bend the model "
+            "towards those zeros rather than fit the samples the Kin-Com read "
+            "(docs/reference/muscle-calibration.md#zero-readings)");
+    }
+  }
   return models::seal(pack_envelope(prov, models::PackKind::muscle),
                       {{"parameters", models::to_json(parameters)},
                        {"std_error", std_error},
@@ -145,6 +172,7 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
                        {"spread_over_starts", spread},
                        {"at_bound", at_bound},
                        {"objective_mse_Nm2", best.best.objective},
+                       {"kincom_zero_readings", zero_readings},
                        {"fit", scores(true)},
                        {"validation", scores(false)},
                        {"alignment", alignment},

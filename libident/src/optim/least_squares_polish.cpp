@@ -362,6 +362,8 @@ OptimizerResult LevenbergMarquardt::minimize(const Problem& problem,
       }
     }
     if (combined.empty()) {
+      // One polish where budget() counted two.
+      if (recombine_ && run.on_budget) run.on_budget(iterations_);
       pr = polish_least_squares(*ls, from, ps);
     } else {
       pr = polish_least_squares(*ls, combined, ps);

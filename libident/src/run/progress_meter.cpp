@@ -27,6 +27,11 @@ ProgressMeter::ProgressMeter(std::string task, double budget, std::string units,
 
 ProgressMeter::~ProgressMeter() { finish(); }
 
+void ProgressMeter::set_budget(double budget) {
+  if (!(budget > 0)) throw std::invalid_argument("ProgressMeter: budget must be positive");
+  budget_ = budget;
+}
+
 namespace {
 std::string seconds_text(double s) {
   char b[32];

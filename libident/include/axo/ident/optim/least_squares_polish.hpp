@@ -107,6 +107,7 @@ class LevenbergMarquardt final : public Optimizer {
   std::string description() const override { return "Ceres LM polish"; }
   std::string label() const override { return "LM polish"; }
   nlohmann::json settings() const override;
+  /// Two polishes' iterations with the recombination (on_budget says so when one runs).
   double budget() const override { return recombine_ ? 2.0 * iterations_ : iterations_; }
   std::string budget_unit() const override { return "iterations"; }
   std::string describe_state(const nlohmann::json&) const override { return "its LM polish"; }

@@ -32,6 +32,9 @@ struct OptimizerRun {
   /// Optional: after each generation or iteration, the work done (in budget units), the best so
   /// far, and a short status ("generation 12").
   std::function<void(double done, const Evaluation& best, const std::string& status)> on_progress;
+  /// Optional: the algorithm found, once running, that it needs another total than budget()
+  /// (the LM polish without a recombination to polish: half); the progress is measured against it.
+  std::function<void(double budget)> on_budget;
   /// Other points a local method may try first (a global method's best of each restart): it
   /// screens them with a few iterations on `screen` (or the problem) and goes on from the best.
   const std::vector<std::vector<double>>* candidates{nullptr};

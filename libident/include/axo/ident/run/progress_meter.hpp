@@ -29,6 +29,9 @@ class ProgressMeter {
 
   /// `done` of the budget so far; `status` a short text shown after it.
   void update(double done, const std::string& status);
+  /// A new total from now on (the work turned out smaller or larger); throws std::invalid_argument
+  /// when it is not positive.
+  void set_budget(double budget);
   /// Ends the terminal line (called by the destructor too).
   void finish();
 
