@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "axo/ident/io/kincom_export.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
@@ -122,6 +123,17 @@ TEST(Validate, MusclePackOnTheWearersHeldOutExercises) {
     EXPECT_NEAR(r["alignment"]["offset_s"].get<double>(),
                 truth["alignment_truth"][name].get<double>(), 0.01);
     EXPECT_GT(r["nmse"].get<double>(), 0.75);
+    // The zero readings counted in the record's Kin-Com export by the reader; the error where
+    // the Kin-Com read is a part of the whole: (1 - f) rms_read^2 <= rms^2.
+    const KinComExport kc = read_kincom_export(kData + "/wearer/" + name + "_kincom.txt");
+    std::size_t zeros = 0;
+    for (double f : kc.force_N) zeros += f == 0.0;
+    const auto& z = r["kincom_zero_readings"];
+    const double f = z["fraction"].get<double>(), read = z["rms_where_read"].get<double>(),
+                 rms = r["rms"].get<double>();
+    EXPECT_DOUBLE_EQ(f, static_cast<double>(zeros) / static_cast<double>(kc.force_N.size()));
+    EXPECT_LE((1 - f) * read * read, rms * rms * (1 + 1e-12));
+    EXPECT_GT(read, 0.0);
   }
   EXPECT_EQ(pr["pass"], true);
 }

@@ -70,6 +70,19 @@ void finish(PackValidation& v) {
     for (std::size_t k = 0; k < r.measured.size(); ++k)
       e += std::pow(r.measured[k] - r.modelled[k], 2);
     r.rms = std::sqrt(e / static_cast<double>(r.measured.size()));
+    if (v.kind == models::PackKind::muscle) {
+      double read_e = 0;
+      std::size_t zeros = 0;
+      for (std::size_t k = 0; k < r.measured.size(); ++k) {
+        if (r.measured[k] == 0.0)
+          ++zeros;
+        else
+          read_e += std::pow(r.measured[k] - r.modelled[k], 2);
+      }
+      r.zero_fraction = static_cast<double>(zeros) / static_cast<double>(r.measured.size());
+      if (zeros < r.measured.size())
+        r.rms_where_read = std::sqrt(read_e / static_cast<double>(r.measured.size() - zeros));
+    }
     se += e;
     n += r.measured.size();
     m.emplace_back(r.measured);

@@ -220,6 +220,10 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
           j["alignment"]["margin"] = r.alignment->margin;
         }
       }
+      if (r.zero_fraction)
+        j["kincom_zero_readings"] = {
+            {"fraction", *r.zero_fraction},
+            {"rms_where_read", r.rms_where_read ? nlohmann::json(*r.rms_where_read) : nullptr}};
       recs.push_back(j);
     }
     packs.push_back({{"path", p.pack_path},
@@ -446,6 +450,14 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
                                     : "<span class=fail>fail</span>")
         << " against " << num(p.requirement, 3) << "), RMS error " << num(r.rms, 3) << " " << r.unit
         << ".";
+      if (r.zero_fraction && *r.zero_fraction > 0) {
+        h << " The Kin-Com read 0 N on " << num(100 * *r.zero_fraction, 3)
+          << " % of the samples (the wearer not pushing the pad; the model is scored against 0 "
+             "there)";
+        if (r.rms_where_read)
+          h << "; RMS error where it read " << num(*r.rms_where_read, 3) << " " << r.unit;
+        h << ".";
+      }
       if (r.alignment) {
         if (r.offset_from_manifest)
           h << " Kin-Com start " << num(r.alignment->offset_s, 5)

@@ -31,6 +31,10 @@ struct ValidatedRecord {
   std::vector<std::vector<double>> activation;  ///< [muscle][sample]
   std::optional<Alignment> alignment;           ///< exercises: found, or from the manifest
   bool offset_from_manifest{false};
+  /// Exercises: the share of Kin-Com samples read as 0 N (the wearer not pushing the pad,
+  /// `docs/reference/muscle-calibration.md#zero-readings`), and the RMS error over the others
+  /// (none when every sample read 0 N).
+  std::optional<double> zero_fraction, rms_where_read;
 };
 
 struct PackValidation {
