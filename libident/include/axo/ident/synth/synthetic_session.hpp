@@ -55,9 +55,10 @@ struct SyntheticSession {
 /// `truth` gives the muscles, channels, geometry; its emg_rate_Hz is replaced by the effective
 /// rate of the generated fit records (`docs/reference/model.md#emg-to-muscle-activation`). With
 /// `true_offsets` the manifest gives each exercise's true offset_s (the data are the same): a
-/// calibration then sees no alignment error, and the fit MSE at the truth is the noise floor of the
-/// torque measurement alone. The truth pack's envelope comes from `provenance` (by default
-/// axo-simulate, now, no command).
+/// calibration then sees no alignment error, and the fit MSE at the truth is the floor of the
+/// torque measurement: the force noise, (sigma_F l)^2, where the Kin-Com read, and the truth's
+/// own torque against the effort where it read 0 N (muscle/kincom_zero_readings.hpp). The truth
+/// pack's envelope comes from `provenance` (by default axo-simulate, now, no command).
 SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth,
                                   const std::vector<SessionExerciseSpec>& exercises,
                                   std::uint64_t seed, const std::string& subject = "S-SYN",
