@@ -212,14 +212,7 @@ int parallel_efficiency(const std::string& work, int threads, int repeats,
         }
         // The polish's Jacobian at the first candidate, with the polish's steps: one column per
         // free parameter (the delays held).
-        std::vector<std::size_t> columns;
-        std::vector<double> steps;
-        const std::vector<double> h = forward_difference_steps(fit, xs[0]);
-        for (std::size_t d = 0; d < h.size(); ++d)
-          if (h[d] != 0) {
-            columns.push_back(d);
-            steps.push_back(h[d]);
-          }
+        const auto [columns, steps] = difference_columns(fit, xs[0]);
         struct Work {
           std::string what;
           std::function<std::string(int)> run;  ///< returns a digest of its result

@@ -71,14 +71,7 @@ void BM_Jacobian(benchmark::State& state, const std::string& model, bool whole) 
   const MuscleObjective obj(f.data);
   const MuscleFitProblem problem(obj, f.data.setup);
   const std::vector<double>& x = f.xs[0];
-  std::vector<std::size_t> columns;
-  std::vector<double> steps;
-  const std::vector<double> h = forward_difference_steps(problem, x);
-  for (std::size_t j = 0; j < x.size(); ++j)
-    if (h[j] != 0) {
-      columns.push_back(j);
-      steps.push_back(h[j]);
-    }
+  const auto [columns, steps] = difference_columns(problem, x);
   std::vector<double> r(obj.fit_samples());
   std::vector<std::vector<double>> J(columns.size(), std::vector<double>(obj.fit_samples()));
   std::vector<double*> out;

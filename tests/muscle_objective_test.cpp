@@ -178,14 +178,7 @@ TEST(MuscleObjective, JacobianFromOneMusclesShareIsTheWholePointsDifference) {
     RandomStream rng(model == "2-muscle" ? 21 : 22);
     const std::vector<double> x = random_feasible(reference, rng);
     // The polish's step rule, at a coarser fraction so that rounding is a smaller share.
-    std::vector<std::size_t> columns;
-    std::vector<double> steps;
-    const std::vector<double> h = forward_difference_steps(problem, x, 1e-6);
-    for (std::size_t j = 0; j < x.size(); ++j)
-      if (h[j] != 0) {
-        columns.push_back(j);
-        steps.push_back(h[j]);
-      }
+    const auto [columns, steps] = difference_columns(problem, x, 1e-6);
     ASSERT_GT(columns.size(), x.size() / 2) << model;
     const std::size_t N = fast.fit_samples(), K = columns.size();
     const auto run = [&](bool whole, int threads, std::vector<double>& r,

@@ -358,4 +358,10 @@ TEST(OptimizerInterface, ForwardDifferenceStepsStepInwardAtABoundOrAConstraintAn
   EXPECT_THROW(forward_difference_steps(p, {0.5, 0.25, 0}), std::invalid_argument);
   for (double bad : {0.0, 1.0, -1e-7, double(NAN)})
     EXPECT_THROW(forward_difference_steps(p, {0.5, 0.25, 0, 2}, bad), std::invalid_argument);
+  // The moved parameters alone, in order, with their steps (x_2 held, x_3 pinned: no column).
+  const DifferenceColumns c = difference_columns(p, {2, -1, 0, 2});
+  EXPECT_EQ(c.columns, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(c.steps, (std::vector<double>{-h, h}));
+  EXPECT_EQ(difference_columns(p, {0.5, 0.25, 0, 2}, 1e-3).steps,
+            (std::vector<double>{coarse[0], coarse[1]}));
 }

@@ -37,6 +37,18 @@ std::vector<double> forward_difference_steps(const LeastSquaresProblem& problem,
   return steps;
 }
 
+DifferenceColumns difference_columns(const LeastSquaresProblem& problem,
+                                     const std::vector<double>& x, double fraction) {
+  const std::vector<double> h = forward_difference_steps(problem, x, fraction);
+  DifferenceColumns c;
+  for (std::size_t j = 0; j < h.size(); ++j)
+    if (h[j] != 0) {
+      c.columns.push_back(j);
+      c.steps.push_back(h[j]);
+    }
+  return c;
+}
+
 namespace {
 
 class Residuals final : public ceres::DynamicCostFunction {

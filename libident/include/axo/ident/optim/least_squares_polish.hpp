@@ -60,6 +60,16 @@ std::vector<double> forward_difference_steps(const LeastSquaresProblem& problem,
                                              const std::vector<double>& x,
                                              double fraction = kPolishStepFraction);
 
+/// The parameters forward_difference_steps moves (a non-zero step), in order, with their steps:
+/// the `columns` and `steps` of LeastSquaresProblem::residuals_and_differences.
+struct DifferenceColumns {
+  std::vector<std::size_t> columns;
+  std::vector<double> steps;
+};
+DifferenceColumns difference_columns(const LeastSquaresProblem& problem,
+                                     const std::vector<double>& x,
+                                     double fraction = kPolishStepFraction);
+
 /// How well the data pin each parameter down at x (no solve), from the forward-difference
 /// Jacobian J of the fit residuals with columns scaled by each parameter's search range:
 /// H = Js^T Js, s^2 = RSS / (n - p) inflated by (1 + rho) / (1 - rho) for the residuals' lag-1
