@@ -130,6 +130,13 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
                   run.starts[run.best].best.objective, run.starts[run.best].start,
                   nmse_text(pack["fit"]["nmse"]).c_str(),
                   nmse_text(pack["validation"]["nmse"]).c_str()));
+  if (const nlohmann::json& z = pack["kincom_zero_readings"];
+      z.is_object() && z["zero_samples"].get<std::size_t>() > 0)
+    say(
+        printf_text("the Kin-Com read 0 N on %.1f %% of the fit samples, %.4g N^2 m^2 of the "
+                    "objective; MSE where it read %.4g N^2 m^2",
+                    100 * z["fraction"].get<double>(), z["fit_mse_at_zeros_Nm2"].get<double>(),
+                    z["fit_mse_where_read_Nm2"].get<double>()));
   say("wrote " + r.out);
   return {};
 }
