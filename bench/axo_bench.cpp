@@ -709,18 +709,18 @@ int main(int argc, char** argv) {
       const Row* def = nullptr;
       for (const Row& r : d.rows)
         if (r.is_default) def = &r;
-      const auto opt = [](const std::optional<ZeroReadingSplit>& z, bool at_zeros) {
-        if (!z) return std::string("-");
+      const auto text = [](double v) {
+        if (!std::isfinite(v)) return std::string("-");  // a given session's noise is unknown
         char b[32];
-        std::snprintf(b, sizeof b, "%.4g", at_zeros ? z->zero_part_Nm2 : z->read_mse_Nm2);
+        std::snprintf(b, sizeof b, "%.4g", v);
         return std::string(b);
       };
-      const std::optional<ZeroReadingSplit> none;
-      std::printf("%-22s %5.1f%% %10.4g %10.4g %10.4g %10.4g %10s %10s%s\n", d.c.label.c_str(),
+      const bool ours = def && def->zeros;
+      std::printf("%-22s %5.1f%% %10.4g %10.4g %10.4g %10s %10s %10s%s\n", d.c.label.c_str(),
                   100 * d.floor_zeros->zero_fraction(), d.floor, d.floor_zeros->zero_part_Nm2,
-                  d.floor_zeros->read_mse_Nm2, d.c.force_noise_Nm2,
-                  opt(def ? def->zeros : none, true).c_str(),
-                  opt(def ? def->zeros : none, false).c_str(), case_mark(d.c).c_str());
+                  d.floor_zeros->read_mse_Nm2, text(d.c.force_noise_Nm2).c_str(),
+                  text(ours ? def->zeros->zero_part_Nm2 : NAN).c_str(),
+                  text(ours ? def->zeros->read_mse_Nm2 : NAN).c_str(), case_mark(d.c).c_str());
     }
     std::printf("kernel: %s ns per (sample x muscle), one core\n",
                 report["ns_per_sample_muscle"].dump().c_str());
