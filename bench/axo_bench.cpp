@@ -579,8 +579,12 @@ int main(int argc, char** argv) {
       const MuscleCalibrationProblem problem(data);
       const MuscleObjective obj(data);
       report["ns_per_sample_muscle"][c.model] = kernel_cost(obj, problem, seed);
-      Done d{c, c.truth ? obj(encode(*c.truth, setup)).objective : NAN, {}, {}, {}, {}};
-      if (c.truth) d.floor_zeros = split_at_zero_readings(obj, encode(*c.truth, setup));
+      Done d{c, NAN, {}, {}, {}, {}};
+      if (c.truth) {
+        const std::vector<double> truth = encode(*c.truth, setup);
+        d.floor = obj(truth).objective;
+        d.floor_zeros = split_at_zero_readings(obj, truth);
+      }
       std::vector<std::string> pagmo_algos;
       if (!skip_pagmo) pagmo_algos.push_back("pagmo-pso");
       if (!skip_pagmo && pagmo_cmaes) pagmo_algos.push_back("pagmo-cmaes");

@@ -18,25 +18,17 @@ ZeroReadingSplit split_at_zero_readings(const MuscleObjective& objective,
   const double* xp = x.data();
   double* rp = r.data();
   objective.fit_residuals(&xp, 1, &rp);
-  // The residuals are in the fit exercises' order, each its Kin-Com window (muscle_objective.hpp).
+  const std::vector<double> measured = objective.fit_measured_torque();
   double zero_sum = 0, read_sum = 0;
-  std::size_t n = 0;
-  for (const KernelExercise& e : objective.exercises()) {
-    if (!e.fit) continue;
-    for (const double measured : e.torque_Nm) {
-      const double sq = r[n] * r[n];
-      if (measured == 0.0) {
-        zero_sum += sq;
-        ++s.zero_samples;
-      } else {
-        read_sum += sq;
-      }
-      ++n;
+  for (std::size_t n = 0; n < s.samples; ++n) {
+    const double sq = r[n] * r[n];
+    if (measured[n] == 0.0) {
+      zero_sum += sq;
+      ++s.zero_samples;
+    } else {
+      read_sum += sq;
     }
   }
-  if (n != s.samples)
-    throw std::logic_error("split_at_zero_readings: the fit exercises hold " + std::to_string(n) +
-                           " samples, the objective " + std::to_string(s.samples));
   const double N = static_cast<double>(s.samples);
   s.mse_Nm2 = (zero_sum + read_sum) / N;
   s.zero_part_Nm2 = zero_sum / N;

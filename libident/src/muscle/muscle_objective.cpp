@@ -260,6 +260,15 @@ void MuscleObjective::evaluate_projected_population(const std::vector<const doub
   }
 }
 
+std::vector<double> MuscleObjective::fit_measured_torque() const {
+  std::vector<double> y(fit_samples_);
+  for (std::size_t f = 0; f < fit_exercises_.size(); ++f) {
+    const std::vector<double>& t = exercises_[fit_exercises_[f]].torque_Nm;
+    std::copy(t.begin(), t.end(), y.begin() + static_cast<std::ptrdiff_t>(fit_offsets_[f]));
+  }
+  return y;
+}
+
 MuscleObjective::MuscleCombination MuscleObjective::best_muscle_combination(
     const std::vector<const double*>& points, const double* force_lower, const double* force_upper,
     int threads) const {
@@ -288,11 +297,7 @@ MuscleObjective::MuscleCombination MuscleObjective::best_muscle_combination(
     sink.muscles = M;
     run_kernel_exercise(exercises_[fit_exercises_[f]], M, &points[first], count, Ts_, sink);
   });
-  std::vector<double> y(N);
-  for (std::size_t f = 0; f < fit_exercises_.size(); ++f) {
-    const std::vector<double>& t = exercises_[fit_exercises_[f]].torque_Nm;
-    std::copy(t.begin(), t.end(), y.begin() + static_cast<std::ptrdiff_t>(fit_offsets_[f]));
-  }
+  const std::vector<double> y = fit_measured_torque();
   const auto dot = [N](const std::vector<double>& a, const std::vector<double>& b) {
     double sum = 0;
     for (std::size_t n = 0; n < N; ++n) sum += a[n] * b[n];

@@ -97,8 +97,8 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
                  correlated = nlohmann::json::array(), poorly = nlohmann::json::array();
   bool have_errors = false;
   const bool polished = method_polishes(s);
+  const MuscleObjective fast(problem.data());  // the uncertainty's and the zero readings'
   if (polished && best.best.violation <= 0) {
-    const MuscleObjective fast(problem.data());
     const MuscleUncertainty u = muscle_uncertainty(fast, setup, best.x, s.threads);
     for (std::size_t j = 0; j < u.names.size(); ++j) {
       if (u.conditional_se[j]) conditional[u.names[j]] = *u.conditional_se[j];
@@ -141,7 +141,7 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
   // Where the Kin-Com read zero (kincom_zero_readings.hpp): how much of the objective they make.
   nlohmann::json zero_readings = nullptr;
   if (best.best.violation <= 0) {
-    const ZeroReadingSplit z = split_at_zero_readings(MuscleObjective(problem.data()), best.x);
+    const ZeroReadingSplit z = split_at_zero_readings(fast, best.x);
     zero_readings = {{"fit_samples", z.samples},
                      {"zero_samples", z.zero_samples},
                      {"fraction", z.zero_fraction()},

@@ -103,6 +103,9 @@ class MuscleObjective {
                                             int threads) const;
   /// The squared-error sum, not divided, per candidate, over the fit exercises.
   std::size_t fit_samples() const { return fit_samples_; }
+  /// The measured torque of all fit exercises' windows, in fit_residuals' order (fit_samples()
+  /// values).
+  std::vector<double> fit_measured_torque() const;
   /// The modelled torque of exercise `exercise`'s window for one valid candidate.
   std::vector<double> torque(const std::vector<double>& x, std::size_t exercise) const;
   /// Residuals (model - measured) of all fit exercises' windows, for `count` valid candidates;
