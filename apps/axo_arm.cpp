@@ -1,4 +1,4 @@
-// axo-arm: runs the packs on the arm (issue 13). Parses options, opens the link, hands both to
+// axo-arm: runs the packs on the arm. Parses options, opens the link, hands both to
 // axo::arm::run_arm (libmodels/arm/arm_program.hpp), prints what happened.
 //
 // Exit codes: 0 finished or stopped by SIGINT/SIGTERM; 1 refused before anything moved (a pack that
@@ -26,9 +26,10 @@ int main(int argc, char** argv) {
       "axo-arm: run parameter packs on the AXO-arm.\n"
       "Loads and verifies the packs, then runs the computed-torque controller (and, with a muscle\n"
       "pack, the EMG torque estimator) once per measurement of the link, with the compiled-in\n"
-      "safety limits. Any fault commands zero current at once and exits 2; SIGINT/SIGTERM command\n"
-      "zero current and exit 0; SIGHUP reloads the packs (a pack that fails verification is\n"
-      "refused and the running one stays). The link protocols and the log format:\n"
+      "safety limits. On the ESCON board every stop sends the disabling command (both drivers\n"
+      "off, PWM 0). Any fault does so at once and exits 2; SIGINT/SIGTERM do and exit 0;\n"
+      "SIGHUP reloads the packs (a pack that fails verification is refused and the running one\n"
+      "stays). The link protocols and the log format:\n"
       "docs/reference/arm-link.md; a walkthrough: docs/guides/deploy-to-the-arm.md.\n"
       "Exit codes: 0 finished or stopped by a signal, 1 refused before anything moved (pack,\n"
       "trajectory, configuration, device, options), 2 a fault while running."};
@@ -50,13 +51,15 @@ int main(int argc, char** argv) {
                  "Public key file (axo-pack keygen's KEY.pub): load only packs it signed")
       ->check(CLI::ExistingFile);
   app.add_option("--link", link,
-                 "sim | escon:DEVICE[:BAUD] (the lab's ESCON logger board; "
-                 "default 230400 baud) | e3:DEVICE[:BAUD] (the thesis's real-time core: "
-                 "references only)")
+                 "sim | escon:DEVICE[:BAUD] (the lab's ESCON logger board; its firmware from "
+                 "the link configuration, late-2016 by default: 115200 baud, '$' + 10 digits "
+                 "with the drivers' enable) | e3:DEVICE[:BAUD] (the thesis's real-time core: "
+                 "references only; 230400 baud)")
       ->required();
   app.add_option("--link-config", link_config,
-                 "JSON merged over configs/arm-link.json (RFC 7396): channels, current gains, "
-                 "directions, signs and offsets of the board's wiring")
+                 "JSON merged over configs/arm-link.json (RFC 7396): the board's firmware "
+                 "(late-2016 | early-2016), channels, current gains, directions, signs and "
+                 "offsets of its wiring")
       ->check(CLI::ExistingFile);
   auto* mode = app.add_option_group("mode", "What the arm does (exactly one)");
   mode->add_option("--trajectory", trajectory,
@@ -137,8 +140,10 @@ int main(int argc, char** argv) {
     if (packs.arm)
       for (int j = 0; j < 2; ++j) gear[j] = packs.arm->arm.joint[j].motor.gear_ratio;
     if (link.rfind("escon:", 0) == 0) {
-      link_ptr = std::make_unique<axo::arm::EsconLink>(axo::arm::parse_serial_spec(link.substr(6)),
-                                                       wiring, gear);
+      link_ptr = std::make_unique<axo::arm::EsconLink>(
+          axo::arm::parse_serial_spec(link.substr(6),
+                                      axo::arm::escon_default_baud(wiring.firmware)),
+          wiring, gear);
     } else if (link.rfind("e3:", 0) == 0) {
       link_ptr = std::make_unique<axo::arm::E3Link>(axo::arm::parse_serial_spec(link.substr(3)));
     } else if (link == "sim") {
@@ -200,12 +205,13 @@ int main(int argc, char** argv) {
         stderr,
         "axo-arm: stopped: %s%s%s\n"
         "axo-arm: %lld ticks, deadline misses %lld, tick time mean %.1f us, worst %.1f us, "
-        "worst period %.1f ms; max current %.3f A shoulder, %.3f A elbow; reloads %lld "
+        "loop rate %.1f Hz, worst period %.1f ms; max current %.3f A shoulder, %.3f A elbow; "
+        "reloads %lld "
         "(%lld refused); log %s/arm.log (%zu records dropped)\n",
         axo::arm::to_string(r.reason), r.detail.empty() ? "" : ": ", r.detail.c_str(),
         static_cast<long long>(st.ticks), static_cast<long long>(st.deadline_misses),
-        st.mean_tick_us, st.worst_tick_us, st.worst_period_us / 1000.0, st.max_abs_current_A[0],
-        st.max_abs_current_A[1], static_cast<long long>(st.reloads),
+        st.mean_tick_us, st.worst_tick_us, st.rate_Hz, st.worst_period_us / 1000.0,
+        st.max_abs_current_A[0], st.max_abs_current_A[1], static_cast<long long>(st.reloads),
         static_cast<long long>(st.reloads_refused), log_dir.c_str(), st.log_dropped);
     nlohmann::json summary = {
         {"stopped", axo::arm::to_string(r.reason)},
@@ -215,6 +221,7 @@ int main(int argc, char** argv) {
         {"deadline_misses", st.deadline_misses},
         {"tick_time_us", {{"mean", st.mean_tick_us}, {"worst", st.worst_tick_us}}},
         {"worst_period_s", st.worst_period_us * 1e-6},
+        {"loop_rate_Hz", st.rate_Hz},
         {"max_abs_current_A",
          {{"shoulder", st.max_abs_current_A[0]}, {"elbow", st.max_abs_current_A[1]}}},
         {"reloads", st.reloads},

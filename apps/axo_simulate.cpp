@@ -225,8 +225,9 @@ int main(int argc, char** argv) {
                     "Write the true Kin-Com offsets into the manifest (no alignment error)");
   session->add_option("--seed", seed, "Random seed")->capture_default_str();
 
-  // board: the ESCON logger board on a pseudo-terminal (FORMATS.md section 7, issue 13).
-  std::string board_link_config, board_command_log, board_state_log;
+  // board: the ESCON logger board on a pseudo-terminal (docs/reference/arm-link.md).
+  std::string board_link_config, board_command_log, board_state_log, board_pacing = "answer";
+  double board_boot = 1.0;
   bool board_pty = false;
   double board_mismatch = 0, board_mass_scale = 1, board_load = 0, board_duration = 0,
          board_noise = 0.3, board_silence = -1, board_garbage = -1, board_dead_at = -1;
@@ -235,11 +236,14 @@ int main(int argc, char** argv) {
   auto* board = app.add_subcommand(
       "board",
       "The lab's ESCON logger board, simulated: opens a pseudo-terminal, prints its path on the "
-      "first line of stdout, and plays the board's side of the serial link (10 ms measurement "
-      "blocks of ADC counts, commands applied at once, no watchdog) against the SUNDIALS arm "
-      "plant with the drivers' current lag and 5 Hz velocity filter. The arm is held at its "
-      "initial posture until the first non-zero current command. Runs until SIGINT/SIGTERM or "
-      "--duration; fault times count from the first command.");
+      "first line of stdout, and plays the board's side of the serial link against the SUNDIALS "
+      "arm plant with the drivers' current lag and 5 Hz velocity filter. By default as the lab's "
+      "firmware does (--pacing answer): a reset when the client opens (flushes) the port, a "
+      "'Scheduler running' line after --boot-s, no measurement before the first command, then "
+      "one sample per command, the enable digits applied to the drivers, no check of the digits, "
+      "no watchdog. The commands' form (10 or 8 digits) is the link configuration's firmware. "
+      "The arm is held at its initial posture until the first non-zero current command. Runs "
+      "until SIGINT/SIGTERM or --duration; fault times count from the first applied command.");
   board->add_flag("--pty", board_pty, "Serve on a pseudo-terminal (the only transport)")
       ->required();
   common(board);
@@ -252,7 +256,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   board->add_option("--noise", board_noise, "ADC noise before rounding [counts, std. dev.]")
       ->capture_default_str();
-  board->add_option("--silence-at", board_silence, "Stop sending measurements S s in");
+  board
+      ->add_option("--pacing", board_pacing,
+                   "answer: as the lab's firmware (measures only once commanded, one sample per "
+                   "command); timer: the idealised board (a sample every 10 ms from the start, "
+                   "commands applied as they arrive), for comparison")
+      ->check(CLI::IsMember({"answer", "timer"}))
+      ->capture_default_str();
+  board->add_option("--boot-s", board_boot, "From a reset to the banner [s] (pacing answer)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  board->add_option("--silence-at", board_silence,
+                    "Stop sending measurements S s in (commands are still read)");
   board->add_option("--garbage-at", board_garbage, "Send lines that are no block from S s in");
   board->add_option("--dead-channel", board_dead_channel, "Channel (1 or 2) that goes dead")
       ->check(CLI::Range(1, 2));
@@ -263,7 +278,8 @@ int main(int argc, char** argv) {
                    "Wiring merged over configs/arm-link.json (as axo-arm's)")
       ->check(CLI::ExistingFile);
   board->add_option("--command-log", board_command_log,
-                    "CSV of every command received: t_s,command,shoulder_A,elbow_A");
+                    "CSV of every command received: t_s,command,shoulder_A,elbow_A,shoulder_on,"
+                    "elbow_on,applied (0: lost while the board booted)");
   board->add_option("--state-log", board_state_log, "CSV of the true arm state every tick");
 
   // trajectory: a bang-bang-jerk trajectory file for axo-arm --trajectory.
@@ -332,6 +348,8 @@ int main(int argc, char** argv) {
       if (!board_link_config.empty()) patch = arm::read_json_file(board_link_config);
       o.wiring = arm::arm_link_config_with_patch(
           patch, board_link_config.empty() ? "configs/arm-link.json" : board_link_config);
+      o.pacing = board_pacing == "timer" ? ident::BoardPacing::timer : ident::BoardPacing::answer;
+      o.boot_s = board_boot;
       o.duration_s = board_duration;
       o.noise_steps = board_noise;
       o.seed = seed;
@@ -347,12 +365,14 @@ int main(int argc, char** argv) {
       std::cout << emu.device() << std::endl;
       const ident::EsconBoardSummary sum = emu.run(g_board_stop);
       std::fprintf(stderr,
-                   "axo-simulate board: %ld commands (%ld malformed), %ld blocks; max current "
-                   "%.3f A shoulder, %.3f A elbow; last command %.3f A, %.3f A; final angles "
-                   "%.4f, %.4f rad\n",
-                   sum.commands, sum.bad_commands, sum.blocks, sum.max_abs_current_A[0],
-                   sum.max_abs_current_A[1], sum.last_current_A[0], sum.last_current_A[1],
-                   sum.final_state.theta_rad[0], sum.final_state.theta_rad[1]);
+                   "axo-simulate board: %ld commands (%ld malformed, %ld lost), %ld samples, "
+                   "%ld resets; max current %.3f A shoulder, %.3f A elbow; last command %.3f A, "
+                   "%.3f A, drivers %s/%s; final angles %.4f, %.4f rad\n",
+                   sum.commands, sum.bad_commands, sum.lost_commands, sum.blocks, sum.resets,
+                   sum.max_abs_current_A[0], sum.max_abs_current_A[1], sum.last_current_A[0],
+                   sum.last_current_A[1], sum.last_on[0] ? "enabled" : "disabled",
+                   sum.last_on[1] ? "enabled" : "disabled", sum.final_state.theta_rad[0],
+                   sum.final_state.theta_rad[1]);
       return 0;
     }
     if (session->parsed()) {

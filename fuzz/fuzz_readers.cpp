@@ -90,9 +90,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         __builtin_trap();
     }
     const std::string_view text(reinterpret_cast<const char*>(data), size);
-    for (std::size_t i = 0; i + axo::arm::kEsconCommandLength <= size; ++i)
-      if (const auto c = axo::arm::decode_escon_command(text.substr(i, 9)))
-        if (axo::arm::encode_escon_command(*c) != text.substr(i, 9)) __builtin_trap();
+    for (const auto fw :
+         {axo::arm::EsconFirmware::late_2016, axo::arm::EsconFirmware::early_2016}) {
+      const std::size_t n = axo::arm::escon_command_length(fw);
+      for (std::size_t i = 0; i + n <= size; ++i) {
+        // A command that decodes strictly encodes back to itself, and the firmware reads it as
+        // the strict decoder does; whatever the firmware reads is within the pins' ranges.
+        const std::string_view one = text.substr(i, n);
+        const auto c = axo::arm::decode_escon_command(one, fw);
+        const axo::arm::EsconCommand as_read =
+            axo::arm::parse_command_as_firmware(one.substr(1), fw);
+        if (c && (axo::arm::encode_escon_command(*c, fw) != one || !(*c == as_read)))
+          __builtin_trap();
+        for (int k = 0; k < 2; ++k)
+          if (as_read.on[k] < 0 || as_read.on[k] > 1 || as_read.dir[k] < 0 || as_read.dir[k] > 1 ||
+              as_read.pwm[k] < 0 || as_read.pwm[k] > 255)
+            __builtin_trap();
+      }
+    }
 #elif defined(AXO_FUZZ_LINK_CONFIG)
     try {
       (void)axo::arm::arm_link_config_with_patch(axo::ident::read_pack_file(path), path);

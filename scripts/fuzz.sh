@@ -37,13 +37,13 @@ seed link_config configs/arm-link.json
 seed emg_row $(ls $d/wearer/*_emg0.csv | head -1)
 # axo-arm's inputs that no file in the repository holds: a few lines of each, written here.
 mkdir -p "$build/corpus/escon_stream" "$build/corpus/trajectory" "$build/corpus/controller_log"
-printf '$\r\n,1,2496,300,509,512\r\n$\r\n,2,2496,400,520,600\r\n$10460025$00000000' \
+printf 'Scheduler running\r\n$\r\n,1,2496,300,509,512\r\n$\r\n,2,2496,400,520,600\r\n$1104601025$0000000000$10460025' \
   > "$build/corpus/escon_stream/blocks"
 printf 'time_s,shoulder_rad,elbow_rad\n0,0.2,0.3\n0.5,0.25,0.5\n1,0.3,0.9\n1.5,0.3,1.0\n' \
   > "$build/corpus/trajectory/traj.csv"
-printf '# axo-arm-log 1\n%s\n0.01,1,hold,none,1,0,0,1.5%s\n' \
-  "$(printf 't_s,tick,mode,fault,enabled,stale_emg,human_torque_Nm,tick_us'; for j in shoulder elbow; do for f in theta_rad dtheta_rad_s current_meas_A angle_counts velocity_counts current_counts theta_ref_rad dtheta_ref_rad_s ddtheta_ref_rad_s2 integral_error_rad_s current_cmd_A pwm dir; do printf ',%s.%s' $j $f; done; done)" \
-  "$(for k in $(seq 26); do printf ',0'; done)" > "$build/corpus/controller_log/arm.log"
+printf '# axo-arm-log 2\n%s\n0.01,1,hold,none,1,0,0,1.5%s\n' \
+  "$(printf 't_s,tick,mode,fault,enabled,stale_emg,human_torque_Nm,tick_us'; for j in shoulder elbow; do for f in theta_rad dtheta_rad_s current_meas_A angle_counts velocity_counts current_counts theta_ref_rad dtheta_ref_rad_s ddtheta_ref_rad_s2 integral_error_rad_s current_cmd_A pwm dir on; do printf ',%s.%s' $j $f; done; done)" \
+  "$(for k in $(seq 28); do printf ',0'; done)" > "$build/corpus/controller_log/arm.log"
 
 status=0
 printf '%-18s %12s %10s %8s %8s\n' target executions exec/s coverage crashes

@@ -64,6 +64,6 @@ if [ -x build/apps/axo-simulate ]; then
   last=$(tail -1 "$work/commands.csv")
   rm -rf "$work"
   [ "$status" -eq 0 ] || { echo "armhf axo-arm exited $status" >&2; exit 1; }
-  [[ "$last" == *',$00000000,'* ]] || { echo "armhf axo-arm: last command not zero: $last" >&2; exit 1; }
+  [[ "$last" == *',$0000000000,'* ]] || { echo "armhf axo-arm: last command does not disable the drivers: $last" >&2; exit 1; }
 fi
 echo "runtime-only, install + consumer, armhf: passed"

@@ -1,8 +1,11 @@
 // axo-arm end to end through its real serial path: the simulated ESCON logger board on a
-// pseudo-terminal (axo-simulate board --pty) against axo-arm --link escon:PTY (issue 13).
+// pseudo-terminal (axo-simulate board --pty, behaving as the lab's firmware: a reset and a boot
+// banner when the port is opened, no measurement before the first command, one sample per
+// command) against axo-arm --link escon:PTY.
 //
-// The board's command log (every command with its arrival time) is the independent witness of
-// what axo-arm put on the wire: the currents it asked for, and when it went to zero.
+// The board's command log (every command with its arrival time, as the firmware reads it) is the
+// independent witness of what axo-arm put on the wire: the currents it asked for, the drivers'
+// enable digits, and when it disabled them.
 #include <gtest/gtest.h>
 #include <pty.h>
 
@@ -30,6 +33,8 @@ struct Command {
   double t_s;
   std::string text;
   double shoulder_A, elbow_A;
+  int shoulder_on, elbow_on, applied;
+  bool disabling() const { return text == "$0000000000"; }
 };
 
 std::vector<Command> read_commands(const std::string& path) {
@@ -48,6 +53,12 @@ std::vector<Command> read_commands(const std::string& path) {
     c.shoulder_A = std::stod(f);
     std::getline(ss, f, ',');
     c.elbow_A = std::stod(f);
+    std::getline(ss, f, ',');
+    c.shoulder_on = std::stoi(f);
+    std::getline(ss, f, ',');
+    c.elbow_on = std::stoi(f);
+    std::getline(ss, f, ',');
+    c.applied = std::stoi(f);
     out.push_back(c);
   }
   return out;
@@ -127,8 +138,33 @@ TEST(ArmEndToEnd, TracksATrajectoryOnTheBoardWhoseMassesAreTenPercentOff) {
   EXPECT_LE(max_s, 2.0);   // the shoulder driver's limit
   EXPECT_LE(max_e, 0.95);  // the elbow driver's limit
   EXPECT_GT(max_s, 0.1);   // it did drive the arm
-  EXPECT_EQ(cmds.back().shoulder_A, 0.0);
-  EXPECT_EQ(cmds.back().elbow_A, 0.0);
+  // The start: the board's banner skipped and said; the first command on the wire disables both
+  // drivers, and so does every one until the board answered.
+  const std::string text = axo::test::slurp(d / "log/arm.log");
+  EXPECT_NE(text.find("# board: skipped before its first measurement: line 1: 'Scheduler running'"),
+            std::string::npos);
+  EXPECT_TRUE(cmds.front().disabling()) << cmds.front().text;
+  for (const auto& c : cmds) {
+    if (c.t_s > 0) break;
+    EXPECT_TRUE(c.disabling()) << c.t_s << " " << c.text;
+  }
+  // While running both drivers are enabled; the last command disables both.
+  std::size_t enabled = 0;
+  for (const auto& c : cmds) enabled += c.shoulder_on == 1 && c.elbow_on == 1;
+  EXPECT_GT(enabled, 350u);
+  EXPECT_TRUE(cmds.back().disabling()) << cmds.back().text;
+  // The log records the enable digits of every command: 1 on every tick, 0 on the stop row.
+  for (std::size_t k = 0; k + 1 < log.size(); ++k) {
+    EXPECT_EQ(log[k].joint[0].on, 1) << k;
+    EXPECT_EQ(log[k].joint[1].on, 1) << k;
+  }
+  EXPECT_EQ(log.back().joint[0].on, 0);
+  EXPECT_EQ(log.back().joint[1].on, 0);
+  // The loop ran at the board's 100 Hz: one tick per sample, as the exit summary says.
+  std::printf("%s", arm.err().c_str());
+  const auto at = arm.err().find("loop rate ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_NEAR(std::stod(arm.err().substr(at + 10)), 100.0, 2.0);
   // The controller-log reader takes axo-arm's log, and the --e3-log rows, as it takes the thesis's.
   const auto read = axo::ident::read_controller_log(d / "log/arm.log");
   EXPECT_EQ(read.size(), log.size());
@@ -159,35 +195,41 @@ TEST(ArmEndToEnd, SilenceAtARandomMomentCommandsZeroWithinFiftyMillisecondsAndEx
     bool nonzero_after = false;
     for (const auto& c : cmds) {
       if (c.t_s < at) continue;
-      const bool zero = c.shoulder_A == 0.0 && c.elbow_A == 0.0;
+      const bool zero = c.disabling();
       if (!first_zero && zero) first_zero = &c;
       if (first_zero && !zero) nonzero_after = true;
     }
     ASSERT_NE(first_zero, nullptr);
-    std::printf("silence at %.3f s: zero current commanded %.1f ms later\n", at,
+    std::printf("silence at %.3f s: drivers disabled %.1f ms later\n", at,
                 1000 * (first_zero->t_s - at));
     EXPECT_LE(first_zero->t_s - at, 0.050);  // the watchdog is 45 ms: 5 ms to reach the wire
     EXPECT_FALSE(nonzero_after);
-    EXPECT_EQ(cmds.back().shoulder_A, 0.0);
+    EXPECT_TRUE(cmds.back().disabling());
   }
 }
 
 TEST(ArmEndToEnd, GarbageAndADeadChannelAreFaults) {
-  for (const std::vector<std::string>& fault :
-       {std::vector<std::string>{"--garbage-at", "0.4"},
-        std::vector<std::string>{"--dead-channel", "2", "--dead-at", "0.4"}}) {
+  // Garbage is named by its line. A dead channel leaves a sample without its second block: the
+  // board's answer never completes, so on this board it is silence after the last command.
+  struct Case {
+    std::vector<std::string> fault;
+    std::string stopped;
+  };
+  for (const Case& c : {Case{{"--garbage-at", "0.4"}, "stopped: malformed"},
+                        Case{{"--dead-channel", "2", "--dead-at", "0.4"}, "stopped: silence"}}) {
     TempDir d("arm-e2e-fault");
-    Board board(d, fault);
+    Board board(d, c.fault);
     Child arm({kBin + "axo-arm", "--arm", kPack, "--link", "escon:" + board.device, "--hold",
                "--log", d / "log"},
               d.path().string(), "arm");
     ASSERT_EQ(arm.wait_for(10.0), 2) << arm.err();
-    EXPECT_NE(arm.err().find("stopped: malformed"), std::string::npos) << arm.err();
-    EXPECT_NE(arm.err().find("line "), std::string::npos) << arm.err();  // names the line
+    EXPECT_NE(arm.err().find(c.stopped), std::string::npos) << arm.err();
+    if (c.stopped == "stopped: malformed") {
+      EXPECT_NE(arm.err().find("line "), std::string::npos) << arm.err();  // names the line
+    }
     const auto cmds = board.stop();
     ASSERT_FALSE(cmds.empty());
-    EXPECT_EQ(cmds.back().shoulder_A, 0.0);
-    EXPECT_EQ(cmds.back().elbow_A, 0.0);
+    EXPECT_TRUE(cmds.back().disabling()) << cmds.back().text;
   }
 }
 
@@ -197,7 +239,7 @@ TEST(ArmEndToEnd, SigtermCommandsZeroAndExitsZero) {
   Child arm({kBin + "axo-arm", "--arm", kPack, "--link", "escon:" + board.device, "--hold", "--log",
              d / "log"},
             d.path().string(), "arm");
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1800));  // 1 s of the board's boot
   ASSERT_TRUE(arm.running()) << arm.err();
   arm.signal(SIGTERM);
   ASSERT_EQ(arm.wait_for(5.0), 0) << arm.err();
@@ -206,8 +248,7 @@ TEST(ArmEndToEnd, SigtermCommandsZeroAndExitsZero) {
   bool held = false;  // the hold needed current against gravity
   for (const auto& c : cmds) held = held || std::abs(c.shoulder_A) > 0.05;
   EXPECT_TRUE(held);
-  EXPECT_EQ(cmds.back().shoulder_A, 0.0);
-  EXPECT_EQ(cmds.back().elbow_A, 0.0);
+  EXPECT_TRUE(cmds.back().disabling()) << cmds.back().text;
   EXPECT_NE(axo::test::slurp(d / "log/arm.log").find("# stop: interrupted"), std::string::npos);
 }
 
@@ -223,10 +264,8 @@ TEST(ArmEndToEnd, AnUnsignedPackWithTrustIsRefusedAndNothingMoves) {
   EXPECT_NE(arm.err().find("field 'signature'"), std::string::npos) << arm.err();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const auto cmds = board.stop();
-  for (const auto& c : cmds) {
-    EXPECT_EQ(c.shoulder_A, 0.0) << c.text;
-    EXPECT_EQ(c.elbow_A, 0.0) << c.text;
-  }
+  ASSERT_FALSE(cmds.empty());  // the board was told to keep its drivers off
+  for (const auto& c : cmds) EXPECT_TRUE(c.disabling()) << c.text;
 }
 
 TEST(ArmEndToEnd, SighupWithADamagedPackKeepsTheRunningOne) {
@@ -237,7 +276,7 @@ TEST(ArmEndToEnd, SighupWithADamagedPackKeepsTheRunningOne) {
   Child arm({kBin + "axo-arm", "--arm", pack, "--link", "escon:" + board.device, "--hold", "--log",
              d / "log"},
             d.path().string(), "arm");
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1600));  // 1 s of the board's boot
   ASSERT_TRUE(arm.running()) << arm.err();
   // Damage it: one value changed, checksum left as it was.
   std::string text = axo::test::slurp(pack);
@@ -264,7 +303,41 @@ TEST(ArmEndToEnd, SighupWithADamagedPackKeepsTheRunningOne) {
   const auto cmds = board.stop();
   ASSERT_GT(cmds.size(), 100u);
   EXPECT_GT(std::abs(cmds[cmds.size() - 5].shoulder_A), 0.05);
-  EXPECT_EQ(cmds.back().shoulder_A, 0.0);
+  EXPECT_TRUE(cmds.back().disabling()) << cmds.back().text;
+}
+
+TEST(ArmEndToEnd, SigtermWhileTheBoardBootsActsAtOnceAndNothingWasEnabled) {
+  // A board that takes 3 s to boot: SIGTERM 1 s in, while axo-arm waits for the first sample.
+  TempDir d("arm-e2e-boot-term");
+  Board board(d, {"--boot-s", "3"});
+  Child arm({kBin + "axo-arm", "--arm", kPack, "--link", "escon:" + board.device, "--hold", "--log",
+             d / "log"},
+            d.path().string(), "arm");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ASSERT_TRUE(arm.running()) << arm.err();
+  const auto t0 = std::chrono::steady_clock::now();
+  arm.signal(SIGTERM);
+  ASSERT_EQ(arm.wait_for(5.0), 0) << arm.err();
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("SIGTERM during the boot: axo-arm exited %.1f ms later\n", 1000 * took);
+  EXPECT_LT(took, 0.25);  // the stop request itself is seen within the wait's 20 ms slice
+  EXPECT_NE(axo::test::slurp(d / "log/arm.log").find("# stop: interrupted"), std::string::npos);
+  const auto cmds = board.stop();
+  ASSERT_FALSE(cmds.empty());
+  for (const auto& c : cmds) EXPECT_TRUE(c.disabling()) << c.text;
+}
+
+TEST(ArmEndToEnd, TheIdealisedBoardIsStillServed) {
+  // The board kept for comparison: samples every 10 ms from the start, whatever is sent.
+  TempDir d("arm-e2e-timer");
+  Board board(d, {"--pacing", "timer"});
+  Child arm({kBin + "axo-arm", "--arm", kPack, "--link", "escon:" + board.device, "--hold",
+             "--duration", "0.5", "--log", d / "log"},
+            d.path().string(), "arm");
+  ASSERT_EQ(arm.wait_for(10.0), 0) << arm.err();
+  const auto cmds = board.stop();
+  ASSERT_GT(cmds.size(), 40u);
+  EXPECT_TRUE(cmds.back().disabling());
 }
 
 TEST(ArmEndToEnd, TheE3LinkSendsReferencesToTheRealTimeCoreAndStopsIt) {

@@ -113,7 +113,7 @@ TEST(ControllerSim, CommandLineWritesTheReport) {
   EXPECT_TRUE(j["load_share"].is_number());
   const std::string html = test::slurp(d / "out/report.html");
   EXPECT_NE(html.find("<svg"), std::string::npos);
-  EXPECT_NE(test::slurp(d / "out/arm.log").find("# axo-arm-log 1"), std::string::npos);
+  EXPECT_NE(test::slurp(d / "out/arm.log").find("# axo-arm-log 2"), std::string::npos);
   test::Child bad({AXO_TEST_BINARY_DIR "/apps/axo-controller-sim", "--arm", kPack, "--scenario",
                    "juggling", "--out", d / "out2"},
                   d.path().string(), "bad");

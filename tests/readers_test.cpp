@@ -252,7 +252,7 @@ TEST(ControllerLogReader, ReadsAxoArmsOwnLogLosslessly) {
   EXPECT_EQ(
       error_of(
           d, [&] { read_controller_log(d.write("b.log", axo::arm::arm_log_header() + "1,2\n")); }),
-      "<dir>/b.log:3: expected 34 fields, found 2");
+      "<dir>/b.log:3: expected 36 fields, found 2");
 }
 TEST(MyoReaders, ReadEmgAndImu) {
   TempDir d;

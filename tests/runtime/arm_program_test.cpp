@@ -31,13 +31,18 @@ class ScriptedLink final : public ArmLink {
   };
   std::vector<Step> script;
   std::function<void(std::size_t)> on_step;  ///< called before step k is returned
-  std::vector<std::array<double, 2>> sent;   ///< every command, zero commands included
+  std::vector<std::array<double, 2>> sent;   ///< every command's currents (zero commands apart)
+  std::vector<std::array<bool, 2>> enabled;  ///< every command's enable flags
   std::size_t zeros{0};
   bool last_was_zero{false};
   std::string describe() const override { return "scripted link"; }
   double period_s() const override { return 0.01; }
-  Wait wait(LinkSample& out, double, std::string& error) override {
-    if (k_ >= script.size()) return Wait::timeout;
+  Wait wait(LinkSample& out, double timeout_s, std::string& error) override {
+    // A silent link: the whole timeout passes, and it stays silent (the step is not consumed).
+    if (k_ >= script.size() || script[k_].what == Wait::timeout) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(std::max(0.0, timeout_s)));
+      return Wait::timeout;
+    }
     if (on_step) on_step(k_);
     const Step& s = script[k_++];
     if (s.what == Wait::malformed) error = "line 7: garbage";
@@ -51,6 +56,7 @@ class ScriptedLink final : public ArmLink {
   }
   LinkEcho send(const LinkCommand& c) override {
     sent.push_back(c.current_A);
+    enabled.push_back(c.enable);
     last_was_zero = false;
     LinkEcho e;
     e.current_A = c.current_A;
@@ -242,6 +248,7 @@ TEST(ArmProgram, TheSteadyLoopAllocatesNothing) {
   ScriptedLink link;
   link.script = steady(700);
   link.sent.reserve(1000);
+  link.enabled.reserve(1000);
   long at50 = 0, at550 = 0;
   link.on_step = [&](std::size_t k) {
     if (k == 50) at50 = axo::test::allocations();

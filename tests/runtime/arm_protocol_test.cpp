@@ -28,21 +28,92 @@ std::vector<EsconStreamParser::Event> feed(EsconStreamParser& p, const std::stri
 
 }  // namespace
 
-TEST(EsconProtocol, CommandsAreADollarAndEightDigits) {
-  EXPECT_EQ(encode_escon_command({{1, 0}, {46, 25}}), "$10460025");  // FORMATS.md's example
-  const auto c = decode_escon_command("$10460025");
+TEST(EsconProtocol, CommandsAreADollarAndTenDigitsWithTheEnableFields) {
+  // The example of the formats reference, read by its fields <on1><dir1><pwm1><on2><dir2><pwm2>:
+  // channel 1 enabled, dir 1, PWM 46; channel 2 disabled, dir 1, PWM 25.
+  EsconCommand ex;
+  ex.on = {1, 0};
+  ex.dir = {1, 1};
+  ex.pwm = {46, 25};
+  EXPECT_EQ(encode_escon_command(ex), "$1104601025");
+  const auto c = decode_escon_command("$1104601025");
   ASSERT_TRUE(c);
-  EXPECT_EQ(c->dir[0], 1);
-  EXPECT_EQ(c->pwm[0], 46);
-  EXPECT_EQ(c->dir[1], 0);
-  EXPECT_EQ(c->pwm[1], 25);
-  EXPECT_FALSE(decode_escon_command("$1046002"));    // 7 digits
-  EXPECT_FALSE(decode_escon_command("$104600255"));  // 9 digits
-  EXPECT_FALSE(decode_escon_command("$20460025"));   // direction 2
-  EXPECT_FALSE(decode_escon_command("$12600025"));   // PWM 260
-  EXPECT_FALSE(decode_escon_command("#10460025"));
-  EXPECT_THROW(encode_escon_command({{2, 0}, {0, 0}}), std::invalid_argument);
-  EXPECT_THROW(encode_escon_command({{0, 0}, {256, 0}}), std::invalid_argument);
+  EXPECT_EQ(*c, ex);
+  EXPECT_EQ(encode_escon_command(kEsconDisable), "$0000000000");
+  EXPECT_FALSE(decode_escon_command("$110460102"));    // 9 digits
+  EXPECT_FALSE(decode_escon_command("$11046010250"));  // 11 digits
+  EXPECT_FALSE(decode_escon_command("$2104601025"));   // on 2
+  EXPECT_FALSE(decode_escon_command("$1204601025"));   // direction 2
+  EXPECT_FALSE(decode_escon_command("$1126001025"));   // PWM 260
+  EXPECT_FALSE(decode_escon_command("#1104601025"));
+  EsconCommand bad = kEsconDisable;
+  bad.on[1] = 2;
+  EXPECT_THROW(encode_escon_command(bad), std::invalid_argument);
+  bad = kEsconDisable;
+  bad.pwm[0] = 256;
+  EXPECT_THROW(encode_escon_command(bad), std::invalid_argument);
+  EXPECT_EQ(escon_default_baud(EsconFirmware::late_2016), 115200);
+  EXPECT_EQ(escon_command_length(EsconFirmware::late_2016), 11u);
+}
+
+TEST(EsconProtocol, TheEarlyFirmwareTakesEightDigitsAndADisabledChannelAsPwmZero) {
+  EsconCommand c;
+  c.on = {1, 0};
+  c.dir = {1, 1};
+  c.pwm = {46, 200};
+  EXPECT_EQ(encode_escon_command(c, EsconFirmware::early_2016), "$10461000");
+  const auto d = decode_escon_command("$10460025", EsconFirmware::early_2016);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->on, (std::array<int, 2>{1, 1}));  // no enable field: always enabled
+  EXPECT_EQ(d->pwm[1], 25);
+  EXPECT_FALSE(decode_escon_command("$1104601025", EsconFirmware::early_2016));
+  EXPECT_EQ(escon_default_baud(EsconFirmware::early_2016), 9600);
+  EXPECT_EQ(parse_escon_firmware("early-2016"), EsconFirmware::early_2016);
+  EXPECT_EQ(parse_escon_firmware("late-2016"), EsconFirmware::late_2016);
+  EXPECT_FALSE(parse_escon_firmware("2017"));
+}
+
+TEST(EsconProtocol, TheFirmwareReadsAnyTenCharactersThroughAtoi) {
+  // As C's atoi reads each fixed-width field, and as the pins take the values: a well-formed
+  // command reads as itself.
+  EXPECT_EQ(parse_command_as_firmware("1104601025"), *decode_escon_command("$1104601025"));
+  // A letter ends a field's digits ("4x6" -> 4); a field with no digit reads 0 (driver off).
+  EsconCommand c = parse_command_as_firmware("x14x601025");
+  EXPECT_EQ(c.on[0], 0);
+  EXPECT_EQ(c.dir[0], 1);
+  EXPECT_EQ(c.pwm[0], 4);
+  // Any non-zero digit drives an enable or direction pin high; PWM 999 keeps its low 8 bits
+  // (999 & 255 = 231), 255 is fully on, a leading blank and a sign are read by atoi.
+  c = parse_command_as_firmware("9999920 -5");
+  EXPECT_EQ(c.on, (std::array<int, 2>{1, 1}));
+  EXPECT_EQ(c.dir, (std::array<int, 2>{1, 0}));
+  EXPECT_EQ(c.pwm[0], 999 & 255);
+  EXPECT_EQ(c.pwm[1], (-5) & 255);
+  EXPECT_EQ(parse_command_as_firmware("1125511255").pwm, (std::array<int, 2>{255, 255}));
+  // A short command reads as if padded with NULs: the missing fields are 0.
+  EXPECT_EQ(parse_command_as_firmware("11046"), (EsconCommand{{1, 0}, {1, 0}, {46, 0}}));
+  // The early firmware's 8 characters: no enable field.
+  EXPECT_EQ(parse_command_as_firmware("10460025", EsconFirmware::early_2016),
+            (EsconCommand{{1, 1}, {1, 0}, {46, 25}}));
+}
+
+TEST(EsconProtocol, TextBeforeTheFirstSampleIsSkippedAndAfterItAFault) {
+  EsconStreamParser p;
+  auto ev = feed(p, "\xf0\x01\r\nScheduler running\r\n");
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].kind, EsconStreamParser::Event::Kind::text);
+  EXPECT_EQ(ev[0].error, "line 1: '\\xf0\\x01'");
+  EXPECT_EQ(ev[1].error, "line 2: 'Scheduler running'");
+  EXPECT_FALSE(p.synchronised());
+  ev = feed(p, encode_escon_block({1, 10, 300, 509, 512}) + encode_escon_block({2, 10, 1, 2, 3}));
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, EsconStreamParser::Event::Kind::sample);
+  EXPECT_TRUE(p.synchronised());
+  ev = feed(p, "Scheduler running\r\n");  // the board restarted mid-run
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, EsconStreamParser::Event::Kind::error);
+  EXPECT_EQ(ev[0].error,
+            "line 7: expected '$' or ',<channel>,<time>,<angle>,<velocity>,<current>'");
 }
 
 TEST(EsconProtocol, AdcCountsConvertAsTheLabsLogsWere) {
@@ -112,19 +183,29 @@ TEST(LinkConfig, DefaultsMatchTheThesisTwoJointLogs) {
   EXPECT_EQ(c.joint[1].channel, 1);  // elbow
   EXPECT_DOUBLE_EQ(c.joint[0].current_gain_A, 3.0);
   EXPECT_DOUBLE_EQ(c.joint[1].current_gain_A, 1.0);
-  // +-G (pwm - 25) / 205 A: the elbow at +0.5 A is PWM 25 + 102.5 -> 128 (nearest), dir 1.
+  EXPECT_EQ(c.firmware, EsconFirmware::late_2016);
+  // +-G (pwm - 25) / 205 A in whole steps toward zero: the elbow (channel 1) at +0.5 A is
+  // 102.5 steps -> PWM 25 + 102 = 127, dir 1; both drivers enabled.
   EsconCommand cmd = encode_currents(c, {0.0, 0.5});
-  EXPECT_EQ(encode_escon_command(cmd), "$11280000");
+  EXPECT_EQ(encode_escon_command(cmd), "$1112710000");
   cmd = encode_currents(c, {-1.5, 0.0});  // shoulder on channel 2, negative: dir 0
   EXPECT_EQ(cmd.dir[1], 0);
-  EXPECT_EQ(cmd.pwm[1], 25 + 103);
+  EXPECT_EQ(cmd.pwm[1], 25 + 102);
   const auto back = decode_currents(c, cmd);
-  EXPECT_NEAR(back[0], -1.5, 3.0 / 205 / 2 + 1e-12);  // within half a PWM step (102.5 rounds up)
+  EXPECT_LE(std::abs(back[0]), 1.5);  // never more than asked, by less than a step
+  EXPECT_NEAR(back[0], -1.5, 3.0 / 205 + 1e-12);
   EXPECT_EQ(back[1], 0.0);
-  // Below half a step: zero (PWM 0, under the set-value band); above the band's top: clamped.
-  EXPECT_EQ(encode_escon_command(encode_currents(c, {0.001, -0.001})), "$00000000");
+  // Below one step: zero (PWM 0, under the set-value band); above the band's top: clamped.
+  EXPECT_EQ(encode_escon_command(encode_currents(c, {0.001, -0.001})), "$1000010000");
   EXPECT_EQ(encode_currents(c, {100.0, 0}).pwm[1], 230);
-  EXPECT_EQ(encode_escon_command(encode_currents(c, {NAN, NAN})), "$00000000");
+  EXPECT_EQ(encode_escon_command(encode_currents(c, {NAN, NAN})), "$1000010000");
+  // A joint not enabled: its driver's on digit 0, PWM 0, whatever current was asked.
+  EXPECT_EQ(encode_escon_command(encode_currents(c, {1.0, 0.5}, {true, false})), "$0000011093");
+  EXPECT_EQ(decode_currents(c, encode_currents(c, {1.0, 0.5}, {false, false})),
+            (std::array<double, 2>{0.0, 0.0}));
+  // A disabled driver makes no current whatever its PWM.
+  EXPECT_EQ(decode_currents(c, EsconCommand{{0, 0}, {1, 1}, {200, 200}}),
+            (std::array<double, 2>{0.0, 0.0}));
   // Counts to SI with the joint's wiring: the velocity is motor side over the gear.
   const JointReading r = convert_counts(c.joint[1], {1, 0, 338, 520, 600}, 50.0);
   EXPECT_NEAR(r.theta_rad, (204.0 - 0.296 * 338) * M_PI / 180, 1e-12);
@@ -183,7 +264,15 @@ TEST(LinkConfig, PatchesMergeAndBadValuesAreRefusedNamingTheField) {
             "mine.json: field 'joints.shoulder.current_gain_A': -1.000000");
   EXPECT_EQ(error(R"({"joints":{"shoulder":null}})"),
             "mine.json: field 'joints.shoulder': missing");
-  EXPECT_EQ(error(R"({"version":2})"), "mine.json: field 'version': only version 1 is known");
+  EXPECT_EQ(error(R"({"version":3})"), "mine.json: field 'version': only version 2 is known");
+  EXPECT_NE(error(R"({"version":1})").find("version 1 predates the board's enable fields"),
+            std::string::npos);
+  EXPECT_EQ(error(R"({"firmware":"2017"})")
+                .rfind("mine.json: field 'firmware': expected \"late-2016\" ($ + 10 digits", 0),
+            0u);
+  EXPECT_EQ(arm_link_config_with_patch(nlohmann::json::parse(R"({"firmware":"early-2016"})"), "m")
+                .firmware,
+            EsconFirmware::early_2016);
   EXPECT_EQ(error(R"({"pwm_max":20})"), "mine.json: field 'pwm_max': 20 is outside [26, 255]");
 }
 
@@ -224,8 +313,8 @@ TEST(ArmLog, RowsReadBackToTheVeryDoubles) {
   r.human_torque_Nm = -1.0 / 3.0;
   r.tick_us = 12.345678901234567;
   r.joint[0] = {M_PI / 7, -1e-300, 5e-324,        1,   1023, 512, 0.1, 0.2,
-                0.3,      1e-17,   -0.9499999999, 230, 1};
-  r.joint[1] = {1.0, 2.0, 3.0, -1, -1, -1, 4.0, 5.0, 6.0, 7.0, 8.0, 0, 0};
+                0.3,      1e-17,   -0.9499999999, 230, 1,    1};
+  r.joint[1] = {1.0, 2.0, 3.0, -1, -1, -1, 4.0, 5.0, 6.0, 7.0, 8.0, 0, 0, 0};
   std::string line;
   append_arm_log_row(r, line);
   ArmLogRecord back;
@@ -244,10 +333,24 @@ TEST(ArmLog, RowsReadBackToTheVeryDoubles) {
   EXPECT_EQ(back.joint[0].current_cmd_A, r.joint[0].current_cmd_A);
   EXPECT_EQ(back.joint[0].pwm, 230);
   EXPECT_EQ(back.joint[1].angle_counts, -1);
-  EXPECT_EQ(arm_log_header().substr(0, 16), "# axo-arm-log 1\n");
-  EXPECT_EQ(std::count(line.begin(), line.end(), ','), 33);  // 34 columns
+  EXPECT_EQ(back.joint[0].on, 1);  // the enable digit sent, per joint
+  EXPECT_EQ(back.joint[1].on, 0);
+  EXPECT_EQ(arm_log_header().substr(0, 16), "# axo-arm-log 2\n");
+  EXPECT_EQ(std::count(line.begin(), line.end(), ','), 35);  // 36 columns
+  EXPECT_NE(arm_log_header().find(",shoulder.dir,shoulder.on,elbow.theta_rad,"), std::string::npos);
   EXPECT_FALSE(parse_arm_log_row("1,2,3", back, &err));
-  EXPECT_EQ(err, "expected 34 fields, found 3");
+  EXPECT_EQ(err, "expected 36 fields, found 3");
+  // A version 1 row (no enable digits) still reads; each joint's `on` is the row's `enabled`.
+  EXPECT_EQ(arm_log_header(1).substr(0, 16), "# axo-arm-log 1\n");
+  std::string v1 = line.substr(0, line.size() - 1);
+  v1.erase(v1.rfind(','));                                   // elbow.on
+  const std::size_t shoulder_on = v1.find(",230,1,1,") + 7;  // after ",230,1,"
+  v1.erase(shoulder_on, 2);
+  ASSERT_TRUE(parse_arm_log_row(v1, back, &err, 1)) << err << ": " << v1;
+  EXPECT_EQ(back.joint[0].pwm, 230);
+  EXPECT_EQ(back.joint[1].current_cmd_A, 8.0);
+  EXPECT_EQ(back.joint[0].on, 1);
+  EXPECT_EQ(back.joint[1].on, 1);
   std::string bad = line;
   bad.replace(bad.find("admittance"), 10, "juggling");
   EXPECT_FALSE(parse_arm_log_row(bad, back, &err));

@@ -36,22 +36,26 @@ ControllerLog read_controller_log(const std::string& path) {
   std::string text;
   long n = 0;
   bool own = false;
+  int version = arm::kArmLogVersion;
   while (std::getline(in, text)) {
     ++n;
     const std::string s = trimmed(text);
-    if (n == 1 && s.rfind(arm::kArmLogMagic, 0) == 0) {
-      if (s != arm::kArmLogMagic)
-        throw InputError(path, n,
-                         "unknown axo-arm log version '" + s + "' (this reader knows '" +
-                             std::string(arm::kArmLogMagic) + "')");
+    if (n == 1 && s.rfind(arm::kArmLogMagicPrefix, 0) == 0) {
+      const std::string v = s.substr(arm::kArmLogMagicPrefix.size());
+      if (v != "1" && v != "2")
+        throw InputError(
+            path, n,
+            "unknown axo-arm log version '" + s + "' (this reader knows versions 1 and 2)");
+      version = v == "1" ? 1 : 2;
       own = true;
       log.format = ControllerLogFormat::axo_arm;
       continue;
     }
     if (own && n == 2) {
-      const std::string expected = arm::arm_log_header().substr(arm::kArmLogMagic.size() + 1);
-      if (s + "\n" != expected)
-        throw InputError(path, n, "expected the column header of axo-arm-log 1");
+      const std::string header = arm::arm_log_header(version);
+      if (s + "\n" != header.substr(header.find('\n') + 1))
+        throw InputError(path, n,
+                         "expected the column header of axo-arm-log " + std::to_string(version));
       continue;
     }
     if (s.empty()) continue;
@@ -62,7 +66,7 @@ ControllerLog read_controller_log(const std::string& path) {
       }
       arm::ArmLogRecord r;
       std::string why;
-      if (!arm::parse_arm_log_row(s, r, &why)) throw InputError(path, n, why);
+      if (!arm::parse_arm_log_row(s, r, &why, version)) throw InputError(path, n, why);
       std::array<ControllerJointSample, 2> js{};
       for (int j = 0; j < 2; ++j) {
         const arm::ArmLogJoint& a = r.joint[j];

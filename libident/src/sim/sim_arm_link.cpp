@@ -58,6 +58,10 @@ arm::ArmLink::Wait SimArmLink::wait(arm::LinkSample& out, double, std::string& e
 arm::LinkEcho SimArmLink::send(const arm::LinkCommand& c) {
   arm::LinkEcho e;
   command_ = runtime::clamp_to_driver_limits(c.current_A);
+  for (int j = 0; j < 2; ++j) {
+    if (!c.enable[j]) command_[j] = 0.0;  // a disabled driver makes no current
+    e.on[j] = c.enable[j] ? 1 : 0;
+  }
   e.current_A = command_;
   return e;
 }

@@ -67,12 +67,23 @@ const nlohmann::json& default_arm_link_json() {
 
 ArmLinkConfig arm_link_config_from_json(const nlohmann::json& j, const std::string& source) {
   only_keys(j, source, "",
-            {"format", "version", "pwm_zero", "pwm_full_scale", "pwm_max", "joints"});
+            {"format", "version", "firmware", "pwm_zero", "pwm_full_scale", "pwm_max", "joints"});
   if (!j["format"].is_string() || j["format"] != "axo-arm-link")
     fail(source, "format", "expected \"axo-arm-link\"");
-  if (!j["version"].is_number_integer() || j["version"] != 1)
-    fail(source, "version", "only version 1 is known");
+  if (!j["version"].is_number_integer() || j["version"] != 2)
+    fail(source, "version",
+         j["version"] == 1 ? "version 1 predates the board's enable fields: write version 2 with "
+                             "\"firmware\": \"late-2016\" (or \"early-2016\" for a board "
+                             "that takes 8 digits)"
+                           : "only version 2 is known");
   ArmLinkConfig c;
+  const auto fw = j["firmware"].is_string() ? parse_escon_firmware(j["firmware"].get<std::string>())
+                                            : std::nullopt;
+  if (!fw)
+    fail(source, "firmware",
+         "expected \"late-2016\" ($ + 10 digits with the enable fields, 115200 baud) or "
+         "\"early-2016\" ($ + 8 digits, 9600 baud)");
+  c.firmware = *fw;
   c.pwm_zero = integer_in(j["pwm_zero"], source, "pwm_zero", 0, 254);
   c.pwm_full_scale = integer_in(j["pwm_full_scale"], source, "pwm_full_scale", 1, 255);
   c.pwm_max = integer_in(j["pwm_max"], source, "pwm_max", c.pwm_zero + 1, 255);
@@ -131,16 +142,22 @@ EsconChannelCounts encode_counts(const JointWiring& w, long time_ms, double thet
   return c;
 }
 
-EsconCommand encode_currents(const ArmLinkConfig& cfg, const std::array<double, 2>& current_A) {
-  EsconCommand cmd = zero_command();
+EsconCommand encode_currents(const ArmLinkConfig& cfg, const std::array<double, 2>& current_A,
+                             const std::array<bool, 2>& enable) {
+  EsconCommand cmd = kEsconDisable;
   for (int j = 0; j < 2; ++j) {
+    if (!enable[j]) continue;  // driver disabled: on 0, PWM 0
     const JointWiring& w = cfg.joint[j];
     const int ch = w.channel - 1;
+    cmd.on[ch] = 1;
     const double i = current_A[j] + (current_A[j] != 0.0 ? w.command_offset_A : 0.0);
-    if (!std::isfinite(i)) continue;  // stays zero
-    const double steps = std::abs(i) / w.current_gain_A * cfg.pwm_full_scale;
-    if (steps < 0.5) continue;
-    const int pwm = std::min(cfg.pwm_max, cfg.pwm_zero + static_cast<int>(std::lround(steps)));
+    if (!std::isfinite(i)) continue;  // enabled at zero current
+    // Whole PWM steps, rounded toward zero: the current on the wire never exceeds the one asked
+    // for (a step is G / pwm_full_scale, 15 mA for a 3 A driver). The 1e-9 keeps a current that
+    // is a whole number of steps from losing one to the division's rounding.
+    const double steps = std::floor(std::abs(i) / w.current_gain_A * cfg.pwm_full_scale + 1e-9);
+    if (steps < 1.0) continue;
+    const int pwm = std::min(cfg.pwm_max, cfg.pwm_zero + static_cast<int>(steps));
     cmd.pwm[ch] = pwm;
     cmd.dir[ch] = i >= 0 ? w.positive_dir : 1 - w.positive_dir;
   }
@@ -152,6 +169,7 @@ std::array<double, 2> decode_currents(const ArmLinkConfig& cfg, const EsconComma
   for (int j = 0; j < 2; ++j) {
     const JointWiring& w = cfg.joint[j];
     const int ch = w.channel - 1;
+    if (c.on[ch] == 0) continue;  // the driver is disabled
     const int pwm = std::min(c.pwm[ch], cfg.pwm_max);
     if (pwm < cfg.pwm_zero) continue;
     const double mag = w.current_gain_A * (pwm - cfg.pwm_zero) / cfg.pwm_full_scale;
@@ -159,7 +177,5 @@ std::array<double, 2> decode_currents(const ArmLinkConfig& cfg, const EsconComma
   }
   return i;
 }
-
-EsconCommand zero_command() { return EsconCommand{{0, 0}, {0, 0}}; }
 
 }  // namespace axo::arm

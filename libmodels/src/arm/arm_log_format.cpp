@@ -10,8 +10,8 @@ namespace axo::arm {
 
 namespace {
 
-constexpr int kJointColumns = 13;
 constexpr int kCommonColumns = 8;
+constexpr int joint_columns(int version) { return version >= 2 ? 14 : 13; }
 
 void append_double(std::string& out, double v) {
   char buf[40];
@@ -31,25 +31,29 @@ const char* fault_name(std::uint8_t code) {
   return code < std::size(kStopReasonNames) ? kStopReasonNames[code] : "unknown";
 }
 
-const std::vector<std::string>& arm_log_columns() {
-  static const std::vector<std::string> cols = [] {
+const std::vector<std::string>& arm_log_columns(int version) {
+  auto make = [](int v) {
     std::vector<std::string> c{
         "t_s", "tick", "mode", "fault", "enabled", "stale_emg", "human_torque_Nm", "tick_us"};
-    for (const char* j : {"shoulder", "elbow"})
+    for (const char* j : {"shoulder", "elbow"}) {
       for (const char* f :
            {"theta_rad", "dtheta_rad_s", "current_meas_A", "angle_counts", "velocity_counts",
             "current_counts", "theta_ref_rad", "dtheta_ref_rad_s", "ddtheta_ref_rad_s2",
             "integral_error_rad_s", "current_cmd_A", "pwm", "dir"})
         c.push_back(std::string(j) + "." + f);
+      if (v >= 2) c.push_back(std::string(j) + ".on");
+    }
     return c;
-  }();
-  return cols;
+  };
+  static const std::vector<std::string> v1 = make(1), v2 = make(2);
+  return version == 1 ? v1 : v2;
 }
 
-std::string arm_log_header() {
-  std::string h(kArmLogMagic);
+std::string arm_log_header(int version) {
+  std::string h(kArmLogMagicPrefix);
+  h += std::to_string(version);
   h += '\n';
-  const auto& cols = arm_log_columns();
+  const auto& cols = arm_log_columns(version);
   for (std::size_t i = 0; i < cols.size(); ++i) h += (i ? "," : "") + cols[i];
   h += '\n';
   return h;
@@ -86,13 +90,15 @@ void append_arm_log_row(const ArmLogRecord& r, std::string& out) {
     append_int(out, j.pwm);
     out += ',';
     append_int(out, j.dir);
+    out += j.on ? ",1" : ",0";
   }
   out += '\n';
 }
 
-bool parse_arm_log_row(std::string_view s, ArmLogRecord& r, std::string* error) {
+bool parse_arm_log_row(std::string_view s, ArmLogRecord& r, std::string* error, int version) {
   while (!s.empty() && (s.back() == '\r' || s.back() == '\n')) s.remove_suffix(1);
-  const auto& cols = arm_log_columns();
+  const auto& cols = arm_log_columns(version);
+  const std::size_t kJointColumns = static_cast<std::size_t>(joint_columns(version));
   std::vector<std::string_view> f;
   f.reserve(cols.size());
   std::size_t start = 0;
@@ -162,8 +168,14 @@ bool parse_arm_log_row(std::string_view s, ArmLogRecord& r, std::string* error) 
     if (!lng(b + 12, v) || v < 0 || v > 1)
       return fail("column '" + cols[b + 12] + "': expected 0 or 1");
     o.dir = static_cast<int>(v);
+    if (version < 2) {
+      o.on = r.enabled ? 1 : 0;
+    } else {
+      if (f[b + 13] != "0" && f[b + 13] != "1")
+        return fail("column '" + cols[b + 13] + "': expected 0 or 1");
+      o.on = f[b + 13] == "1" ? 1 : 0;
+    }
   }
-  static_assert(kCommonColumns + 2 * kJointColumns == 34);
   return true;
 }
 

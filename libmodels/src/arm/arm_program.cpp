@@ -39,6 +39,8 @@ nlohmann::json read_pack_file(const std::string& path) {
 }
 
 constexpr double kMaxJointSpeed_rad_s = 20.0;
+/// The longest single wait for the link: a stop request is acted on within it in every state.
+constexpr double kWaitSlice_s = 0.020;
 
 /// A reload running on a helper thread; the loop takes its result between two ticks.
 class PackReloader {
@@ -175,8 +177,8 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
     end_s = opt.trajectory->end_s() - opt.trajectory->start_s() + opt.settle_s;
   std::optional<double> emg_offset;  // EMG clock minus loop clock
   double next_grid_s = 0.0, human_torque = 0.0;
-  auto last_good = clock::now();
-  auto last_sample = clock::now();
+  auto watch_from = clock::now();  // the watchdog's start: the last command sent
+  auto last_sample = watch_from, first_sample = watch_from;
   double tick_sum_us = 0.0;
   ArmLogRecord rec;
 
@@ -197,6 +199,8 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
     for (auto& j : rec.joint) {
       j.current_cmd_A = 0;
       j.pwm = 0;
+      j.dir = 0;
+      j.on = 0;
     }
     log.push(rec);
     log.note(std::string("stop: ") + to_string(r) + (why.empty() ? "" : ": " + why));
@@ -230,20 +234,28 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
       }
     }
 
-    // 1. The measurement, at most silence_timeout_s after the last good one.
+    // 1. The measurement. The watchdog runs from the last command sent (the board answers
+    // commands: it cannot be silent before it was asked), or from the start for the first one;
+    // the wait is cut into slices so that a stop request is seen within one slice in every state.
     LinkSample s;
     std::string error;
     // The first measurement may take longer: an Arduino-class board resets when its port is
-    // opened and boots for a second or two before it sends anything (zero current meanwhile).
+    // opened and boots for a second or two before it answers (its drivers disabled meanwhile).
     const double budget = st.ticks == 0 ? opt.first_sample_timeout_s : opt.silence_timeout_s;
-    const double left = budget - std::chrono::duration<double>(clock::now() - last_good).count();
-    const ArmLink::Wait w = link.wait(s, left, error);
+    const double left = budget - std::chrono::duration<double>(clock::now() - watch_from).count();
+    const ArmLink::Wait w = link.wait(s, std::min(left, kWaitSlice_s), error);
     const auto t_in = clock::now();
+    for (std::string note; link.take_note(note);) {
+      say(note);
+      log.note(note);
+    }
     if (w == ArmLink::Wait::timeout) {
-      if (g_stop) continue;  // a signal woke the wait: handled at the top
-      stop(StopReason::silence,
-           "no complete measurement for " + std::to_string(static_cast<int>(budget * 1000)) +
-               " ms" + (st.ticks == 0 ? " since the start (is the board running?)" : ""));
+      if (g_stop || t_in - watch_from < std::chrono::duration<double>(budget))
+        continue;  // a stop request is handled at the top; otherwise wait on
+      stop(StopReason::silence, "no complete measurement for " +
+                                    std::to_string(static_cast<int>(budget * 1000)) + " ms" +
+                                    (st.ticks == 0 ? " since the start (is the board running?)"
+                                                   : " after the last command"));
       break;
     }
     if (w == ArmLink::Wait::malformed) {
@@ -260,7 +272,7 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
       if (gap_us > 1.5 * period * 1e6) ++st.deadline_misses;
     }
     last_sample = t_in;
-    last_good = t_in;
+    if (st.ticks == 0) first_sample = t_in;
     const bool first = !t_link0;
     if (first) t_link0 = s.time_s;
     const double t = s.time_s - *t_link0;
@@ -385,6 +397,7 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
     rec.human_torque_Nm = human_torque;
     LinkCommand cmd;
     for (int j = 0; j < 2; ++j) {
+      cmd.enable[j] = out.driver_enabled[j];
       cmd.current_A[j] = out.driver_enabled[j] ? out.current_A[j] : 0.0;
       cmd.theta_ref_rad[j] = in.theta_ref_rad[j];
       cmd.dtheta_ref_rad_s[j] = in.dtheta_ref_rad_s[j];
@@ -400,6 +413,7 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
       stop(StopReason::link_error, e.what());
       break;
     }
+    watch_from = clock::now();
     const double tick_us = std::chrono::duration<double, std::micro>(clock::now() - t_in).count();
     for (int j = 0; j < 2; ++j) {
       ArmLogJoint& lj = rec.joint[j];
@@ -410,6 +424,7 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
       lj.current_cmd_A = echo.current_A[j];
       lj.pwm = echo.pwm[j];
       lj.dir = echo.dir[j];
+      lj.on = echo.on[j];
       st.max_abs_current_A[j] = std::max(st.max_abs_current_A[j], std::abs(echo.current_A[j]));
     }
     rec.tick_us = tick_us;
@@ -424,6 +439,9 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
     }
   }
   st.mean_tick_us = st.ticks ? tick_sum_us / static_cast<double>(st.ticks) : 0.0;
+  if (st.ticks > 1)
+    st.rate_Hz = static_cast<double>(st.ticks - 1) /
+                 std::chrono::duration<double>(last_sample - first_sample).count();
   for (auto& src : emg) {
     st.emg_rows += src->rows_read();
     st.emg_rejected += src->rows_rejected();

@@ -71,6 +71,7 @@ ArmLink::Wait E3Link::wait(LinkSample& out, double timeout_s, std::string& error
 LinkEcho E3Link::send(const LinkCommand& c) {
   port_.write_all(encode_e3_reference(c.theta_ref_rad, c.dtheta_ref_rad_s));
   LinkEcho e;
+  e.on = {1, 1};  // the core drives both joints until `S`
   e.pwm = last_pwm_;
   e.dir = last_dir_;
   e.current_A = last_current_;  // what the core last reported

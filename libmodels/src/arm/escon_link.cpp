@@ -1,7 +1,6 @@
 #include "axo/arm/escon_link.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "axo/runtime/safety_limits.hpp"
@@ -12,13 +11,29 @@ EsconLink::EsconLink(const SerialSpec& spec, ArmLinkConfig config, std::array<do
     : spec_(spec), config_(config), gear_(gear), port_(spec.device, spec.baud) {}
 
 std::string EsconLink::describe() const {
-  return "ESCON logger board on " + spec_.device + " at " + std::to_string(spec_.baud) +
-         " baud (shoulder = channel " + std::to_string(config_.joint[0].channel) +
-         ", elbow = channel " + std::to_string(config_.joint[1].channel) + ")";
+  return "ESCON logger board (" + std::string(to_string(config_.firmware)) + " firmware) on " +
+         spec_.device + " at " + std::to_string(spec_.baud) + " baud (shoulder = channel " +
+         std::to_string(config_.joint[0].channel) + ", elbow = channel " +
+         std::to_string(config_.joint[1].channel) + ")";
+}
+
+void EsconLink::send_start_command(const char* why) {
+  const bool ok = port_.try_write_all(encode_escon_command(kEsconDisable, config_.firmware));
+  last_start_command_ = clock::now();
+  if (why)
+    notes_.push_back(std::string("board: ") + why + "; disabling command " +
+                     encode_escon_command(kEsconDisable, config_.firmware) +
+                     (ok ? " sent again" : " could not be written"));
+}
+
+bool EsconLink::take_note(std::string& out) {
+  if (notes_.empty()) return false;
+  out = std::move(notes_.front());
+  notes_.pop_front();
+  return true;
 }
 
 ArmLink::Wait EsconLink::wait(LinkSample& out, double timeout_s, std::string& error) {
-  using clock = std::chrono::steady_clock;
   const auto deadline =
       clock::now() + std::chrono::microseconds(static_cast<long>(std::max(0.0, timeout_s) * 1e6));
   bool looked_after_deadline = false;
@@ -28,6 +43,14 @@ ArmLink::Wait EsconLink::wait(LinkSample& out, double timeout_s, std::string& er
       if (e.kind == EsconStreamParser::Event::Kind::error) {
         error = spec_.device + ": " + e.error;
         return Wait::malformed;
+      }
+      if (e.kind == EsconStreamParser::Event::Kind::text) {
+        // Before the first sample: the boot banner means the board has just started, and what
+        // was sent while it booted is lost; anything else is skipped and said.
+        const bool banner = e.error.find(kEsconBootBanner) != std::string::npos;
+        notes_.push_back("board: skipped before its first measurement: " + e.error);
+        if (banner) send_start_command("it has booted");
+        continue;
       }
       if (e.kind == EsconStreamParser::Event::Kind::sample) {
         out.time_s = static_cast<double>(e.sample.time_ms) * 1e-3;
@@ -39,9 +62,12 @@ ArmLink::Wait EsconLink::wait(LinkSample& out, double timeout_s, std::string& er
         return Wait::sample;
       }
     }
+    const auto now = clock::now();
+    if (!parser_.synchronised() &&
+        now - last_start_command_ > std::chrono::duration<double>(kRestartInterval_s))
+      send_start_command("no measurement yet");
     // Past the deadline, one last look at what the device already holds (a tick that ran long
     // must not call silence on a block that is waiting in the buffer); then it is a timeout.
-    const auto now = clock::now();
     if (now >= deadline && looked_after_deadline) return Wait::timeout;
     if (now >= deadline) looked_after_deadline = true;
     const int ms =
@@ -63,19 +89,23 @@ ArmLink::Wait EsconLink::wait(LinkSample& out, double timeout_s, std::string& er
 
 LinkEcho EsconLink::send(const LinkCommand& c) {
   const std::array<double, 2> i = runtime::clamp_to_driver_limits(c.current_A);
-  const EsconCommand cmd = encode_currents(config_, i);
-  port_.write_all(encode_escon_command(cmd));
+  const EsconCommand cmd = encode_currents(config_, i, c.enable);
+  port_.write_all(encode_escon_command(cmd, config_.firmware));
   LinkEcho echo;
   echo.current_A = decode_currents(config_, cmd);
   for (int j = 0; j < 2; ++j) {
-    echo.pwm[j] = cmd.pwm[config_.joint[j].channel - 1];
-    echo.dir[j] = cmd.dir[config_.joint[j].channel - 1];
+    const int ch = config_.joint[j].channel - 1;
+    echo.on[j] = cmd.on[ch];
+    echo.pwm[j] = cmd.pwm[ch];
+    echo.dir[j] = cmd.dir[ch];
   }
   return echo;
 }
 
 bool EsconLink::send_zero() noexcept {
-  return port_.try_write_all(encode_escon_command(zero_command()));
+  // Before the first sample this is also the command that starts the board measuring.
+  if (!parser_.synchronised()) last_start_command_ = clock::now();
+  return port_.try_write_all(encode_escon_command(kEsconDisable, config_.firmware));
 }
 
 }  // namespace axo::arm

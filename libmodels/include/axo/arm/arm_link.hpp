@@ -3,10 +3,11 @@
 // `docs/reference/formats.md#the-escon-logger-board-link`), the thesis's real-time core
 // (e3_link.hpp, section 2) and, in libident, the SUNDIALS arm plant in-process (sim_arm_link.hpp).
 //
-// The loop is timed by the link: wait() returns when the next measurement is there (the board's
-// 10 ms timer) or, for the simulation, at the next absolute deadline. Every link must be able to
-// command zero current at any moment, whatever state it is in (send_zero: the board has no
-// watchdog and keeps the last PWM applied).
+// The loop is timed by the link: wait() returns when the next measurement is there (the board
+// answers each command with one sample; the real-time core answers each poll) or, for the
+// simulation, at the next absolute deadline. Every link must be able to command zero current at
+// any moment, whatever state it is in (send_zero: the board has no watchdog and keeps the last
+// command applied; on the ESCON board it also disables both drivers).
 #pragma once
 
 #include <array>
@@ -25,14 +26,17 @@ struct LinkSample {
 };
 
 struct LinkCommand {
+  /// Per joint: its driver enabled. A joint not enabled gets zero current and, where the link
+  /// has an enable line (the ESCON board's on digits), its driver disabled.
+  std::array<bool, 2> enable{};
   std::array<double, 2> current_A{};  ///< used by links that run the low level (escon, sim)
   std::array<double, 2> theta_ref_rad{}, dtheta_ref_rad_s{};  ///< used by the e3 link
 };
 
 /// What was put on the wire for each joint (PWM and direction; zero for links without them).
 struct LinkEcho {
-  std::array<int, 2> pwm{}, dir{};
-  std::array<double, 2> current_A{};  ///< the current the encoded command asks for
+  std::array<int, 2> on{}, pwm{}, dir{};  ///< on: the enable digit sent (1 where a link has none)
+  std::array<double, 2> current_A{};      ///< the current the encoded command asks for
 };
 
 class ArmLink {
@@ -56,6 +60,10 @@ class ArmLink {
   virtual LinkEcho send(const LinkCommand& c) = 0;
   /// Commands zero current (or stops the drivers); never throws; true when it reached the device.
   virtual bool send_zero() noexcept = 0;
+  /// What the link saw and skipped that a person should know of (the board's boot banner, text
+  /// before its first measurement, a resent start command): one line per call, false when there
+  /// is none. The loop logs each one.
+  virtual bool take_note(std::string& /*out*/) { return false; }
 };
 
 }  // namespace axo::arm

@@ -9,6 +9,9 @@
 // channel 2 = shoulder, G = 1 A elbow, 3 A shoulder, dir 1 = positive, angle reading = joint
 // angle in degrees, velocity positive with the joint angle, no offsets.
 //
+// `firmware` names the board's protocol generation (escon_protocol.hpp): "late-2016", the default
+// and the firmware of the thesis's logs, or "early-2016".
+//
 // A configuration is read strictly: every field must be present with its type and within its
 // range, unknown fields are refused (a typo must not fall back to a default silently), the two
 // joints must use different channels. Errors throw LinkConfigError naming the field.
@@ -41,6 +44,7 @@ struct JointWiring {
 };
 
 struct ArmLinkConfig {
+  EsconFirmware firmware{EsconFirmware::late_2016};  ///< the board's protocol generation
   int pwm_zero{kEsconPwmZeroBand};
   int pwm_full_scale{205};
   int pwm_max{kEsconPwmTop};
@@ -66,13 +70,14 @@ JointReading convert_counts(const JointWiring& w, const EsconChannelCounts& c, d
 EsconChannelCounts encode_counts(const JointWiring& w, long time_ms, double theta_rad,
                                  double motor_velocity_rad_s, double current_A);
 
-/// The command for two joint currents [A] (index 0 shoulder): clamped to +-G(pwm_max - zero)/span,
-/// encoded with the nearest PWM; a current below half a PWM step is sent as PWM 0 (zero current).
-EsconCommand encode_currents(const ArmLinkConfig& cfg, const std::array<double, 2>& current_A);
+/// The command for two joint currents [A] (index 0 shoulder): an enabled joint's driver gets on 1
+/// and its current in whole PWM steps rounded toward zero (so the current on the wire is never
+/// larger than the one asked for), clamped to +-G(pwm_max - zero)/span; a current below one step
+/// is PWM 0 (zero current). A joint not enabled gets on 0, direction 0 and PWM 0.
+EsconCommand encode_currents(const ArmLinkConfig& cfg, const std::array<double, 2>& current_A,
+                             const std::array<bool, 2>& enable = {true, true});
 /// The current a command encodes for each joint [A] (the inverse of encode_currents up to the
-/// PWM step): what the drivers are asked for.
+/// PWM step): what the drivers are asked for; zero for a disabled driver.
 std::array<double, 2> decode_currents(const ArmLinkConfig& cfg, const EsconCommand& c);
-/// The zero command: PWM 0 on both channels.
-EsconCommand zero_command();
 
 }  // namespace axo::arm

@@ -5,13 +5,14 @@
 // measurement on: the trajectory and the EMG grid follow the measurements, not the wall clock,
 // while the silence watchdog and the tick timing use CLOCK_MONOTONIC.
 //
-// Per tick: wait for the link's measurement (at most 45 ms after the last good one, so that the
-// zero command is on the wire within 50 ms of the last block even with a few ms of wake-up
-// latency), check it
+// Per tick: wait for the link's measurement (at most 45 ms after the last command, which the board
+// answers, so that the zero command is on the wire within 50 ms even with a few ms of wake-up
+// latency; the wait is sliced so that SIGINT/SIGTERM act within 20 ms in every state), check it
 // (finite, not at an ADC rail or faster than 20 rad/s at the joint, inside the joint's range of
 // motion within 2 degrees), form the references (hold the posture at start, follow a trajectory,
 // or the elbow's admittance / torque mode from the streaming EMG estimator), run the computed-
-// torque controller (which clamps every current to the compiled-in limits), send, and hand the
+// torque controller (which clamps every current to the compiled-in limits), send (with each
+// driver's enable: a joint the controller does not drive is disabled), and hand the
 // tick's record to the log writer thread. Any fault (silence, a malformed line, a bad reading, a
 // device error) commands zero current on the same tick, latches, and ends the run with exit 2.
 // SIGINT / SIGTERM end it with zero current and exit 0; SIGHUP reloads the packs from their paths
@@ -79,6 +80,7 @@ struct ArmRunStats {
                                     ///< one, or whose own work took longer than a period
   double worst_tick_us{0}, mean_tick_us{0};  ///< measurement in -> command out
   double worst_period_us{0};                 ///< the longest time between two measurements
+  double rate_Hz{0};  ///< measurements per second from the first to the last (CLOCK_MONOTONIC)
   std::int64_t reloads{0}, reloads_refused{0};
   std::size_t log_dropped{0};
   std::size_t emg_rows{0}, emg_rejected{0};
