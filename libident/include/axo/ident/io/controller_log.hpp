@@ -6,7 +6,8 @@
 //   (shoulder id 0, then elbow id 1; angles rad, velocities rad/s (joint side), current A, each
 //   x100 and truncated), with or without the `$,` prefix of the serial answer (or the thesis text's
 //   `S,`), no header. Read back into SI. axo-arm --e3-log writes this format too.
-// - axo-arm's own lossless log (libmodels axo/arm/arm_log_format.hpp): `# axo-arm-log 2` (or 1), a column
+// - axo-arm's own lossless log (libmodels axo/arm/arm_log_format.hpp): `# axo-arm-log 2` (or 1), a
+// column
 //   header, one row per control tick; `#` lines are events. Every field is kept in `records`, and
 //   the common fields fill `joint` as well (the current there is the one commanded).
 //
