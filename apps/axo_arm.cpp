@@ -6,6 +6,7 @@
 // option); 2 a fault while running (silence, malformed data, a bad reading, a device error).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -79,13 +80,16 @@ int main(int argc, char** argv) {
                  "(docs/reference/arm-link.md#modes-emg-safety-signals), band-prefixed "
                  "(band,time,pod1..pod8) or one source per band (first = band 0)");
   app.add_option("--duration", duration,
-                 "Stop after S seconds (default: trajectory end + 1 s; other modes run until a "
-                 "signal)")
-      ->check(CLI::NonNegativeNumber);
+                 "Stop after S seconds, S > 0 (default: trajectory end + 1 s; other modes run "
+                 "until a signal)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--log", log_dir,
                  "Folder for arm.log (every tick, lossless; format: "
                  "docs/reference/arm-link.md#the-controller-log)")
       ->required();
+  bool overwrite = false;
+  app.add_flag("--overwrite", overwrite,
+               "Replace the --log folder's arm.log if the folder exists (refused otherwise)");
   app.add_flag("--e3-log", e3_log, "Also write arm.e3.log in the thesis's 19-integer rows");
   app.add_flag("--realtime", realtime,
                "Ask for SCHED_FIFO and mlockall (says clearly when the system refuses)");
@@ -120,6 +124,15 @@ int main(int argc, char** argv) {
   };
   axo::arm::PackPaths paths{arm_pack, muscle_pack, std::nullopt};
   std::unique_ptr<axo::arm::ArmLink> link_ptr;
+  {
+    std::error_code ec;
+    if (std::filesystem::exists(log_dir, ec) && !overwrite) {
+      std::cerr << "axo-arm: --log " << log_dir
+                << ": exists; nothing was started (give another folder, or --overwrite to "
+                   "replace its log)\n";
+      return 1;
+    }
+  }
   try {
     if (!trust.empty())
       paths.trust = axo::models::public_key_from_json(axo::arm::read_json_file(trust), trust);

@@ -327,6 +327,57 @@ TEST(ArmEndToEnd, SigtermWhileTheBoardBootsActsAtOnceAndNothingWasEnabled) {
   for (const auto& c : cmds) EXPECT_TRUE(c.disabling()) << c.text;
 }
 
+TEST(ArmEndToEnd, ASecondControllerOnTheSameBoardIsRefusedAndSendsNothing) {
+  TempDir d("arm-e2e-two");
+  Board board(d, {});
+  Child first({kBin + "axo-arm", "--arm", kPack, "--link", "escon:" + board.device, "--hold",
+               "--duration", "2.5", "--log", d / "log1"},
+              d.path().string(), "arm1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // past the board's boot
+  ASSERT_TRUE(first.running()) << first.err();
+  const std::string traj = write_trajectory(d);
+  Child second({kBin + "axo-arm", "--arm", kPack, "--link", "escon:" + board.device, "--trajectory",
+                traj, "--log", d / "log2"},
+               d.path().string(), "arm2");
+  ASSERT_EQ(second.wait_for(5.0), 1) << second.err();
+  EXPECT_NE(second.err().find(board.device + ": in use by another controller (pid "),
+            std::string::npos)
+      << second.err();
+  EXPECT_NE(second.err().find("axo-arm)"), std::string::npos) << second.err();
+  ASSERT_EQ(first.wait_for(5.0), 0) << first.err();
+  const std::string first_err = first.err();
+  EXPECT_NE(first_err.find("stopped: finished"), std::string::npos) << first_err;
+  EXPECT_NE(first_err.find("deadline misses 0,"), std::string::npos) << first_err;
+  const auto cmds = board.stop();
+  EXPECT_TRUE(cmds.back().disabling());
+  // The second never opened the port for use: no reset (its flush) beyond the power-up and the
+  // first controller's open.
+  EXPECT_NE(board.child.err().find(" 2 resets;"), std::string::npos) << board.child.err();
+}
+
+TEST(ArmEndToEnd, AnExistingLogFolderAndAZeroDurationAreRefusedBeforeAnythingStarts) {
+  TempDir d("arm-e2e-refuse");
+  std::filesystem::create_directories(d / "old");
+  d.write("old/arm.log", "a previous run\n");
+  Child arm({kBin + "axo-arm", "--arm", kPack, "--link", "sim", "--hold", "--duration", "0.1",
+             "--log", d / "old"},
+            d.path().string(), "arm");
+  ASSERT_EQ(arm.wait_for(10.0), 1) << arm.err();
+  EXPECT_NE(arm.err().find("old: exists; nothing was started"), std::string::npos) << arm.err();
+  EXPECT_EQ(axo::test::slurp(d / "old/arm.log"), "a previous run\n");
+  Child again({kBin + "axo-arm", "--arm", kPack, "--link", "sim", "--hold", "--duration", "0.1",
+               "--sim-unpaced", "--log", d / "old", "--overwrite"},
+              d.path().string(), "again");
+  ASSERT_EQ(again.wait_for(10.0), 0) << again.err();
+  EXPECT_NE(axo::test::slurp(d / "old/arm.log").find("# axo-arm-log 2"), std::string::npos);
+  Child zero({kBin + "axo-arm", "--arm", kPack, "--link", "sim", "--hold", "--duration", "0",
+              "--log", d / "new"},
+             d.path().string(), "zero");
+  ASSERT_EQ(zero.wait_for(10.0), 1) << zero.err();
+  EXPECT_NE(zero.err().find("--duration"), std::string::npos) << zero.err();
+  EXPECT_FALSE(std::filesystem::exists(d / "new"));
+}
+
 TEST(ArmEndToEnd, TheIdealisedBoardIsStillServed) {
   // The board kept for comparison: samples every 10 ms from the start, whatever is sent.
   TempDir d("arm-e2e-timer");

@@ -1,17 +1,22 @@
 // The arm's link protocols and files (libmodels axo::arm), against FORMATS.md sections 2 and 7 and
 // closed forms: the ESCON board's commands and measurement blocks, the ADC conversions, the link
 // configuration, the e3 reference link, the lossless controller log, the trajectory file.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 
 #include "../support/process.hpp"
 #include "axo/arm/arm_link_config.hpp"
 #include "axo/arm/arm_log_format.hpp"
 #include "axo/arm/e3_protocol.hpp"
+#include "axo/arm/escon_link.hpp"
 #include "axo/arm/escon_protocol.hpp"
 #include "axo/arm/trajectory_file.hpp"
+#include "axo/runtime/safety_limits.hpp"
 
 using namespace axo::arm;
 
@@ -424,4 +429,48 @@ TEST(TrajectoryFile, BadFilesAreRefusedWithFileAndLine) {
   EXPECT_EQ(error("time_s,shoulder_rad,elbow_rad\n0,0,0\n1,0,3\n").substr(0, 50),
             ":3: elbow_rad 3 is outside the joint's range of mo");
   EXPECT_THROW(read_trajectory_file(d / "missing.csv"), TrajectoryError);
+}
+
+TEST(EsconLink, NoFrameOnTheWireAsksForMoreThanTheDriversLimits) {
+  // Currents over +-2x each driver's limit, sent through the link on a pseudo-terminal; every
+  // frame read back from the wire (strictly decoded) asks for at most the limit, never a rounding
+  // above it, and every enabled frame enables both drivers.
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  const std::string device = ::ptsname(master);
+  const ArmLinkConfig cfg = arm_link_config_from_json(default_arm_link_json(), "defaults");
+  EsconLink link(SerialSpec{device, 115200}, cfg, {50.0, 50.0});
+  const double lim[2] = {axo::runtime::kSafetyLimits[0].max_current_A,
+                         axo::runtime::kSafetyLimits[1].max_current_A};
+  constexpr int kSteps = 2000;
+  std::string wire;
+  int frames = 0;
+  double largest[2] = {0, 0};
+  for (int k = -kSteps; k <= kSteps; ++k) {
+    LinkCommand c;
+    c.enable = {true, true};
+    c.current_A = {2.0 * lim[0] * k / kSteps, -2.0 * lim[1] * k / kSteps};
+    link.send(c);
+    char buf[64];
+    const ssize_t n = ::read(master, buf, sizeof buf);
+    ASSERT_EQ(n, 11) << k;
+    const auto cmd = decode_escon_command(std::string_view(buf, 11));
+    ASSERT_TRUE(cmd) << std::string(buf, 11);
+    EXPECT_EQ(cmd->on, (std::array<int, 2>{1, 1}));
+    const auto i = decode_currents(cfg, *cmd);
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_LE(std::abs(i[j]), lim[j]) << "joint " << j << " asked " << c.current_A[j] << " A";
+      EXPECT_LE(std::abs(i[j]), std::abs(c.current_A[j]));  // toward zero, never away
+      largest[j] = std::max(largest[j], std::abs(i[j]));
+    }
+    ++frames;
+  }
+  std::printf("%d frames: largest %.4f A shoulder (limit %.2f), %.4f A elbow (limit %.2f)\n",
+              frames, largest[0], lim[0], largest[1], lim[1]);
+  // The clamp still reaches within one PWM step of each limit.
+  EXPECT_GT(largest[0], lim[0] - cfg.joint[0].current_gain_A / cfg.pwm_full_scale);
+  EXPECT_GT(largest[1], lim[1] - cfg.joint[1].current_gain_A / cfg.pwm_full_scale);
+  ::close(master);
 }

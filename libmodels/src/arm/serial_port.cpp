@@ -2,6 +2,10 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/file.h>
+#include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -9,10 +13,37 @@
 #include <charconv>
 #include <chrono>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 namespace axo::arm {
 
 namespace {
+
+/// The process holding an flock on the file open as `fd`, from /proc/locks ("" when it cannot be
+/// told): "pid 1234 (axo-arm)".
+std::string lock_holder(int fd) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return "";
+  std::ifstream locks("/proc/locks");
+  std::string line;
+  while (std::getline(locks, line)) {
+    // "1: FLOCK  ADVISORY  WRITE 1234 00:19:3 0 EOF"
+    std::istringstream in(line);
+    std::string id, kind, mode, access, where;
+    long pid = 0;
+    if (!(in >> id >> kind >> mode >> access >> pid >> where) || kind != "FLOCK") continue;
+    unsigned maj = 0, min = 0;
+    unsigned long ino = 0;
+    if (std::sscanf(where.c_str(), "%x:%x:%lu", &maj, &min, &ino) != 3) continue;
+    if (ino != st.st_ino || makedev(maj, min) != st.st_dev) continue;
+    std::ifstream comm("/proc/" + std::to_string(pid) + "/comm");
+    std::string name;
+    std::getline(comm, name);
+    return "pid " + std::to_string(pid) + (name.empty() ? "" : " (" + name + ")");
+  }
+  return "";
+}
 
 speed_t to_speed(int baud) {
   switch (baud) {
@@ -85,6 +116,20 @@ std::string make_raw(int fd, int baud) {
 SerialPort::SerialPort(const std::string& device, int baud) : device_(device) {
   fd_ = ::open(device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) throw SerialError(device + ": cannot open: " + std::strerror(errno));
+  // One controller per board: an advisory lock on the device (works for every user, on ptys
+  // too), taken before anything is set or sent, then TIOCEXCL (other non-root opens fail).
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    const std::string holder = e == EWOULDBLOCK ? lock_holder(fd_) : "";
+    ::close(fd_);
+    fd_ = -1;
+    if (e == EWOULDBLOCK)
+      throw SerialError(device + ": in use by another controller" +
+                        (holder.empty() ? "" : " (" + holder + ")") +
+                        ": one axo-arm per board; nothing was sent");
+    throw SerialError(device + ": cannot lock: " + std::strerror(e));
+  }
+  exclusive_ = ::ioctl(fd_, TIOCEXCL) == 0;
   const std::string err = make_raw(fd_, baud);
   if (!err.empty()) {
     ::close(fd_);
@@ -95,7 +140,9 @@ SerialPort::SerialPort(const std::string& device, int baud) : device_(device) {
 }
 
 SerialPort::~SerialPort() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  if (exclusive_) ::ioctl(fd_, TIOCNXCL);  // the next controller may open it
+  ::close(fd_);                            // releases the lock
 }
 
 std::size_t SerialPort::read_some(char* buf, std::size_t n, int timeout_ms) {

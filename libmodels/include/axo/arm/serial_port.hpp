@@ -25,8 +25,11 @@ SerialSpec parse_serial_spec(const std::string& text, int default_baud = 230400)
 
 class SerialPort {
  public:
-  /// Opens and configures; throws SerialError naming the device and the reason (no such device,
-  /// permission, not a terminal, a baud rate termios does not know).
+  /// Opens, locks and configures; throws SerialError naming the device and the reason (no such
+  /// device, permission, in use by another controller (naming its process where /proc/locks
+  /// tells), not a terminal, a baud rate termios does not know). The device is held exclusively:
+  /// an flock on it (every axo-arm takes it first, before setting or sending anything) and
+  /// TIOCEXCL (other non-root programs cannot open it meanwhile).
   SerialPort(const std::string& device, int baud);
   ~SerialPort();
   SerialPort(const SerialPort&) = delete;
@@ -45,6 +48,7 @@ class SerialPort {
  private:
   std::string device_;
   int fd_{-1};
+  bool exclusive_{false};
 };
 
 /// Puts a terminal file descriptor into raw mode at `baud`; returns an error text or "".
