@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "axo/arm/arm_program.hpp"
+#include "axo/arm/arm_supervisor.hpp"
 #include "axo/arm/e3_link.hpp"
 #include "axo/arm/escon_link.hpp"
 #include "axo/arm/json_file.hpp"
@@ -209,47 +210,54 @@ int main(int argc, char** argv) {
     opt.e3_log = e3_log;
     opt.say = say;
     opt.undo_velocity_filter = !raw_velocity;
-    axo::arm::install_arm_signal_handlers();
     say("link: " + link_ptr->describe() + "; mode " + axo::arm::to_string(opt.mode) +
         "; arm pack " + packs.arm->checksum.substr(0, 19) + "...");
-    const axo::arm::ArmRunResult r = axo::arm::run_arm(*link_ptr, paths, packs, opt);
-    const auto& st = r.stats;
-    std::fprintf(
-        stderr,
-        "axo-arm: stopped: %s%s%s\n"
-        "axo-arm: %lld ticks, deadline misses %lld, tick time mean %.1f us, worst %.1f us, "
-        "loop rate %.1f Hz, worst period %.1f ms; max current %.3f A shoulder, %.3f A elbow; "
-        "reloads %lld "
-        "(%lld refused); log %s/arm.log (%zu records dropped)\n",
-        axo::arm::to_string(r.reason), r.detail.empty() ? "" : ": ", r.detail.c_str(),
-        static_cast<long long>(st.ticks), static_cast<long long>(st.deadline_misses),
-        st.mean_tick_us, st.worst_tick_us, st.rate_Hz, st.worst_period_us / 1000.0,
-        st.max_abs_current_A[0], st.max_abs_current_A[1], static_cast<long long>(st.reloads),
-        static_cast<long long>(st.reloads_refused), log_dir.c_str(), st.log_dropped);
-    nlohmann::json summary = {
-        {"stopped", axo::arm::to_string(r.reason)},
-        {"detail", r.detail},
-        {"exit_code", r.exit_code()},
-        {"ticks", st.ticks},
-        {"deadline_misses", st.deadline_misses},
-        {"tick_time_us", {{"mean", st.mean_tick_us}, {"worst", st.worst_tick_us}}},
-        {"worst_period_s", st.worst_period_us * 1e-6},
-        {"loop_rate_Hz", st.rate_Hz},
-        {"max_abs_current_A",
-         {{"shoulder", st.max_abs_current_A[0]}, {"elbow", st.max_abs_current_A[1]}}},
-        {"reloads", st.reloads},
-        {"reloads_refused", st.reloads_refused},
-        {"log", log_dir + "/arm.log"},
-        {"log_records_dropped", st.log_dropped}};
+    // The handlers first (the child keeps them across the fork), then the supervisor: the
+    // control loop in a child, the parent writing the zero frame when it ends, however it ends.
+    const axo::arm::ZeroFrame frame = link_ptr->zero_frame();
+    axo::arm::install_arm_signal_handlers(frame);
+    auto control = [&]() -> int {
+      const axo::arm::ArmRunResult r = axo::arm::run_arm(*link_ptr, paths, packs, opt);
+      const auto& st = r.stats;
+      std::fprintf(
+          stderr,
+          "axo-arm: stopped: %s%s%s\n"
+          "axo-arm: %lld ticks, deadline misses %lld, tick time mean %.1f us, worst %.1f us, "
+          "loop rate %.1f Hz, worst period %.1f ms; max current %.3f A shoulder, %.3f A elbow; "
+          "reloads %lld "
+          "(%lld refused); log %s/arm.log (%zu records dropped)\n",
+          axo::arm::to_string(r.reason), r.detail.empty() ? "" : ": ", r.detail.c_str(),
+          static_cast<long long>(st.ticks), static_cast<long long>(st.deadline_misses),
+          st.mean_tick_us, st.worst_tick_us, st.rate_Hz, st.worst_period_us / 1000.0,
+          st.max_abs_current_A[0], st.max_abs_current_A[1], static_cast<long long>(st.reloads),
+          static_cast<long long>(st.reloads_refused), log_dir.c_str(), st.log_dropped);
+      nlohmann::json summary = {
+          {"stopped", axo::arm::to_string(r.reason)},
+          {"detail", r.detail},
+          {"exit_code", r.exit_code()},
+          {"ticks", st.ticks},
+          {"deadline_misses", st.deadline_misses},
+          {"tick_time_us", {{"mean", st.mean_tick_us}, {"worst", st.worst_tick_us}}},
+          {"worst_period_s", st.worst_period_us * 1e-6},
+          {"loop_rate_Hz", st.rate_Hz},
+          {"max_abs_current_A",
+           {{"shoulder", st.max_abs_current_A[0]}, {"elbow", st.max_abs_current_A[1]}}},
+          {"reloads", st.reloads},
+          {"reloads_refused", st.reloads_refused},
+          {"log", log_dir + "/arm.log"},
+          {"log_records_dropped", st.log_dropped}};
 #ifdef AXO_ARM_HAVE_SIM
-    if (const auto* sim_link = dynamic_cast<const axo::ident::SimArmLink*>(link_ptr.get())) {
-      std::fprintf(stderr, "axo-arm: sim: worst wake-up after a deadline %.1f us\n",
-                   sim_link->worst_wake_latency_us());
-      summary["sim_worst_wake_latency_us"] = sim_link->worst_wake_latency_us();
-    }
+      if (const auto* sim_link = dynamic_cast<const axo::ident::SimArmLink*>(link_ptr.get())) {
+        std::fprintf(stderr, "axo-arm: sim: worst wake-up after a deadline %.1f us\n",
+                     sim_link->worst_wake_latency_us());
+        summary["sim_worst_wake_latency_us"] = sim_link->worst_wake_latency_us();
+      }
 #endif
-    if (json) axo::cli::print_json(summary);
-    return r.exit_code();
+      if (json) axo::cli::print_json(summary);
+      return r.exit_code();
+    };
+    if (frame.fd < 0) return control();  // no device (the simulation): nothing to supervise
+    return axo::arm::run_supervised(frame, control, say);
   } catch (const std::exception& e) {
     if (link_ptr) link_ptr->send_zero();
     std::cerr << "axo-arm: " << e.what() << "\n";

@@ -30,6 +30,8 @@ add_library(axo_arm
   src/arm/arm_log_format.cpp
   src/arm/arm_log_writer.cpp
   src/arm/arm_program.cpp
+  src/arm/arm_signals.cpp
+  src/arm/arm_supervisor.cpp
   src/arm/e3_link.cpp
   src/arm/e3_protocol.cpp
   src/arm/emg_source.cpp

@@ -34,6 +34,7 @@ struct Command {
   std::string text;
   double shoulder_A, elbow_A;
   int shoulder_on, elbow_on, applied;
+  double monotonic_s;  ///< arrival on CLOCK_MONOTONIC (the test's steady_clock)
   bool disabling() const { return text == "$0000000000"; }
 };
 
@@ -59,6 +60,8 @@ std::vector<Command> read_commands(const std::string& path) {
     c.elbow_on = std::stoi(f);
     std::getline(ss, f, ',');
     c.applied = std::stoi(f);
+    std::getline(ss, f, ',');
+    c.monotonic_s = std::stod(f);
     out.push_back(c);
   }
   return out;
@@ -302,7 +305,10 @@ TEST(ArmEndToEnd, SighupWithADamagedPackKeepsTheRunningOne) {
   // It kept holding after the refused reload: non-zero commands until the SIGTERM.
   const auto cmds = board.stop();
   ASSERT_GT(cmds.size(), 100u);
-  EXPECT_GT(std::abs(cmds[cmds.size() - 5].shoulder_A), 0.05);
+  const auto last_enabled =
+      std::find_if(cmds.rbegin(), cmds.rend(), [](const Command& c) { return !c.disabling(); });
+  ASSERT_NE(last_enabled, cmds.rend());
+  EXPECT_GT(std::abs(last_enabled->shoulder_A), 0.05);
   EXPECT_TRUE(cmds.back().disabling()) << cmds.back().text;
 }
 
@@ -325,6 +331,62 @@ TEST(ArmEndToEnd, SigtermWhileTheBoardBootsActsAtOnceAndNothingWasEnabled) {
   const auto cmds = board.stop();
   ASSERT_FALSE(cmds.empty());
   for (const auto& c : cmds) EXPECT_TRUE(c.disabling()) << c.text;
+}
+
+double monotonic_now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+TEST(ArmEndToEnd, EverySignalThatEndsTheControlProcessIsFollowedByTheDisablingCommand) {
+  // Mid-trajectory, each signal whose default would end the process, and SIGKILL, sent to the
+  // control process (the child the supervisor names): the disabling command is on the wire within
+  // 50 ms, nothing enabled after it, and axo-arm exits 2.
+  struct Case {
+    int sig;
+    const char* name;
+  };
+  const Case cases[] = {{SIGQUIT, "QUIT"}, {SIGUSR1, "USR1"}, {SIGUSR2, "USR2"}, {SIGALRM, "ALRM"},
+                        {SIGXCPU, "XCPU"}, {SIGXFSZ, "XFSZ"}, {SIGPIPE, "PIPE"}, {SIGSEGV, "SEGV"},
+                        {SIGBUS, "BUS"},   {SIGFPE, "FPE"},   {SIGILL, "ILL"},   {SIGABRT, "ABRT"},
+                        {SIGKILL, "KILL"}};
+  TempDir t("arm-e2e-signals-traj");
+  const std::string traj = write_trajectory(t);
+  for (const Case& c : cases) {
+    TempDir d("arm-e2e-signal");
+    Board board(d, {"--boot-s", "0.3", "--initial", "0.2", "0.3"});
+    Child arm({kBin + "axo-arm", "--arm", kPack, "--link", "escon:" + board.device, "--trajectory",
+               traj, "--log", d / "log"},
+              d.path().string(), "arm");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1300));  // 1 s into the trajectory
+    ASSERT_TRUE(arm.running()) << c.name << ": " << arm.err();
+    const std::string err = arm.err();
+    const auto at = err.find("control process pid ");
+    ASSERT_NE(at, std::string::npos) << err;
+    const pid_t control = static_cast<pid_t>(std::stol(err.substr(at + 20)));
+    ASSERT_NE(control, arm.pid());
+    const double sent = monotonic_now_s();
+    ASSERT_EQ(::kill(control, c.sig), 0) << c.name;
+    ASSERT_EQ(arm.wait_for(10.0), 2) << c.name << ": " << arm.err();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const auto cmds = board.stop();
+    const Command* first_off = nullptr;
+    bool enabled_after = false, enabled_before = false;
+    for (const auto& k : cmds) {
+      if (k.monotonic_s < sent) {
+        enabled_before = enabled_before || k.shoulder_on == 1;
+        continue;
+      }
+      if (!first_off && k.disabling()) first_off = &k;
+      if (first_off && !k.disabling()) enabled_after = true;
+    }
+    EXPECT_TRUE(enabled_before) << c.name;  // it was driving the arm when the signal came
+    ASSERT_NE(first_off, nullptr) << c.name;
+    std::printf("SIG%s to the control process: drivers disabled %.2f ms later\n", c.name,
+                1000 * (first_off->monotonic_s - sent));
+    EXPECT_LE(first_off->monotonic_s - sent, 0.050) << c.name;
+    EXPECT_FALSE(enabled_after) << c.name;
+    EXPECT_TRUE(cmds.back().disabling()) << c.name;
+  }
 }
 
 TEST(ArmEndToEnd, ASecondControllerOnTheSameBoardIsRefusedAndSendsNothing) {

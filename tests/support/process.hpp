@@ -106,6 +106,7 @@ class Child {
     }
   }
   bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
   void signal(int sig) const {
     if (pid_ > 0 && !done_) ::kill(pid_, sig);
   }

@@ -59,7 +59,8 @@ class BoardRun {
         state_log_(o.state_log),
         digits_(arm::escon_command_length(o.wiring.firmware) - 1) {
     if (cmd_log_.f)
-      std::fputs("t_s,command,shoulder_A,elbow_A,shoulder_on,elbow_on,applied\n", cmd_log_.f);
+      std::fputs("t_s,command,shoulder_A,elbow_A,shoulder_on,elbow_on,applied,monotonic_s\n",
+                 cmd_log_.f);
     if (state_log_.f)
       std::fputs("t_s,shoulder_rad,elbow_rad,shoulder_rad_s,elbow_rad_s,shoulder_A,elbow_A\n",
                  state_log_.f);
@@ -157,9 +158,9 @@ class BoardRun {
       for (char& ch : text)
         if (ch != '$' && (ch < '0' || ch > '9')) ch = '?';  // keep the CSV a CSV
       char line[160];
-      std::snprintf(line, sizeof line, "%s,%.6f,%.6f,%d,%d,%d\n", text.c_str(), i[0], i[1],
+      std::snprintf(line, sizeof line, "%s,%.6f,%.6f,%d,%d,%d,%.6f\n", text.c_str(), i[0], i[1],
                     cmd.on[o_.wiring.joint[0].channel - 1], cmd.on[o_.wiring.joint[1].channel - 1],
-                    complete && !wire_lost_ ? 1 : 0);
+                    complete && !wire_lost_ ? 1 : 0, t_rx);
       pending_log_.push_back({t_rx, line});
       if (first_cmd_ >= 0) flush_command_log(first_cmd_);
     }

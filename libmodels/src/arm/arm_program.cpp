@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "axo/arm/arm_log_writer.hpp"
+#include "axo/arm/arm_signals.hpp"
 #include "axo/arm/emg_source.hpp"
 #include "axo/arm/json_file.hpp"
 #include "axo/runtime/safety_limits.hpp"
@@ -23,12 +24,6 @@
 namespace axo::arm {
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-volatile std::sig_atomic_t g_reload = 0;
-
-extern "C" void on_stop_signal(int) { g_stop = 1; }
-extern "C" void on_reload_signal(int) { g_reload = 1; }
 
 nlohmann::json read_pack_file(const std::string& path) {
   try {
@@ -96,24 +91,6 @@ LoadedPacks load_packs(const PackPaths& paths) {
   if (!paths.muscle.empty())
     p.muscle = runtime::load_muscle_pack(read_pack_file(paths.muscle), paths.muscle, trust);
   return p;
-}
-
-void install_arm_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: a blocking wait returns EINTR
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  sa.sa_handler = on_reload_signal;
-  sigaction(SIGHUP, &sa, nullptr);
-  std::signal(SIGPIPE, SIG_IGN);
-}
-void request_arm_stop() { g_stop = 1; }
-void request_arm_reload() { g_reload = 1; }
-void clear_arm_requests() {
-  g_stop = 0;
-  g_reload = 0;
 }
 
 std::string request_realtime() {
@@ -207,12 +184,17 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
   };
 
   for (;;) {
-    if (g_stop) {
+    if (const int sig = arm_fatal_signal()) {
+      // The handler has already written the zero frame; this is the orderly end.
+      const char* abbrev = ::sigabbrev_np(sig);
+      stop(StopReason::signal, std::string("SIG") + (abbrev ? abbrev : std::to_string(sig)));
+      break;
+    }
+    if (arm_stop_requested()) {
       stop(StopReason::interrupted, "signal");
       break;
     }
-    if (g_reload) {
-      g_reload = 0;
+    if (arm_take_reload_request()) {
       reloader.start();
       say("SIGHUP: reloading the packs");
     }
@@ -250,7 +232,8 @@ ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
       log.note(note);
     }
     if (w == ArmLink::Wait::timeout) {
-      if (g_stop || t_in - watch_from < std::chrono::duration<double>(budget))
+      if (arm_stop_requested() || arm_fatal_signal() ||
+          t_in - watch_from < std::chrono::duration<double>(budget))
         continue;  // a stop request is handled at the top; otherwise wait on
       stop(StopReason::silence, "no complete measurement for " +
                                     std::to_string(static_cast<int>(budget * 1000)) + " ms" +

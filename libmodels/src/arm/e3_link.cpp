@@ -69,7 +69,9 @@ ArmLink::Wait E3Link::wait(LinkSample& out, double timeout_s, std::string& error
 }
 
 LinkEcho E3Link::send(const LinkCommand& c) {
-  port_.write_all(encode_e3_reference(c.theta_ref_rad, c.dtheta_ref_rad_s));
+  const CommandWindow window;  // after a fatal signal only the stop goes out
+  port_.write_all(window.open ? encode_e3_reference(c.theta_ref_rad, c.dtheta_ref_rad_s)
+                              : std::string(kE3Stop));
   LinkEcho e;
   e.on = {1, 1};  // the core drives both joints until `S`
   e.pwm = last_pwm_;

@@ -89,7 +89,9 @@ ArmLink::Wait EsconLink::wait(LinkSample& out, double timeout_s, std::string& er
 
 LinkEcho EsconLink::send(const LinkCommand& c) {
   const std::array<double, 2> i = runtime::clamp_to_driver_limits(c.current_A);
-  const EsconCommand cmd = encode_currents(config_, i, c.enable);
+  const CommandWindow window;  // after a fatal signal only the disabling command goes out
+  const EsconCommand cmd =
+      window.open ? encode_currents(config_, i, c.enable) : EsconCommand(kEsconDisable);
   port_.write_all(encode_escon_command(cmd, config_.firmware));
   LinkEcho echo;
   echo.current_A = decode_currents(config_, cmd);

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "axo/arm/arm_link_config.hpp"
+#include "axo/arm/arm_signals.hpp"
 #include "axo/models/driver_velocity_filter.hpp"
 
 namespace axo::arm {
@@ -64,6 +65,9 @@ class ArmLink {
   /// before its first measurement, a resent start command): one line per call, false when there
   /// is none. The loop logs each one.
   virtual bool take_note(std::string& /*out*/) { return false; }
+  /// The device and the bytes that stop its drivers, for the signal handlers and the supervisor
+  /// (which may only call write(2)); fd -1 for a link without a device (the simulation).
+  virtual ZeroFrame zero_frame() const { return {}; }
 };
 
 }  // namespace axo::arm

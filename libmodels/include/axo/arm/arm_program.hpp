@@ -15,7 +15,9 @@
 // driver's enable: a joint the controller does not drive is disabled), and hand the
 // tick's record to the log writer thread. Any fault (silence, a malformed line, a bad reading, a
 // device error) commands zero current on the same tick, latches, and ends the run with exit 2.
-// SIGINT / SIGTERM end it with zero current and exit 0; SIGHUP reloads the packs from their paths
+// SIGINT / SIGTERM end it with zero current and exit 0; any other signal that would kill the
+// process is answered as arm_signals.hpp says (the zero frame from the handler, then exit 2, or
+// death by the signal for a synchronous fault); SIGHUP reloads the packs from their paths
 // on a helper thread and swaps them in between two ticks if, and only if, they verify.
 #pragma once
 
@@ -28,6 +30,7 @@
 
 #include "axo/arm/arm_link.hpp"
 #include "axo/arm/arm_mode.hpp"
+#include "axo/arm/arm_signals.hpp"
 #include "axo/arm/emg_source.hpp"
 #include "axo/arm/stop_reason.hpp"
 #include "axo/arm/trajectory_file.hpp"
@@ -101,14 +104,6 @@ struct ArmRunResult {
 /// the measured posture. Whatever happens, the last command sent is zero current.
 ArmRunResult run_arm(ArmLink& link, const PackPaths& paths, LoadedPacks packs,
                      const ArmProgramOptions& options);
-
-/// SIGINT and SIGTERM request a stop (the loop commands zero current within one tick); SIGHUP
-/// requests a pack reload. No SA_RESTART, so a wait in progress wakes up.
-void install_arm_signal_handlers();
-/// For tests and embedding: what the handlers set.
-void request_arm_stop();
-void request_arm_reload();
-void clear_arm_requests();
 
 /// Asks for SCHED_FIFO (priority 80) and mlockall; returns "" or what the system refused and why.
 std::string request_realtime();

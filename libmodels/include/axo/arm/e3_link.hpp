@@ -11,6 +11,7 @@
 #include <string>
 
 #include "axo/arm/arm_link.hpp"
+#include "axo/arm/e3_protocol.hpp"
 #include "axo/arm/serial_port.hpp"
 
 namespace axo::arm {
@@ -24,6 +25,7 @@ class E3Link final : public ArmLink {
   Wait wait(LinkSample& out, double timeout_s, std::string& error) override;
   LinkEcho send(const LinkCommand& c) override;
   bool send_zero() noexcept override;
+  ZeroFrame zero_frame() const override { return ZeroFrame::of(port_.fd(), kE3Stop); }
 
  private:
   SerialSpec spec_;

@@ -38,6 +38,9 @@ class EsconLink final : public ArmLink {
   LinkEcho send(const LinkCommand& c) override;
   bool send_zero() noexcept override;
   bool take_note(std::string& out) override;
+  ZeroFrame zero_frame() const override {
+    return ZeroFrame::of(port_.fd(), encode_escon_command(kEsconDisable, config_.firmware));
+  }
 
   /// Until the first sample, the disabling command is sent again this often [s] (a command lost
   /// in the board's boot is not waited for forever). Default 0.5 s.

@@ -56,8 +56,9 @@ struct EsconBoardOptions {
   std::uint64_t seed{1};
   double silence_at_s{-1}, garbage_at_s{-1}, dead_channel_at_s{-1};
   int dead_channel{0};  ///< 1 or 2 (with dead_channel_at_s)
-  /// "t_s,command,shoulder_A,elbow_A,shoulder_on,elbow_on,applied" per command received (applied
-  /// 0: lost while the board booted).
+  /// "t_s,command,shoulder_A,elbow_A,shoulder_on,elbow_on,applied,monotonic_s" per command
+  /// received (applied 0: lost while the board booted or for want of room in its buffer;
+  /// monotonic_s: the arrival on CLOCK_MONOTONIC, the clock other processes can compare with).
   std::string command_log;
   std::string state_log;  ///< "t_s,shoulder_rad,elbow_rad,shoulder_rad_s,elbow_rad_s,..." per tick
 };
