@@ -15,6 +15,7 @@
 #include "axo/arm/e3_link.hpp"
 #include "axo/arm/escon_link.hpp"
 #include "axo/arm/json_file.hpp"
+#include "axo/arm/trajectory_check.hpp"
 #include "axo/arm/trajectory_file.hpp"
 #include "axo/models/pack/pack_signature.hpp"
 #include "cli_conventions.hpp"
@@ -65,9 +66,19 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   auto* mode = app.add_option_group("mode", "What the arm does (exactly one)");
   mode->add_option("--trajectory", trajectory,
-                   "CSV time_s,shoulder_rad,elbow_rad: follow it (cubic spline; velocities and "
-                   "accelerations its derivatives), then hold its last point")
+                   "CSV time_s,shoulder_rad,elbow_rad: follow it through the --interpolation "
+                   "(velocities and accelerations its derivatives), then hold its last point. "
+                   "Checked whole as it will be played before anything moves: range of motion "
+                   "less the margin, speeds and accelerations within the link configuration's "
+                   "trajectory_limits")
       ->check(CLI::ExistingFile);
+  std::string interpolation = "monotone";
+  app.add_option("--interpolation", interpolation,
+                 "monotone (default): piecewise cubic Hermite with shape-preserving slopes "
+                 "(PCHIP), never beyond its waypoints; spline: the interpolating cubic B-spline "
+                 "(smoother acceleration, may overshoot where the waypoints turn)")
+      ->check(CLI::IsMember({"monotone", "spline"}))
+      ->capture_default_str();
   mode->add_flag("--hold", hold, "Hold the posture measured at start");
   mode->add_flag("--admittance", admittance,
                  "Elbow follows the wearer's EMG torque through 10/(s+10); shoulder holds");
@@ -187,9 +198,12 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::unique_ptr<axo::arm::JointTrajectory> traj;
-    if (!trajectory.empty())
-      traj =
-          std::make_unique<axo::arm::JointTrajectory>(axo::arm::read_trajectory_file(trajectory));
+    if (!trajectory.empty()) {
+      traj = std::make_unique<axo::arm::JointTrajectory>(axo::arm::read_trajectory_file(
+          trajectory, interpolation == "spline" ? axo::arm::Interpolation::spline
+                                                : axo::arm::Interpolation::monotone));
+      axo::arm::check_trajectory(*traj, wiring.trajectory, link_ptr->period_s(), trajectory);
+    }
     if (realtime) {
       const std::string why = axo::arm::request_realtime();
       if (why.empty())

@@ -5,6 +5,7 @@
 // PackError), or one without a message.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "axo/arm/arm_link_config.hpp"
 #include "axo/arm/emg_source.hpp"
 #include "axo/arm/escon_protocol.hpp"
+#include "axo/arm/trajectory_check.hpp"
 #include "axo/arm/trajectory_file.hpp"
 #include "axo/ident/io/controller_log.hpp"
 #include "axo/ident/io/input_error.hpp"
@@ -25,6 +27,7 @@
 #include "axo/ident/io/session_manifest.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
+#include "axo/runtime/safety_limits.hpp"
 
 namespace {
 
@@ -120,6 +123,26 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const auto r = t.at(0.5 * (t.start_s() + t.end_s()));
       if (!std::isfinite(r[0].theta_rad + r[1].dtheta_rad_s + r[1].ddtheta_rad_s2))
         __builtin_trap();
+      // What the check accepts stays within the limits wherever it is sampled: on a grid finer
+      // than the control period and offset from it (the check's closed-form segment extremes).
+      const axo::arm::TrajectoryLimits lim;
+      axo::arm::check_trajectory(t, lim, 0.010, path);
+      const double span = t.end_s() - t.start_s();
+      const long n = std::clamp(static_cast<long>(span / 3.7e-4), 64L, 20000L);
+      {
+        for (long k = 0; k <= n; ++k) {
+          const auto q = t.at(t.start_s() + span * (static_cast<double>(k) + 0.37) / n);
+          for (int j = 0; j < 2; ++j) {
+            const auto& L = axo::runtime::kSafetyLimits[j];
+            const double tol = 1e-9;
+            if (q[j].theta_rad < L.min_angle_rad + lim.range_margin_rad - tol ||
+                q[j].theta_rad > L.max_angle_rad - lim.range_margin_rad + tol ||
+                std::abs(q[j].dtheta_rad_s) > lim.max_speed_rad_s[j] * (1 + tol) + tol ||
+                std::abs(q[j].ddtheta_rad_s2) > lim.max_acceleration_rad_s2[j] * (1 + tol) + tol)
+              __builtin_trap();
+          }
+        }
+      }
     } catch (const axo::arm::TrajectoryError& e) {
       must_say_why(e);
     }

@@ -39,6 +39,7 @@ add_library(axo_arm
   src/arm/escon_protocol.cpp
   src/arm/json_file.cpp
   src/arm/serial_port.cpp
+  src/arm/trajectory_check.cpp
   src/arm/trajectory_file.cpp
 )
 add_library(axo::arm ALIAS axo_arm)

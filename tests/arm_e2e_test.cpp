@@ -440,6 +440,38 @@ TEST(ArmEndToEnd, AnExistingLogFolderAndAZeroDurationAreRefusedBeforeAnythingSta
   EXPECT_FALSE(std::filesystem::exists(d / "new"));
 }
 
+TEST(ArmEndToEnd, TrajectoriesThatLeaveTheLimitsWhenPlayedAreRefusedBeforeAnythingMoves) {
+  // A step between close waypoints (every waypoint in range, at the measured posture) and a move
+  // too fast for the arm: both refused, exit 1, naming the time and the joint, with only the
+  // disabling command on the wire. The step is refused with the spline as well.
+  TempDir d("arm-e2e-traj-refused");
+  const std::string step = d.write("step.csv",
+                                   "time_s,shoulder_rad,elbow_rad\n0,0.2,0.3\n0.5,0.2,0.3\n"
+                                   "0.51,0.2,2.0\n3,0.2,2.0\n");
+  Child fast_traj({kBin + "axo-simulate", "trajectory", "--shoulder", "0.2", "0.2", "--elbow",
+                   "0.3", "2.617", "--duration", "0.2", "--out", d / "fast.csv"},
+                  d.path().string(), "fast");
+  ASSERT_EQ(fast_traj.wait(), 0) << fast_traj.err();
+  int run = 0;
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--trajectory", step},
+        std::vector<std::string>{"--trajectory", step, "--interpolation", "spline"},
+        std::vector<std::string>{"--trajectory", d / "fast.csv"}}) {
+    TempDir b("arm-e2e-traj-refused-board");
+    Board board(b, {"--boot-s", "0.3"});
+    std::vector<std::string> args{kBin + "axo-arm",        "--arm", kPack,    "--link",
+                                  "escon:" + board.device, "--log", b / "log"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    Child arm(args, b.path().string(), "arm" + std::to_string(run++));
+    ASSERT_EQ(arm.wait_for(10.0), 1) << arm.err();
+    EXPECT_NE(arm.err().find("s the elbow's reference "), std::string::npos) << arm.err();
+    EXPECT_NE(arm.err().find("before anything moved"), std::string::npos) << arm.err();
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));  // past the board's boot
+    const auto cmds = board.stop();
+    for (const auto& c : cmds) EXPECT_TRUE(c.disabling()) << c.text;
+  }
+}
+
 TEST(ArmEndToEnd, TheIdealisedBoardIsStillServed) {
   // The board kept for comparison: samples every 10 ms from the start, whatever is sent.
   TempDir d("arm-e2e-timer");

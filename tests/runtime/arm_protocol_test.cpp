@@ -15,6 +15,7 @@
 #include "axo/arm/e3_protocol.hpp"
 #include "axo/arm/escon_link.hpp"
 #include "axo/arm/escon_protocol.hpp"
+#include "axo/arm/trajectory_check.hpp"
 #include "axo/arm/trajectory_file.hpp"
 #include "axo/runtime/safety_limits.hpp"
 
@@ -275,6 +276,16 @@ TEST(LinkConfig, PatchesMergeAndBadValuesAreRefusedNamingTheField) {
   EXPECT_EQ(error(R"({"firmware":"2017"})")
                 .rfind("mine.json: field 'firmware': expected \"late-2016\" ($ + 10 digits", 0),
             0u);
+  EXPECT_EQ(error(R"({"trajectory_limits":{"max_speed_rad_s":{"elbow":50}}})"),
+            "mine.json: field 'trajectory_limits.max_speed_rad_s.elbow': 50.000000 is outside "
+            "[0.001000, 20.000000]");
+  EXPECT_EQ(error(R"({"trajectory_limits":{"max_speed":1}})"),
+            "mine.json: field 'trajectory_limits.max_speed': unknown field (a typo?)");
+  EXPECT_DOUBLE_EQ(
+      arm_link_config_with_patch(
+          nlohmann::json::parse(R"({"trajectory_limits":{"range_margin_deg":5}})"), "m")
+          .trajectory.range_margin_rad,
+      5.0 * M_PI / 180.0);
   EXPECT_EQ(arm_link_config_with_patch(nlohmann::json::parse(R"({"firmware":"early-2016"})"), "m")
                 .firmware,
             EsconFirmware::early_2016);
@@ -377,7 +388,7 @@ TEST(TrajectoryFile, TheSplineReproducesACubicAndItsDerivatives) {
       f << q(t) + 0.5 << "," << t << "," << q(t) << "\r\n";
     }
   }
-  const JointTrajectory tr = read_trajectory_file(d / "t.csv");
+  const JointTrajectory tr = read_trajectory_file(d / "t.csv", Interpolation::spline);
   for (double t : {0.05, 0.77, 1.5, 2.33, 2.95}) {
     const auto r = tr.at(t);
     EXPECT_NEAR(r[0].theta_rad, q(t), 1e-9) << t;
@@ -391,6 +402,115 @@ TEST(TrajectoryFile, TheSplineReproducesACubicAndItsDerivatives) {
   EXPECT_DOUBLE_EQ(tr.at(-1.0)[1].theta_rad, q(0) + 0.5);
 }
 
+TEST(TrajectoryFile, TheMonotoneInterpolantHasTheHandWorkedPchipSlopes) {
+  // Waypoints (0, 0), (1, 1), (2, 3): secants 1 and 2. Interior slope: the weighted harmonic mean
+  // (w1 + w2) / (w1 / 1 + w2 / 2) with w1 = w2 = 3, i.e. 4/3; end slopes one-sided:
+  // ((2 + 1) 1 - 2) / 2 = 0.5 and ((2 + 1) 2 - 1) / 2 = 2.5.
+  const JointTrajectory tr({0.0, 1.0, 2.0}, {{{0.0, 0.5}}, {{1.0, 0.5}}, {{3.0, 0.5}}});
+  ASSERT_EQ(tr.interpolation(), Interpolation::monotone);
+  EXPECT_NEAR(tr.waypoint_slopes_rad_s()[0][0], 0.5, 1e-15);
+  EXPECT_NEAR(tr.waypoint_slopes_rad_s()[1][0], 4.0 / 3.0, 1e-15);
+  EXPECT_NEAR(tr.waypoint_slopes_rad_s()[2][0], 2.5, 1e-15);
+  // At t = 0.5 the Hermite basis is 1/2, 1/8, 1/2, -1/8: 0.5/8 + 1/2 - (4/3)/8.
+  const auto r = tr.at(0.5);
+  EXPECT_NEAR(r[0].theta_rad, 0.0625 + 0.5 - 1.0 / 6.0, 1e-15);
+  // Its velocity there: (3/2 - 6/4 ... ) = the basis' derivatives -3/2, -1/4, 3/2, -1/4.
+  EXPECT_NEAR(r[0].dtheta_rad_s, -0.25 * 0.5 + 1.5 - 0.25 * 4.0 / 3.0, 1e-14);
+  // A flat joint stays flat.
+  EXPECT_EQ(r[1].theta_rad, 0.5);
+  EXPECT_EQ(r[1].dtheta_rad_s, 0.0);
+}
+
+TEST(TrajectoryFile, TheMonotoneInterpolantNeverLeavesItsWaypointsWhereTheSplineSwings) {
+  // A step between two close waypoints: the spline swings far below and above; the monotone
+  // interpolant stays between each pair of neighbouring waypoints.
+  const std::vector<double> t{0.0, 0.5, 0.51, 3.0};
+  const std::vector<std::array<double, 2>> th{
+      {{0.2, 0.3}}, {{0.2, 0.3}}, {{0.2, 2.0}}, {{0.2, 2.0}}};
+  const JointTrajectory mono(t, th), spline(t, th, Interpolation::spline);
+  double lo = 1e9, hi = -1e9, spline_lo = 1e9;
+  for (double x = 0; x <= 3.0; x += 1e-4) {
+    const double e = mono.at(x)[1].theta_rad;
+    lo = std::min(lo, e);
+    hi = std::max(hi, e);
+    spline_lo = std::min(spline_lo, spline.at(x)[1].theta_rad);
+    if (x < 0.5) {
+      EXPECT_EQ(e, 0.3) << x;
+    }
+    if (x > 0.5101) {
+      EXPECT_EQ(e, 2.0) << x;
+    }
+    EXPECT_EQ(mono.at(x)[0].theta_rad, 0.2);
+  }
+  EXPECT_GE(lo, 0.3);
+  EXPECT_LE(hi, 2.0);
+  EXPECT_LT(spline_lo, -1.0);  // what the spline does with the same waypoints
+}
+
+TEST(TrajectoryCheck, TheWholeReferenceIsCheckedAsPlayedNamingTimeAndJoint) {
+  const TrajectoryLimits lim;  // 2 deg margin, 3 rad/s, 20 rad/s^2
+  auto error = [&](const JointTrajectory& tr) {
+    try {
+      check_trajectory(tr, lim, 0.010, "t.csv");
+    } catch (const TrajectoryError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  // The step: every waypoint in range, but the elbow moves 1.7 rad in 10 ms (its acceleration
+  // at the step's start is the first thing out of bounds).
+  const std::vector<double> t{0.0, 0.5, 0.51, 3.0};
+  const std::vector<std::array<double, 2>> th{
+      {{0.2, 0.3}}, {{0.2, 0.3}}, {{0.2, 2.0}}, {{0.2, 2.0}}};
+  EXPECT_EQ(error(JointTrajectory(t, th))
+                .rfind("t.csv: at t = 0.5000 s the elbow's reference acceleration 102000", 0),
+            0u)
+      << error(JointTrajectory(t, th));
+  // The spline through the same waypoints leaves the range first.
+  EXPECT_NE(
+      error(JointTrajectory(t, th, Interpolation::spline)).find("the elbow's reference angle"),
+      std::string::npos);
+  // 0.3 -> 2.617 rad in 0.2 s: 11.6 rad/s on average.
+  const std::string fast = bang_bang_jerk_trajectory_text({0.2, 0.2}, {0.3, 2.617}, 0.2, 100.0);
+  axo::test::TempDir d("traj-check");
+  std::ofstream(d / "fast.csv") << fast;
+  EXPECT_NE(error(read_trajectory_file(d / "fast.csv")).find("the elbow's reference "),
+            std::string::npos)
+      << error(read_trajectory_file(d / "fast.csv"));
+  // With a generous acceleration limit, it is the speed.
+  TrajectoryLimits fast_ok = lim;
+  fast_ok.max_acceleration_rad_s2 = {1e4, 1e4};
+  try {
+    check_trajectory(read_trajectory_file(d / "fast.csv"), fast_ok, 0.010, "fast.csv");
+    ADD_FAILURE() << "accepted";
+  } catch (const TrajectoryError& e) {
+    EXPECT_NE(std::string(e.what()).find("the elbow's reference speed"), std::string::npos)
+        << e.what();
+  }
+  // The bundled test trajectory passes; its end within 1 deg of the elbow's 150 deg does not.
+  std::ofstream(d / "ok.csv") << bang_bang_jerk_trajectory_text({0.2, 0.6}, {0.3, 1.3}, 3.0, 100.0);
+  EXPECT_EQ(error(read_trajectory_file(d / "ok.csv")), "(accepted)");
+  const double near_end = 149.0 * M_PI / 180.0;
+  std::ofstream(d / "edge.csv") << bang_bang_jerk_trajectory_text({0.2, 0.2}, {2.0, near_end}, 3.0,
+                                                                  100.0);
+  EXPECT_NE(error(read_trajectory_file(d / "edge.csv")).find("the elbow's reference angle 148.0"),
+            std::string::npos)
+      << error(read_trajectory_file(d / "edge.csv"));
+  // An acceleration limit: a 0.5 rad smooth move in 0.6 s needs about 11 rad/s^2.
+  TrajectoryLimits tight = lim;
+  tight.max_acceleration_rad_s2 = {5.0, 5.0};
+  std::ofstream(d / "acc.csv") << bang_bang_jerk_trajectory_text({0.2, 0.7}, {0.3, 0.3}, 0.6,
+                                                                 100.0);
+  try {
+    check_trajectory(read_trajectory_file(d / "acc.csv"), tight, 0.010, "acc.csv");
+    ADD_FAILURE() << "accepted";
+  } catch (const TrajectoryError& e) {
+    EXPECT_NE(std::string(e.what()).find("the shoulder's reference acceleration"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(TrajectoryFile, TwoWaypointsAreAStraightLineAtConstantSpeed) {
   // Degree 1: velocity the slope, no acceleration (the fuzzer found that asking Eigen for the
   // second derivative of a degree-1 spline read past its buffer).
@@ -398,7 +518,7 @@ TEST(TrajectoryFile, TwoWaypointsAreAStraightLineAtConstantSpeed) {
   const auto r = tr.at(0.5);
   EXPECT_NEAR(r[0].theta_rad, 0.3, 1e-12);
   EXPECT_NEAR(r[1].dtheta_rad_s, 0.5, 1e-12);
-  EXPECT_EQ(r[1].ddtheta_rad_s2, 0.0);
+  EXPECT_NEAR(r[1].ddtheta_rad_s2, 0.0, 1e-12);
   const JointTrajectory q({0.0, 1.0, 2.0}, {{{0.2, 0.4}}, {{0.3, 0.9}}, {{0.6, 1.4}}});  // degree 2
   EXPECT_TRUE(std::isfinite(q.at(1.5)[1].ddtheta_rad_s2));
 }

@@ -67,7 +67,8 @@ const nlohmann::json& default_arm_link_json() {
 
 ArmLinkConfig arm_link_config_from_json(const nlohmann::json& j, const std::string& source) {
   only_keys(j, source, "",
-            {"format", "version", "firmware", "pwm_zero", "pwm_full_scale", "pwm_max", "joints"});
+            {"format", "version", "firmware", "pwm_zero", "pwm_full_scale", "pwm_max", "joints",
+             "trajectory_limits"});
   if (!j["format"].is_string() || j["format"] != "axo-arm-link")
     fail(source, "format", "expected \"axo-arm-link\"");
   if (!j["version"].is_number_integer() || j["version"] != 2)
@@ -106,6 +107,23 @@ ArmLinkConfig arm_link_config_from_json(const nlohmann::json& j, const std::stri
     o.velocity_offset_rad_s =
         number(J["velocity_offset_rad_s"], source, w + ".velocity_offset_rad_s", -50.0, 50.0);
     o.current_sign = integer(J["current_sign"], source, w + ".current_sign", {-1, 1});
+  }
+  const nlohmann::json& T = j["trajectory_limits"];
+  only_keys(T, source, "trajectory_limits",
+            {"range_margin_deg", "max_speed_rad_s", "max_acceleration_rad_s2"});
+  c.trajectory.range_margin_rad =
+      number(T["range_margin_deg"], source, "trajectory_limits.range_margin_deg", 0.0, 30.0) *
+      std::numbers::pi / 180.0;
+  for (const char* f : {"max_speed_rad_s", "max_acceleration_rad_s2"}) {
+    const std::string w = std::string("trajectory_limits.") + f;
+    only_keys(T[f], source, w, {"shoulder", "elbow"});
+    for (int k = 0; k < 2; ++k) {
+      // Bounded above by what the loop's own fault allows (20 rad/s) and a person tolerates.
+      const double v = number(T[f][names[k]], source, w + "." + names[k], 1e-3,
+                              std::string(f) == "max_speed_rad_s" ? 20.0 : 200.0);
+      (std::string(f) == "max_speed_rad_s" ? c.trajectory.max_speed_rad_s
+                                           : c.trajectory.max_acceleration_rad_s2)[k] = v;
+    }
   }
   if (c.joint[0].channel == c.joint[1].channel)
     fail(source, "joints.elbow.channel",

@@ -18,15 +18,64 @@ struct JointTrajectory::Spline {
   double t0, span;
 };
 
+const char* to_string(Interpolation i) {
+  return i == Interpolation::monotone ? "monotone" : "spline";
+}
+
+namespace {
+
+/// The shape-preserving slopes of PCHIP for one joint's waypoints (x strictly increasing).
+std::vector<double> pchip_slopes(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = x.size();
+  std::vector<double> h(n - 1), delta(n - 1), d(n, 0.0);
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    h[k] = x[k + 1] - x[k];
+    delta[k] = (y[k + 1] - y[k]) / h[k];
+  }
+  if (n == 2) return {delta[0], delta[0]};
+  auto sign = [](double v) { return (v > 0) - (v < 0); };
+  // Interior: zero at a turn or a flat stretch, else the weighted harmonic mean of the secants.
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    if (sign(delta[k - 1]) * sign(delta[k]) <= 0) continue;
+    const double w1 = 2 * h[k] + h[k - 1], w2 = h[k] + 2 * h[k - 1];
+    d[k] = (w1 + w2) / (w1 / delta[k - 1] + w2 / delta[k]);
+  }
+  // Ends: the one-sided three-point slope, kept to the secant's sign and to 3x the secant.
+  auto end_slope = [&](double h0, double h1, double d0, double d1) {
+    double e = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    if (sign(e) != sign(d0))
+      e = 0;
+    else if (sign(d0) != sign(d1) && std::abs(e) > 3 * std::abs(d0))
+      e = 3 * d0;
+    return e;
+  };
+  d[0] = end_slope(h[0], h[1], delta[0], delta[1]);
+  d[n - 1] = end_slope(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+  return d;
+}
+
+}  // namespace
+
 JointTrajectory::JointTrajectory(std::vector<double> time_s,
-                                 std::vector<std::array<double, 2>> theta_rad)
-    : time_(std::move(time_s)), theta_(std::move(theta_rad)) {
+                                 std::vector<std::array<double, 2>> theta_rad,
+                                 Interpolation interpolation)
+    : time_(std::move(time_s)), theta_(std::move(theta_rad)), interpolation_(interpolation) {
   if (time_.size() < 2 || time_.size() != theta_.size())
     throw std::invalid_argument(
         "JointTrajectory: needs at least two waypoints, one angle pair each");
   for (std::size_t k = 1; k < time_.size(); ++k)
     if (!(time_[k] > time_[k - 1]))
       throw std::invalid_argument("JointTrajectory: time must increase strictly");
+  if (interpolation_ == Interpolation::monotone) {
+    slope_.resize(time_.size());
+    for (int j = 0; j < 2; ++j) {
+      std::vector<double> y(time_.size());
+      for (std::size_t k = 0; k < y.size(); ++k) y[k] = theta_[k][j];
+      const std::vector<double> d = pchip_slopes(time_, y);
+      for (std::size_t k = 0; k < y.size(); ++k) slope_[k][j] = d[k];
+    }
+    return;
+  }
   const Eigen::Index n = static_cast<Eigen::Index>(time_.size());
   Eigen::Matrix<double, 2, Eigen::Dynamic> pts(2, n);
   Eigen::RowVectorXd u(n);
@@ -53,6 +102,26 @@ std::array<runtime::ReferenceSample, 2> JointTrajectory::at(double t) const noex
   }
   if (t >= time_.back()) {
     for (int j = 0; j < 2; ++j) r[j].theta_rad = theta_.back()[j];
+    return r;
+  }
+  if (interpolation_ == Interpolation::monotone) {
+    // The segment [t_k, t_k+1] holding t, and the cubic Hermite basis on it.
+    const auto it = std::upper_bound(time_.begin(), time_.end(), t);
+    const std::size_t k = static_cast<std::size_t>(it - time_.begin()) - 1;
+    const double h = time_[k + 1] - time_[k], s = (t - time_[k]) / h;
+    const double s2 = s * s, s3 = s2 * s;
+    for (int j = 0; j < 2; ++j) {
+      const double y0 = theta_[k][j], y1 = theta_[k + 1][j];
+      const double m0 = slope_[k][j] * h, m1 = slope_[k + 1][j] * h;
+      // y0 + h01 (y1 - y0) + h10 m0 + h11 m1 (h00 = 1 - h01): a flat segment is exactly flat.
+      r[j].theta_rad =
+          y0 + (-2 * s3 + 3 * s2) * (y1 - y0) + (s3 - 2 * s2 + s) * m0 + (s3 - s2) * m1;
+      r[j].dtheta_rad_s = ((6 * s2 - 6 * s) * y0 + (3 * s2 - 4 * s + 1) * m0 +
+                           (-6 * s2 + 6 * s) * y1 + (3 * s2 - 2 * s) * m1) /
+                          h;
+      r[j].ddtheta_rad_s2 =
+          ((12 * s - 6) * y0 + (6 * s - 4) * m0 + (-12 * s + 6) * y1 + (6 * s - 2) * m1) / (h * h);
+    }
     return r;
   }
   const double u = (t - spline_->t0) / spline_->span;
@@ -88,7 +157,7 @@ std::vector<std::string> split(const std::string& line) {
 
 }  // namespace
 
-JointTrajectory read_trajectory_file(const std::string& path) {
+JointTrajectory read_trajectory_file(const std::string& path, Interpolation interpolation) {
   std::ifstream in(path);
   if (!in) throw TrajectoryError(path + ": cannot open");
   auto fail = [&](long line, const std::string& why) -> TrajectoryError {
@@ -144,7 +213,7 @@ JointTrajectory read_trajectory_file(const std::string& path) {
   }
   if (n == 0) throw fail(1, "empty file (expected the header time_s,shoulder_rad,elbow_rad)");
   if (t.size() < 2) throw fail(n, "needs at least two waypoints");
-  return JointTrajectory(std::move(t), std::move(th));
+  return JointTrajectory(std::move(t), std::move(th), interpolation);
 }
 
 std::string bang_bang_jerk_trajectory_text(const std::array<double, 2>& shoulder_rad,

@@ -9,6 +9,9 @@
 // channel 2 = shoulder, G = 1 A elbow, 3 A shoulder, dir 1 = positive, angle reading = joint
 // angle in degrees, velocity positive with the joint angle, no offsets.
 //
+// `trajectory_limits` bounds what a --trajectory may ask (trajectory_check.hpp): the margin kept
+// inside each joint's range of motion and each joint's speed and acceleration.
+//
 // `firmware` names the board's protocol generation (escon_protocol.hpp): "late-2016", the default
 // and the firmware of the thesis's logs, or "early-2016".
 //
@@ -23,6 +26,7 @@
 #include <string>
 
 #include "axo/arm/escon_protocol.hpp"
+#include "axo/arm/trajectory_check.hpp"
 
 namespace axo::arm {
 
@@ -49,6 +53,8 @@ struct ArmLinkConfig {
   int pwm_full_scale{205};
   int pwm_max{kEsconPwmTop};
   std::array<JointWiring, 2> joint{};  ///< 0 shoulder, 1 elbow
+  /// What a trajectory may ask of each joint (every link, not only the board's).
+  TrajectoryLimits trajectory{};
 };
 
 /// The compiled-in defaults (configs/arm-link.json as it was at build time).

@@ -1,0 +1,32 @@
+// What a trajectory may do on the arm, checked whole before anything moves.
+//
+// A trajectory is played at the control rate: the reference at every tick is the interpolant's
+// value, velocity and acceleration there (trajectory_file.hpp). check_trajectory samples it
+// exactly as it will be played, every period from its first waypoint to its last, and, for the
+// monotone interpolation, also takes each segment's extremes in closed form (the position lies
+// between its waypoints, the velocity is quadratic and the acceleration linear in time within a
+// segment), so nothing between two ticks escapes. It refuses, naming the time and the joint, a
+// reference that leaves the joint's range of motion less the margin, or a speed or an acceleration
+// beyond the limits. The limits are configuration (configs/arm-link.json `trajectory_limits`).
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "axo/arm/trajectory_file.hpp"
+
+namespace axo::arm {
+
+struct TrajectoryLimits {
+  /// The reference must stay this far inside each joint's range of motion [rad].
+  double range_margin_rad{2.0 * 3.14159265358979323846 / 180.0};
+  std::array<double, 2> max_speed_rad_s{3.0, 3.0};            ///< per joint, index 0 shoulder
+  std::array<double, 2> max_acceleration_rad_s2{20.0, 20.0};  ///< per joint
+};
+
+/// Throws TrajectoryError "SOURCE: at t = 0.512 s the elbow's reference ..." for the first
+/// violation (t on the file's own time axis).
+void check_trajectory(const JointTrajectory& trajectory, const TrajectoryLimits& limits,
+                      double period_s, const std::string& source);
+
+}  // namespace axo::arm
