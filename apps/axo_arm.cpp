@@ -106,6 +106,12 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", realtime,
                "Ask for SCHED_FIFO and mlockall (says clearly when the system refuses)");
   app.add_flag("--quiet", quiet, "Print only errors and the exit summary");
+  double current_lead = 0.036;
+  app.add_option("--current-lead", current_lead,
+                 "Compensate the drivers' current lag of S seconds with a lead on the trajectory's "
+                 "feed-forward (35-38 ms measured on the lab's logs; 0 = none)")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   bool raw_velocity = false;
   app.add_flag("--raw-velocity", raw_velocity,
                "Damp with the velocity reading as it comes (by default the ESCON's 5 Hz "
@@ -224,6 +230,7 @@ int main(int argc, char** argv) {
     opt.e3_log = e3_log;
     opt.say = say;
     opt.undo_velocity_filter = !raw_velocity;
+    opt.gains.current_lead_s = current_lead;
     say("link: " + link_ptr->describe() + "; mode " + axo::arm::to_string(opt.mode) +
         "; arm pack " + packs.arm->checksum.substr(0, 19) + "...");
     // The handlers first (the child keeps them across the fork), then the supervisor: the

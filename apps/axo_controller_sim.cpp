@@ -25,8 +25,10 @@ int main(int argc, char** argv) {
       "Scenarios: trajectory (the thesis's bang-bang-jerk test, 0 -> 1.57 rad in 2 s on both "
       "joints), admittance (a simulated wearer flexes, holds and extends the elbow; the arm "
       "follows their EMG torque), load (the wearer lifts and holds a 560 g disc; the share of its "
-      "torque the arm carries). Exit code 0 means it ran: the report says whether each check "
-      "passed."};
+      "torque the arm carries). Each scenario's checks are the thesis's requirements: no "
+      "overshoot and zero steady-state error (trajectory), a load share of at least 50 % (load), "
+      "and the run finishing without a fault; exit code 3 when one fails, the report and the "
+      "console naming it."};
   std::string arm_pack, muscle_pack, wearer_pack, scenario = "trajectory", out;
   double mismatch = 0, load = 0.56;
   std::uint64_t seed = 1;
@@ -54,6 +56,12 @@ int main(int argc, char** argv) {
                  "The drivers' current lag [s] (35-38 ms measured on the thesis's logs; 0 = ideal)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  double lead = 0.036;
+  app.add_option("--current-lead", lead,
+                 "The controller's compensation of that lag [s] (axo-arm --current-lead; 0 = "
+                 "none)")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   bool raw_velocity = false;
   app.add_flag("--raw-velocity", raw_velocity,
                "Damp with the driver's filtered speed as read (do not undo its 5 Hz filter)");
@@ -61,7 +69,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Output folder (created)")->required();
   bool json = false;
   cli::add_json_flag(app, json);
-  app.footer(cli::exit_codes_footer());
+  app.footer(cli::exit_codes_footer("a check fails (the report names it)"));
   cli::add_version_flag(app, "axo-controller-sim");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::install_interrupt_handlers("axo-controller-sim");
@@ -74,6 +82,7 @@ int main(int argc, char** argv) {
     o.seed = seed;
     o.load_kg = load;
     o.current_lag_s = lag;
+    o.current_lead_s = lead;
     o.undo_velocity_filter = !raw_velocity;
     o.log_dir = out;
     ident::prepare_output_folder(out);
@@ -91,11 +100,12 @@ int main(int argc, char** argv) {
         {"arm_pack", {{"path", arm_pack}, {"checksum", packs.arm->checksum}}},
         {"seed", seed}};
     ident::write_controller_report(out, r, ctx);
+    const int code = ident::controller_checks_pass(r) ? 0 : cli::kVerdictFails;
     if (json) {
       nlohmann::json j = ident::controller_report_json(r, ctx);
       j["report_dir"] = out;
       cli::print_json(j);
-      return 0;
+      return code;
     }
     std::printf("%s, mismatch %+.2f:\n", ident::to_string(r.scenario), mismatch);
     const char* names[2] = {"shoulder", "elbow"};
@@ -109,15 +119,23 @@ int main(int argc, char** argv) {
                       : f.overshoot_rad <= ident::kNoOvershootTolerance_rad ? " (none)"
                                                                             : " (OVERSHOOT)");
       std::printf(
-          "  %-8s target %.3f rad  overshoot %s  settling %.2f s  steady-state error %.4f rad\n",
-          names[j], f.target_rad, overshoot, f.settling_time_s, f.steady_state_error_rad);
+          "  %-8s target %.3f rad  overshoot %s  settling %.2f s  steady-state error %.4f rad%s\n",
+          names[j], f.target_rad, overshoot, f.settling_time_s, f.steady_state_error_rad,
+          upper                                                                   ? ""
+          : f.steady_state_error_rad <= ident::kZeroSteadyStateErrorTolerance_rad ? " (zero)"
+                                                                                  : " (NOT ZERO)");
     }
     if (r.load_share)
       std::printf("  load share carried by the arm %.1f %% (requirement 50 %%: %s)\n",
                   100 * *r.load_share, *r.load_share >= 0.5 ? "met" : "NOT met");
     if (r.estimator_nmse) std::printf("  estimated wearer torque NMSE %.3f\n", *r.estimator_nmse);
+    std::string failed;
+    for (const auto& [name, ok] : ident::controller_checks(r))
+      if (!ok) failed += (failed.empty() ? "" : ", ") + name;
+    std::printf("  verdict: %s\n", failed.empty() ? "PASS (every check met)"
+                                                  : ("FAIL (not met: " + failed + ")").c_str());
     std::printf("  report: %s/report.html\n", out.c_str());
-    return 0;
+    return code;
   } catch (const ident::Interrupted&) {
     std::cerr << "axo-controller-sim: interrupted; no report written\n";
     return cli::kInterrupted;

@@ -277,9 +277,10 @@ int main(int argc, char** argv) {
       ->add_option("--link-config", board_link_config,
                    "Wiring merged over configs/arm-link.json (as axo-arm's)")
       ->check(CLI::ExistingFile);
-  board->add_option("--command-log", board_command_log,
-                    "CSV of every command received: t_s,command,shoulder_A,elbow_A,shoulder_on,"
-                    "elbow_on,applied (0: lost while the board booted),monotonic_s (CLOCK_MONOTONIC)");
+  board->add_option(
+      "--command-log", board_command_log,
+      "CSV of every command received: t_s,command,shoulder_A,elbow_A,shoulder_on,"
+      "elbow_on,applied (0: lost while the board booted),monotonic_s (CLOCK_MONOTONIC)");
   board->add_option("--state-log", board_state_log, "CSV of the true arm state every tick");
 
   // trajectory: a bang-bang-jerk trajectory file for axo-arm --trajectory.

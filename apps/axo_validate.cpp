@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
       "requirements (mechanical model E >= 0.8, joint-torque estimate E >= 0.75), and "
       "writes DIR/report.json and a self-contained DIR/report.html. Exits 3 when a verdict "
       "fails: a pack's pooled score or any one record below its requirement."};
-  app.footer(cli::exit_codes_footer(true));
+  app.footer(cli::exit_codes_footer("a verdict fails (pooled or any record)"));
   cli::add_version_flag(app, "axo-validate");
   std::vector<std::string> packs, motor_logs, arm_logs, sessions, compare;
   std::string out;

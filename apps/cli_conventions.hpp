@@ -29,9 +29,10 @@ constexpr int kVerdictFails = 3;
 constexpr int kInterrupted = 130;
 
 /// The exit-code text of each --help; `validate` adds code 3.
-inline std::string exit_codes_footer(bool validate = false) {
+/// `verdict`: what exit code 3 means for this tool ("" when it has none).
+inline std::string exit_codes_footer(const std::string& verdict = "") {
   std::string s = "\nExit codes: 0 success; 1 bad input or a failed fit; 2 usage error; ";
-  if (validate) s += "3 a verdict fails (pooled or any record); ";
+  if (!verdict.empty()) s += "3 " + verdict + "; ";
   s += "130 interrupted (Ctrl-C or SIGTERM; finished work is kept, nothing half-written).";
   return s;
 }

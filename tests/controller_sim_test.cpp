@@ -119,3 +119,53 @@ TEST(ControllerSim, CommandLineWritesTheReport) {
                   d.path().string(), "bad");
   EXPECT_EQ(bad.wait(), 2);  // a usage error
 }
+
+TEST(ControllerSim, AFailedRequirementExitsThreeAndEveryOutputSaysWhich) {
+  // Plant dynamics x4 against the pack: the arm ends far from the target (the integrator's bound
+  // cannot make up the missing torque), so zero steady-state error fails; the console, the JSON
+  // and the HTML all say FAIL and name it, and the exit code is 3.
+  test::TempDir d("ctl-fail");
+  test::Child c({AXO_TEST_BINARY_DIR "/apps/axo-controller-sim", "--arm", kPack, "--scenario",
+                 "trajectory", "--mismatch", "3", "--out", d / "out"},
+                d.path().string(), "sim");
+  ASSERT_EQ(c.wait(), 3) << c.err();
+  EXPECT_NE(c.out().find("verdict: FAIL (not met: "), std::string::npos) << c.out();
+  EXPECT_NE(c.out().find("shoulder_zero_steady_state_error"), std::string::npos) << c.out();
+  const auto j = nlohmann::json::parse(test::slurp(d / "out/report.json"));
+  EXPECT_EQ(j["verdict"], "fail");
+  EXPECT_FALSE(j["checks"]["shoulder_zero_steady_state_error"].get<bool>());
+  EXPECT_GT(j["joints"]["shoulder"]["steady_state_error_rad"].get<double>(), 0.5);
+  const std::string html = test::slurp(d / "out/report.html");
+  EXPECT_NE(html.find("Verdict: <b class=fail>FAIL</b>: not met: "), std::string::npos);
+  // The same at mismatch 0 passes every check: exit 0, PASS everywhere.
+  test::Child ok({AXO_TEST_BINARY_DIR "/apps/axo-controller-sim", "--arm", kPack, "--scenario",
+                  "trajectory", "--out", d / "ok"},
+                 d.path().string(), "ok");
+  ASSERT_EQ(ok.wait(), 0) << ok.out() << ok.err();
+  EXPECT_NE(ok.out().find("verdict: PASS (every check met)"), std::string::npos) << ok.out();
+  const auto k = nlohmann::json::parse(test::slurp(d / "ok/report.json"));
+  EXPECT_EQ(k["verdict"], "pass");
+  EXPECT_TRUE(k["failed_checks"].empty());
+}
+
+TEST(ControllerSim, NoOvershootAtTheMatchedModelWithTheCurrentLead) {
+  // Thesis 3.2.1 on the trajectory test, with the drivers' 36 ms lag compensated by the lead on
+  // the reference's feed-forward: at most 1 mrad at mismatch 0, and within 0.5 % of the travel
+  // with the plant 20 % lighter. Without the lead the same run overshoots by several mrad.
+  for (double m : {0.0, -0.2}) {
+    test::TempDir d("ctl-overshoot");
+    const auto r = run(ident::ControllerScenario::trajectory, m, d);
+    for (int j = 0; j < 2; ++j) {
+      std::printf("mismatch %+.1f joint %d: overshoot %.5f rad\n", m, j, r.joint[j].overshoot_rad);
+      EXPECT_LE(r.joint[j].overshoot_rad, m == 0.0 ? 0.001 : ident::kNoOvershootTolerance_rad)
+          << m << " " << j;
+    }
+  }
+  test::TempDir d("ctl-overshoot-nolead");
+  ident::ControllerScenarioOptions o;
+  o.scenario = ident::ControllerScenario::trajectory;
+  o.current_lead_s = 0.0;
+  o.log_dir = d.path().string();
+  const auto r = ident::run_controller_scenario(packs_with_wearer(), o);
+  EXPECT_GT(std::max(r.joint[0].overshoot_rad, r.joint[1].overshoot_rad), 0.003);
+}

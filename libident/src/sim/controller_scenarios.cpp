@@ -185,6 +185,7 @@ ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
   ao.duration_s = duration;
   ao.undo_velocity_filter = o.undo_velocity_filter;
   ao.log_dir = o.log_dir;
+  ao.gains.current_lead_s = o.current_lead_s;
   ao.silence_timeout_s = 1e9;  // unpaced: wall-clock silence means nothing here
   if (wearer)
     ao.emg_feed = [&](double, const std::function<void(const arm::EmgRow&)>& sink) {
@@ -257,6 +258,31 @@ ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
   return res;
 }
 
+std::vector<std::pair<std::string, bool>> controller_checks(const ControllerScenarioResult& r) {
+  std::vector<std::pair<std::string, bool>> c;
+  const char* names[2] = {"shoulder", "elbow"};
+  if (r.scenario == ControllerScenario::trajectory)
+    for (int k = 0; k < 2; ++k) {
+      const JointFigures& f = r.joint[k];
+      // A figure that could not be computed (NaN) fails: nothing is passed unmeasured.
+      c.emplace_back(std::string(names[k]) + "_no_overshoot",
+                     f.overshoot_rad <= kNoOvershootTolerance_rad);
+      c.emplace_back(std::string(names[k]) + "_zero_steady_state_error",
+                     f.steady_state_error_rad <= kZeroSteadyStateErrorTolerance_rad);
+    }
+  if (r.scenario == ControllerScenario::load)
+    c.emplace_back("load_share_at_least_50_percent",
+                   r.load_share && *r.load_share >= kRequiredLoadShare);
+  c.emplace_back("run_finished", r.run.reason == arm::StopReason::finished);
+  return c;
+}
+
+bool controller_checks_pass(const ControllerScenarioResult& r) {
+  for (const auto& [name, ok] : controller_checks(r))
+    if (!ok) return false;
+  return true;
+}
+
 nlohmann::json controller_report_json(const ControllerScenarioResult& r,
                                       const nlohmann::json& context) {
   nlohmann::json j = context;
@@ -272,18 +298,18 @@ nlohmann::json controller_report_json(const ControllerScenarioResult& r,
                              {"overshoot_rad", num(f.overshoot_rad)},
                              {"settling_time_s", num(f.settling_time_s)},
                              {"steady_state_error_rad", num(f.steady_state_error_rad)}};
-    // Thesis 3.2.1 is about the trajectory test; in the wearer's scenarios an overshoot is the
-    // wearer's (their intent against where they took the arm), not a check of the controller.
-    if (std::isfinite(f.overshoot_rad) && r.scenario == ControllerScenario::trajectory)
-      j["checks"][std::string(names[k]) + "_no_overshoot"] =
-          f.overshoot_rad <= kNoOvershootTolerance_rad;
   }
+  std::vector<std::string> failed;
+  for (const auto& [name, ok] : controller_checks(r)) {
+    j["checks"][name] = ok;
+    if (!ok) failed.push_back(name);
+  }
+  j["verdict"] = failed.empty() ? "pass" : "fail";
+  j["failed_checks"] = failed;
   j["checks_tolerance"] = {{"no_overshoot_rad", kNoOvershootTolerance_rad},
-                           {"load_share_required", 0.5}};
-  if (r.load_share) {
-    j["load_share"] = *r.load_share;
-    j["checks"]["load_share_at_least_50_percent"] = *r.load_share >= 0.5;
-  }
+                           {"zero_steady_state_error_rad", kZeroSteadyStateErrorTolerance_rad},
+                           {"load_share_required", kRequiredLoadShare}};
+  if (r.load_share) j["load_share"] = *r.load_share;
   if (r.estimator_nmse) j["estimator_torque_nmse"] = *r.estimator_nmse;
   const auto& st = r.run.stats;
   j["run"] = {{"stopped", arm::to_string(r.run.reason)},
@@ -292,6 +318,14 @@ nlohmann::json controller_report_json(const ControllerScenarioResult& r,
   j["notes"] = r.notes;
   return j;
 }
+
+namespace {
+std::string join_names(const nlohmann::json& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n.get<std::string>();
+  return out;
+}
+}  // namespace
 
 void write_controller_report(const std::string& dir, const ControllerScenarioResult& r,
                              const nlohmann::json& context) {
@@ -320,28 +354,38 @@ void write_controller_report(const std::string& dir, const ControllerScenarioRes
     << to_string(r.scenario) << "</h1>\n<p>Plant dynamics x " << fmt(1.0 + r.mismatch)
     << " against the arm pack; the loop is axo-arm's own (" << j["run"]["ticks"].get<long>()
     << " ticks at 200 Hz, stopped: " << j["run"]["stopped"].get<std::string>()
-    << ").</p>\n<table><tr><th class=l>joint</th><th>target [rad]</th><th>overshoot [rad]</th>"
+    << ").</p>\n<p class=verdict>Verdict: <b class="
+    << (j["verdict"] == "pass" ? "pass>PASS" : "fail>FAIL") << "</b>"
+    << (j["failed_checks"].empty() ? std::string(": every check met")
+                                   : ": not met: " + join_names(j["failed_checks"]))
+    << ".</p>\n<table><tr><th class=l>joint</th><th>target [rad]</th><th>overshoot [rad]</th>"
        "<th>settling time (2 %) [s]</th><th>steady-state error [rad]</th><th>no overshoot "
        "(&le; "
-    << fmt(kNoOvershootTolerance_rad, 3) << " rad)</th></tr>\n";
+    << fmt(kNoOvershootTolerance_rad, 3) << " rad)</th><th>zero steady-state error (&le; "
+    << fmt(kZeroSteadyStateErrorTolerance_rad, 3) << " rad)</th></tr>\n";
   for (const char* n : {"shoulder", "elbow"}) {
     const auto& f = j["joints"][n];
-    const std::string check = std::string(n) + "_no_overshoot";
     h << "<tr><td class=l>" << n << "</td><td>" << fmt(f["target_rad"]) << "</td><td>"
       << fmt(f["overshoot_rad"]) << "</td><td>" << fmt(f["settling_time_s"]) << "</td><td>"
-      << fmt(f["steady_state_error_rad"]) << "</td><td>";
-    if (j.contains("checks") && j["checks"].contains(check))
-      h << (j["checks"][check].get<bool>() ? "<span class=pass>yes</span>"
-                                           : "<span class=fail>no</span>");
-    else
-      h << "-";
-    h << "</td></tr>\n";
+      << fmt(f["steady_state_error_rad"]) << "</td>";
+    for (const char* what : {"_no_overshoot", "_zero_steady_state_error"}) {
+      const std::string check = std::string(n) + what;
+      h << "<td>";
+      if (j["checks"].contains(check))
+        h << (j["checks"][check].get<bool>() ? "<span class=pass>PASS</span>"
+                                             : "<span class=fail>FAIL</span>");
+      else
+        h << "-";
+      h << "</td>";
+    }
+    h << "</tr>\n";
   }
   h << "</table>\n";
   if (r.load_share)
     h << "<p>Load share carried by the arm: <b>" << fmt(100 * *r.load_share, 3)
       << " %</b> (requirement 50 %, thesis 3.2.4): "
-      << (*r.load_share >= 0.5 ? "<span class=pass>met</span>" : "<span class=fail>not met</span>")
+      << (*r.load_share >= kRequiredLoadShare ? "<span class=pass>PASS</span>"
+                                              : "<span class=fail>FAIL</span>")
       << ".</p>\n";
   if (r.estimator_nmse)
     h << "<p>Estimated against true wearer torque: NMSE " << fmt(*r.estimator_nmse) << ".</p>\n";

@@ -22,6 +22,9 @@ ComputedTorqueController::ComputedTorqueController(ConfigPtr config, double tick
   if (gains.k_p < 0 || gains.k_v < 0 || gains.k_i < 0 || !(gains.integral_limit_rad_s >= 0) ||
       !(gains.torque_gain >= 0))
     throw std::invalid_argument("ComputedTorqueController: gains must be non-negative");
+  if (!(gains.current_lead_s >= 0 && gains.current_lead_s <= 0.5))
+    throw std::invalid_argument(
+        "ComputedTorqueController: current_lead_s must be within [0, 0.5] s");
   if (!(gains.admittance_gain > 0) || !(gains.admittance_pole_rad_s > 0))
     throw std::invalid_argument(
         "ComputedTorqueController: admittance gain and pole must be positive");
@@ -81,6 +84,7 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
   }
   if (!was_enabled_) {  // reset on enable
     integral_ = {0.0, 0.0};
+    have_feed_forward_ = false;
     admittance_velocity_ = 0.0;
   }
   was_enabled_ = true;
@@ -115,9 +119,22 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
   }
   V tau = models::arm_inertia_matrix(model, q) * y + models::arm_bias_Nm(model, q, dq);
   if (torque_mode) tau(1) += gains_.torque_gain * in.human_torque_Nm;
+  // The lead's input: the feed-forward along the reference (position mode only).
+  const bool lead = gains_.current_lead_s > 0 && in.mode == ControlMode::position;
+  V ff = V::Zero();
+  if (lead) {
+    const V qr(ref[0], ref[1]), dqr(dref[0], dref[1]), ddqr(ddref[0], ddref[1]);
+    ff = models::arm_inertia_matrix(model, qr) * ddqr + models::arm_bias_Nm(model, qr, dqr);
+  }
   for (int j = 0; j < 2; ++j) {
     const auto& m = model.joints[j];
     double i = tau(j) / (m.gear_ratio * m.torque_constant_Nm_per_A);
+    if (lead) {
+      const double i_ff = ff(j) / (m.gear_ratio * m.torque_constant_Nm_per_A);
+      if (have_feed_forward_)
+        i += gains_.current_lead_s * (i_ff - previous_feed_forward_A_[j]) / tick_s_;
+      previous_feed_forward_A_[j] = i_ff;
+    }
     const double limit = max_current_command_A(j, m.torque_constant_Nm_per_A, m.gear_ratio);
     bool saturated = false;
     if (std::abs(i) > limit) {
@@ -144,6 +161,7 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
     out.saturated[j] = saturated;
     out.driver_enabled[j] = true;
   }
+  have_feed_forward_ = lead;
   return out;
 }
 

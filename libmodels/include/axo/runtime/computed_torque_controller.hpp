@@ -3,7 +3,7 @@
 // behind the safety layer.
 //
 //   e = theta_d - theta,  y = K_i int(e) + K_p e + K_v de/dt + theta_d''
-//   tau = B^(theta) y + n^(theta, theta'),  i = tau / (N k_t)
+//   tau = B^(theta) y + n^(theta, theta'),  i = tau / (N k_t) (+ the current lead, PidGains)
 //
 // B^ and n^ are libmodels' arm_inertia_matrix and arm_bias_Nm: the same equations the fitter
 // identified. The integrator resets on enable and is held (conditional integration, plus a bound)
@@ -27,7 +27,14 @@ namespace axo::runtime {
 struct PidGains {
   double k_p{108.0}, k_v{18.0}, k_i{216.0};  ///< thesis Table 12.2 (omega_n = 6, Gamma = 1)
   double integral_limit_rad_s{0.5};          ///< bound on int(e)
-  double torque_gain{2.0};                   ///< K_tau of the torque mode (thesis ch. 13)
+  /// The drivers' current lag to compensate [s] (position mode): the current gets the lead
+  /// lead (i_ff - i_ff_prev) / tick, where i_ff is the feed-forward along the reference,
+  /// B^(theta_d) theta_d'' + n^(theta_d, theta_d'), so the torque the lagging driver makes is the
+  /// one the reference needs when it needs it. Along the reference, not the measurement: smooth
+  /// (a checked trajectory), and free of the sensors' noise. 0: none (the default here; axo-arm
+  /// and axo-controller-sim set it to the drivers' measured lag).
+  double current_lead_s{0.0};
+  double torque_gain{2.0};  ///< K_tau of the torque mode (thesis ch. 13)
   double admittance_gain{10.0}, admittance_pole_rad_s{10.0};  ///< A(s) = gain / (s + pole)
 };
 
@@ -90,6 +97,8 @@ class ComputedTorqueController {
   double tick_s_;
   PidGains gains_;
   std::array<double, 2> integral_{};
+  std::array<double, 2> previous_feed_forward_A_{};  ///< i_ff of the last tick, for the lead
+  bool have_feed_forward_{false};
   double admittance_velocity_{0.0}, admittance_a_{0.0}, admittance_b_{0.0};
   bool was_enabled_{false};
   Fault fault_{Fault::none};

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "axo/arm/arm_program.hpp"
@@ -36,6 +37,8 @@ struct ControllerScenarioOptions {
   std::uint64_t seed{1};
   double load_kg{0.56};
   double current_lag_s{0.036};
+  /// The lead the controller gives its current against that lag (PidGains::current_lead_s).
+  double current_lead_s{0.036};
   bool undo_velocity_filter{true};  ///< as axo-arm does by default (arm_program.hpp)
   runtime::MuscleConfigPtr wearer;  ///< the wearer's true muscles (admittance, load)
   std::string log_dir;              ///< arm.log of the run
@@ -64,6 +67,20 @@ ControllerScenarioResult run_controller_scenario(const arm::LoadedPacks& packs,
 
 /// Overshoot below which a response counts as "no overshoot": 0.5 % of the 1.57 rad travel.
 inline constexpr double kNoOvershootTolerance_rad = 0.005 * 1.57;
+/// Steady-state error below which it counts as zero: 0.01 rad, about two steps of the angle
+/// sensor (0.296 deg a count).
+inline constexpr double kZeroSteadyStateErrorTolerance_rad = 0.01;
+/// The share of the load the arm must carry (thesis 3.2.4).
+inline constexpr double kRequiredLoadShare = 0.5;
+
+/// The scenario's checks against the thesis's requirements, each named ("elbow_no_overshoot",
+/// "shoulder_zero_steady_state_error", "load_share_at_least_50_percent", "run_finished"): true
+/// where met. The trajectory scenario checks no overshoot and zero steady-state error on both
+/// joints; the load scenario the load share; every scenario that the run finished (no fault).
+/// (In the wearer's scenarios an overshoot or an error is the wearer's, not the controller's.)
+std::vector<std::pair<std::string, bool>> controller_checks(const ControllerScenarioResult& r);
+/// True when every check passes; axo-controller-sim exits 3 otherwise.
+bool controller_checks_pass(const ControllerScenarioResult& r);
 
 nlohmann::json controller_report_json(const ControllerScenarioResult& r,
                                       const nlohmann::json& context);
