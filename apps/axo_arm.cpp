@@ -21,6 +21,7 @@
 #include "cli_conventions.hpp"
 #ifdef AXO_ARM_HAVE_SIM
 #include "axo/ident/sim/arm_plant.hpp"
+#include "axo/ident/sim/measurement_model.hpp"
 #include "axo/ident/sim/sim_arm_link.hpp"
 #endif
 
@@ -106,10 +107,12 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", realtime,
                "Ask for SCHED_FIFO and mlockall (says clearly when the system refuses)");
   app.add_flag("--quiet", quiet, "Print only errors and the exit summary");
-  double current_lead = 0.036;
+  double current_lead = 0;
   app.add_option("--current-lead", current_lead,
-                 "Compensate the drivers' current lag of S seconds with a lead on the trajectory's "
-                 "feed-forward (35-38 ms measured on the lab's logs; 0 = none)")
+                 "Compensate a drive current lag of S seconds with a lead on the trajectory's "
+                 "feed-forward. Off (0) by default: set it to your drives' own lag once measured "
+                 "(the lab's logs show 35-38 ms from command to logged current, of which the "
+                 "current monitor's 18-26 ms; a lead longer than the drives' lag overshoots)")
       ->check(CLI::Range(0.0, 0.5))
       ->capture_default_str();
   bool raw_velocity = false;
@@ -117,7 +120,8 @@ int main(int argc, char** argv) {
                "Damp with the velocity reading as it comes (by default the ESCON's 5 Hz "
                "first-order speed filter is undone: w = y + tau dy/dt)");
 #ifdef AXO_ARM_HAVE_SIM
-  double sim_mismatch = 0, sim_mass_scale = 1, sim_load = 0, sim_lag = 0.036;
+  double sim_mismatch = 0, sim_mass_scale = 1, sim_load = 0,
+         sim_lag = axo::ident::kSimulatedDriverCurrentLag_s;
   std::vector<double> sim_initial{0.0, 0.3};
   bool sim_unpaced = false;
   auto* sim = app.add_option_group("sim", "The simulated arm of --link sim");
@@ -125,7 +129,8 @@ int main(int argc, char** argv) {
                   "Plant dynamics x (1 + F) against the pack (masses, inertias, friction)");
   sim->add_option("--sim-mass-scale", sim_mass_scale, "Plant link masses and inertias x S");
   sim->add_option("--sim-load", sim_load, "A point mass at the hand [kg]");
-  sim->add_option("--sim-current-lag", sim_lag, "The drivers' current lag [s] (default 0.036)");
+  sim->add_option("--sim-current-lag", sim_lag, "The drivers' current lag [s]")
+      ->capture_default_str();
   sim->add_option("--sim-initial", sim_initial, "Initial shoulder and elbow angle [rad]")
       ->expected(2);
   sim->add_flag("--sim-unpaced", sim_unpaced, "Run as fast as it computes (no real-time pacing)");

@@ -51,17 +51,16 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(-0.9, 5.0))
       ->capture_default_str();
   app.add_option("--load-kg", load, "The disc of the load scenario [kg]")->capture_default_str();
-  double lag = 0.036;
+  double lag = ident::kSimulatedDriverCurrentLag_s;
   app.add_option("--current-lag", lag,
                  "The drivers' current lag [s] (35-38 ms measured on the thesis's logs; 0 = ideal)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  double lead = 0.036;
+  double lead = -1;
   app.add_option("--current-lead", lead,
                  "The controller's compensation of that lag [s] (axo-arm --current-lead; 0 = "
-                 "none)")
-      ->check(CLI::Range(0.0, 0.5))
-      ->capture_default_str();
+                 "none; default: the --current-lag, a lead matched to the drives)")
+      ->check(CLI::Range(0.0, 0.5));
   bool raw_velocity = false;
   app.add_flag("--raw-velocity", raw_velocity,
                "Damp with the driver's filtered speed as read (do not undo its 5 Hz filter)");
@@ -82,7 +81,7 @@ int main(int argc, char** argv) {
     o.seed = seed;
     o.load_kg = load;
     o.current_lag_s = lag;
-    o.current_lead_s = lead;
+    o.current_lead_s = lead >= 0 ? lead : lag;
     o.undo_velocity_filter = !raw_velocity;
     o.log_dir = out;
     ident::prepare_output_folder(out);

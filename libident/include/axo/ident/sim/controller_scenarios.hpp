@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "axo/arm/arm_program.hpp"
+#include "axo/ident/sim/measurement_model.hpp"
 
 namespace axo::ident {
 
@@ -36,9 +37,10 @@ struct ControllerScenarioOptions {
   double mismatch{0.0};  ///< plant dynamics x (1 + mismatch) against the pack
   std::uint64_t seed{1};
   double load_kg{0.56};
-  double current_lag_s{0.036};
-  /// The lead the controller gives its current against that lag (PidGains::current_lead_s).
-  double current_lead_s{0.036};
+  double current_lag_s{kSimulatedDriverCurrentLag_s};
+  /// The lead the controller gives its current against that lag (PidGains::current_lead_s): the
+  /// plant's own lag by default, as a lab that has measured its drives would set it.
+  double current_lead_s{kSimulatedDriverCurrentLag_s};
   bool undo_velocity_filter{true};  ///< as axo-arm does by default (arm_program.hpp)
   runtime::MuscleConfigPtr wearer;  ///< the wearer's true muscles (admittance, load)
   std::string log_dir;              ///< arm.log of the run

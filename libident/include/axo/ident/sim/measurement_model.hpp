@@ -9,6 +9,15 @@
 #include "axo/ident/optim/random_stream.hpp"
 
 namespace axo::ident {
+/// The simulated drivers' current lag [s]: a first-order lag between the current command and the
+/// current, everywhere the project simulates the arm. The thesis's logs show the logged current
+/// 35-38 ms behind the command (the data's README); part of that is the driver's current monitor
+/// (18-26 ms identified by the motor fits), so the real motors' own lag is probably shorter. The
+/// simulations take the whole, the pessimistic case for a controller.
+inline constexpr double kSimulatedDriverCurrentLag_s = 0.036;
+}  // namespace axo::ident
+
+namespace axo::ident {
 
 struct MeasurementModel {
   double angle_step_deg{0.296};         ///< potentiometer ADC step
@@ -18,7 +27,7 @@ struct MeasurementModel {
   double velocity_noise_steps{0.3};
   double current_step_A{0.005865};
   double current_noise_steps{0.5};
-  double driver_current_lag_s{0.036};  ///< logged current ~ first-order lag of the command
+  double driver_current_lag_s{kSimulatedDriverCurrentLag_s};  ///< see the constant
   /// Where the lag is: false, in the motor's current (the motor is driven by the lagged current
   /// it logs); true, in the driver's current monitor only (the motor follows the command at once,
   /// the log shows it lagged), as the real bench logs suggest (docs/results/motor-fits.md).
