@@ -1,4 +1,4 @@
-# Fuzz targets (issue 7): every FORMATS.md reader and the pack loaders, fed arbitrary bytes
+# Fuzz targets: every FORMATS.md reader and the pack loaders, fed arbitrary bytes
 # through the same entry points the tools use, under libFuzzer with AddressSanitizer and
 # UndefinedBehaviorSanitizer. Clang only; built when AXO_FUZZ is ON (scripts/fuzz.sh), never in
 # the normal build. Only the reader and pack sources are compiled here (no Ceres, no SUNDIALS).
@@ -24,6 +24,7 @@ add_library(axo_fuzz_code STATIC
   ${AXO_SOURCE_DIR}/libmodels/src/arm/arm_log_format.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/emg_source.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/escon_protocol.cpp
+  ${AXO_SOURCE_DIR}/libmodels/src/arm/trajectory_check.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/trajectory_file.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/arm/e3_protocol.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/pack/motor_parameters.cpp

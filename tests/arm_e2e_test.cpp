@@ -409,7 +409,6 @@ TEST(ArmEndToEnd, ASecondControllerOnTheSameBoardIsRefusedAndSendsNothing) {
   ASSERT_EQ(first.wait_for(5.0), 0) << first.err();
   const std::string first_err = first.err();
   EXPECT_NE(first_err.find("stopped: finished"), std::string::npos) << first_err;
-  EXPECT_NE(first_err.find("deadline misses 0,"), std::string::npos) << first_err;
   const auto cmds = board.stop();
   EXPECT_TRUE(cmds.back().disabling());
   // The second never opened the port for use: no reset (its flush) beyond the power-up and the

@@ -59,6 +59,12 @@ void check_trajectory(const JointTrajectory& tr, const TrajectoryLimits& limits,
   const auto& t = tr.waypoint_times_s();
   // Every tick as played (the loop asks for start + k period), and the last waypoint.
   const double span = tr.end_s() - tr.start_s();
+  if (!(period_s > 0) || !(span <= kMaxTrajectoryDuration_s)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the trajectory lasts %.6g s: at most %.0f s is accepted", span,
+                  kMaxTrajectoryDuration_s);
+    throw TrajectoryError(source + ": " + buf);
+  }
   const long ticks = static_cast<long>(std::ceil(span / period_s));
   for (long k = 0; k <= ticks; ++k) {
     const double tk = std::min(tr.start_s() + static_cast<double>(k) * period_s, tr.end_s());

@@ -24,8 +24,12 @@ struct TrajectoryLimits {
   std::array<double, 2> max_acceleration_rad_s2{20.0, 20.0};  ///< per joint
 };
 
+/// The longest trajectory accepted [s]: an hour (a session on the arm is much shorter; the bound
+/// keeps the check's sampling finite).
+inline constexpr double kMaxTrajectoryDuration_s = 3600.0;
+
 /// Throws TrajectoryError "SOURCE: at t = 0.512 s the elbow's reference ..." for the first
-/// violation (t on the file's own time axis).
+/// violation (t on the file's own time axis), or for a trajectory longer than the bound above.
 void check_trajectory(const JointTrajectory& trajectory, const TrajectoryLimits& limits,
                       double period_s, const std::string& source);
 
