@@ -12,6 +12,10 @@ target_link_libraries(axo-fit-muscle PRIVATE axo::ident CLI11::CLI11 axo_version
 if(TARGET axo_ident_mpi)  # Open MPI found: mpirun spreads the starts (libident/CMakeLists.txt)
   target_link_libraries(axo-fit-muscle PRIVATE axo_ident_mpi)
   target_compile_definitions(axo-fit-muscle PRIVATE AXO_HAVE_MPI)
+  # No build-tree RUNPATH: CMake's (Open MPI's library folder and an empty entry, which the loader
+  # takes for the working directory) would load a library planted where the tool runs. libmpi's
+  # soname is in the loader's own path on Debian.
+  set_target_properties(axo-fit-muscle PROPERTIES BUILD_WITH_INSTALL_RPATH ON)
 endif()
 add_executable(axo-pack axo_pack.cpp)
 target_link_libraries(axo-pack PRIVATE axo::ident CLI11::CLI11 axo_version)

@@ -126,3 +126,14 @@ if(TARGET _axo)
   set_tests_properties(python_example_fit_and_calibrate PROPERTIES ENVIRONMENT
     "PYTHONPATH=${AXO_PYTHON_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# No command loads libraries from where it is run: no RUNPATH or RPATH with an empty or relative
+# entry (the loader takes an empty one for the working directory).
+find_program(AXO_READELF readelf)
+if(AXO_READELF)
+  add_test(NAME no_relative_runpath
+           COMMAND bash ${AXO_SOURCE_DIR}/scripts/check_runpath.sh ${AXO_READELF}
+                   $<TARGET_FILE:axo-simulate> $<TARGET_FILE:axo-inspect> $<TARGET_FILE:axo-fit-motor>
+                   $<TARGET_FILE:axo-validate> $<TARGET_FILE:axo-fit-muscle> $<TARGET_FILE:axo-pack>
+                   $<TARGET_FILE:axo-arm> $<TARGET_FILE:axo-controller-sim>)
+endif()
