@@ -125,7 +125,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         __builtin_trap();
       // What the check accepts stays within the limits wherever it is sampled: on a grid finer
       // than the control period and offset from it (the check's closed-form segment extremes).
-      const axo::arm::TrajectoryLimits lim;
+      static const axo::arm::TrajectoryLimits lim =
+          axo::arm::arm_link_config_from_json(axo::arm::default_arm_link_json(), "defaults")
+              .trajectory;
       axo::arm::check_trajectory(t, lim, 0.010, path);
       const double span = t.end_s() - t.start_s();
       const long n = std::clamp(static_cast<long>(span / 3.7e-4), 64L, 20000L);

@@ -12,11 +12,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <sstream>
 
 #include "axo/arm/arm_log_format.hpp"
+#include "axo/arm/arm_signals.hpp"
 #include "axo/arm/e3_protocol.hpp"
 #include "axo/ident/io/controller_log.hpp"
 #include "support/process.hpp"
@@ -45,23 +47,20 @@ std::vector<Command> read_commands(const std::string& path) {
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
     std::stringstream ss(line);
+    auto field = [&] {
+      std::string f;
+      std::getline(ss, f, ',');
+      return f;
+    };
     Command c;
-    std::string f;
-    std::getline(ss, f, ',');
-    c.t_s = std::stod(f);
-    std::getline(ss, c.text, ',');
-    std::getline(ss, f, ',');
-    c.shoulder_A = std::stod(f);
-    std::getline(ss, f, ',');
-    c.elbow_A = std::stod(f);
-    std::getline(ss, f, ',');
-    c.shoulder_on = std::stoi(f);
-    std::getline(ss, f, ',');
-    c.elbow_on = std::stoi(f);
-    std::getline(ss, f, ',');
-    c.applied = std::stoi(f);
-    std::getline(ss, f, ',');
-    c.monotonic_s = std::stod(f);
+    c.t_s = std::stod(field());
+    c.text = field();
+    c.shoulder_A = std::stod(field());
+    c.elbow_A = std::stod(field());
+    c.shoulder_on = std::stoi(field());
+    c.elbow_on = std::stoi(field());
+    c.applied = std::stoi(field());
+    c.monotonic_s = std::stod(field());
     out.push_back(c);
   }
   return out;
@@ -338,20 +337,22 @@ double monotonic_now_s() {
 }
 
 TEST(ArmEndToEnd, EverySignalThatEndsTheControlProcessIsFollowedByTheDisablingCommand) {
-  // Mid-trajectory, each signal whose default would end the process, and SIGKILL, sent to the
-  // control process (the child the supervisor names): the disabling command is on the wire within
-  // 50 ms, nothing enabled after it, and axo-arm exits 2.
-  struct Case {
-    int sig;
-    const char* name;
-  };
-  const Case cases[] = {{SIGQUIT, "QUIT"}, {SIGUSR1, "USR1"}, {SIGUSR2, "USR2"}, {SIGALRM, "ALRM"},
-                        {SIGXCPU, "XCPU"}, {SIGXFSZ, "XFSZ"}, {SIGPIPE, "PIPE"}, {SIGSEGV, "SEGV"},
-                        {SIGBUS, "BUS"},   {SIGFPE, "FPE"},   {SIGILL, "ILL"},   {SIGABRT, "ABRT"},
-                        {SIGKILL, "KILL"}};
+  // Mid-trajectory, every signal axo-arm answers as fatal (the handlers' own list: one the list
+  // gains is tested without touching this test), and SIGKILL, sent to the control process (the
+  // child the supervisor names): the disabling command is on the wire within 50 ms, nothing
+  // enabled after it, and axo-arm exits 2.
+  std::size_t n = 0;
+  const int* fatal = axo::arm::arm_fatal_signals(n);
+  std::vector<int> signals(fatal, fatal + n);
+  signals.push_back(SIGKILL);
+  ASSERT_GE(signals.size(), 19u);  // 13 asynchronous, 5 synchronous, SIGKILL
   TempDir t("arm-e2e-signals-traj");
   const std::string traj = write_trajectory(t);
-  for (const Case& c : cases) {
+  for (const int sig : signals) {
+    struct {
+      int sig;
+      const char* name;
+    } c{sig, ::sigabbrev_np(sig)};
     TempDir d("arm-e2e-signal");
     Board board(d, {"--boot-s", "0.3", "--initial", "0.2", "0.3"});
     Child arm({kBin + "axo-arm", "--arm", kPack, "--link", "escon:" + board.device, "--trajectory",

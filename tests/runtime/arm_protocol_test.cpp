@@ -448,7 +448,12 @@ TEST(TrajectoryFile, TheMonotoneInterpolantNeverLeavesItsWaypointsWhereTheSpline
 }
 
 TEST(TrajectoryCheck, TheWholeReferenceIsCheckedAsPlayedNamingTimeAndJoint) {
-  const TrajectoryLimits lim;  // 2 deg margin, 3 rad/s, 20 rad/s^2
+  // The configured defaults (configs/arm-link.json): 2 deg margin, 3 rad/s, 20 rad/s^2.
+  const TrajectoryLimits lim =
+      arm_link_config_from_json(default_arm_link_json(), "defaults").trajectory;
+  ASSERT_DOUBLE_EQ(lim.range_margin_rad, 2.0 * M_PI / 180.0);
+  ASSERT_EQ(lim.max_speed_rad_s, (std::array<double, 2>{3.0, 3.0}));
+  ASSERT_EQ(lim.max_acceleration_rad_s2, (std::array<double, 2>{20.0, 20.0}));
   auto error = [&](const JointTrajectory& tr) {
     try {
       check_trajectory(tr, lim, 0.010, "t.csv");

@@ -18,12 +18,11 @@ std::string EsconLink::describe() const {
 }
 
 void EsconLink::send_start_command(const char* why) {
-  const bool ok = port_.try_write_all(encode_escon_command(kEsconDisable, config_.firmware));
+  const std::string disable = encode_escon_command(kEsconDisable, config_.firmware);
+  const bool ok = port_.try_write_all(disable);
   last_start_command_ = clock::now();
-  if (why)
-    notes_.push_back(std::string("board: ") + why + "; disabling command " +
-                     encode_escon_command(kEsconDisable, config_.firmware) +
-                     (ok ? " sent again" : " could not be written"));
+  notes_.push_back(std::string("board: ") + why + "; disabling command " + disable +
+                   (ok ? " sent again" : " could not be written"));
 }
 
 bool EsconLink::take_note(std::string& out) {

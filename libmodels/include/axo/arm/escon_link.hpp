@@ -5,7 +5,7 @@
 // The late-2016 firmware sends nothing until it is commanded, and then one sample per command. So
 // the loop sends the disabling command (both drivers off, PWM 0) as soon as the port is open, and
 // the link sends it again when the board's boot banner arrives (opening the port reset the board:
-// what was sent during its boot is lost) and every `restart_interval_s` until the first sample;
+// what was sent during its boot is lost) and every kRestartInterval_s until the first sample;
 // text before the first sample is skipped and handed to the loop as a note. From then on the loop
 // answers each sample with one command. Every current is clamped to the drivers' limits
 // (safety_limits.hpp) before it is encoded, whatever the controller asked, and encoded rounding

@@ -17,11 +17,13 @@
 
 namespace axo::arm {
 
+/// Their values are configuration: the defaults are configs/arm-link.json's (arm_link_config.hpp
+/// reads them); zero here means nothing is allowed to move.
 struct TrajectoryLimits {
   /// The reference must stay this far inside each joint's range of motion [rad].
-  double range_margin_rad{2.0 * 3.14159265358979323846 / 180.0};
-  std::array<double, 2> max_speed_rad_s{3.0, 3.0};            ///< per joint, index 0 shoulder
-  std::array<double, 2> max_acceleration_rad_s2{20.0, 20.0};  ///< per joint
+  double range_margin_rad{0.0};
+  std::array<double, 2> max_speed_rad_s{};          ///< per joint, index 0 shoulder
+  std::array<double, 2> max_acceleration_rad_s2{};  ///< per joint
 };
 
 /// The longest trajectory accepted [s]: an hour (a session on the arm is much shorter; the bound

@@ -31,8 +31,8 @@ struct PidGains {
   /// lead (i_ff - i_ff_prev) / tick, where i_ff is the feed-forward along the reference,
   /// B^(theta_d) theta_d'' + n^(theta_d, theta_d'), so the torque the lagging driver makes is the
   /// one the reference needs when it needs it. Along the reference, not the measurement: smooth
-  /// (a checked trajectory), and free of the sensors' noise. 0: none (the default here; axo-arm
-  /// and axo-controller-sim set it to the drivers' measured lag).
+  /// (a checked trajectory), and free of the sensors' noise. 0: none (the default; axo-arm's
+  /// --current-lead sets it, axo-controller-sim sets it to its simulated drives' lag).
   double current_lead_s{0.0};
   double torque_gain{2.0};  ///< K_tau of the torque mode (thesis ch. 13)
   double admittance_gain{10.0}, admittance_pole_rad_s{10.0};  ///< A(s) = gain / (s + pole)
