@@ -23,7 +23,7 @@ endif()
 
 set(AXO_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
-# The runtime-only build (issue 13): libmodels (the physics, the controller, axo::arm), axo-arm
+# The runtime-only build: libmodels (the physics, the controller, axo::arm), axo-arm
 # without --link sim, the runtime tests, and the installed CMake package axo_runtime. It needs only
 # Eigen, nlohmann-json and libsodium (plus the header-only CLI11 for axo-arm's options and
 # GoogleTest for the tests): no Ceres, SUNDIALS or NLopt. This is what goes on the arm's ARM board
@@ -100,7 +100,7 @@ add_subdirectory(bench)
 add_subdirectory(docs)
 add_subdirectory(python)
 
-# The installed package (issue 16): `cmake --install build --prefix P` puts the libraries, headers,
+# The installed package: `cmake --install build --prefix P` puts the libraries, headers,
 # commands, man pages and bash completions under P, with the CMake package axo
 # (find_package(axo) -> axo::models, axo::arm, axo::ident) and the pkg-config file axo.pc.
 include(CMakePackageConfigHelpers)

@@ -1,4 +1,4 @@
-// axo-pack: sign packs so that a runtime configured with a trusted key loads only those (issue 7).
+// axo-pack: sign packs so that a runtime configured with a trusted key loads only those.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>

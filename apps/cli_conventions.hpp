@@ -1,4 +1,4 @@
-// What every axo command shares on its command line (issue 15): the exit codes and their text in
+// What every axo command shares on its command line: the exit codes and their text in
 // each --help, CLI11's parse errors mapped to the usage code, a word for an unknown subcommand,
 // and count options whose refusal says what is allowed in words.
 //

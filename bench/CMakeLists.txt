@@ -10,7 +10,7 @@ target_link_libraries(resample_bench PRIVATE axo::ident benchmark::benchmark)
 add_executable(objective_bench objective_bench.cpp)
 target_link_libraries(objective_bench PRIVATE axo::ident benchmark::benchmark)
 target_compile_definitions(objective_bench PRIVATE AXO_BENCH_SOURCE_DIR="${AXO_SOURCE_DIR}")
-# axo-bench calibration (issue 8). PaGMO is a benchmark-only dependency (libpagmo-dev), never
+# axo-bench calibration. PaGMO is a benchmark-only dependency (libpagmo-dev), never
 # linked into the tools; without it the command runs our optimizers only.
 add_executable(axo-bench axo_bench.cpp)
 target_link_libraries(axo-bench PRIVATE axo::ident CLI11::CLI11 axo_version)

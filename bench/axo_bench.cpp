@@ -1,6 +1,6 @@
 // axo-bench calibration: our default muscle calibration against PaGMO's PSO (the thesis's
-// settings) and CMA-ES on exactly our objective, plus the kernel's cost per (sample x muscle)
-// (issue 8). A benchmark, not a test: it prints figures and writes them as JSON.
+// settings) and CMA-ES on exactly our objective, plus the kernel's cost per (sample x muscle).
+// A benchmark, not a test: it prints figures and writes them as JSON.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -112,9 +112,10 @@ double kernel_cost(const MuscleObjective& obj, const MuscleCalibrationProblem& p
 }
 
 #ifdef AXO_HAVE_PAGMO
-/// Our objective as a PaGMO problem: box bounds; an infeasible point (MODEL.md section 6
-/// constraints) costs 1e6 (1 + violation), PaGMO's PSO and CMA-ES being unconstrained. One
-/// point at a time through the scalar reference path (PaGMO's algorithms do not batch).
+/// Our objective as a PaGMO problem: box bounds; an infeasible point
+/// (docs/reference/model.md#calibration-bounds-and-constraints constraints) costs 1e6 (1 +
+/// violation), PaGMO's PSO and CMA-ES being unconstrained. One point at a time through the scalar
+/// reference path (PaGMO's algorithms do not batch).
 struct PagmoMuscleProblem {
   const MuscleCalibrationProblem* p{nullptr};
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
@@ -307,7 +308,7 @@ int parallel_efficiency(const std::string& work, int threads, int repeats,
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"axo-bench: benchmarks that print figures (issue 8)"};
+  CLI::App app{"axo-bench: benchmarks that print figures"};
   auto* cal = app.add_subcommand(
       "calibration",
       "Our default muscle calibration beside PaGMO's PSO (thesis settings) and CMA-ES on the same "
@@ -678,7 +679,7 @@ int main(int argc, char** argv) {
         print_row(d, r);
         d.rows.push_back(r);
       }
-    // The issue's targets, case by case.
+    // The targets, case by case.
     std::printf(
         "\ntargets: <= 1.05 x floor within 5 s (2-muscle) / 30 s (4-muscle); PaGMO PSO's "
         "final within 1/10 of its time\n");

@@ -1,5 +1,5 @@
 // The calibration objective's cost per (Kin-Com-grid sample x muscle), reference path against the
-// batched kernel, on the bundled wearer (issue 8); and the polish's forward-difference Jacobian at
+// batched kernel, on the bundled wearer; and the polish's forward-difference Jacobian at
 // one point, every moved point simulated whole against each from its own muscle's share alone
 // (one thread each).
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// The thesis EMG mode's Fourier resampling (issue 16): the FFT path (Eigen's FFT, Bluestein for
+// The thesis EMG mode's Fourier resampling: the FFT path (Eigen's FFT, Bluestein for
 // lengths with a large prime factor) against the direct O(N num) transform it replaced, on a 60 s
 // Myo recording (200 Hz -> 100 Hz) and on a length that is prime.
 #include <benchmark/benchmark.h>

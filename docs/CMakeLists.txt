@@ -1,4 +1,4 @@
-# The documentation site (issue 18): the pages of docs/ by MkDocs, the C++ API of libmodels and
+# The documentation site: the pages of docs/ by MkDocs, the C++ API of libmodels and
 # libident by Doxygen, both from Debian (mkdocs, doxygen), into build/site/ (open index.html; no
 # network needed). `cmake --build build --target docs`; the test suite builds and checks it.
 find_program(AXO_MKDOCS mkdocs)

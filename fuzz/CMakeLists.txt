@@ -1,4 +1,4 @@
-# Fuzz targets: every FORMATS.md reader and the pack loaders, fed arbitrary bytes
+# Fuzz targets: every reader of docs/reference/formats.md and the pack loaders, fed arbitrary bytes
 # through the same entry points the tools use, under libFuzzer with AddressSanitizer and
 # UndefinedBehaviorSanitizer. Clang only; built when AXO_FUZZ is ON (scripts/fuzz.sh), never in
 # the normal build. Only the reader and pack sources are compiled here (no Ceres, no SUNDIALS).

@@ -1,4 +1,4 @@
-# The axo Python module (issue 16): pybind11 over libident and libmodels, numpy arrays in and out.
+# The axo Python module: pybind11 over libident and libmodels, numpy arrays in and out.
 # Built into build/python/axo (importable with PYTHONPATH=build/python); `cmake --install` puts it
 # into the install prefix's site-packages (lib/python3/dist-packages under /usr, Debian's layout).
 # Debian's interpreter, which has numpy, pytest and matplotlib from its packages (a pyenv or venv

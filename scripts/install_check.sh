@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The installed package (issue 16), from the main build (scripts/build.sh): `cmake --install` into
+# The installed package, from the main build (scripts/build.sh): `cmake --install` into
 # a temporary prefix, then
 #   1. a consumer built against find_package(axo) and one against pkg-config (axo.pc), both run;
 #   2. `axo-fit-motor --version` and `man axo-fit-motor` from the prefix;

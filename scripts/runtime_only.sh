@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The deployable runtime (issue 13), built and tested three ways; part of scripts/test.sh.
+# The deployable runtime, built and tested three ways; part of scripts/test.sh.
 #  1. The runtime-only build (cmake -DAXO_RUNTIME_ONLY=ON): libmodels, axo-arm without --link sim,
 #     the runtime tests; no Ceres, SUNDIALS or NLopt looked for or linked (checked).
 #  2. cmake --install into a temporary prefix, then a small consumer built against it with

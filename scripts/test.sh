@@ -10,10 +10,10 @@ bash scripts/setup.sh
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure --parallel "$(nproc)"
 # The installed package: find_package(axo) and pkg-config consumers, --version, man pages, bash
-# completion, the Python module from the prefix (issue 16).
+# completion, the Python module from the prefix.
 bash scripts/install_check.sh
 # The deployable runtime alone, installed, and cross-built for armhf with its tests under qemu-arm.
 bash scripts/runtime_only.sh
-# Every fuzz target briefly (20 s each, issue 7), so a reader regression that crashes is caught;
+# Every fuzz target briefly (20 s each), so a reader regression that crashes is caught;
 # the long campaign is `scripts/fuzz.sh 600`.
 AXO_FUZZ_SEED=1 bash scripts/fuzz.sh 20

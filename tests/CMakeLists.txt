@@ -84,7 +84,7 @@ add_dependencies(exit_codes_test axo-fit-muscle axo-fit-motor axo-validate axo-p
                  axo-simulate axo-controller-sim axo-bench axo-arm)
 axo_test(docs_tables_test docs_tables_test.cpp)
 
-# The documentation cannot point nowhere, and its guides run (issue 18).
+# The documentation cannot point nowhere, and its guides run.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   set(AXO_DOCS_TESTS ${AXO_SOURCE_DIR}/tests/docs)
@@ -108,7 +108,7 @@ if(Python3_Interpreter_FOUND)
   endforeach()
 endif()
 
-# The axo Python module (issue 16): pytest over the same truths as the C++ tests, one CTest entry
+# The axo Python module: pytest over the same truths as the C++ tests, one CTest entry
 # per file. Needs Debian's python3-pytest and python3-numpy (scripts/setup.sh).
 if(TARGET _axo)
   file(GLOB AXO_PYTHON_TESTS CONFIGURE_DEPENDS ${AXO_SOURCE_DIR}/tests/python/test_*.py)
@@ -126,6 +126,10 @@ if(TARGET _axo)
   set_tests_properties(python_example_fit_and_calibrate PROPERTIES ENVIRONMENT
     "PYTHONPATH=${AXO_PYTHON_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# The repository's text speaks of the code: no session, stop or issue numbers in tracked files.
+add_test(NAME history_words COMMAND bash ${AXO_SOURCE_DIR}/scripts/check_history_words.sh
+                                    ${AXO_SOURCE_DIR})
 
 # No command loads libraries from where it is run: no RUNPATH or RPATH with an empty or relative
 # entry (the loader takes an empty one for the working directory).

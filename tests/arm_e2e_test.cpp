@@ -487,7 +487,7 @@ TEST(ArmEndToEnd, TheIdealisedBoardIsStillServed) {
 
 TEST(ArmEndToEnd, TheE3LinkSendsReferencesToTheRealTimeCoreAndStopsIt) {
   // A stand-in for the thesis's real-time core on a pty: answers each `M` with a measurement
-  // (FORMATS.md section 2) and records everything it is sent.
+  // (docs/reference/formats.md#controller-logs) and records everything it is sent.
   int master = -1, slave = -1;
   char name[128];
   ASSERT_EQ(::openpty(&master, &slave, name, nullptr, nullptr), 0);

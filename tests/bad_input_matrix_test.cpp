@@ -1,4 +1,4 @@
-// The bad-input matrix (issue 7): for each format and each class of damage, the real command line
+// The bad-input matrix: for each format and each class of damage, the real command line
 // must exit non-zero, name the file and the line (or the field), and leave the output file as it
 // was (absent, or unchanged when it existed). The README shows the matrix as a table; this test
 // prints it.
@@ -170,7 +170,7 @@ void copy_session(const fs::path& dir) {
     fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing);
 }
 
-/// A valid controller log (FORMATS.md 2), written once.
+/// A valid controller log (docs/reference/formats.md#controller-logs), written once.
 fs::path root_controller_log() {
   const fs::path p =
       fs::temp_directory_path() / ("axo-controller-" + std::to_string(::getpid()) + ".log");
@@ -200,8 +200,9 @@ TEST(BadInputMatrix, EveryFormatAndDamageIsRefusedNamingFileAndLineAndWritesNoth
          (void)out;  // axo-inspect writes no file
          return tool("axo-inspect") + " " + f.string();
        }},
-      // FORMATS.md 2: no header, 20 fields, the clock in the second: "header only" is one valid
-      // row, and the clock damages are not applied (the first field is the message tag).
+      // docs/reference/formats.md#controller-logs: no header, 20 fields, the clock in the second:
+      // "header only" is one valid row, and the clock damages are not applied (the first field is
+      // the message tag).
       {"controller log",
        root_controller_log(),
        "controller_bad.log",
@@ -236,7 +237,8 @@ TEST(BadInputMatrix, EveryFormatAndDamageIsRefusedNamingFileAndLineAndWritesNoth
     for (const auto& [k, v] : f.own) all[k] = v;
     if (f.clock)
       for (auto& [k, v] : clock_damages())
-        // FORMATS.md 3: two EMG samples of one packet may share an arrival time.
+        // docs/reference/formats.md#myo-emg-and-imu-logs: two EMG samples of one packet may share
+        // an arrival time.
         if (!(f.name == "Myo EMG" && k == "duplicate time")) all[k] = v;
     for (const auto& [damage, make] : all) {
       if (std::find(f.not_applicable.begin(), f.not_applicable.end(), damage) !=

@@ -57,10 +57,11 @@ TEST(ControllerSim, TrajectoryEndsOnTargetWithinPlusMinusTwentyPercentMismatch) 
 }
 
 TEST(ControllerSim, LoadShareMatchesTheStaticClosedFormOfTheAdmittanceLoop) {
-  // At a still hold in admittance mode (elbow integrator off, MODEL.md section 7): v = (g/p) tau_h,
-  // y_1 = (K_p T_c + K_v) v, and the shoulder's loop carries its own share of the disc through
-  // B^'s first row. With the pack equal to the plant (only the disc unmodelled), solving
-  // B^ y = (tau_load_shoulder, tau_load - tau_h) with theta_0 = 0 gives
+  // At a still hold in admittance mode (elbow integrator off,
+  // docs/reference/model.md#the-on-arm-controller): v = (g/p) tau_h, y_1 = (K_p T_c + K_v) v, and
+  // the shoulder's loop carries its own share of the disc through B^'s first row. With the pack
+  // equal to the plant (only the disc unmodelled), solving B^ y = (tau_load_shoulder, tau_load -
+  // tau_h) with theta_0 = 0 gives
   //   share = 1 - tau_h / tau_load = 1 - (1 - B10 / B00) / (1 + c (B11 - B10 B01 / B00)),
   // c = (K_p T_c + K_v) g / p.
   test::TempDir d("ctl-load");

@@ -1,4 +1,4 @@
-// The documentation's tables of facts agree with the code (issue 18): the Hill parameters' names,
+// The documentation's tables of facts agree with the code: the Hill parameters' names,
 // units and calibration bounds in docs/reference/model.md are the ones the calibration uses (the
 // built-in configuration) and the defaults of MuscleModelSetup; the joint-motor parameters'
 // ranges in docs/reference/formats.md are where the runtime's pack loader draws the line. A change

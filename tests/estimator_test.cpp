@@ -22,7 +22,8 @@ using namespace axo::runtime;
 namespace {
 
 nlohmann::json muscle(const char* name, int pod) {
-  // The thesis's 4-muscle triceps values (MODEL.md section 9), admissible poles.
+  // The thesis's 4-muscle triceps values (docs/reference/model.md#reference-values), admissible
+  // poles.
   return {{"name", name},    {"channel", {{"band", 0}, {"pod", pod}}},
           {"C1", -0.62},     {"C2", -0.55},
           {"A", 0.24},       {"d", 0.03},

@@ -1,4 +1,4 @@
-// Exit codes mean something (issue 15): every command lists them in its --help; 0 success, 1 bad
+// Exit codes mean something: every command lists them in its --help; 0 success, 1 bad
 // input, 2 usage (an unknown option or command, a count out of range refused in words), 3 a
 // failing verdict of axo-validate, whose console marks each failing record; 130 is tested in
 // stop_and_resume_test. axo-validate refuses an unusable --out before it scores anything.

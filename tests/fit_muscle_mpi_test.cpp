@@ -1,4 +1,4 @@
-// axo-fit-muscle under `mpirun` (issue 17): the starts spread over the processes of a job give the
+// axo-fit-muscle under `mpirun`: the starts spread over the processes of a job give the
 // single process's pack, checksum included, whatever the process count; a job stopped midway
 // (SIGTERM to mpirun, as Slurm's scancel sends, or a rank killed outright) keeps its finished
 // starts, one file per start, and the rerun, under another process count, resumes to the same

@@ -79,7 +79,7 @@ TEST(HeldOutWearers, EachSessionsKinComForceIsAPersonsUnlessMarkedImplausible) {
   // Each wearer's session as the bench runs it (its protocol, speed and noise; 4-muscle and its
   // 2-muscle truth), written
   // and read back by the Kin-Com reader: the largest |force| below kPlausibleKinComForceN (an
-  // implausible draw, like the 5000 N one replaced in session 10, is caught before any run);
+  // implausible draw, like a 5000 N one replaced before it was ever run, is caught before any run);
   // the wearer marked implausible does exceed it, so the mark says what the data show. The
   // bundled wearer, for scale, stays well below.
   const auto peak_force = [](const runtime::MuscleRuntimeConfig& truth, const HeldOutWearer* w) {

@@ -1,4 +1,4 @@
-// What the commands used to do themselves and now ask the library for (issue 12, item 6): each
+// What the commands used to do themselves and now ask the library for: each
 // entry point on its own, against the bundled dataset or a closed form.
 #include <gtest/gtest.h>
 

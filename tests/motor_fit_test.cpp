@@ -49,10 +49,11 @@ struct Case {
 
 class Recovery : public ::testing::TestWithParam<Case> {};
 
-// The identifiable quantities k_t/J, b/J, tau_c/J and sigma (MODEL.md section 2, point 3) come back
-// within 4 standard errors (the larger of the covariance and the between-log figure), with a floor
-// of 1 % for the bias the first-order hold of the driver's lagged current leaves (the next test
-// shows it vanishes without the lag), and never beyond the 5 % the issue allows.
+// The identifiable quantities k_t/J, b/J, tau_c/J and sigma
+// (docs/reference/model.md#one-joint-motor-gear-and-friction, point 3) come back within 4 standard
+// errors (the larger of the covariance and the between-log figure), with a floor of 1 % for the
+// bias the first-order hold of the driver's lagged current leaves (the next test shows it vanishes
+// without the lag), and never beyond the 5 % the issue allows.
 TEST_P(Recovery, IdentifiableQuantitiesFromTheBundledLogs) {
   const Case& c = GetParam();
   const MotorFitConfig config = load_motor_fit_config();

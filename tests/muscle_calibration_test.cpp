@@ -1,6 +1,6 @@
 // The muscle calibration problem on the bundled wearer: the truth sits at the noise floor and is
-// feasible, the constraints of MODEL.md section 6 are measured right, and the PSO improves on a
-// random swarm deterministically.
+// feasible, the constraints of docs/reference/model.md#calibration-bounds-and-constraints are
+// measured right, and the PSO improves on a random swarm deterministically.
 #include "axo/ident/muscle/muscle_calibration.hpp"
 
 #include <gtest/gtest.h>

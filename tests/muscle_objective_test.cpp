@@ -1,4 +1,4 @@
-// The fast objective (issue 8) against the straightforward reference (MuscleCalibrationProblem,
+// The fast objective against the straightforward reference (MuscleCalibrationProblem,
 // which steps libmodels' MuscleTorqueModel): equal to a relative 1e-9 on random parameter sets
 // inside the bounds, for both models, whatever lane or batch a candidate runs in; the projection
 // of the forces against direct evaluations.
@@ -322,7 +322,7 @@ TEST(MuscleObjective, ProjectedForcesFitBestAndScoreAsTheirPoint) {
 }
 
 TEST(MuscleObjective, RecombinationIsTheBestOfEveryChoiceScoredWhole) {
-  // Muscle by muscle recombination (issue 17): every choice of one point per muscle, built as a
+  // Muscle by muscle recombination: every choice of one point per muscle, built as a
   // whole point and scored by the whole-point kernel with the forces projected, against the one
   // Gram matrix of the shares that best_muscle_combination scores them from.
   const MuscleModelSetup setup = thesis_muscle_model("4-muscle");

@@ -1,4 +1,4 @@
-// The LM polish and the identifiability analysis (issue 8): from the truth perturbed by 3 % of
+// The LM polish and the identifiability analysis: from the truth perturbed by 3 % of
 // every range the polish comes back to the truth's objective on a model-generated session with
 // the true offsets; marginal errors are never below conditional ones (a property of any
 // covariance); a parameter with no effect on the torque is flagged poorly identifiable.

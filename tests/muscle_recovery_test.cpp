@@ -1,4 +1,4 @@
-// Recovery (issue 4): on wearers whose torque the model itself generated, the default calibration
+// Recovery: on wearers whose torque the model itself generated, the default calibration
 // (cmaes-lm, through alignment by cross-correlation as the tool runs it) reaches the validation
 // NMSE the issue asks for: >= 0.95 with the 2-muscle model, >= 0.93 with the 4-muscle model. The
 // test prints, per parameter, the truth, the estimate, its marginal standard error and whether the

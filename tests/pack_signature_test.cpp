@@ -1,4 +1,4 @@
-// Signed packs (issue 7): the runtime with a trusted key refuses unsigned packs, packs signed by
+// Signed packs: the runtime with a trusted key refuses unsigned packs, packs signed by
 // another key and packs changed after signing (one byte, resealed or not); axo-pack keygen, sign,
 // verify and inspect as a user runs them.
 #include "axo/models/pack/pack_signature.hpp"

@@ -1,5 +1,5 @@
-// The pieces of issue 15 below the command line: the progress line (what it shows, how often in
-// each mode), a checkpoint identity's differences in words, and the stop flag ending a
+// The pieces of stopping and resuming below the command line: the progress line (what it shows, how
+// often in each mode), a checkpoint identity's differences in words, and the stop flag ending a
 // calibration within one generation with its finished starts kept.
 #include <gtest/gtest.h>
 

@@ -190,8 +190,8 @@ TEST(InputLogReader, RefusesBadFlagsAndPwm) {
 
 TEST(ControllerLogReader, ReadsTheThesisRowsWithOrWithoutTheirPrefix) {
   TempDir d;
-  // FORMATS.md section 2: 19 integers, shoulder id 0 then elbow id 1; the serial answer's "$,"
-  // prefix and the thesis text's "S," are accepted as well.
+  // docs/reference/formats.md#controller-logs: 19 integers, shoulder id 0 then elbow id 1; the
+  // serial answer's "$," prefix and the thesis text's "S," are accepted as well.
   const auto p = d.write("c.log",
                          "1000,0,157,10,-3,150,12,85,120,1,1,100,0,0,99,-5,-20,60,0\r\n"
                          "$,1005,0,157,10,-3,151,12,85,120,1,1,100,0,0,99,-5,-20,60,0\n"
@@ -403,7 +403,7 @@ TEST(SessionManifestReader, RefusesWithTheFieldNamed) {
             "<dir>/s/g.json: field 'exercises[0].emg.1': band 1 is not declared in 'bands'");
 }
 
-// The readers stream large logs a block at a time (issue 15): the streamed rows are the rows the
+// The readers stream large logs a block at a time: the streamed rows are the rows the
 // in-memory parser gives, lines are counted across block boundaries, and a NUL byte deep in a
 // file is found with its line.
 TEST(StreamingReader, GivesTheRowsTheInMemoryParserGives) {
@@ -442,7 +442,7 @@ TEST(StreamingReader, FindsANulByteDeepInTheFileWithItsLine) {
             "<dir>/nul.log:50002: binary content (NUL byte): not a text log");
 }
 
-// Each writer beside its reader: what it writes, the reader reads back (issue 12).
+// Each writer beside its reader: what it writes, the reader reads back.
 TEST(WritersBesideReaders, EveryFormatReadsBackWhatItsWriterWrote) {
   TempDir d;
   MotorLogRows m{{0, 10, 20}, {1.5, 1.75, 2.0}, {0.1, -0.2, 0.30000000000000004}, {0.5, 0.6, 0.7}};

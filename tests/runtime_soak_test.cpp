@@ -1,10 +1,11 @@
-// The runtime under fault (issue 7): the estimator and the controller driven for 10^6 ticks
+// The runtime under fault: the estimator and the controller driven for 10^6 ticks
 // (about 83 simulated minutes at 200 Hz) with injected faults: EMG dropouts and bursts, saturated
 // EMG, sensor spikes, NaN, stuck readings, clock jumps (forward and back), e-stop toggling, mode
 // changes and pack swaps. After every tick: the commanded current never exceeds the compiled-in
-// limit for the active pack's k_t (so the output torque never exceeds MODEL.md section 7's), an
-// e-stop or a latched fault commands zero with the drivers off on the same tick, a fault clears
-// only on a reset with good readings, the estimate stays finite, and nothing is allocated.
+// limit for the active pack's k_t (so the output torque never exceeds
+// docs/reference/model.md#the-on-arm-controller's), an e-stop or a latched fault commands zero with
+// the drivers off on the same tick, a fault clears only on a reset with good readings, the estimate
+// stays finite, and nothing is allocated.
 #include <gtest/gtest.h>
 
 #include <cmath>

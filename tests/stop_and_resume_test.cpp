@@ -1,4 +1,4 @@
-// Stopping and resuming as a user meets it (issue 15), through the command line: Ctrl-C at any
+// Stopping and resuming as a user meets it, through the command line: Ctrl-C at any
 // moment of a default calibration ends it within a second with exit code 130 and no pack, and the
 // rerun continues the start where it stood and ends with the uninterrupted run's pack, checksum
 // included; a second Ctrl-C quits at once;

@@ -247,7 +247,7 @@ TEST(Validate, DrawsTheConvergenceHistoryWhenThePackCarriesOne) {
   EXPECT_NE(html.find("<path", at), std::string::npos);
 }
 
-// axo-validate --series (issue 16): one CSV per record whose columns read back as the record's
+// axo-validate --series: one CSV per record whose columns read back as the record's
 // series, with the residual measured - modelled, and from which the record's NMSE is recomputed
 // (1 - SSE / SST, docs/reference/model.md#fit-metric) independently of the scorer.
 TEST(ValidationSeries, EachRecordsCsvHoldsItsSeriesAndGivesBackItsNmse) {

@@ -44,7 +44,7 @@ std::vector<Loaded> load_all() {
       l.emg[band].time_s = e.time_s;
       l.emg[band].pod = e.pod;
     }
-    // The true alignment (finding it is the alignment's job, issue 4).
+    // The true alignment (finding it is the alignment's job).
     l.kincom_start_s = l.emg[0].time_s.front() + truth["alignment_truth"][ex.name].get<double>();
     for (double a : l.kincom.angle_rad) l.elbow_deg.push_back(a * 180 / std::numbers::pi);
     out.push_back(std::move(l));
@@ -63,7 +63,7 @@ TEST(WearerSession, LoadsThroughTheReadersAtTheMyosRate) {
     for (int b = 0; b < 2; ++b) {
       const auto& t = l.emg[b].time_s;
       const double rate = static_cast<double>(t.size() - 1) / (t.back() - t.front());
-      EXPECT_GT(rate, 75.0);  // FORMATS.md section 3: 75-85 Hz effective
+      EXPECT_GT(rate, 75.0);  // docs/reference/formats.md#myo-emg-and-imu-logs: 75-85 Hz effective
       EXPECT_LT(rate, 85.0);
     }
     EXPECT_GT(l.kincom_start_s, l.emg[0].time_s.front());  // the Myo starts first

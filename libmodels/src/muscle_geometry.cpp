@@ -14,7 +14,7 @@ struct Table {
   double shoulder_per_deg;  ///< printed shoulder term [mm / deg]
 };
 
-// MODEL.md section 5 (Pigeon, Yahia & Feldman 1996).
+// docs/reference/model.md#the-hill-muscle (Pigeon, Yahia & Feldman 1996).
 const std::array<Table, 4> kTables{{
     {{14.660, 4.5322e-1, 1.8047e-3, -2.9883e-5, 0, 0},
      29.21,

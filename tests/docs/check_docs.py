@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Checks that the documentation cannot point nowhere (issue 18).
+"""Checks that the documentation cannot point nowhere.
 
   check_docs.py links SOURCE_DIR             every link of docs/*.md and the READMEs: the page
                                              exists, and so does the heading its #anchor names

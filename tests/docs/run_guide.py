@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Runs every command of one guide (issue 18: docs that run).
+"""Runs every command of one guide (docs that run).
 
 Each ```sh block of the guide is run with bash (set -e, pipefail) in one temporary folder per guide,
 in order, with build/, datasets/ and configs/ linked in, as a user would run them from the

@@ -36,13 +36,15 @@ TEST(Friction, MatchesGoldenVectors) {
 }
 
 TEST(Friction, TorqueIsTheScaledCurrent) {
-  // tau_f,m = k_f i_f with b = k_f beta, tau_c = k_f gamma (MODEL.md section 2).
+  // tau_f,m = k_f i_f with b = k_f beta, tau_c = k_f gamma
+  // (docs/reference/model.md#one-joint-motor-gear-and-friction).
   const FrictionCurrent<double> f = reference::friction_current(JointId::shoulder);
   const double k_f = 0.0645;
   const MotorFriction<double> m = scale_friction(f, k_f);
   for (double w : {-80.0, -1.0, 0.0, 3.0, 120.0})
     EXPECT_NEAR(friction_torque_motor_side_Nm(m, w), k_f * friction_current_A(f, w), 1e-15);
-  // Thesis Table 6.2 x k_f reproduces Table 6.3 for the shoulder (MODEL.md section 2).
+  // Thesis Table 6.2 x k_f reproduces Table 6.3 for the shoulder
+  // (docs/reference/model.md#one-joint-motor-gear-and-friction).
   const MotorFriction<double> t63 = reference::joint_motor(JointId::shoulder).friction;
   EXPECT_NEAR(m.viscous_Nm_s_per_rad, t63.viscous_Nm_s_per_rad, 0.01 * t63.viscous_Nm_s_per_rad);
   EXPECT_NEAR(m.coulomb_Nm, t63.coulomb_Nm, 0.01 * t63.coulomb_Nm);

@@ -1,6 +1,6 @@
 // The muscle physics of libmodels against the golden vectors of ../shared/spec/vectors (an
 // independent numpy/scipy implementation), and the equilibrium solve at the corners of the
-// search bounds (MODEL.md section 6): finite everywhere.
+// search bounds (docs/reference/model.md#calibration-bounds-and-constraints): finite everywhere.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -150,8 +150,8 @@ INSTANTIATE_TEST_SUITE_P(Golden, HillVectors, ::testing::Values("excursion", "pi
                          });
 
 TEST(HillMuscle, FiniteAtEveryCornerOfTheSearchBounds) {
-  // MODEL.md section 6 bounds; L_max > L_CE0 + L_ts is a constraint, so corners violating it are
-  // refused by the constructor rather than evaluated.
+  // docs/reference/model.md#calibration-bounds-and-constraints bounds; L_max > L_CE0 + L_ts is a
+  // constraint, so corners violating it are refused by the constructor rather than evaluated.
   const double lo[13] = {-1, -1, 0.01, 0.01, 200, 100, 100, 500, 0.5, 1, 1, 0.1, 0.1};
   const double hi[13] = {1, 1, 1, 0.1, 900, 400, 400, 10000, 1, 20, 20, 1, 1};
   int evaluated = 0;

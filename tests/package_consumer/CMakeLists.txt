@@ -1,4 +1,4 @@
-# A program outside the project that uses the installed package axo (issue 16): proves that
+# A program outside the project that uses the installed package axo: proves that
 # find_package(axo) finds the headers, the libraries (axo::ident, axo::models) and what they link.
 cmake_minimum_required(VERSION 3.25)
 project(axo-package-consumer LANGUAGES CXX)

@@ -1,4 +1,4 @@
-"""The commands' console output and their --json (issue 16): on the bundled dataset, every
+"""The commands' console output and their --json: on the bundled dataset, every
 command's --json parses and holds every figure its console text printed (each printed number is
 some JSON number, to the precision printed, in the printed unit: s or ms, rad or deg, a fraction
 or %), and every parameter line carries its unit (the unit of formats.md's table for that name).
@@ -143,7 +143,7 @@ def test_inspect_json_holds_every_printed_figure():
     for line, d in zip(text.splitlines(), document):
         assert d["summary"] == line
         assert unmatched_figures(line, d["figures"]) == [], line
-    # No figure carries more digits than it means (issue 16: no "43.9991979598999 s").
+    # No figure carries more digits than it means (no "43.9991979598999 s").
     assert not re.search(r"\d\.\d{7,}", text), text
 
 

@@ -1,6 +1,7 @@
-// The arm's link protocols and files (libmodels axo::arm), against FORMATS.md sections 2 and 7 and
-// closed forms: the ESCON board's commands and measurement blocks, the ADC conversions, the link
-// configuration, the e3 reference link, the lossless controller log, the trajectory file.
+// The arm's link protocols and files (libmodels axo::arm), against
+// docs/reference/formats.md#controller-logs and #the-escon-logger-board-link and closed forms: the
+// ESCON board's commands and measurement blocks, the ADC conversions, the link configuration, the
+// e3 reference link, the lossless controller log, the trajectory file.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -123,8 +124,9 @@ TEST(EsconProtocol, TextBeforeTheFirstSampleIsSkippedAndAfterItAFault) {
 }
 
 TEST(EsconProtocol, AdcCountsConvertAsTheLabsLogsWere) {
-  // FORMATS.md section 7: angle = 204.0 - 0.296 k deg, velocity = (k - 511.5) x 0.6141814 rad/s,
-  // current = (k - 512) x 0.005865 A; the logs' rest velocity -1.535 rad/s is ADC 509.
+  // docs/reference/formats.md#the-escon-logger-board-link: angle = 204.0 - 0.296 k deg, velocity =
+  // (k - 511.5) x 0.6141814 rad/s, current = (k - 512) x 0.005865 A; the logs' rest velocity -1.535
+  // rad/s is ADC 509.
   EXPECT_DOUBLE_EQ(escon_angle_deg(0), 204.0);
   EXPECT_NEAR(escon_angle_deg(1023), 204.0 - 302.808, 1e-12);
   EXPECT_NEAR(escon_velocity_rad_s(509), -1.5354535, 1e-9);

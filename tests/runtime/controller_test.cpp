@@ -19,7 +19,8 @@ using namespace axo::runtime;
 
 namespace {
 
-/// The bundled dataset's ground truth (MODEL.md section 9 values), as a sealed arm pack.
+/// The bundled dataset's ground truth (docs/reference/model.md#reference-values values), as a
+/// sealed arm pack.
 nlohmann::json truth_arm_pack() {
   std::ifstream in(AXO_TEST_SOURCE_DIR "/datasets/synthetic/truth.pack.json");
   return nlohmann::json::parse(in);

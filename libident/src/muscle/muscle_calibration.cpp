@@ -162,7 +162,8 @@ CalibrationData load_calibration_data(const std::string& manifest, const MuscleM
         throw InputError(manifest, 0,
                          "exercise '" + ex.name + "': the model needs band " +
                              std::to_string(band) + ", which has no EMG here");
-    if (ex.role == ExerciseRole::fit) {  // MODEL.md section 4: pooled over the fit records, band 0
+    if (ex.role == ExerciseRole::fit) {  // docs/reference/model.md#emg-to-muscle-activation: pooled
+                                         // over the fit records, band 0
       samples += static_cast<double>(r.t[0].size() - 1);
       span += r.t[0].back() - r.t[0].front();
     }

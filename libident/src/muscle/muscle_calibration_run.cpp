@@ -34,18 +34,18 @@ CalibrationRunSettings default_calibration_settings(const std::string& method,
   s.starts = optimization_method(method).default_starts;
   s.cmaes.population = 24;
   s.cmaes.initial_step = 0.5;
-  // Both models' search (issue 17; docs/results/calibration-speed.md): sep-CMA-ES (a diagonal
+  // Both models' search (docs/results/calibration-speed.md): sep-CMA-ES (a diagonal
   // covariance, learnt in a run's few hundred generations where the full one is not) on an early
   // objective, the first part of each of the first two fit exercises (a flexion and an extension),
   // with the muscles' forces projected out (the torque is linear in them), in runs that each give
   // the polish a candidate; the polish runs on all the fit samples, so the search's cost does not
-  // grow with the session. 4-muscle (third design, six runs since session 13): 1000 samples from
-  // each exercise, six runs of 20000 evaluations; with the polish's cheaper Jacobian the two more
-  // runs fit in the 30 s, and reached the floor within 30 s on 35 of 36 (session, seed) pairs of
-  // twelve sessions (seeds 1-3), four runs on 31 of them. 2-muscle (session 12): the same
-  // sample x muscle count per evaluation, 2000 samples from each, two runs of 5000; it reached the
-  // floor within 5 s on all 30 pairs of ten sessions (seeds 1-3), the full covariance's 5000
-  // evaluations on 8000 samples on 24 of them.
+  // grow with the session. 4-muscle (third design, six runs since the cheaper polish): 1000 samples
+  // from each exercise, six runs of 20000 evaluations; with the polish's cheaper Jacobian the two
+  // more runs fit in the 30 s, and reached the floor within 30 s on 35 of 36 (session, seed) pairs
+  // of twelve sessions (seeds 1-3), four runs on 31 of them. 2-muscle: the same sample x muscle
+  // count per evaluation, 2000 samples from each, two runs of 5000; it reached the floor within 5 s
+  // on all 30 pairs of ten sessions (seeds 1-3), the full covariance's 5000 evaluations on 8000
+  // samples on 24 of them.
   const bool four = model == "4-muscle";
   s.cmaes.diagonal = true;
   s.cmaes.early_projection = true;
@@ -56,7 +56,7 @@ CalibrationRunSettings default_calibration_settings(const std::string& method,
   // Each CMA-ES restart's best is polished for 10 LM iterations first; the polish goes on from
   // the best of them.
   s.polish_screen_iterations = 10;
-  // 4-muscle (session 15): the screened candidates' best recombination muscle by muscle
+  // 4-muscle: the screened candidates' best recombination muscle by muscle
   // (MuscleFitProblem::recombine_blocks) is polished too, before the best candidate, and the
   // better end kept; it reached the floor within 30 s on the one session of the table that six
   // runs did not (the bundled wearer's thesis-protocol session, seed 1) and lowered most final

@@ -129,8 +129,8 @@ std::vector<std::string> write_bundled_dataset(const std::string& folder,
         arm ? simulate_arm_test(truth.model(), e.arm, options.measurement, seed)
             : simulate_bench_test(truth.joint[e.folder == "elbow" ? 1 : 0].motor, e.bench,
                                   options.measurement, seed);
-    // Joint ranges of MODEL.md section 1 (elbow 0..150, shoulder -60..180 deg): a test that leaves
-    // them would have hit an end stop on the real arm.
+    // Joint ranges of docs/reference/model.md#conventions (elbow 0..150, shoulder -60..180 deg): a
+    // test that leaves them would have hit an end stop on the real arm.
     const double lo[2] = {arm ? 0.0 : (e.folder == "elbow" ? 0.0 : -60.0), -60.0};
     const double hi[2] = {arm ? 150.0 : (e.folder == "elbow" ? 150.0 : 180.0), 180.0};
     for (int c = 0; c < (arm ? 2 : 1); ++c)

@@ -23,24 +23,24 @@ struct Recipe {
 constexpr Recipe kRecipes[] = {
     {0.88, 45.0, 0.05, 0.8, 0x48454c44'4f555431ull},  // smaller, slower exercises, noisier
     {1.12, 90.0, 0.02, 0.3, 0x48454c44'4f555432ull},  // larger, faster exercises, quieter
-    // Added in session 10 of issue 17, before its second design change, and not run until that
+    // Added before the search's second design, and not run until that
     // design was fixed: a little smaller and much faster; a little larger, noisier force.
     {0.94, 120.0, 0.035, 0.6, 0x48454c44'4f555443ull},  // (seed ...33 left xi at the bundled 0.99)
     {1.06, 75.0, 0.045, 1.0, 0x48454c44'4f555444ull},   // (...34 drew forces over 5000 N)
-    // Added in session 11, before its design change, and not run until that design was fixed:
+    // Added before the third design, and not run until that design was fixed:
     // the smallest wearer at the thesis's speed; the largest, slow, with a quiet band. (Four
     // earlier seed pairs, ...45/46 to ...75/76, left xi of the third muscle at the bundled 0.99, as
     // the clamp at 98 % of its range does half the time; replaced before any session was
     // simulated.)
     {0.84, 60.0, 0.04, 0.7, 0x48454c44'4f555480ull},
     {1.16, 50.0, 0.025, 0.9, 0x48454c44'4f555481ull},
-    // Added in session 12, before the 2-muscle design change, and not run until that design was
+    // Added before the 2-muscle design, and not run until that design was
     // fixed: a little small, fast, with a quiet force; a little large, the slowest, noisy EMG.
     // (Seeds ...90, ...92 and ...94 left xi of the third muscle at the bundled 0.99; replaced
     // before any session was simulated.)
     {0.91, 105.0, 0.03, 0.45, 0x48454c44'4f555496ull},
     {1.09, 40.0, 0.055, 0.55, 0x48454c44'4f555491ull},
-    // Added in session 13, before any change to the calibration, and not run until the change
+    // Added before the cheaper polish, and not run until the change
     // was fixed: nearly the bundled size with the noisiest EMG and a quiet force, fast; a little
     // large with the quietest EMG, slow. (The seed pairs ...a0/a1 to ...a4/a5 each left xi of the
     // third muscle at the bundled 0.99; replaced before any session was simulated.)
@@ -49,20 +49,20 @@ constexpr Recipe kRecipes[] = {
     {1.03, 55.0, 0.015, 0.75, 0x48454c44'4f5554a7ull,
      "its simulated Kin-Com force reaches 1600 N in extension (350 N m at the 0.22 m lever, "
      "beyond any person), so the fit's floor is not the noise's"},
-    // Added in session 14, with the plausibility check (the Kin-Com force below
+    // Added with the plausibility check (the Kin-Com force below
     // kPlausibleKinComForceN) in the test, before any run: the smallest wearer, fast, with the
     // noisiest EMG and the quietest force; the largest, with the quietest EMG and the noisiest
     // force. (Seeds ...b0/b1 to ...b6/b7 left xi of the third muscle at the bundled 0.99, and
     // ...b6 drew a Kin-Com force over the bound; replaced before any session was calibrated.)
     {0.80, 100.0, 0.07, 0.25, 0x48454c44'4f5554b8ull},
     {1.20, 70.0, 0.01, 1.2, 0x48454c44'4f5554b9ull},
-    // Added in session 15, before the recombination of the screened candidates was tried, and
+    // Added before the recombination of the screened candidates was tried, and
     // not run until the design was fixed: the first held-out wearers on the thesis's protocol
-    // (3 + 3 fit exercises), since every design change since session 11 aimed at the bundled
-    // wearer's thesis-protocol session. A little small, medium EMG and force noise; a little
-    // large and faster, quiet EMG. (Seeds ...c0 and ...c2/c3 left xi of the third muscle at the
-    // bundled 0.99, and ...c0/c1 drew a Kin-Com force over 5000 N; replaced before any session was
-    // calibrated.)
+    // (3 + 3 fit exercises), since every design change from the third design on aimed at the
+    // bundled wearer's thesis-protocol session. A little small, medium EMG and force noise; a
+    // little large and faster, quiet EMG. (Seeds ...c0 and ...c2/c3 left xi of the third muscle at
+    // the bundled 0.99, and ...c0/c1 drew a Kin-Com force over 5000 N; replaced before any session
+    // was calibrated.)
     {0.92, 65.0, 0.045, 0.6, 0x48454c44'4f5554c4ull, nullptr, true},
     {1.08, 85.0, 0.025, 0.9, 0x48454c44'4f5554c5ull, nullptr, true},
 };

@@ -43,8 +43,8 @@ runtime::MuscleRuntimeConfig bundled_wearer_truth() {
   c.model = "4-muscle";
   c.emg_rate_Hz = 80.0;
   c.geometry = models::MuscleGeometry::excursion;
-  // MODEL.md section 9, the thesis's 4-muscle column (C1, C2, A, d, L_max, L_CE0, L_ts, F_CEmax,
-  // xi, S_PE, S_SE, phi_m, phi_v); channel map of thesis 9.4.
+  // docs/reference/model.md#reference-values, the thesis's 4-muscle column (C1, C2, A, d, L_max,
+  // L_CE0, L_ts, F_CEmax, xi, S_PE, S_SE, phi_m, phi_v); channel map of thesis 9.4.
   c.muscles = {
       {{Muscle::biceps,
         {-0.06, -0.59, 0.56, 0.07, 864, 148, 203, 1511, 0.93, 14.12, 9.92, 0.11, 0.20}},
@@ -173,7 +173,8 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
     rec.push_back(std::move(r));
     epoch += duration + 60.0;
   }
-  // 2. The effective EMG rate pooled over the fit records of band 0 (MODEL.md section 4).
+  // 2. The effective EMG rate pooled over the fit records of band 0
+  // (docs/reference/model.md#emg-to-muscle-activation).
   double samples = 0, span = 0;
   for (std::size_t k = 0; k < exercises.size(); ++k)
     if (exercises[k].role == "fit") {

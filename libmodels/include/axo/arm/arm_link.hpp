@@ -1,7 +1,8 @@
 // What axo-arm's control loop talks to: the arm's I/O, one measurement in and one command out per
 // tick. Three implementations: the lab's ESCON logger board (escon_link.hpp,
 // `docs/reference/formats.md#the-escon-logger-board-link`), the thesis's real-time core
-// (e3_link.hpp, section 2) and, in libident, the SUNDIALS arm plant in-process (sim_arm_link.hpp).
+// (e3_link.hpp, docs/reference/formats.md#the-thesiss-real-time-core-link) and, in libident, the
+// SUNDIALS arm plant in-process (sim_arm_link.hpp).
 //
 // The loop is timed by the link: wait() returns when the next measurement is there (the board
 // answers each command with one sample; the real-time core answers each poll) or, for the

@@ -4,9 +4,9 @@
 // (single producer, single consumer, no lock, no allocation) and returns. A writer thread drains
 // the ring every few milliseconds, formats the rows (arm_log_format.hpp) and writes them to
 // DIR/arm.log, and with `e3` also DIR/arm.e3.log in the thesis's 19-integer rows
-// (`docs/reference/formats.md` section 2). If the disk falls so far behind that the ring fills,
-// records are dropped and counted (never blocking the controller); close() drains what is left and
-// reports the count.
+// (`docs/reference/formats.md#controller-logs`). If the disk falls so far behind that the ring
+// fills, records are dropped and counted (never blocking the controller); close() drains what is
+// left and reports the count.
 #pragma once
 
 #include <array>

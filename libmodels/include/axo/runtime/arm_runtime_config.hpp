@@ -1,4 +1,4 @@
-// Loading parameter packs into the on-arm runtime (`docs/reference/formats.md#packs`, issue 6).
+// Loading parameter packs into the on-arm runtime (`docs/reference/formats.md#packs`).
 //
 // A loaded configuration is an immutable value: the controller holds a shared pointer to a const
 // config and swaps it only between ticks. Loading verifies format, version, kind, checksum and

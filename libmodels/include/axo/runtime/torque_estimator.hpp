@@ -1,5 +1,5 @@
-// The on-arm EMG -> elbow torque estimator (issue 6,
-// `docs/reference/model.md#emg-to-muscle-activation`, `causal` mode).
+// The on-arm EMG -> elbow torque estimator
+// (`docs/reference/model.md#emg-to-muscle-activation`, `causal` mode).
 //
 // EMG samples arrive with their timestamps at irregular times (Myo over Bluetooth); each one runs
 // through the envelope filters of the muscles on its band, designed at the pack's effective rate.

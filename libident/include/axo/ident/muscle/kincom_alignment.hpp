@@ -1,5 +1,5 @@
-// Finding a Kin-Com record's start on the Myo clock (`docs/reference/formats.md#kin-com-exports`,
-// issue 4).
+// Finding a Kin-Com record's start on the Myo clock
+// (`docs/reference/formats.md#kin-com-exports`).
 //
 // The forearm band's accelerometer reads gravity in the forearm's frame, so it follows the elbow
 // angle the Kin-Com logs. The band's roll about the forearm is unknown, so only roll-free features

@@ -1,5 +1,6 @@
 // The muscle calibration problem (`docs/reference/model.md#calibration-bounds-and-constraints`,
-// thesis ch. 10): the 13 parameters of each muscle, bounded, under the constraints of section 6
+// thesis ch. 10): the 13 parameters of each muscle, bounded, under the constraints of
+// docs/reference/model.md#calibration-bounds-and-constraints
 // (admissible excitation poles, and L_max > L_CE0 + L_ts), minimising the mean squared torque error
 // over the Kin-Com windows of all fit exercises pooled.
 //

@@ -1,4 +1,4 @@
-// Running a muscle calibration (issue 4): a multistart over seeds of a method of optim/methods.hpp
+// Running a muscle calibration: a multistart over seeds of a method of optim/methods.hpp
 // (each start runs the method's algorithms in turn on the muscle fit problem), written once against
 // the algorithm interface (optim/optimizer.hpp); a checkpoint written atomically after every
 // finished start and bound to everything the result depends on (the content of every input file,

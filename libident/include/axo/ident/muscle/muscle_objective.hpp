@@ -1,4 +1,4 @@
-// The calibration objective, fast (issue 8): the same psi -> torque model as
+// The calibration objective, fast: the same psi -> torque model as
 // MuscleCalibrationProblem (libmodels' ExcitationFilter, muscle_activation, HillMuscle and the
 // Pigeon geometry, `docs/reference/model.md#emg-to-muscle-activation`), evaluated for up to
 // kObjectiveLanes candidate parameter sets at once.
@@ -73,7 +73,7 @@ class MuscleObjective {
   /// batch is shared by the threads; each candidate's squared errors are summed over the
   /// exercises in their order afterwards. Bit-identical to evaluate() for any thread count.
   void evaluate_population(const std::vector<const double*>& x, Evaluation* out, int threads) const;
-  /// Variable projection of the forces (issue 17). Every force of the Hill muscle scales with
+  /// Variable projection of the forces. Every force of the Hill muscle scales with
   /// its F_CEmax and the equilibrium does not move, so the torque is linear in the muscles'
   /// F_CEmax: for the other parameters of x[k], the forces inside [force_lower, force_upper]
   /// (one bound per muscle) that fit best follow from a least squares of muscles() unknowns
@@ -83,7 +83,7 @@ class MuscleObjective {
   void evaluate_projected_population(const std::vector<const double*>& x, const double* force_lower,
                                      const double* force_upper, Evaluation* out, double* forces,
                                      int threads) const;
-  /// The best recombination of points muscle by muscle (issue 17). The torque is the sum of the
+  /// The best recombination of points muscle by muscle. The torque is the sum of the
   /// muscles' shares, a muscle's share depends only on its own 13 parameters and scales with its
   /// F_CEmax, and the constraints are per muscle: so any choice of one point per muscle is a
   /// feasible candidate, scored exactly from each point's shares (simulated once, on all the fit

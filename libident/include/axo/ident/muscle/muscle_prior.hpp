@@ -1,4 +1,4 @@
-// A population prior for the muscle calibration (issue 17): labs calibrate wearer after wearer, so
+// A population prior for the muscle calibration: labs calibrate wearer after wearer, so
 // a new wearer's search may start where earlier wearers ended. From earlier wearers' muscle packs
 // (or their configurations), per calibration parameter of the setup's muscles: the mean over the
 // packs and a spread, the sample standard deviation, floored at 20 % of the parameter's bound

@@ -1,4 +1,4 @@
-// Covariance matrix adaptation evolution strategy, bounded and constrained (issue 8): the
+// Covariance matrix adaptation evolution strategy, bounded and constrained: the
 // (mu/mu_w, lambda)-CMA-ES of Hansen's tutorial (arXiv:1604.00772, Table 1 defaults: weighted
 // recombination, cumulative step-size adaptation, rank-one and rank-mu covariance updates), run in
 // coordinates normalised to [0, 1] per parameter so that ranges of different magnitude (a force

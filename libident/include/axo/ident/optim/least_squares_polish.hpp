@@ -1,6 +1,6 @@
 // The Levenberg-Marquardt polish (Ceres) of a least-squares problem (problem.hpp) from a starting
 // point (a global method's best), inside the bounds, and the standard errors, at-bound flags and
-// strong correlations at a point (issue 8; for the muscle calibration,
+// strong correlations at a point (for the muscle calibration,
 // muscle/muscle_fit_problem.hpp).
 //
 // Each parameter is its own scalar block. The Jacobian is by forward differences through the

@@ -1,4 +1,4 @@
-// Particle swarm optimisation, bounded and constrained (issue 4; the thesis used PaGMO's PSO).
+// Particle swarm optimisation, bounded and constrained (the thesis used PaGMO's PSO).
 //
 // Variant: PaGMO's default (variant 5, Clerc's constriction form with an lbest ring):
 //   v <- omega [v + eta1 r1 (p_best - x) + eta2 r2 (l_best - x)],  x <- x + v

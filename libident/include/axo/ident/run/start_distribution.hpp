@@ -1,4 +1,4 @@
-// Spreading a multistart over the processes of a job (issue 17): which starts this process runs
+// Spreading a multistart over the processes of a job: which starts this process runs
 // and how every process learns the others' results. One process (the default) runs every start
 // and has nothing to exchange; under `mpirun -n K` (mpi_start_distribution.hpp, built only when
 // Open MPI is installed) process r of K runs the starts k with k mod K = r. The assignment and

@@ -1,4 +1,4 @@
-// The persistent worker pool of the batch evaluations (issue 17): oneTBB's thread pool, kept for
+// The persistent worker pool of the batch evaluations: oneTBB's thread pool, kept for
 // the life of the process, so a population or a Jacobian is spread over threads without creating
 // or joining any. `parallel_tasks(n, threads, task)` runs task(0) ... task(n - 1) on at most
 // `threads` workers (the calling thread among them) and returns when all are done; each worker

@@ -1,4 +1,4 @@
-// axo-controller-sim's scenarios (issue 13; the runtime issue's item 6): the shipped control loop
+// axo-controller-sim's scenarios: the shipped control loop
 // (arm_program.hpp, the very code axo-arm runs) closed against the simulated arm (sim_arm_link.hpp)
 // whose true dynamics may differ from the pack's, and, for the upper layers, a simulated wearer
 // (simulated_wearer.hpp) whose EMG the on-arm estimator reads.

@@ -1,4 +1,4 @@
-// Wearers kept out of the calibration's design (issue 17): simulated people the defaults were not
+// Wearers kept out of the calibration's design: simulated people the defaults were not
 // tuned on, to show whether the calibration's speed and precision carry over. Each differs from
 // the bundled and the second wearer in anthropometry (a body scale: muscle and tendon lengths
 // times s, forces times s^2), in every Hill parameter (drawn, seeded, around the bundled wearer's

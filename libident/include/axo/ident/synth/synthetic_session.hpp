@@ -73,8 +73,8 @@ runtime::MuscleRuntimeConfig bundled_wearer_truth();
 std::vector<SessionExerciseSpec> bundled_wearer_exercises();
 
 /// A second wearer, for recovery and speed studies: other admissible values inside the
-/// `docs/reference/model.md` section 6 bounds (a stronger, slower subject: larger forces, longer
-/// delays, other poles).
+/// `docs/reference/model.md#calibration-bounds-and-constraints` bounds (a stronger, slower subject:
+/// larger forces, longer delays, other poles).
 runtime::MuscleRuntimeConfig second_wearer_truth();
 
 /// A wearer whose torque a 2-muscle model generates: the biceps (carrying all of the flexion: its

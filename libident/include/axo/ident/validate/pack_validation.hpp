@@ -1,4 +1,4 @@
-// Scoring parameter packs on held-out recordings (issue 5): each record is re-simulated with the
+// Scoring parameter packs on held-out recordings: each record is re-simulated with the
 // pack through the same model code the fitters use, and scored by NMSE
 // (`docs/reference/model.md#fit-metric`) and the RMS error in physical units, against the thesis's
 // requirements: mechanical model E >= 0.8 (3.2.2), joint-torque estimate E >= 0.75 (3.2.3).

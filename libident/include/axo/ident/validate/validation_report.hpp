@@ -1,4 +1,4 @@
-// The validation report (issue 5): report.json (every figure, machine-readable; schema in the
+// The validation report: report.json (every figure, machine-readable; schema in the
 // README) and report.html, one self-contained page that opens from disk with no network: the
 // verdict table first, then per pack its parameters (standard errors, bound flags) and per record
 // a plot of measured against modelled signal with the residual below (and the activation of each

@@ -1,4 +1,4 @@
-// Signed packs (issue 7): an Ed25519 signature (libsodium) over a pack, so the runtime can be told
+// Signed packs: an Ed25519 signature (libsodium) over a pack, so the runtime can be told
 // to load only packs a known key signed.
 //
 // The signature covers the canonical serialisation of the pack without its `checksum` and
