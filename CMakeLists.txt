@@ -23,12 +23,12 @@ endif()
 
 set(AXO_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
-# The runtime-only build: libmodels (the physics, the controller, axo::arm), axo-arm
+# The runtime-only build: libmodels (the physics, the controllers), libarm (axo::arm), axo-arm
 # without --link sim, the runtime tests, and the installed CMake package axo_runtime. It needs only
 # Eigen, nlohmann-json and libsodium (plus the header-only CLI11 for axo-arm's options and
 # GoogleTest for the tests): no Ceres, SUNDIALS or NLopt. This is what goes on the arm's ARM board
 # (scripts/runtime_only.sh builds it natively and for armhf).
-option(AXO_RUNTIME_ONLY "Build only the deployable runtime (libmodels, axo-arm, runtime tests)" OFF)
+option(AXO_RUNTIME_ONLY "Build only the deployable runtime (libmodels, libarm, axo-arm, runtime tests)" OFF)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 # Static executables (the armhf cross build turns it on): static archives only, -static at link.
@@ -41,7 +41,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_package(Threads REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
-# --version on every command (apps/cli_conventions.hpp): the project's version, the git revision
+# --version on every command (apps/cli/include/axo/cli/cli_conventions.hpp): the project's version, the git revision
 # it was built from (regenerated at each build, cmake/git_revision.cmake) and the pack format.
 set(AXO_GENERATED_DIR "${CMAKE_CURRENT_BINARY_DIR}/generated")
 add_custom_target(axo_git_revision
@@ -56,10 +56,26 @@ target_compile_definitions(axo_version INTERFACE AXO_VERSION="${PROJECT_VERSION}
 set(AXO_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the shared specification, golden vectors and real logs (tests skip when absent)")
 if(AXO_RUNTIME_ONLY)
+  set(AXO_EXPORT_SET axo_runtime_targets)
   add_subdirectory(libmodels)
+  add_subdirectory(libarm)
+  add_subdirectory(apps/cli)
   add_executable(axo-arm apps/axo_arm.cpp)
-  target_link_libraries(axo-arm PRIVATE axo::arm CLI11::CLI11 axo_version)
+  target_link_libraries(axo-arm PRIVATE axo::arm axo::cli)
   install(TARGETS axo-arm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # The runtime alone as the CMake package axo_runtime, so a controller program on the arm's board
+  # can find_package(axo_runtime) and link axo::models / axo::arm without the offline toolchain.
+  include(CMakePackageConfigHelpers)
+  set(AXO_RUNTIME_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/axo_runtime)
+  install(EXPORT axo_runtime_targets NAMESPACE axo:: FILE axo_runtimeTargets.cmake
+          DESTINATION ${AXO_RUNTIME_CMAKE_DIR})
+  configure_package_config_file(cmake/axo_runtimeConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/axo_runtimeConfig.cmake INSTALL_DESTINATION ${AXO_RUNTIME_CMAKE_DIR})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/axo_runtimeConfigVersion.cmake
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/axo_runtimeConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/axo_runtimeConfigVersion.cmake
+          DESTINATION ${AXO_RUNTIME_CMAKE_DIR})
   include(CTest)
   if(BUILD_TESTING)
     find_package(GTest REQUIRED)
@@ -93,7 +109,9 @@ endif()
 
 # The libraries are static; position-independent so the Python module (python/) can link them.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(AXO_EXPORT_SET axo_targets)
 add_subdirectory(libmodels)
+add_subdirectory(libarm)
 add_subdirectory(libident)
 add_subdirectory(apps)
 add_subdirectory(bench)

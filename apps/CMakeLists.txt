@@ -1,14 +1,16 @@
-# Thin command-line mains; the work is in libident and libmodels.
+# Thin command-line mains; the work is in libident, libarm and libmodels, the shared command-line
+# conventions in cli/ (axo::cli).
+add_subdirectory(cli)
 add_executable(axo-simulate axo_simulate.cpp)
-target_link_libraries(axo-simulate PRIVATE axo::ident CLI11::CLI11 axo_version)
+target_link_libraries(axo-simulate PRIVATE axo::ident axo::cli)
 add_executable(axo-inspect axo_inspect.cpp)
-target_link_libraries(axo-inspect PRIVATE axo::ident CLI11::CLI11 axo_version)
+target_link_libraries(axo-inspect PRIVATE axo::ident axo::cli)
 add_executable(axo-fit-motor axo_fit_motor.cpp)
-target_link_libraries(axo-fit-motor PRIVATE axo::ident CLI11::CLI11 axo_version)
+target_link_libraries(axo-fit-motor PRIVATE axo::ident axo::cli)
 add_executable(axo-validate axo_validate.cpp)
-target_link_libraries(axo-validate PRIVATE axo::ident CLI11::CLI11 axo_version)
+target_link_libraries(axo-validate PRIVATE axo::ident axo::cli)
 add_executable(axo-fit-muscle axo_fit_muscle.cpp)
-target_link_libraries(axo-fit-muscle PRIVATE axo::ident CLI11::CLI11 axo_version)
+target_link_libraries(axo-fit-muscle PRIVATE axo::ident axo::cli)
 if(TARGET axo_ident_mpi)  # Open MPI found: mpirun spreads the starts (libident/CMakeLists.txt)
   target_link_libraries(axo-fit-muscle PRIVATE axo_ident_mpi)
   target_compile_definitions(axo-fit-muscle PRIVATE AXO_HAVE_MPI)
@@ -18,14 +20,14 @@ if(TARGET axo_ident_mpi)  # Open MPI found: mpirun spreads the starts (libident/
   set_target_properties(axo-fit-muscle PROPERTIES BUILD_WITH_INSTALL_RPATH ON)
 endif()
 add_executable(axo-pack axo_pack.cpp)
-target_link_libraries(axo-pack PRIVATE axo::ident CLI11::CLI11 axo_version)
+target_link_libraries(axo-pack PRIVATE axo::ident axo::cli)
 # axo-arm runs on the arm: with the simulator here (--link sim), without it in the runtime-only
 # build (top-level CMakeLists, AXO_RUNTIME_ONLY).
 add_executable(axo-arm axo_arm.cpp)
-target_link_libraries(axo-arm PRIVATE axo::arm axo::ident CLI11::CLI11 axo_version)
+target_link_libraries(axo-arm PRIVATE axo::arm axo::ident axo::cli)
 target_compile_definitions(axo-arm PRIVATE AXO_ARM_HAVE_SIM)
 add_executable(axo-controller-sim axo_controller_sim.cpp)
-target_link_libraries(axo-controller-sim PRIVATE axo::ident CLI11::CLI11 axo_version)
+target_link_libraries(axo-controller-sim PRIVATE axo::ident axo::cli)
 
 # Installed commands, with a man page each (help2man over --help and --version, at build time)
 # and a bash completion each (the command's own `--bash-completion`, bash_completion.hpp).

@@ -1,5 +1,5 @@
 // axo-arm: runs the packs on the arm. Parses options, opens the link, hands both to
-// axo::arm::run_arm (libmodels/arm/arm_program.hpp), prints what happened.
+// axo::arm::run_arm (libarm/include/axo/arm/arm_program.hpp), prints what happened.
 //
 // Exit codes: 0 finished or stopped by SIGINT/SIGTERM; 1 refused before anything moved (a pack that
 // does not verify, a bad trajectory or link configuration, a device that cannot be opened, a bad
@@ -17,8 +17,8 @@
 #include "axo/arm/json_file.hpp"
 #include "axo/arm/trajectory_check.hpp"
 #include "axo/arm/trajectory_file.hpp"
+#include "axo/cli/cli_conventions.hpp"
 #include "axo/models/pack/pack_signature.hpp"
-#include "cli_conventions.hpp"
 #ifdef AXO_ARM_HAVE_SIM
 #include "axo/ident/sim/arm_plant.hpp"
 #include "axo/ident/sim/measurement_model.hpp"

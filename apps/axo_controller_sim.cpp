@@ -6,14 +6,15 @@
 #include <iostream>
 
 #include "axo/arm/arm_program.hpp"
+#include "axo/cli/cli_conventions.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/run/interrupt.hpp"
-#include "axo/ident/sim/controller_scenarios.hpp"
+#include "axo/ident/scenarios/controller_scenarios.hpp"
+#include "axo/ident/scenarios/scenario_report.hpp"
 #include "axo/ident/synth/synthetic_session.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
-#include "cli_conventions.hpp"
 
 using namespace axo;
 

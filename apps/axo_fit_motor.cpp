@@ -3,12 +3,13 @@
 #include <filesystem>
 #include <iostream>
 
+#include "axo/cli/cli_conventions.hpp"
+#include "axo/ident/base/parameter_estimate.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/motor_fit_run.hpp"
-#include "axo/ident/motor/parameter_estimate.hpp"
+#include "axo/ident/optim/solver_logging.hpp"
 #include "axo/ident/run/interrupt.hpp"
-#include "cli_conventions.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo;

@@ -4,12 +4,13 @@
 #include <memory>
 #include <thread>
 
+#include "axo/cli/cli_conventions.hpp"
+#include "axo/ident/base/parameter_estimate.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
-#include "axo/ident/motor/parameter_estimate.hpp"
 #include "axo/ident/muscle/session_calibration.hpp"
+#include "axo/ident/optim/solver_logging.hpp"
 #include "axo/ident/run/interrupt.hpp"
-#include "cli_conventions.hpp"
 #ifdef AXO_HAVE_MPI
 #include "axo/ident/run/mpi_start_distribution.hpp"
 #endif
@@ -56,9 +57,9 @@ int main(int argc, char** argv) {
   app.add_option("--polish-iterations", o.polish_iterations,
                  "cmaes-lm, pso-lm: Levenberg-Marquardt iterations per polish (a 4-muscle "
                  "cmaes-lm start polishes twice when the recombination of its candidates muscle "
-                 "by muscle fits better than the best of them, and keeps the better end)")
-      ->check(cli::count_from(1, 100000))
-      ->capture_default_str();
+                 "by muscle fits better than the best of them, and keeps the better end; default: "
+                 "the configuration's search.<model>.polish.iterations, 100)")
+      ->check(cli::count_from(1, 100000));
   app.add_option("--seed", o.seed, "Seed of the whole run")->capture_default_str();
   app.add_option("--threads", o.threads,
                  "Threads evaluating the swarm (default: all cores; results do not depend on it)")

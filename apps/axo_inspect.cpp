@@ -5,13 +5,13 @@
 #include <fstream>
 #include <iostream>
 
+#include "axo/cli/cli_conventions.hpp"
 #include "axo/ident/io/file_summary.hpp"
 #include "axo/ident/io/motor_log.hpp"
 #include "axo/ident/io/number_text.hpp"
 #include "axo/ident/motor/log_screening.hpp"
 #include "axo/ident/motor/motor_fit_config.hpp"
 #include "axo/models/pack/motor_parameters.hpp"
-#include "cli_conventions.hpp"
 
 using namespace axo::ident;
 

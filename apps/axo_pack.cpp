@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "axo/cli/cli_conventions.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/json_schema_check.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
@@ -10,7 +11,6 @@
 #include "axo/ident/io/provenance.hpp"
 #include "axo/models/pack/pack_checksum.hpp"
 #include "axo/models/pack/pack_signature.hpp"
-#include "cli_conventions.hpp"
 
 using namespace axo;
 namespace fs = std::filesystem;

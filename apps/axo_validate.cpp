@@ -4,17 +4,18 @@
 #include <filesystem>
 #include <iostream>
 
+#include "axo/cli/cli_conventions.hpp"
+#include "axo/ident/base/parameter_estimate.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
-#include "axo/ident/motor/parameter_estimate.hpp"
+#include "axo/ident/optim/solver_logging.hpp"
 #include "axo/ident/run/interrupt.hpp"
 #include "axo/ident/validate/pack_validation.hpp"
 #include "axo/ident/validate/svg_plot.hpp"
 #include "axo/ident/validate/validation_report.hpp"
 #include "axo/ident/validate/validation_series.hpp"
-#include "cli_conventions.hpp"
 
 using namespace axo;
 

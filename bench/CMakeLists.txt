@@ -12,9 +12,8 @@ target_link_libraries(objective_bench PRIVATE axo::ident benchmark::benchmark)
 target_compile_definitions(objective_bench PRIVATE AXO_BENCH_SOURCE_DIR="${AXO_SOURCE_DIR}")
 # axo-bench calibration. PaGMO is a benchmark-only dependency (libpagmo-dev), never
 # linked into the tools; without it the command runs our optimizers only.
-add_executable(axo-bench axo_bench.cpp)
-target_link_libraries(axo-bench PRIVATE axo::ident CLI11::CLI11 axo_version)
-target_include_directories(axo-bench PRIVATE ${AXO_SOURCE_DIR}/apps)
+add_executable(axo-bench axo_bench.cpp bench_support.cpp calibration_bench.cpp parallel_bench.cpp)
+target_link_libraries(axo-bench PRIVATE axo::ident axo::cli)
 find_package(Pagmo CONFIG QUIET)
 if(Pagmo_FOUND)
   target_link_libraries(axo-bench PRIVATE Pagmo::pagmo)

@@ -4,11 +4,11 @@
 // (one thread each).
 #include <benchmark/benchmark.h>
 
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/io/provenance.hpp"
-#include "axo/ident/muscle/muscle_fit_problem.hpp"
 #include "axo/ident/muscle/muscle_objective.hpp"
+#include "axo/ident/muscle/muscle_optimizer_adaptor.hpp"
 #include "axo/ident/optim/least_squares_polish.hpp"
-#include "axo/ident/optim/random_stream.hpp"
 
 using namespace axo::ident;
 
@@ -22,7 +22,7 @@ struct Fixture {
     data = load_calibration_data(
         std::string(AXO_BENCH_SOURCE_DIR) + "/datasets/synthetic/wearer/session.json",
         thesis_muscle_model(model));
-    const MuscleCalibrationProblem p(data);
+    const ReferenceMuscleObjective p(data);
     RandomStream rng(3);
     while (xs.size() < kObjectiveLanes) {
       std::vector<double> x(p.dimension());
@@ -41,7 +41,7 @@ Fixture& fixture(const std::string& model) {
 
 void BM_Reference(benchmark::State& state, const std::string& model) {
   Fixture& f = fixture(model);
-  const MuscleCalibrationProblem p(f.data);
+  const ReferenceMuscleObjective p(f.data);
   std::size_t k = 0;
   for (auto _ : state) benchmark::DoNotOptimize(p(f.xs[k++ % f.xs.size()]));
   state.counters["ns_per_sample_muscle"] = benchmark::Counter(
@@ -51,7 +51,7 @@ void BM_Reference(benchmark::State& state, const std::string& model) {
 
 void BM_Kernel(benchmark::State& state, const std::string& model) {
   Fixture& f = fixture(model);
-  const MuscleObjective obj(f.data);
+  const FastMuscleObjective obj(f.data);
   std::vector<const double*> ptr;
   for (const auto& x : f.xs) ptr.push_back(x.data());
   Evaluation out[kObjectiveLanes];
@@ -68,8 +68,8 @@ void BM_Kernel(benchmark::State& state, const std::string& model) {
 /// (forward_difference_steps: every free parameter, the delays held).
 void BM_Jacobian(benchmark::State& state, const std::string& model, bool whole) {
   Fixture& f = fixture(model);
-  const MuscleObjective obj(f.data);
-  const MuscleFitProblem problem(obj, f.data.setup);
+  const FastMuscleObjective obj(f.data);
+  const MuscleOptimizerAdaptor problem(obj, f.data.setup);
   const std::vector<double>& x = f.xs[0];
   const auto [columns, steps] = difference_columns(problem, x);
   std::vector<double> r(obj.fit_samples());

@@ -20,13 +20,13 @@ add_library(axo_fuzz_code STATIC
   ${AXO_SOURCE_DIR}/libident/src/io/provenance.cpp
   ${AXO_SOURCE_DIR}/libident/src/io/pack_file.cpp
   ${AXO_SOURCE_DIR}/libident/src/io/number_text.cpp
-  ${AXO_SOURCE_DIR}/libmodels/src/arm/arm_link_config.cpp
-  ${AXO_SOURCE_DIR}/libmodels/src/arm/arm_log_format.cpp
-  ${AXO_SOURCE_DIR}/libmodels/src/arm/emg_source.cpp
-  ${AXO_SOURCE_DIR}/libmodels/src/arm/escon_protocol.cpp
-  ${AXO_SOURCE_DIR}/libmodels/src/arm/trajectory_check.cpp
-  ${AXO_SOURCE_DIR}/libmodels/src/arm/trajectory_file.cpp
-  ${AXO_SOURCE_DIR}/libmodels/src/arm/e3_protocol.cpp
+  ${AXO_SOURCE_DIR}/libarm/src/arm_link_config.cpp
+  ${AXO_SOURCE_DIR}/libarm/src/arm_log_format.cpp
+  ${AXO_SOURCE_DIR}/libarm/src/emg_source.cpp
+  ${AXO_SOURCE_DIR}/libarm/src/escon_protocol.cpp
+  ${AXO_SOURCE_DIR}/libarm/src/trajectory_check.cpp
+  ${AXO_SOURCE_DIR}/libarm/src/trajectory_file.cpp
+  ${AXO_SOURCE_DIR}/libarm/src/e3_protocol.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/pack/motor_parameters.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/pack/muscle_parameters.cpp
   ${AXO_SOURCE_DIR}/libmodels/src/pack/pack_checksum.cpp
@@ -44,12 +44,13 @@ add_library(axo_fuzz_code STATIC
 target_compile_options(axo_fuzz_code PUBLIC ${AXO_SAN} -fsanitize=fuzzer-no-link -g -O1)
 target_compile_definitions(axo_fuzz_code PUBLIC AXO_VERSION="${PROJECT_VERSION}" CSV_IO_NO_THREAD)
 target_include_directories(axo_fuzz_code PUBLIC ${AXO_SOURCE_DIR}/libident/include
-                                                ${AXO_SOURCE_DIR}/libmodels/include)
+                                                ${AXO_SOURCE_DIR}/libmodels/include
+                                                ${AXO_SOURCE_DIR}/libarm/include)
 target_include_directories(axo_fuzz_code SYSTEM PRIVATE ${FCCP_INCLUDE_DIR} ${VALIJSON_INCLUDE_DIR})
 target_link_libraries(axo_fuzz_code PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                                            PkgConfig::SODIUM Threads::Threads)
 file(READ ${AXO_SOURCE_DIR}/configs/arm-link.json AXO_ARM_LINK_JSON)
-configure_file(${AXO_SOURCE_DIR}/libmodels/src/arm/default_arm_link.cpp.in
+configure_file(${AXO_SOURCE_DIR}/libarm/src/default_arm_link.cpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/default_arm_link.cpp @ONLY)
 target_sources(axo_fuzz_code PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_arm_link.cpp)
 foreach(t motor_log input_log controller_log myo_emg myo_imu kincom_export session_manifest pack

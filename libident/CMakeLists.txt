@@ -4,6 +4,7 @@
 # calibration; optim/ the optimizers; validate/ pack validation and reports; run/ interrupts and
 # progress. Ceres, NLopt and SUNDIALS are private: no public header includes them.
 add_library(axo_ident
+  src/base/residual_correlation.cpp
   src/io/atomic_file.cpp
   src/io/controller_log.cpp
   src/io/file_summary.cpp
@@ -28,21 +29,23 @@ add_library(axo_ident
   src/motor/motor_fit_config.cpp
   src/motor/motor_fit_run.cpp
   src/motor/motor_pack.cpp
-  src/motor/parameter_estimate.cpp
   src/muscle/fourier_resample.cpp
   src/muscle/kincom_alignment.cpp
   src/muscle/kincom_zero_readings.cpp
   src/muscle/muscle_calibration.cpp
   src/muscle/muscle_calibration_run.cpp
   src/muscle/muscle_exercise_model.cpp
+  src/muscle/muscle_fit_config.cpp
   src/muscle/muscle_objective.cpp
   src/muscle/muscle_objective_kernel.cpp
   src/muscle/muscle_pack.cpp
-  src/muscle/muscle_fit_problem.cpp
+  src/muscle/muscle_optimizer_adaptor.cpp
   src/muscle/muscle_polish.cpp
   src/muscle/muscle_prior.cpp
   src/muscle/session_calibration.cpp
   src/optim/box_least_squares.cpp
+  src/optim/ceres_statistics.cpp
+  src/optim/solver_logging.cpp
   src/optim/cma_es.cpp
   src/optim/least_squares_polish.cpp
   src/optim/methods.cpp
@@ -53,9 +56,12 @@ add_library(axo_ident
   src/run/interrupt.cpp
   src/run/progress_meter.cpp
   src/run/worker_pool.cpp
+  src/scenarios/scenario_checks.cpp
+  src/scenarios/scenario_harness.cpp
+  src/scenarios/scenario_report.cpp
+  src/scenarios/scenario_table.cpp
   src/sim/arm_plant.cpp
   src/sim/arm_simulation.cpp
-  src/sim/controller_scenarios.cpp
   src/sim/cvodes_integrator.cpp
   src/sim/joint_simulation.cpp
   src/sim/measurement_model.cpp

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The deployable runtime, built and tested three ways; part of scripts/test.sh.
-#  1. The runtime-only build (cmake -DAXO_RUNTIME_ONLY=ON): libmodels, axo-arm without --link sim,
+#  1. The runtime-only build (cmake -DAXO_RUNTIME_ONLY=ON): libmodels, libarm, axo-arm without --link sim,
 #     the runtime tests; no Ceres, SUNDIALS or NLopt looked for or linked (checked).
 #  2. cmake --install into a temporary prefix, then a small consumer built against it with
 #     find_package(axo_runtime).

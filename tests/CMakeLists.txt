@@ -28,7 +28,8 @@ if(CLANG_FORMAT)
   file(GLOB_RECURSE AXO_FORMATTED_SOURCES CONFIGURE_DEPENDS
        ${AXO_SOURCE_DIR}/apps/*.cpp ${AXO_SOURCE_DIR}/apps/*.hpp ${AXO_SOURCE_DIR}/bench/*.cpp
        ${AXO_SOURCE_DIR}/fuzz/*.cpp ${AXO_SOURCE_DIR}/tests/*.cpp ${AXO_SOURCE_DIR}/tests/*.hpp ${AXO_SOURCE_DIR}/libident/*.cpp ${AXO_SOURCE_DIR}/libident/*.hpp
-       ${AXO_SOURCE_DIR}/libmodels/*.cpp ${AXO_SOURCE_DIR}/libmodels/*.hpp)
+       ${AXO_SOURCE_DIR}/libmodels/*.cpp ${AXO_SOURCE_DIR}/libmodels/*.hpp
+       ${AXO_SOURCE_DIR}/libarm/*.cpp ${AXO_SOURCE_DIR}/libarm/*.hpp)
   add_test(NAME clang_format
            COMMAND ${CLANG_FORMAT} --dry-run -Werror --style=file ${AXO_FORMATTED_SOURCES}
            WORKING_DIRECTORY ${AXO_SOURCE_DIR})
@@ -127,6 +128,11 @@ if(TARGET _axo)
     "PYTHONPATH=${AXO_PYTHON_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
 endif()
 
+# Floors only point down: no include of a folder on a floor above (docs/design/architecture.md).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME layering COMMAND ${Python3_EXECUTABLE} ${AXO_SOURCE_DIR}/scripts/check_layering.py
+                                 ${AXO_SOURCE_DIR})
+endif()
 # The repository's text speaks of the code: no session, stop or issue numbers in tracked files.
 add_test(NAME history_words COMMAND bash ${AXO_SOURCE_DIR}/scripts/check_history_words.sh
                                     ${AXO_SOURCE_DIR})

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/base/random_stream.hpp"
 
 using namespace axo::ident;
 

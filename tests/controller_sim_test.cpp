@@ -6,7 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "axo/ident/sim/controller_scenarios.hpp"
+#include "axo/ident/scenarios/controller_scenarios.hpp"
 #include "axo/ident/synth/synthetic_session.hpp"
 #include "support/process.hpp"
 

@@ -11,10 +11,10 @@
 #include <fstream>
 #include <thread>
 
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/io/kincom_export.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
-#include "axo/ident/optim/random_stream.hpp"
 #include "support/golden.hpp"
 #include "support/process.hpp"
 

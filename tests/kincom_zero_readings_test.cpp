@@ -39,7 +39,7 @@ Measured measure(double force_noise_N) {
   }
   const MuscleModelSetup setup = thesis_muscle_model("2-muscle");
   const CalibrationData data = load_calibration_data(dir / "session.json", setup);
-  const MuscleObjective objective(data);
+  const FastMuscleObjective objective(data);
   const std::vector<double> x = encode(truth, setup);
   m.split = split_at_zero_readings(objective, x);
   m.objective_mse = objective(x).objective;
@@ -78,7 +78,7 @@ TEST(KinComZeroReadings, RefusesAPointOfTheWrongSize) {
   for (const auto& [name, text] : s.files) dir.write(name, text);
   const CalibrationData data =
       load_calibration_data(dir / "session.json", thesis_muscle_model("2-muscle"));
-  const MuscleObjective objective(data);
+  const FastMuscleObjective objective(data);
   try {
     split_at_zero_readings(objective, std::vector<double>(5, 0.5));
     ADD_FAILURE() << "a point of 5 values was accepted";

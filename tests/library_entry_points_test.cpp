@@ -2,6 +2,9 @@
 // entry point on its own, against the bundled dataset or a closed form.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "axo/ident/io/file_summary.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/pack_file.hpp"
@@ -11,6 +14,7 @@
 #include "axo/ident/synth/synthetic_lab.hpp"
 #include "axo/ident/validate/pack_validation.hpp"
 #include "support/golden.hpp"
+#include "support/process.hpp"
 
 using namespace axo::ident;
 
@@ -35,24 +39,48 @@ TEST(LibraryEntryPoints, TheRecordedCommandLeavesOutOneOptionAndItsValue) {
 }
 
 TEST(LibraryEntryPoints, CalibrationSettingsAreTheMethodsDefaultsWithTheUsersOverrides) {
-  const CalibrationRunSettings d = calibration_settings("cmaes-lm", "2-muscle", {});
-  EXPECT_EQ(d.method, "cmaes-lm");
-  EXPECT_EQ(d.starts, 1);
-  EXPECT_EQ(d.cmaes.max_evaluations, 10000);
-  EXPECT_EQ(d.cmaes.run_evaluations, 5000);
-  EXPECT_EQ(d.cmaes.early_fit_samples, 4000u);
-  EXPECT_EQ(d.cmaes.early_min_record_samples, 2000u);
-  const CalibrationRunSettings four = calibration_settings("cmaes-lm", "4-muscle", {});
-  EXPECT_EQ(four.cmaes.max_evaluations, 120000);
-  EXPECT_EQ(four.cmaes.run_evaluations, 20000);
-  EXPECT_TRUE(four.cmaes.diagonal);
-  EXPECT_TRUE(d.cmaes.diagonal);
-  EXPECT_EQ(four.cmaes.early_fit_samples, 2000u);
-  EXPECT_EQ(four.cmaes.early_min_record_samples, 1000u);
-  EXPECT_TRUE(four.cmaes.early_projection);
-  EXPECT_TRUE(d.cmaes.early_projection);
-  EXPECT_EQ(four.polish_screen_iterations, 10);
-  EXPECT_TRUE(four.polish_recombination);
+  // The tuned defaults are configs/fit-muscle.json's `search` block, read here from the file
+  // itself: what the tool runs is what the configuration says, for both models.
+  std::ifstream in((axo::test::source_dir() / "configs/fit-muscle.json").string());
+  ASSERT_TRUE(in) << "configs/fit-muscle.json not readable";
+  const nlohmann::json file = nlohmann::json::parse(in);
+  for (const char* model : {"2-muscle", "4-muscle"}) {
+    SCOPED_TRACE(model);
+    const nlohmann::json& want = file.at("search").at(model);
+    const CalibrationRunSettings d = calibration_settings("cmaes-lm", model, {});
+    EXPECT_EQ(d.method, "cmaes-lm");
+    EXPECT_EQ(d.starts, 1);
+    const nlohmann::json& c = want.at("cmaes");
+    EXPECT_EQ(d.cmaes.population, c.at("population").get<int>());
+    EXPECT_EQ(d.cmaes.initial_step, c.at("initial_step").get<double>());
+    EXPECT_EQ(d.cmaes.diagonal, c.at("diagonal").get<bool>());
+    EXPECT_EQ(d.cmaes.early_projection, c.at("early_projection").get<bool>());
+    EXPECT_EQ(d.cmaes.max_evaluations, c.at("max_evaluations").get<long>());
+    EXPECT_EQ(d.cmaes.run_evaluations, c.at("run_evaluations").get<long>());
+    EXPECT_EQ(d.cmaes.early_fit_samples, c.at("early_fit_samples").get<std::size_t>());
+    EXPECT_EQ(d.cmaes.early_min_record_samples,
+              c.at("early_min_record_samples").get<std::size_t>());
+    EXPECT_EQ(d.pso.generations, want.at("pso").at("generations").get<int>());
+    EXPECT_EQ(d.polish_iterations, want.at("polish").at("iterations").get<int>());
+    EXPECT_EQ(d.polish_screen_iterations, want.at("polish").at("screen_iterations").get<int>());
+    EXPECT_EQ(d.polish_recombination, want.at("polish").at("recombination").get<bool>());
+  }
+  // A user's --config changes the search the tool runs (and so the checkpoint's identity).
+  axo::test::TempDir dir;
+  const std::string patch =
+      dir.write("search.json", R"({"search": {"2-muscle": {"cmaes": {"population": 12}}}})");
+  EXPECT_EQ(load_muscle_fit_config("2-muscle", patch).search.cmaes.population, 12);
+  EXPECT_EQ(load_muscle_fit_config("4-muscle", patch).search.cmaes.population,
+            file.at("search").at("4-muscle").at("cmaes").at("population").get<int>());
+  const std::string wrong =
+      dir.write("wrong.json", R"({"search": {"2-muscle": {"cmaes": {"populaton": 12}}}})");
+  EXPECT_THROW(load_muscle_fit_config("2-muscle", wrong), InputError);
+  const std::string zero =
+      dir.write("zero.json", R"({"search": {"2-muscle": {"cmaes": {"run_evaluations": 0}}}})");
+  EXPECT_NE(refusal([&] {
+              load_muscle_fit_config("2-muscle", zero);
+            }).find("search.2-muscle.cmaes.run_evaluations"),
+            std::string::npos);
   EXPECT_EQ(calibration_settings("pso", "2-muscle", {}).starts, 200);
   CalibrationOverrides o;
   o.starts = 3;

@@ -7,12 +7,12 @@
 #include <fstream>
 #include <iostream>
 
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/current_reconstruction.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
 #include "axo/ident/motor/motor_fit_run.hpp"
-#include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/sim/joint_simulation.hpp"
 #include "axo/ident/sim/joint_velocity_simulator.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"

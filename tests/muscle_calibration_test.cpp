@@ -30,7 +30,7 @@ TEST(MuscleCalibration, TheTruthIsFeasibleAndExplainsTheFitExercises) {
   // The same pooled definition; the files round arrival times to 1 us, which moves a rate over
   // ~87 s of pooled span by at most 80 Hz x 1e-6 s / 87 s = 1e-6 Hz.
   EXPECT_NEAR(data.emg_rate_Hz, truth->emg_rate_Hz, 1e-6);
-  const MuscleCalibrationProblem problem(data);
+  const ReferenceMuscleObjective problem(data);
   ASSERT_EQ(problem.dimension(), 52u);
   const std::vector<double> x = encode(*truth, setup);
   const Evaluation e = problem(x);
@@ -57,7 +57,7 @@ TEST(MuscleCalibration, ConstraintViolationsFollowModelSectionSix) {
 TEST(MuscleCalibration, PsoImprovesOnItsFirstSwarmTheSameWayForAnyThreadCount) {
   const MuscleModelSetup setup = thesis_muscle_model("2-muscle");
   const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
-  const MuscleCalibrationProblem problem(data);
+  const ReferenceMuscleObjective problem(data);
   PsoSettings s;
   s.particles = 8;
   s.neighbours = 2;
@@ -91,8 +91,8 @@ TEST(MuscleCalibration, ThesisModeResamplesOntoTheKinComGrid) {
   four.thesis_emg_mode = true;
   const CalibrationData thesis = load_calibration_data(kWearer + "/session.json", four);
   const auto x = encode(*truth, four);
-  EXPECT_GT(MuscleCalibrationProblem(thesis)(x).objective,
-            MuscleCalibrationProblem(causal)(x).objective);
+  EXPECT_GT(ReferenceMuscleObjective(thesis)(x).objective,
+            ReferenceMuscleObjective(causal)(x).objective);
 }
 
 TEST(MuscleFitConfig, BoundsDefaultToTheTableAndAreOverriddenByNameOnly) {

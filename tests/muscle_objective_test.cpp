@@ -1,4 +1,4 @@
-// The fast objective against the straightforward reference (MuscleCalibrationProblem,
+// The fast objective against the straightforward reference (ReferenceMuscleObjective,
 // which steps libmodels' MuscleTorqueModel): equal to a relative 1e-9 on random parameter sets
 // inside the bounds, for both models, whatever lane or batch a candidate runs in; the projection
 // of the forces against direct evaluations.
@@ -9,9 +9,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "axo/ident/muscle/muscle_fit_problem.hpp"
+#include "axo/ident/base/random_stream.hpp"
+#include "axo/ident/muscle/muscle_optimizer_adaptor.hpp"
 #include "axo/ident/optim/least_squares_polish.hpp"
-#include "axo/ident/optim/random_stream.hpp"
 #include "axo/models/hill_parameter_table.hpp"
 #include "support/golden.hpp"
 
@@ -23,7 +23,7 @@ namespace {
 const std::string kWearer = (test::source_dir() / "datasets/synthetic/wearer").string();
 
 /// A random feasible point inside the bounds (rejection on the constraints).
-std::vector<double> random_feasible(const MuscleCalibrationProblem& p, RandomStream& rng) {
+std::vector<double> random_feasible(const ReferenceMuscleObjective& p, RandomStream& rng) {
   const auto lo = p.lower(), hi = p.upper();
   for (;;) {
     std::vector<double> x(lo.size());
@@ -39,8 +39,8 @@ class ObjectiveAgainstReference : public ::testing::TestWithParam<std::string> {
 TEST_P(ObjectiveAgainstReference, EqualToRelativeOneInABillion) {
   const MuscleModelSetup setup = thesis_muscle_model(GetParam());
   const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
-  const MuscleCalibrationProblem reference(data);
-  const MuscleObjective fast(data);
+  const ReferenceMuscleObjective reference(data);
+  const FastMuscleObjective fast(data);
   ASSERT_EQ(fast.dimension(), reference.dimension());
   RandomStream rng(derive_seed(7, GetParam()));
   std::vector<std::vector<double>> xs;
@@ -95,10 +95,10 @@ INSTANTIATE_TEST_SUITE_P(Models, ObjectiveAgainstReference,
                          ::testing::Values("2-muscle", "4-muscle"),
                          [](const auto& info) { return info.param.substr(0, 1) + "muscle"; });
 
-TEST(MuscleObjective, RefusesBadArguments) {
+TEST(FastMuscleObjective, RefusesBadArguments) {
   const CalibrationData data =
       load_calibration_data(kWearer + "/session.json", thesis_muscle_model("2-muscle"));
-  const MuscleObjective fast(data);
+  const FastMuscleObjective fast(data);
   EXPECT_THROW(fast(std::vector<double>(25, 0.5)), std::invalid_argument);
   std::vector<double> x(26, 0.5);
   const double* p = x.data();
@@ -107,14 +107,14 @@ TEST(MuscleObjective, RefusesBadArguments) {
   EXPECT_THROW(fast.evaluate(&p, 9, &e), std::invalid_argument);
 }
 
-TEST(MuscleObjective, PopulationOnThePoolIsBitIdenticalForAnyThreadCount) {
+TEST(FastMuscleObjective, PopulationOnThePoolIsBitIdenticalForAnyThreadCount) {
   // One task per (batch, fit exercise) on the persistent pool: the objective and the residuals of
   // every candidate must not change in the last bit with the thread count, and must equal
   // evaluate() and fit_residuals() batch by batch.
   const MuscleModelSetup setup = thesis_muscle_model("4-muscle");
   const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
-  const MuscleCalibrationProblem reference(data);
-  const MuscleObjective fast(data);
+  const ReferenceMuscleObjective reference(data);
+  const FastMuscleObjective fast(data);
   RandomStream rng(11);
   std::vector<std::vector<double>> xs;
   for (int k = 0; k < 19; ++k) xs.push_back(random_feasible(reference, rng));
@@ -164,7 +164,7 @@ TEST(MuscleObjective, PopulationOnThePoolIsBitIdenticalForAnyThreadCount) {
   EXPECT_NEAR(se / static_cast<double>(N), by_batch[0].objective, 1e-12 * by_batch[0].objective);
 }
 
-TEST(MuscleObjective, JacobianFromOneMusclesShareIsTheWholePointsDifference) {
+TEST(FastMuscleObjective, JacobianFromOneMusclesShareIsTheWholePointsDifference) {
   // The polish's forward differences from one-muscle kernel runs (fit_residuals_and_differences)
   // against the independent path, the problem's default that simulates every moved point whole:
   // the residuals at x to rounding (the shares' sum), each column to the rounding of the
@@ -172,9 +172,9 @@ TEST(MuscleObjective, JacobianFromOneMusclesShareIsTheWholePointsDifference) {
   for (const std::string model : {"2-muscle", "4-muscle"}) {
     const MuscleModelSetup setup = thesis_muscle_model(model);
     const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
-    const MuscleCalibrationProblem reference(data);
-    const MuscleObjective fast(data);
-    const MuscleFitProblem problem(fast, setup);
+    const ReferenceMuscleObjective reference(data);
+    const FastMuscleObjective fast(data);
+    const MuscleOptimizerAdaptor problem(fast, setup);
     RandomStream rng(model == "2-muscle" ? 21 : 22);
     const std::vector<double> x = random_feasible(reference, rng);
     // The polish's step rule, at a coarser fraction so that rounding is a smaller share.
@@ -231,7 +231,7 @@ TEST(MuscleObjective, JacobianFromOneMusclesShareIsTheWholePointsDifference) {
   }
   const MuscleModelSetup setup = thesis_muscle_model("2-muscle");
   const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
-  const MuscleObjective fast(data);
+  const FastMuscleObjective fast(data);
   std::vector<double> r(fast.fit_samples()), c(fast.fit_samples());
   const std::vector<double> x(fast.dimension(), 0.5);
   EXPECT_THROW(fast.fit_residuals_and_differences(x.data(), {26}, {1e-6}, r.data(), {c.data()}, 1),
@@ -242,15 +242,15 @@ TEST(MuscleObjective, JacobianFromOneMusclesShareIsTheWholePointsDifference) {
                std::invalid_argument);
 }
 
-TEST(MuscleObjective, ProjectedForcesFitBestAndScoreAsTheirPoint) {
+TEST(FastMuscleObjective, ProjectedForcesFitBestAndScoreAsTheirPoint) {
   // Variable projection of the forces: the projected objective of x is the direct objective of x
   // with the forces it chose, no choice of forces inside the bounds scores lower, and x's own
   // forces do not matter (the torque is linear in them).
   const MuscleModelSetup setup = thesis_muscle_model("4-muscle");
   const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
-  const MuscleCalibrationProblem reference(data);
-  const MuscleObjective fast(data);
-  const MuscleFitProblem given(fast, setup), projected(fast, setup, ForceHandling::projected);
+  const ReferenceMuscleObjective reference(data);
+  const FastMuscleObjective fast(data);
+  const MuscleOptimizerAdaptor given(fast, setup), projected(fast, setup, ForceHandling::projected);
   const auto lo = given.lower(), hi = given.upper();
   std::vector<double> F_lo, F_hi;
   std::vector<std::size_t> at;
@@ -321,15 +321,15 @@ TEST(MuscleObjective, ProjectedForcesFitBestAndScoreAsTheirPoint) {
   EXPECT_EQ(F[2], bad[at[2]]);
 }
 
-TEST(MuscleObjective, RecombinationIsTheBestOfEveryChoiceScoredWhole) {
+TEST(FastMuscleObjective, RecombinationIsTheBestOfEveryChoiceScoredWhole) {
   // Muscle by muscle recombination: every choice of one point per muscle, built as a
   // whole point and scored by the whole-point kernel with the forces projected, against the one
   // Gram matrix of the shares that best_muscle_combination scores them from.
   const MuscleModelSetup setup = thesis_muscle_model("4-muscle");
   const CalibrationData data = load_calibration_data(kWearer + "/session.json", setup);
-  const MuscleCalibrationProblem reference(data);
-  const MuscleObjective fast(data);
-  const MuscleFitProblem given(fast, setup);
+  const ReferenceMuscleObjective reference(data);
+  const FastMuscleObjective fast(data);
+  const MuscleOptimizerAdaptor given(fast, setup);
   const auto lo = given.lower(), hi = given.upper();
   std::vector<double> F_lo, F_hi;
   for (std::size_t m = 0; m < 4; ++m) {

@@ -42,7 +42,7 @@ const Session& session() {
 
 TEST(MusclePolish, ComesBackFromAPerturbedTruth) {
   const Session& s = session();
-  const MuscleObjective obj(s.data);
+  const FastMuscleObjective obj(s.data);
   const std::vector<double> xt = encode(s.truth, s.data.setup);
   const double at_truth = obj(xt).objective;
   std::vector<double> x = xt;
@@ -73,7 +73,7 @@ TEST(MusclePolish, ComesBackFromAPerturbedTruth) {
 
 TEST(MusclePolish, MarginalErrorsBoundConditionalOnesAndAFlatParameterIsFlagged) {
   const Session& s = session();
-  const MuscleObjective obj(s.data);
+  const FastMuscleObjective obj(s.data);
   std::vector<double> x = encode(s.truth, s.data.setup);
   // With S_PE at 20 the passive force is F_PEmax / (e^20 - 1) (e^(20 dl / dL) - 1): negligible
   // unless dl nears dL, so L_max (which sets only dL) has no visible effect.

@@ -30,8 +30,8 @@ double recover(const std::string& manifest, const runtime::MuscleRuntimeConfig& 
                const std::string& model) {
   const MuscleModelSetup setup = thesis_muscle_model(model);
   const CalibrationData data = load_calibration_data(manifest, setup);
-  const MuscleCalibrationProblem problem(data);
-  const MuscleObjective obj(data);
+  const ReferenceMuscleObjective problem(data);
+  const FastMuscleObjective obj(data);
   CalibrationRunSettings s = default_calibration_settings("cmaes-lm", model);
   s.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<bool> stop{false};

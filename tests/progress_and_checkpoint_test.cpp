@@ -122,7 +122,7 @@ TEST(StopFlag, EndsACalibrationWithinOneGenerationKeepingFinishedStarts) {
   const std::string manifest =
       (axo::test::source_dir() / "datasets/synthetic/wearer/session.json").string();
   const CalibrationData data = load_calibration_data(manifest, thesis_muscle_model("2-muscle"));
-  const MuscleCalibrationProblem problem(data);
+  const ReferenceMuscleObjective problem(data);
   CalibrationRunSettings s = default_calibration_settings("cmaes-lm", "2-muscle");
   s.starts = 3;
   s.cmaes.max_evaluations = 400;

@@ -12,9 +12,9 @@
 #include <optional>
 
 #include "allocation_counter.hpp"
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
-#include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/models/pack/pack_checksum.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"

@@ -5,13 +5,13 @@
 #include <random>
 #include <thread>
 
+#include "axo/ident/base/parameter_estimate.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/json_schema_check.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/motor_fit_run.hpp"
-#include "axo/ident/motor/parameter_estimate.hpp"
 #include "axo/ident/muscle/session_calibration.hpp"
 #include "axo/ident/validate/pack_validation.hpp"
 #include "axo/models/pack/pack_checksum.hpp"

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "axo/ident/base/residual_correlation.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
@@ -19,8 +20,8 @@
 #include "axo/models/nmse.hpp"
 #include "axo/models/pack/motor_parameter_table.hpp"
 #include "axo/models/pack/pack_envelope.hpp"
-#include "motor/ceres_statistics.hpp"
 #include "motor/ceres_stop.hpp"
+#include "optim/ceres_statistics.hpp"
 
 namespace axo::ident {
 
@@ -292,19 +293,11 @@ double residual_weight(ceres::Problem& problem, const std::vector<ceres::Residua
   std::vector<double> r;
   double cost = 0;
   problem.Evaluate(eval, &cost, &r, nullptr, nullptr);
-  double ss = 0, num = 0;
-  std::size_t off = 0;
-  for (std::size_t n : sizes) {
-    for (std::size_t k = 0; k < n; ++k) {
-      ss += r[off + k] * r[off + k];
-      if (k >= 2) num += r[off + k] * r[off + k - 2];  // lag 1 of the same joint
-    }
-    off += n;
-  }
-  const double rho = ss > 0 ? std::clamp(num / ss, 0.0, 0.999) : 0.0;
-  const double var = ss / static_cast<double>(r.size()) / (current_weight * current_weight);
-  const double inflation = (1 + rho) / (1 - rho);
-  return 1.0 / std::sqrt(var * inflation);
+  // The two joints' residuals are interleaved sample by sample: stride 2 is lag 1 of one joint.
+  const ResidualCorrelation correlation = residual_correlation(r, sizes, 2);
+  const double var = correlation.sum_of_squares / static_cast<double>(r.size()) /
+                     (current_weight * current_weight);
+  return 1.0 / std::sqrt(var * correlation.variance_inflation);
 }
 
 /// Solves with the arm refit's options; Ctrl-C stops it (ceres_stop.hpp).

@@ -16,8 +16,8 @@
 #include "axo/models/current_monitor.hpp"
 #include "axo/models/driver_velocity_filter.hpp"
 #include "axo/models/nmse.hpp"
-#include "motor/ceres_statistics.hpp"
 #include "motor/ceres_stop.hpp"
+#include "optim/ceres_statistics.hpp"
 
 namespace axo::ident {
 

@@ -5,7 +5,7 @@
 
 namespace axo::ident {
 
-ZeroReadingSplit split_at_zero_readings(const MuscleObjective& objective,
+ZeroReadingSplit split_at_zero_readings(const FastMuscleObjective& objective,
                                         const std::vector<double>& x) {
   if (x.size() != objective.dimension())
     throw std::invalid_argument("split_at_zero_readings: x has " + std::to_string(x.size()) +

@@ -17,105 +17,6 @@
 
 namespace axo::ident {
 
-namespace {
-
-/// The configuration's JSON Schema: its keys, and `lower` / `upper` by the Hill table's names, so
-/// a misspelt key or parameter is refused instead of ignored (the channel map and the bounds'
-/// relations are checked below, naming the field).
-std::string muscle_fit_config_schema() {
-  nlohmann::json bounds = {{"type", "object"},
-                           {"additionalProperties", false},
-                           {"properties", nlohmann::json::object()}};
-  for (const models::HillParameterInfo& f : models::kHillParameterTable)
-    bounds["properties"][f.name] = {{"type", "number"}};
-  const nlohmann::json number = {{"type", "number"}};
-  const nlohmann::json schema = {
-      {"type", "object"},
-      {"required", {"format", "version", "models", "geometry", "alignment"}},
-      {"additionalProperties", false},
-      {"properties",
-       {{"format", {{"enum", {"axo-fit-muscle-config"}}}},
-        {"version", {{"enum", {1}}}},
-        {"models", {{"type", "object"}}},
-        {"geometry", {{"type", "string"}}},
-        {"lower", bounds},
-        {"upper", bounds},
-        {"alignment",
-         {{"type", "object"},
-          {"additionalProperties", false},
-          {"properties",
-           {{"min_peak", number}, {"min_margin", number}, {"exclusion_s", number}}}}}}}};
-  return schema.dump();
-}
-
-}  // namespace
-
-MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::string& user_path) {
-  nlohmann::json j = configuration_with_patch(default_muscle_fit_config_text(), user_path);
-  const std::string name = user_path.empty() ? "configs/fit-muscle.json (built in)" : user_path;
-  static const std::string schema = muscle_fit_config_schema();
-  check_against_schema(name, j, schema);
-  auto bad = [&](const std::string& field, const std::string& why) -> void {
-    throw InputError(name, 0, "field '" + field + "': " + why);
-  };
-  MuscleFitConfig c;
-  c.source = j;
-  c.setup.model = model;
-  if (!j.contains("models") || !j["models"].contains(model) || !j["models"][model].is_array() ||
-      j["models"][model].empty() || j["models"][model].size() > models::kMaxMuscles)
-    bad("models." + model, "expected a list of 1 to 4 muscles");
-  for (std::size_t k = 0; k < j["models"][model].size(); ++k) {
-    const auto& m = j["models"][model][k];
-    const std::string w = "models." + model + "[" + std::to_string(k) + "]";
-    try {
-      c.setup.muscles.push_back(models::parse_muscle(m.value("name", "")));
-    } catch (const std::invalid_argument& e) {
-      bad(w + ".name", e.what());
-    }
-    const int band = m.value("band", -1), pod = m.value("pod", -1);
-    if (band < 0 || band > 1) bad(w + ".band", "must be 0 or 1");
-    if (pod < 1 || pod > 8) bad(w + ".pod", "must be 1..8");
-    c.setup.channel.emplace_back(band, pod);
-  }
-  try {
-    c.setup.geometry = models::parse_muscle_geometry(j.value("geometry", ""));
-  } catch (const std::invalid_argument& e) {
-    bad("geometry", e.what());
-  }
-  // The bounds default to the table of hill_parameter_table.hpp; `lower` and `upper` may
-  // override any of them by name.
-  for (const char* side : {"lower", "upper"}) {
-    if (!j.contains(side)) continue;
-    if (!j[side].is_object()) bad(side, "expected an object of parameter names");
-    for (const auto& [name, value] : j[side].items()) {
-      const auto* f =
-          std::find_if(models::kHillParameterTable.begin(), models::kHillParameterTable.end(),
-                       [&](const models::HillParameterInfo& i) { return name == i.name; });
-      if (f == models::kHillParameterTable.end())
-        bad(std::string(side) + "." + name, "not a Hill parameter");
-      if (!value.is_number()) bad(std::string(side) + "." + name, "expected a number");
-      const auto k = static_cast<std::size_t>(f->id);
-      (side[0] == 'l' ? c.setup.lower : c.setup.upper)[k] = value.get<double>();
-    }
-  }
-  for (const models::HillParameterInfo& f : models::kHillParameterTable) {
-    const auto k = static_cast<std::size_t>(f.id);
-    if (!(c.setup.lower[k] < c.setup.upper[k]))
-      bad(std::string("lower.") + f.name, "must be below upper");
-  }
-  const auto& al = j.value("alignment", nlohmann::json::object());
-  c.alignment.min_peak = al.value("min_peak", c.alignment.min_peak);
-  c.alignment.min_margin = al.value("min_margin", c.alignment.min_margin);
-  c.alignment.exclusion_s = al.value("exclusion_s", c.alignment.exclusion_s);
-  return c;
-}
-
-MuscleModelSetup thesis_muscle_model(const std::string& model) {
-  if (model != "2-muscle" && model != "4-muscle")
-    throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
-  return load_muscle_fit_config(model).setup;
-}
-
 double muscle_constraint_violation(double C1, double C2, double L_max, double L_CE0,
                                    double L_ts) noexcept {
   double v = std::max(0.0, L_CE0 + L_ts - L_max + 1e-9);
@@ -264,14 +165,14 @@ std::vector<double> MuscleModelSetup::vector_bounds(
   return v;
 }
 
-std::vector<double> MuscleCalibrationProblem::lower() const {
+std::vector<double> ReferenceMuscleObjective::lower() const {
   return data_.setup.vector_bounds(data_.setup.lower);
 }
-std::vector<double> MuscleCalibrationProblem::upper() const {
+std::vector<double> ReferenceMuscleObjective::upper() const {
   return data_.setup.vector_bounds(data_.setup.upper);
 }
 
-runtime::MuscleRuntimeConfig MuscleCalibrationProblem::config(const std::vector<double>& x) const {
+runtime::MuscleRuntimeConfig ReferenceMuscleObjective::config(const std::vector<double>& x) const {
   runtime::MuscleRuntimeConfig c;
   c.model = data_.setup.model;
   c.emg_rate_Hz = data_.emg_rate_Hz;
@@ -288,7 +189,7 @@ runtime::MuscleRuntimeConfig MuscleCalibrationProblem::config(const std::vector<
   return c;
 }
 
-std::vector<double> MuscleCalibrationProblem::torque(const std::vector<double>& x,
+std::vector<double> ReferenceMuscleObjective::torque(const std::vector<double>& x,
                                                      const CalibrationExercise& e) const {
   const runtime::MuscleRuntimeConfig c = config(x);
   std::vector<models::MuscleSpec> specs;
@@ -303,7 +204,7 @@ std::vector<double> MuscleCalibrationProblem::torque(const std::vector<double>& 
   return out;
 }
 
-Evaluation MuscleCalibrationProblem::operator()(const std::vector<double>& x) const {
+Evaluation ReferenceMuscleObjective::operator()(const std::vector<double>& x) const {
   double violation = 0;
   for (std::size_t m = 0; m < data_.setup.muscles.size(); ++m)
     violation += muscle_constraint_violation(&x[models::hill_index(m, models::HillParameter::C1)]);

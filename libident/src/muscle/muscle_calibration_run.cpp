@@ -9,13 +9,13 @@
 #include <optional>
 #include <stdexcept>
 
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/json_infinity.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
-#include "axo/ident/muscle/muscle_fit_problem.hpp"
+#include "axo/ident/muscle/muscle_optimizer_adaptor.hpp"
 #include "axo/ident/optim/least_squares_polish.hpp"
-#include "axo/ident/optim/random_stream.hpp"
 
 namespace axo::ident {
 
@@ -26,51 +26,28 @@ constexpr int kCheckpointVersion = 3;
 }  // namespace
 
 CalibrationRunSettings default_calibration_settings(const std::string& method,
-                                                    const std::string& model) {
+                                                    const std::string& model,
+                                                    const OptimizerSettings& search) {
   if (model != "2-muscle" && model != "4-muscle")
     throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
   CalibrationRunSettings s;
+  static_cast<OptimizerSettings&>(s) = search;
   s.method = optimization_method(method).name;
   s.starts = optimization_method(method).default_starts;
-  s.cmaes.population = 24;
-  s.cmaes.initial_step = 0.5;
-  // Both models' search (docs/results/calibration-speed.md): sep-CMA-ES (a diagonal
-  // covariance, learnt in a run's few hundred generations where the full one is not) on an early
-  // objective, the first part of each of the first two fit exercises (a flexion and an extension),
-  // with the muscles' forces projected out (the torque is linear in them), in runs that each give
-  // the polish a candidate; the polish runs on all the fit samples, so the search's cost does not
-  // grow with the session. 4-muscle (third design, six runs since the cheaper polish): 1000 samples
-  // from each exercise, six runs of 20000 evaluations; with the polish's cheaper Jacobian the two
-  // more runs fit in the 30 s, and reached the floor within 30 s on 35 of 36 (session, seed) pairs
-  // of twelve sessions (seeds 1-3), four runs on 31 of them. 2-muscle: the same sample x muscle
-  // count per evaluation, 2000 samples from each, two runs of 5000; it reached the floor within 5 s
-  // on all 30 pairs of ten sessions (seeds 1-3), the full covariance's 5000 evaluations on 8000
-  // samples on 24 of them.
-  const bool four = model == "4-muscle";
-  s.cmaes.diagonal = true;
-  s.cmaes.early_projection = true;
-  s.cmaes.max_evaluations = four ? 120000 : 10000;
-  s.cmaes.run_evaluations = four ? 20000 : 5000;
-  s.cmaes.early_fit_samples = four ? 2000 : 4000;
-  s.cmaes.early_min_record_samples = four ? 1000 : 2000;
-  // Each CMA-ES restart's best is polished for 10 LM iterations first; the polish goes on from
-  // the best of them.
-  s.polish_screen_iterations = 10;
-  // 4-muscle: the screened candidates' best recombination muscle by muscle
-  // (MuscleFitProblem::recombine_blocks) is polished too, before the best candidate, and the
-  // better end kept; it reached the floor within 30 s on the one session of the table that six
-  // runs did not (the bundled wearer's thesis-protocol session, seed 1) and lowered most final
-  // ratios. Not for 2-muscle: there it changed the final ratios by at most 0.012 and doubled some
-  // runs' wall time (docs/results/calibration-speed.md).
-  s.polish_recombination = four;
-  s.pso.generations = 500;
-  s.polish_iterations = 100;
   return s;
 }
 
+CalibrationRunSettings default_calibration_settings(const std::string& method,
+                                                    const std::string& model) {
+  if (model != "2-muscle" && model != "4-muscle")
+    throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
+  return default_calibration_settings(method, model, load_muscle_fit_config(model).search);
+}
+
 CalibrationRunSettings calibration_settings(const std::string& method, const std::string& model,
-                                            const CalibrationOverrides& o) {
-  CalibrationRunSettings s = default_calibration_settings(method, model);
+                                            const CalibrationOverrides& o,
+                                            const OptimizerSettings& search) {
+  CalibrationRunSettings s = default_calibration_settings(method, model, search);
   if (o.starts > 0) s.starts = o.starts;
   if (o.generations > 0) s.pso.generations = o.generations;
   if (o.evaluations > 0) {
@@ -79,10 +56,17 @@ CalibrationRunSettings calibration_settings(const std::string& method, const std
   }
   s.pso.particles = o.particles;
   s.pso.neighbours = std::min(s.pso.neighbours, s.pso.particles - 1);
-  s.polish_iterations = o.polish_iterations;
+  if (o.polish_iterations > 0) s.polish_iterations = o.polish_iterations;
   s.seed = o.seed;
   s.threads = o.threads;
   return s;
+}
+
+CalibrationRunSettings calibration_settings(const std::string& method, const std::string& model,
+                                            const CalibrationOverrides& o) {
+  if (model != "2-muscle" && model != "4-muscle")
+    throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
+  return calibration_settings(method, model, o, load_muscle_fit_config(model).search);
 }
 
 nlohmann::json optimizer_record(const CalibrationRunSettings& s) {
@@ -177,19 +161,20 @@ namespace {
 struct StartContext {
   const std::atomic<bool>& stop;
   ProgressMode mode;
-  std::string label;                       ///< "start 1/1"
-  const MuscleFitProblem* early{nullptr};  ///< the cheaper early objective, if the method has one
+  std::string label;  ///< "start 1/1"
+  const MuscleOptimizerAdaptor* early{
+      nullptr};  ///< the cheaper early objective, if the method has one
 };
 
 /// The early objective an algorithm of the method asks for (optimizer.hpp early_fit_samples),
 /// built once per run; empty when none asks or the data hold no more samples.
 struct EarlyProblem {
   std::unique_ptr<CalibrationData> data;
-  std::unique_ptr<MuscleObjective> objective;
-  std::unique_ptr<MuscleFitProblem> problem;
+  std::unique_ptr<FastMuscleObjective> objective;
+  std::unique_ptr<MuscleOptimizerAdaptor> problem;
 };
 
-EarlyProblem early_problem(const CalibrationData& full, const MuscleObjective& whole,
+EarlyProblem early_problem(const CalibrationData& full, const FastMuscleObjective& whole,
                            const OptimizerSequence& algorithms) {
   std::size_t samples = 0, min_exercise = 0;
   bool project = false;
@@ -203,8 +188,8 @@ EarlyProblem early_problem(const CalibrationData& full, const MuscleObjective& w
   // A projected search needs its own problem even on data no larger than the early cut.
   if (samples == 0 || (whole.fit_samples() <= samples && !project)) return e;
   e.data = std::make_unique<CalibrationData>(early_calibration_data(full, samples, min_exercise));
-  e.objective = std::make_unique<MuscleObjective>(*e.data);
-  e.problem = std::make_unique<MuscleFitProblem>(
+  e.objective = std::make_unique<FastMuscleObjective>(*e.data);
+  e.problem = std::make_unique<MuscleOptimizerAdaptor>(
       *e.objective, e.data->setup, project ? ForceHandling::projected : ForceHandling::as_given);
   return e;
 }
@@ -229,14 +214,14 @@ struct StartPartial {
 /// The algorithms of the method, one after another on one start, each from the previous one's
 /// best (a local method only from a feasible one); the result is the best seen, its convergence
 /// the algorithms' in turn. Returns the result, or sets `stopped` where the start stood.
-StartResult run_start(const MuscleFitProblem& problem, const CalibrationRunSettings& s,
+StartResult run_start(const MuscleOptimizerAdaptor& problem, const CalibrationRunSettings& s,
                       const OptimizerSequence& algorithms, int start, const StartContext& c,
                       const StartPartial* resume, std::optional<StartPartial>& stopped);
 
 nlohmann::json to_json(const StartResult& r);
 StartResult from_json(const nlohmann::json& j);
 
-StartResult run_start(const MuscleFitProblem& problem, const CalibrationRunSettings& s,
+StartResult run_start(const MuscleOptimizerAdaptor& problem, const CalibrationRunSettings& s,
                       const OptimizerSequence& algorithms, int start, const StartContext& c,
                       const StartPartial* resume, std::optional<StartPartial>& stopped) {
   StartResult acc{start, {}, {}, 0, {}, {}, {}};
@@ -446,12 +431,12 @@ std::string checkpoint_summary(const CalibrationCheckpoint& c) {
   return out;
 }
 
-CalibrationRun run_calibration(const MuscleCalibrationProblem& p, const CalibrationRunSettings& s,
+CalibrationRun run_calibration(const ReferenceMuscleObjective& p, const CalibrationRunSettings& s,
                                const CalibrationCheckpoint& checkpoint,
                                const std::atomic<bool>& stop, ProgressMode progress) {
   CalibrationRun run;
-  const MuscleObjective fast(p.data());
-  const MuscleFitProblem problem(fast, p.data().setup);
+  const FastMuscleObjective fast(p.data());
+  const MuscleOptimizerAdaptor problem(fast, p.data().setup);
   const OptimizerSequence algorithms = optimization_method(s.method).build(s);
   const EarlyProblem early = early_problem(p.data(), fast, algorithms);
   run.starts = checkpoint.finished;
@@ -511,14 +496,14 @@ std::string start_checkpoint_path(const std::string& folder, int start) {
   return (std::filesystem::path(folder) / name).string();
 }
 
-CalibrationRun run_calibration_distributed(const MuscleCalibrationProblem& p,
+CalibrationRun run_calibration_distributed(const ReferenceMuscleObjective& p,
                                            const CalibrationRunSettings& s,
                                            const std::string& folder,
                                            const nlohmann::json& identity,
                                            const StartDistribution& d,
                                            const std::atomic<bool>& stop, ProgressMode progress) {
-  const MuscleObjective fast(p.data());
-  const MuscleFitProblem problem(fast, p.data().setup);
+  const FastMuscleObjective fast(p.data());
+  const MuscleOptimizerAdaptor problem(fast, p.data().setup);
   const OptimizerSequence algorithms = optimization_method(s.method).build(s);
   const EarlyProblem early = early_problem(p.data(), fast, algorithms);
   // What this process sends the others: its finished starts, how many were read back, whether it

@@ -10,13 +10,34 @@
 #include "axo/ident/run/worker_pool.hpp"
 #include "axo/models/emg_chain.hpp"
 #include "axo/models/muscle_geometry.hpp"
+#include "muscle/muscle_objective_kernel.hpp"
 
 namespace axo::ident {
 
-MuscleObjective::MuscleObjective(const CalibrationData& data, double Ts)
+FastMuscleObjective::FastMuscleObjective(const FastMuscleObjective&) = default;
+FastMuscleObjective::FastMuscleObjective(FastMuscleObjective&&) noexcept = default;
+FastMuscleObjective& FastMuscleObjective::operator=(const FastMuscleObjective&) = default;
+FastMuscleObjective& FastMuscleObjective::operator=(FastMuscleObjective&&) noexcept = default;
+FastMuscleObjective::~FastMuscleObjective() = default;
+
+std::size_t FastMuscleObjective::fit_grid_samples() const {
+  std::size_t grid = 0;
+  for (const KernelExercise& e : exercises_)
+    if (e.fit) grid += e.samples;
+  return grid;
+}
+
+std::vector<std::size_t> FastMuscleObjective::fit_record_sizes() const {
+  std::vector<std::size_t> sizes;
+  for (const KernelExercise& e : exercises_)
+    if (e.fit) sizes.push_back(e.torque_Nm.size());
+  return sizes;
+}
+
+FastMuscleObjective::FastMuscleObjective(const CalibrationData& data, double Ts)
     : muscles_(data.setup.muscles.size()), Ts_(Ts) {
   if (muscles_ == 0 || muscles_ > models::kMaxMuscles)
-    throw std::invalid_argument("MuscleObjective: need 1 to 4 muscles");
+    throw std::invalid_argument("FastMuscleObjective: need 1 to 4 muscles");
   for (const CalibrationExercise& ce : data.exercises) {
     KernelExercise e;
     e.samples = ce.psi.size();
@@ -24,7 +45,7 @@ MuscleObjective::MuscleObjective(const CalibrationData& data, double Ts)
     e.fit = ce.fit;
     e.torque_Nm = ce.torque_Nm;
     if (e.samples - e.window_start != e.torque_Nm.size())
-      throw std::invalid_argument("MuscleObjective: exercise '" + ce.name +
+      throw std::invalid_argument("FastMuscleObjective: exercise '" + ce.name +
                                   "': window and measured torque differ in length");
     for (std::size_t m = 0; m < muscles_; ++m) {
       const models::Muscle id = data.setup.muscles[m];
@@ -42,7 +63,7 @@ MuscleObjective::MuscleObjective(const CalibrationData& data, double Ts)
     }
     exercises_.push_back(std::move(e));
   }
-  if (fit_samples_ == 0) throw std::invalid_argument("MuscleObjective: no fit exercise");
+  if (fit_samples_ == 0) throw std::invalid_argument("FastMuscleObjective: no fit exercise");
   by_length_.resize(fit_exercises_.size());
   std::iota(by_length_.begin(), by_length_.end(), std::size_t{0});
   std::stable_sort(by_length_.begin(), by_length_.end(), [&](std::size_t a, std::size_t b) {
@@ -50,7 +71,7 @@ MuscleObjective::MuscleObjective(const CalibrationData& data, double Ts)
   });
 }
 
-double MuscleObjective::violation(const double* x) const {
+double FastMuscleObjective::violation(const double* x) const {
   double v = 0;
   for (std::size_t m = 0; m < muscles_; ++m)
     v += muscle_constraint_violation(x + models::hill_index(m, models::HillParameter::C1));
@@ -158,17 +179,17 @@ double project_forces(std::size_t M, const double* G, const double* b, double yy
 
 }  // namespace
 
-void MuscleObjective::squared_errors(std::size_t e, const double* const* x, std::size_t count,
-                                     double* se) const {
+void FastMuscleObjective::squared_errors(std::size_t e, const double* const* x, std::size_t count,
+                                         double* se) const {
   SquaredError sink;
   sink.measured = &exercises_[e].torque_Nm;
   run_kernel_exercise(exercises_[e], muscles_, x, count, Ts_, sink);
   std::copy(sink.se, sink.se + count, se);
 }
 
-void MuscleObjective::screen_feasible(const std::vector<const double*>& x, Evaluation* out,
-                                      std::vector<const double*>& lanes,
-                                      std::vector<std::size_t>& of) const {
+void FastMuscleObjective::screen_feasible(const std::vector<const double*>& x, Evaluation* out,
+                                          std::vector<const double*>& lanes,
+                                          std::vector<std::size_t>& of) const {
   for (std::size_t k = 0; k < x.size(); ++k) {
     const double v = violation(x[k]);
     out[k] = v > 0 ? Evaluation{INFINITY, v} : Evaluation{0.0, 0.0};
@@ -179,7 +200,7 @@ void MuscleObjective::screen_feasible(const std::vector<const double*>& x, Evalu
   }
 }
 
-void MuscleObjective::for_each_batch_and_exercise(
+void FastMuscleObjective::for_each_batch_and_exercise(
     std::size_t candidates, int threads,
     const std::function<void(std::size_t fit_exercise, std::size_t batch)>& task) const {
   const std::size_t batches = (candidates + kObjectiveLanes - 1) / kObjectiveLanes;
@@ -188,14 +209,15 @@ void MuscleObjective::for_each_batch_and_exercise(
                  [&](std::size_t t) { task(by_length_[t / batches], t % batches); });
 }
 
-void MuscleObjective::evaluate(const double* const* x, std::size_t count, Evaluation* out) const {
+void FastMuscleObjective::evaluate(const double* const* x, std::size_t count,
+                                   Evaluation* out) const {
   if (count == 0 || count > kObjectiveLanes)
-    throw std::invalid_argument("MuscleObjective::evaluate: count must be 1..8");
+    throw std::invalid_argument("FastMuscleObjective::evaluate: count must be 1..8");
   evaluate_population(std::vector<const double*>(x, x + count), out, 1);
 }
 
-void MuscleObjective::evaluate_population(const std::vector<const double*>& x, Evaluation* out,
-                                          int threads) const {
+void FastMuscleObjective::evaluate_population(const std::vector<const double*>& x, Evaluation* out,
+                                              int threads) const {
   std::vector<const double*> lanes;
   std::vector<std::size_t> of;
   screen_feasible(x, out, lanes, of);
@@ -216,10 +238,10 @@ void MuscleObjective::evaluate_population(const std::vector<const double*>& x, E
   }
 }
 
-void MuscleObjective::evaluate_projected_population(const std::vector<const double*>& x,
-                                                    const double* force_lower,
-                                                    const double* force_upper, Evaluation* out,
-                                                    double* forces, int threads) const {
+void FastMuscleObjective::evaluate_projected_population(const std::vector<const double*>& x,
+                                                        const double* force_lower,
+                                                        const double* force_upper, Evaluation* out,
+                                                        double* forces, int threads) const {
   using models::HillParameter;
   for (std::size_t k = 0; k < x.size(); ++k)
     for (std::size_t m = 0; m < muscles_; ++m)
@@ -260,7 +282,7 @@ void MuscleObjective::evaluate_projected_population(const std::vector<const doub
   }
 }
 
-std::vector<double> MuscleObjective::fit_measured_torque() const {
+std::vector<double> FastMuscleObjective::fit_measured_torque() const {
   std::vector<double> y(fit_samples_);
   for (std::size_t f = 0; f < fit_exercises_.size(); ++f) {
     const std::vector<double>& t = exercises_[fit_exercises_[f]].torque_Nm;
@@ -269,18 +291,19 @@ std::vector<double> MuscleObjective::fit_measured_torque() const {
   return y;
 }
 
-MuscleObjective::MuscleCombination MuscleObjective::best_muscle_combination(
+FastMuscleObjective::MuscleCombination FastMuscleObjective::best_muscle_combination(
     const std::vector<const double*>& points, const double* force_lower, const double* force_upper,
     int threads) const {
   using models::HillParameter;
   const std::size_t P = points.size(), M = muscles_;
-  if (P == 0) throw std::invalid_argument("MuscleObjective::best_muscle_combination: no points");
+  if (P == 0)
+    throw std::invalid_argument("FastMuscleObjective::best_muscle_combination: no points");
   if (std::pow(static_cast<double>(P), static_cast<double>(M)) > 1e6)
-    throw std::invalid_argument("MuscleObjective::best_muscle_combination: " + std::to_string(P) +
-                                " points give more than 10^6 combinations");
+    throw std::invalid_argument("FastMuscleObjective::best_muscle_combination: " +
+                                std::to_string(P) + " points give more than 10^6 combinations");
   for (std::size_t k = 0; k < P; ++k)
     if (violation(points[k]) > 0)
-      throw std::invalid_argument("MuscleObjective::best_muscle_combination: point " +
+      throw std::invalid_argument("FastMuscleObjective::best_muscle_combination: point " +
                                   std::to_string(k) + " is not a valid candidate");
   // Every point's every share on all the fit samples: vector v = p * M + m.
   const std::size_t V = P * M, N = fit_samples_;
@@ -340,9 +363,9 @@ MuscleObjective::MuscleCombination MuscleObjective::best_muscle_combination(
   return best;
 }
 
-Evaluation MuscleObjective::operator()(const std::vector<double>& x) const {
+Evaluation FastMuscleObjective::operator()(const std::vector<double>& x) const {
   if (x.size() != dimension())
-    throw std::invalid_argument("MuscleObjective: x has " + std::to_string(x.size()) +
+    throw std::invalid_argument("FastMuscleObjective: x has " + std::to_string(x.size()) +
                                 " values, expected " + std::to_string(dimension()));
   const double* p = x.data();
   Evaluation e;
@@ -350,10 +373,10 @@ Evaluation MuscleObjective::operator()(const std::vector<double>& x) const {
   return e;
 }
 
-std::vector<double> MuscleObjective::torque(const std::vector<double>& x,
-                                            std::size_t exercise) const {
+std::vector<double> FastMuscleObjective::torque(const std::vector<double>& x,
+                                                std::size_t exercise) const {
   if (x.size() != dimension() || violation(x.data()) > 0)
-    throw std::invalid_argument("MuscleObjective::torque: x is not a valid candidate");
+    throw std::invalid_argument("FastMuscleObjective::torque: x is not a valid candidate");
   const KernelExercise& e = exercises_.at(exercise);
   std::vector<double> out(e.torque_Nm.size());
   Torque sink;
@@ -363,18 +386,20 @@ std::vector<double> MuscleObjective::torque(const std::vector<double>& x,
   return out;
 }
 
-void MuscleObjective::fit_residuals(const double* const* x, std::size_t count,
-                                    double* const* out) const {
+void FastMuscleObjective::fit_residuals(const double* const* x, std::size_t count,
+                                        double* const* out) const {
   if (count == 0 || count > kObjectiveLanes)
-    throw std::invalid_argument("MuscleObjective::fit_residuals: count must be 1..8");
+    throw std::invalid_argument("FastMuscleObjective::fit_residuals: count must be 1..8");
   fit_residuals_population(std::vector<const double*>(x, x + count),
                            std::vector<double*>(out, out + count), 1);
 }
 
-void MuscleObjective::fit_residuals_population(const std::vector<const double*>& x,
-                                               const std::vector<double*>& out, int threads) const {
+void FastMuscleObjective::fit_residuals_population(const std::vector<const double*>& x,
+                                                   const std::vector<double*>& out,
+                                                   int threads) const {
   if (out.size() != x.size())
-    throw std::invalid_argument("MuscleObjective::fit_residuals_population: one output per point");
+    throw std::invalid_argument(
+        "FastMuscleObjective::fit_residuals_population: one output per point");
   for_each_batch_and_exercise(x.size(), threads, [&](std::size_t f, std::size_t b) {
     const std::size_t first = b * kObjectiveLanes;
     Residuals sink;
@@ -387,18 +412,19 @@ void MuscleObjective::fit_residuals_population(const std::vector<const double*>&
   });
 }
 
-void MuscleObjective::fit_residuals_and_differences(const double* x,
-                                                    const std::vector<std::size_t>& columns,
-                                                    const std::vector<double>& steps, double* r,
-                                                    const std::vector<double*>& J,
-                                                    int threads) const {
+void FastMuscleObjective::fit_residuals_and_differences(const double* x,
+                                                        const std::vector<std::size_t>& columns,
+                                                        const std::vector<double>& steps, double* r,
+                                                        const std::vector<double*>& J,
+                                                        int threads) const {
   const std::size_t D = dimension(), K = columns.size();
   if (steps.size() != K || J.size() != K)
     throw std::invalid_argument(
-        "MuscleObjective::fit_residuals_and_differences: one step and one column per parameter");
+        "FastMuscleObjective::fit_residuals_and_differences: one step and one column per "
+        "parameter");
   for (std::size_t k = 0; k < K; ++k)
     if (columns[k] >= D || !(steps[k] != 0.0) || !std::isfinite(steps[k]))
-      throw std::invalid_argument("MuscleObjective::fit_residuals_and_differences: column " +
+      throw std::invalid_argument("FastMuscleObjective::fit_residuals_and_differences: column " +
                                   std::to_string(columns[k]) + " with step " +
                                   std::to_string(steps[k]) + " (need a parameter index below " +
                                   std::to_string(D) + " and a finite step other than 0)");

@@ -2,11 +2,12 @@
 // (the default); GCC's generic vector types lower to whatever the build machine has (one AVX-512
 // register holds the 8 lanes here). Everything in this file is internal except
 // run_kernel_exercise.
+#include "muscle/muscle_objective_kernel.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 
-#include "axo/ident/muscle/muscle_objective.hpp"
 #include "axo/models/emg_chain.hpp"
 #include "axo/models/hill_muscle.hpp"
 

@@ -12,7 +12,7 @@
 
 namespace axo::ident {
 
-nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const CalibrationRun& run,
+nlohmann::json muscle_pack(const ReferenceMuscleObjective& problem, const CalibrationRun& run,
                            const CalibrationRunSettings& s, const Provenance& prov) {
   const StartResult& best = run.starts.at(run.best);
   const auto& setup = problem.data().setup;
@@ -97,7 +97,7 @@ nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const Calibr
                  correlated = nlohmann::json::array(), poorly = nlohmann::json::array();
   bool have_errors = false;
   const bool polished = method_polishes(s);
-  const MuscleObjective fast(problem.data());  // the uncertainty's and the zero readings'
+  const FastMuscleObjective fast(problem.data());  // the uncertainty's and the zero readings'
   if (polished && best.best.violation <= 0) {
     const MuscleUncertainty u = muscle_uncertainty(fast, setup, best.x, s.threads);
     for (std::size_t j = 0; j < u.names.size(); ++j) {

@@ -44,8 +44,8 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
   // Everything that can be refused is checked before the alignment and the calibration.
   const std::filesystem::path parent = std::filesystem::path(r.out).parent_path();
   check_folder_writable(parent.empty() ? "." : parent.string());
-  CalibrationRunSettings s = calibration_settings(r.method, r.model, r.overrides);
   MuscleFitConfig config = load_muscle_fit_config(r.model, r.config_path);
+  CalibrationRunSettings s = calibration_settings(r.method, r.model, r.overrides, config.search);
   config.setup.thesis_emg_mode = r.thesis_emg_mode;
   if (!r.prior_packs.empty()) {
     if (s.method != "cmaes-lm")
@@ -94,7 +94,7 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
   if (spread)
     tell(printf_text("%d starts over %d processes (start k on rank k mod %d)", s.starts, d.size(),
                      d.size()));
-  const MuscleCalibrationProblem problem(data);
+  const ReferenceMuscleObjective problem(data);
   const CalibrationRun run =
       spread ? run_calibration_distributed(problem, s, checkpoint_path, identity, d, stop_flag(),
                                            progress_mode_for(2, r.quiet))

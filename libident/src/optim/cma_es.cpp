@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/io/json_infinity.hpp"
-#include "axo/ident/optim/random_stream.hpp"
 
 namespace axo::ident {
 

@@ -7,8 +7,9 @@
 #include <memory>
 #include <stdexcept>
 
+#include "axo/ident/base/residual_correlation.hpp"
 #include "axo/ident/run/interrupt.hpp"
-#include "motor/ceres_statistics.hpp"
+#include "optim/ceres_statistics.hpp"
 
 namespace axo::ident {
 
@@ -193,18 +194,9 @@ LeastSquaresUncertainty least_squares_uncertainty(const LeastSquaresProblem& obj
   }
   if (!cost.Evaluate(params.data(), r.data(), jac.data()))
     throw std::invalid_argument("uncertainty: x is infeasible");
-  double rss = 0, num = 0, den = 0;
-  std::size_t offset = 0;
-  for (std::size_t n : pp.sizes) {
-    for (std::size_t k = 0; k < n; ++k) {
-      den += r[offset + k] * r[offset + k];
-      if (k > 0) num += r[offset + k] * r[offset + k - 1];
-    }
-    offset += n;
-  }
-  rss = den;
-  const double rho = den > 0 ? std::clamp(num / den, -0.999, 0.999) : 0.0;
-  u.variance_inflation = std::max(1.0, (1 + rho) / (1 - rho));
+  const ResidualCorrelation correlation = residual_correlation(r, pp.sizes);
+  const double rss = correlation.sum_of_squares;
+  u.variance_inflation = correlation.variance_inflation;
   const std::size_t p = free.size();
   u.residual_std = N > p ? std::sqrt(rss / static_cast<double>(N - p)) : 0.0;
   if (p == 0) return u;

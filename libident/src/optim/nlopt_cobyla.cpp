@@ -4,7 +4,7 @@
 #include <nlopt.hpp>
 #include <stdexcept>
 
-#include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/base/random_stream.hpp"
 
 namespace axo::ident {
 

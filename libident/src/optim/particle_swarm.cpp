@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/run/interrupt.hpp"
 
 namespace axo::ident {

@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
-#include "axo/ident/optim/random_stream.hpp"
 #include "axo/ident/synth/synthetic_session.hpp"
 #include "axo/models/pack/pack_envelope.hpp"
 #include "axo/models/reference_values.hpp"

@@ -19,7 +19,7 @@
 
 #include "axo/arm/escon_protocol.hpp"
 #include "axo/arm/serial_port.hpp"
-#include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/base/random_stream.hpp"
 
 namespace axo::ident {
 

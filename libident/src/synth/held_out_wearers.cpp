@@ -5,8 +5,8 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/muscle/muscle_calibration.hpp"
-#include "axo/ident/optim/random_stream.hpp"
 #include "axo/models/hill_parameter_table.hpp"
 
 namespace axo::ident {

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/sim/cvodes_integrator.hpp"
 #include "axo/models/driver_velocity_filter.hpp"
 

@@ -6,11 +6,11 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/io/kincom_export.hpp"
 #include "axo/ident/io/myo_log.hpp"
 #include "axo/ident/io/session_manifest.hpp"
 #include "axo/ident/muscle/muscle_exercise_model.hpp"
-#include "axo/ident/optim/random_stream.hpp"
 #include "axo/models/pack/muscle_parameters.hpp"
 #include "axo/models/pack/pack_envelope.hpp"
 

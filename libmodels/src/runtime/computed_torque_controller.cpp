@@ -11,7 +11,6 @@ namespace axo::runtime {
 namespace {
 /// Beyond the range of motion by more than this, a reading is a sensor fault, not a pose.
 constexpr double kSensorMargin_rad = 15.0 * kDeg;
-constexpr double kMaxJointSpeed_rad_s = 20.0;
 }  // namespace
 
 ComputedTorqueController::ComputedTorqueController(ConfigPtr config, double tick_s, PidGains gains)

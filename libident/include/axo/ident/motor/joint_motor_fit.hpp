@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
+#include "axo/ident/base/parameter_estimate.hpp"
 #include "axo/ident/io/motor_log.hpp"
 #include "axo/ident/motor/log_screening.hpp"
 #include "axo/ident/motor/motor_fit_config.hpp"
-#include "axo/ident/motor/parameter_estimate.hpp"
 #include "axo/models/pack/motor_parameters.hpp"
 
 namespace axo::ident {

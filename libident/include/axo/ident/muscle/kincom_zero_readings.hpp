@@ -33,8 +33,8 @@ struct ZeroReadingSplit {
 };
 
 /// The split of the fit residuals at one valid x (throws std::invalid_argument, as
-/// MuscleObjective::fit_residuals, for an invalid one).
-ZeroReadingSplit split_at_zero_readings(const MuscleObjective& objective,
+/// FastMuscleObjective::fit_residuals, for an invalid one).
+ZeroReadingSplit split_at_zero_readings(const FastMuscleObjective& objective,
                                         const std::vector<double>& x);
 
 }  // namespace axo::ident

@@ -16,49 +16,12 @@
 #include <vector>
 
 #include "axo/ident/muscle/kincom_alignment.hpp"
-#include "axo/ident/optim/particle_swarm.hpp"
+#include "axo/ident/muscle/muscle_fit_config.hpp"
+#include "axo/ident/optim/problem.hpp"
 #include "axo/models/hill_parameter_table.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 
 namespace axo::ident {
-
-/// Which muscles, on which channels (`docs/reference/model.md#the-hill-muscle`: the map is
-/// configuration).
-struct MuscleModelSetup {
-  std::string model;  ///< "2-muscle" or "4-muscle"
-  /// `causal` (default, what the runtime runs) or `thesis`: the raw EMG between the Kin-Com's start
-  /// and end Fourier-resampled to the Kin-Com's sample count, then filtered at 100 Hz
-  /// (`docs/reference/model.md#emg-to-muscle-activation`).
-  bool thesis_emg_mode{false};
-  std::vector<models::Muscle> muscles;
-  std::vector<std::pair<int, int>> channel;  ///< (band, pod) per muscle
-  models::MuscleGeometry geometry{models::MuscleGeometry::excursion};
-  /// Per parameter, in the order of models::kHillParameterTable; by default the table's bounds.
-  std::array<double, models::kHillParameterCount> lower{
-      models::hill_bounds(&models::HillParameterInfo::lower)};
-  std::array<double, models::kHillParameterCount> upper{
-      models::hill_bounds(&models::HillParameterInfo::upper)};
-  /// `lower` or `upper` repeated for every muscle: the bounds of a calibration vector.
-  std::vector<double> vector_bounds(const std::array<double, models::kHillParameterCount>& b) const;
-};
-
-/// The compiled-in defaults (configs/fit-muscle.json).
-const char* default_muscle_fit_config_text();
-
-struct MuscleFitConfig {
-  MuscleModelSetup setup;
-  AlignmentOptions alignment;
-  nlohmann::json source;
-};
-
-/// configs/fit-muscle.json merged with the user's file (JSON merge patch), for `model`; throws
-/// InputError naming the field on a bad value.
-MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::string& user_path = "");
-
-/// The thesis's 2- and 4-muscle models on its channel map,
-/// `docs/reference/model.md#calibration-bounds-and-constraints` default bounds (the compiled-in
-/// configuration).
-MuscleModelSetup thesis_muscle_model(const std::string& model);
 
 struct CalibrationExercise {
   std::string name;
@@ -96,9 +59,9 @@ double muscle_constraint_violation(double C1, double C2, double L_max, double L_
 /// The same for one muscle's block of 13 values (models::kHillParameterTable order).
 double muscle_constraint_violation(const double* block) noexcept;
 
-class MuscleCalibrationProblem {
+class ReferenceMuscleObjective {
  public:
-  explicit MuscleCalibrationProblem(const CalibrationData& data) : data_(data) {}
+  explicit ReferenceMuscleObjective(const CalibrationData& data) : data_(data) {}
   std::size_t dimension() const { return models::kHillParameterCount * data_.setup.muscles.size(); }
   std::vector<double> lower() const;
   std::vector<double> upper() const;

@@ -28,8 +28,8 @@ namespace axo::ident {
 /// axo-fit-muscle; "pso-lm"; "pso"; "nlopt") with its algorithms' settings, the number of starts,
 /// the seed and the threads.
 struct CalibrationRunSettings : OptimizerSettings {
-  std::string method{"pso"};
-  int starts{200};  ///< the thesis's multistart
+  std::string method{"cmaes-lm"};  ///< the first of optimization_methods(), the tool's default
+  int starts{200};                 ///< the thesis's multistart
   std::uint64_t seed{1};
   int threads{1};
   /// Optional, not part of the result: sees the best objective of the current start after every
@@ -60,13 +60,14 @@ struct CalibrationRun {
 };
 
 /// axo-fit-muscle's defaults for a method and model (one place for both the tool and axo-bench):
-/// pso and nlopt as the thesis (200 starts; PSO 25 x 500); pso-lm one PSO of 25 x 500, cmaes-lm
-/// one CMA-ES (population 24, sigma_0 0.5, a diagonal covariance, on an early objective with the
-/// forces projected out) of 10000 evaluations for the 2-muscle model (two runs of 5000) and 120000
-/// for the 4-muscle one (six runs of 20000), each polished by up to 100 LM iterations (4-muscle:
-/// from the best recombination of the screened candidates muscle by muscle, when it fits better,
-/// and from the best candidate; measured: README). Throws std::invalid_argument for an unknown
-/// method or model.
+/// the method's starts (optim/methods.hpp: the thesis's 200 for pso and nlopt, 1 for the polished
+/// methods) and the algorithms' settings of `search`, the configuration's `search.<model>`
+/// (configs/fit-muscle.json; why those values: docs/results/calibration-speed.md). Throws
+/// std::invalid_argument for an unknown method or model.
+CalibrationRunSettings default_calibration_settings(const std::string& method,
+                                                    const std::string& model,
+                                                    const OptimizerSettings& search);
+/// The same with the built-in configuration's search settings.
 CalibrationRunSettings default_calibration_settings(const std::string& method,
                                                     const std::string& model);
 
@@ -76,13 +77,17 @@ struct CalibrationOverrides {
   int generations{0};   ///< PSO
   long evaluations{0};  ///< CMA-ES, and the methods counted in evaluations
   int particles{PsoSettings{}.particles};
-  int polish_iterations{OptimizerSettings{}.polish_iterations};
+  int polish_iterations{0};  ///< 0: the configuration's (search.<model>.polish.iterations)
   std::uint64_t seed{1};
   int threads{1};
 };
 
-/// default_calibration_settings(method, model) with the user's overrides (a PSO ring never wider
-/// than the swarm).
+/// default_calibration_settings(method, model, search) with the user's overrides (a PSO ring
+/// never wider than the swarm).
+CalibrationRunSettings calibration_settings(const std::string& method, const std::string& model,
+                                            const CalibrationOverrides& overrides,
+                                            const OptimizerSettings& search);
+/// The same with the built-in configuration's search settings.
 CalibrationRunSettings calibration_settings(const std::string& method, const std::string& model,
                                             const CalibrationOverrides& overrides);
 
@@ -135,7 +140,7 @@ std::vector<std::string> identity_differences(const nlohmann::json& before,
 /// the checkpoint and, for cmaes-lm and pso-lm, where the start under way stood, so that the same
 /// command continues it to the result an uninterrupted run gives. Progress goes to stderr in
 /// `progress` mode.
-CalibrationRun run_calibration(const MuscleCalibrationProblem& problem,
+CalibrationRun run_calibration(const ReferenceMuscleObjective& problem,
                                const CalibrationRunSettings& s,
                                const CalibrationCheckpoint& checkpoint,
                                const std::atomic<bool>& stop,
@@ -156,7 +161,7 @@ class DistributedRunError : public std::runtime_error {
 /// the pack); `finished_at_s` and `best_after` stay empty. A problem on any process (a checkpoint
 /// refused, say) is thrown on every process as DistributedRunError naming the rank; a stop on
 /// any process makes the run interrupted on all.
-CalibrationRun run_calibration_distributed(const MuscleCalibrationProblem& problem,
+CalibrationRun run_calibration_distributed(const ReferenceMuscleObjective& problem,
                                            const CalibrationRunSettings& s,
                                            const std::string& checkpoint_folder,
                                            const nlohmann::json& identity,

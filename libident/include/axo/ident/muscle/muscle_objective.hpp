@@ -1,5 +1,5 @@
 // The calibration objective, fast: the same psi -> torque model as
-// MuscleCalibrationProblem (libmodels' ExcitationFilter, muscle_activation, HillMuscle and the
+// ReferenceMuscleObjective (libmodels' ExcitationFilter, muscle_activation, HillMuscle and the
 // Pigeon geometry, `docs/reference/model.md#emg-to-muscle-activation`), evaluated for up to
 // kObjectiveLanes candidate parameter sets at once.
 //
@@ -28,43 +28,22 @@ namespace axo::ident {
 
 inline constexpr std::size_t kObjectiveLanes = 8;
 
-/// One exercise prepared for the kernel (parameter-free).
-struct KernelExercise {
-  std::size_t samples{};       ///< grid length (lead-in and window)
-  std::size_t window_start{};  ///< first Kin-Com sample on the grid
-  std::array<std::vector<double>, models::kMaxMuscles>
-      psi_padded;                                              ///< kMaxDelaySamples zeros first
-  std::array<std::vector<double>, models::kMaxMuscles> dl_mm;  ///< length change per sample
-  std::array<std::vector<double>, models::kMaxMuscles> arm_m;  ///< moment arm / 1000 [m]
-  std::vector<double> torque_Nm;                               ///< measured, window
-  bool fit{true};
-};
+/// One exercise prepared for the kernel (src/muscle/muscle_objective_kernel.hpp: the kernel's
+/// internals are private to libident).
+struct KernelExercise;
 
-/// The kernel: the modelled torque of one exercise for `count` (1..kObjectiveLanes) candidates,
-/// each `13 * muscles` doubles, all assumed valid (see MuscleObjective). sink(n, tau) receives the
-/// torque of every window sample n (0-based in the window) with tau[lane]; a sink whose
-/// per_muscle() is true receives instead each muscle's share, tau[m * kObjectiveLanes + lane]
-/// (their sum is the torque).
-struct LaneTorqueSink {
-  virtual void operator()(std::size_t n, const double* tau) = 0;
-  virtual bool per_muscle() const { return false; }
-  virtual ~LaneTorqueSink() = default;
-};
-void run_kernel_exercise(const KernelExercise& e, std::size_t muscles, const double* const* x,
-                         std::size_t count, double sample_period_s, LaneTorqueSink& sink);
-/// The kernel for one muscle alone: sink(n, tau) receives that muscle's torque share, tau[lane]
-/// (x[l] is still a whole candidate). A parameter of one muscle moves only its share, so a
-/// Jacobian column needs no more.
-void run_kernel_exercise_muscle(const KernelExercise& e, std::size_t muscle, const double* const* x,
-                                std::size_t count, double sample_period_s, LaneTorqueSink& sink);
-
-class MuscleObjective {
+class FastMuscleObjective {
  public:
-  explicit MuscleObjective(const CalibrationData& data, double sample_period_s = 0.01);
+  explicit FastMuscleObjective(const CalibrationData& data, double sample_period_s = 0.01);
+  FastMuscleObjective(const FastMuscleObjective&);
+  FastMuscleObjective(FastMuscleObjective&&) noexcept;
+  FastMuscleObjective& operator=(const FastMuscleObjective&);
+  FastMuscleObjective& operator=(FastMuscleObjective&&) noexcept;
+  ~FastMuscleObjective();
   std::size_t dimension() const { return models::kHillParameterCount * muscles_; }
   std::size_t muscles() const { return muscles_; }
   /// Fit MSE [N^2 m^2] of `count` candidates (1..kObjectiveLanes) and their constraint violation,
-  /// as MuscleCalibrationProblem::operator() (infeasible or invalid: objective inf, no
+  /// as ReferenceMuscleObjective::operator() (infeasible or invalid: objective inf, no
   /// simulation). Thread-safe.
   void evaluate(const double* const* x, std::size_t count, Evaluation* out) const;
   Evaluation operator()(const std::vector<double>& x) const;
@@ -128,7 +107,10 @@ class MuscleObjective {
                                      const std::vector<double*>& J, int threads) const;
   /// 0 when x is feasible and the model is defined there; otherwise the violation (> 0).
   double violation(const double* x) const;
-  const std::vector<KernelExercise>& exercises() const { return exercises_; }
+  /// Grid samples of the fit exercises (lead-in included): what one evaluation steps per muscle.
+  std::size_t fit_grid_samples() const;
+  /// Kin-Com samples of each fit exercise, in order: the residuals' records.
+  std::vector<std::size_t> fit_record_sizes() const;
 
  private:
   std::size_t muscles_;

@@ -6,12 +6,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "axo/ident/motor/motor_pack.hpp"
+#include "axo/ident/io/provenance.hpp"
 #include "axo/ident/muscle/muscle_calibration_run.hpp"
 
 namespace axo::ident {
 
-nlohmann::json muscle_pack(const MuscleCalibrationProblem& problem, const CalibrationRun& run,
+nlohmann::json muscle_pack(const ReferenceMuscleObjective& problem, const CalibrationRun& run,
                            const CalibrationRunSettings& settings, const Provenance& provenance);
 
 }  // namespace axo::ident

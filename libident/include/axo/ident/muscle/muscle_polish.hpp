@@ -1,23 +1,23 @@
 // Polishing a muscle calibration and measuring what its data identify: the Levenberg-Marquardt
 // polish and the uncertainty analysis of optim/least_squares_polish.hpp on the muscle fit problem
-// (muscle_fit_problem.hpp: the fit exercises' torque residuals, the delays held).
+// (muscle_optimizer_adaptor.hpp: the fit exercises' torque residuals, the delays held).
 #pragma once
 
 #include <vector>
 
-#include "axo/ident/muscle/muscle_fit_problem.hpp"
+#include "axo/ident/muscle/muscle_optimizer_adaptor.hpp"
 #include "axo/ident/optim/least_squares_polish.hpp"
 
 namespace axo::ident {
 
 using MuscleUncertainty = LeastSquaresUncertainty;
 
-MuscleUncertainty muscle_uncertainty(const MuscleObjective& objective,
+MuscleUncertainty muscle_uncertainty(const FastMuscleObjective& objective,
                                      const MuscleModelSetup& setup, const std::vector<double>& x,
                                      int threads = 1);
 
 /// Throws std::invalid_argument when x0 is infeasible or of the wrong size.
-PolishResult polish_muscle_fit(const MuscleObjective& objective, const MuscleModelSetup& setup,
+PolishResult polish_muscle_fit(const FastMuscleObjective& objective, const MuscleModelSetup& setup,
                                const std::vector<double>& x0, const PolishSettings& settings);
 
 }  // namespace axo::ident

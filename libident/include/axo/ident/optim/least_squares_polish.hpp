@@ -1,7 +1,7 @@
 // The Levenberg-Marquardt polish (Ceres) of a least-squares problem (problem.hpp) from a starting
 // point (a global method's best), inside the bounds, and the standard errors, at-bound flags and
 // strong correlations at a point (for the muscle calibration,
-// muscle/muscle_fit_problem.hpp).
+// muscle/muscle_optimizer_adaptor.hpp).
 //
 // Each parameter is its own scalar block. The Jacobian is by forward differences through the
 // problem's residuals_and_differences (problem.hpp; the muscle problem moves only the parameter's
@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "axo/ident/motor/parameter_estimate.hpp"
+#include "axo/ident/base/parameter_estimate.hpp"
 #include "axo/ident/optim/optimizer.hpp"
 #include "axo/ident/optim/problem.hpp"
 

@@ -86,14 +86,14 @@ class LeastSquaresProblem : public Problem {
   /// axes, J[k][n] = (r_n(x + steps[k] e_columns[k]) - r_n(x)) / steps[k], every moved point
   /// valid, on `threads` workers: the Jacobian of a local method. By default from
   /// residuals_population of x and every moved point; a problem whose residuals are a sum of parts
-  /// that each depend on a few parameters (MuscleFitProblem: the muscles' torque shares) may
+  /// that each depend on a few parameters (MuscleOptimizerAdaptor: the muscles' torque shares) may
   /// compute a column from the one part that moves.
   virtual void residuals_and_differences(const double* x, const std::vector<std::size_t>& columns,
                                          const std::vector<double>& steps, double* r,
                                          const std::vector<double*>& J, int threads) const;
   /// A problem whose residuals are a sum of parts, each moved only by its own block of parameters
-  /// and with constraints only within a block (MuscleFitProblem: each muscle's torque share), may
-  /// recombine feasible points block by block: x becomes the best point whose every block comes
+  /// and with constraints only within a block (MuscleOptimizerAdaptor: each muscle's torque share),
+  /// may recombine feasible points block by block: x becomes the best point whose every block comes
   /// from one of `points` (complete()d, as a projection would choose its coordinates), e its
   /// evaluation. Returns false when the problem has no such structure (the default) or fewer than
   /// two points are given.

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/base/random_stream.hpp"
 
 namespace axo::ident {
 /// The simulated drivers' current lag [s]: a first-order lag between the current command and the

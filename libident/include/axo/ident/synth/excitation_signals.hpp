@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/base/random_stream.hpp"
 
 namespace axo::ident {
 

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "axo/arm/emg_source.hpp"
-#include "axo/ident/optim/random_stream.hpp"
+#include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/sim/arm_simulation.hpp"
 #include "axo/runtime/torque_estimator.hpp"
 

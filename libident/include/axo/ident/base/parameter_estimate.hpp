@@ -1,5 +1,6 @@
 // Estimated parameters with honest uncertainty: the values, standard errors and bound flags a
-// fit reports (computed from a solved Ceres problem by src/motor/ceres_statistics.hpp).
+// fit reports: plain values, shared by the motor fits (src/motor/ceres_statistics.hpp computes
+// them from a solved Ceres problem) and the least-squares polish (optim/least_squares_polish.hpp).
 #pragma once
 
 #include <optional>
@@ -31,9 +32,5 @@ struct FitStatistics {
   /// of the two is determined by the data.
   std::vector<std::pair<std::string, std::string>> strongly_correlated;
 };
-
-/// Silences Ceres' own log lines (glog) on the terminal: rank deficiency and other solver
-/// findings are reported by the tools themselves, in the pack and the summary.
-void quiet_solver_logging();
 
 }  // namespace axo::ident

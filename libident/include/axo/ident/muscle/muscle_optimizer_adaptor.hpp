@@ -17,14 +17,14 @@ std::vector<std::string> muscle_parameter_names(const MuscleModelSetup& setup);
 
 /// Whether the problem's objective is the model's at x (`as_given`) or the best over the muscles'
 /// forces F_CEmax inside their bounds, the others as in x (`projected`: variable projection,
-/// MuscleObjective::evaluate_projected_population; complete() then writes those forces).
+/// FastMuscleObjective::evaluate_projected_population; complete() then writes those forces).
 enum class ForceHandling { as_given, projected };
 
-class MuscleFitProblem final : public LeastSquaresProblem {
+class MuscleOptimizerAdaptor final : public LeastSquaresProblem {
  public:
   /// Both must outlive the problem.
-  MuscleFitProblem(const MuscleObjective& objective, const MuscleModelSetup& setup,
-                   ForceHandling forces = ForceHandling::as_given);
+  MuscleOptimizerAdaptor(const FastMuscleObjective& objective, const MuscleModelSetup& setup,
+                         ForceHandling forces = ForceHandling::as_given);
   std::size_t dimension() const override { return objective_.dimension(); }
   std::vector<double> lower() const override;
   std::vector<double> upper() const override;
@@ -43,26 +43,26 @@ class MuscleFitProblem final : public LeastSquaresProblem {
     objective_.fit_residuals_population(x, out, threads);
   }
   /// Each column from its own muscle's torque share alone
-  /// (MuscleObjective::fit_residuals_and_differences).
+  /// (FastMuscleObjective::fit_residuals_and_differences).
   void residuals_and_differences(const double* x, const std::vector<std::size_t>& columns,
                                  const std::vector<double>& steps, double* r,
                                  const std::vector<double*>& J, int threads) const override {
     objective_.fit_residuals_and_differences(x, columns, steps, r, J, threads);
   }
-  /// Muscle by muscle (MuscleObjective::best_muscle_combination), the forces chosen inside their
-  /// bounds; x is then a point of this problem whatever its ForceHandling. Infeasible points are
-  /// left out.
+  /// Muscle by muscle (FastMuscleObjective::best_muscle_combination), the forces chosen inside
+  /// their bounds; x is then a point of this problem whatever its ForceHandling. Infeasible points
+  /// are left out.
   bool recombine_blocks(const std::vector<std::vector<double>>& points, int threads,
                         std::vector<double>& x, Evaluation& e) const override;
   std::vector<std::string> parameter_names() const override;
   bool held(std::size_t parameter) const override;
   std::vector<std::size_t> record_sizes() const override;
-  const MuscleObjective& objective() const { return objective_; }
+  const FastMuscleObjective& objective() const { return objective_; }
   /// Throws std::invalid_argument when x does not have dimension() values.
   void complete(std::vector<double>& x) const override;
 
  private:
-  const MuscleObjective& objective_;
+  const FastMuscleObjective& objective_;
   const MuscleModelSetup& setup_;
   ForceHandling forces_;
   std::vector<double> force_lower_, force_upper_;  ///< per muscle

@@ -16,9 +16,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "axo/cli/bash_completion.hpp"
 #include "axo/models/pack/pack_checksum.hpp"
 #include "axo_git_revision.h"
-#include "bash_completion.hpp"
 
 namespace axo::cli {
 

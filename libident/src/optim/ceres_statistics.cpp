@@ -1,14 +1,12 @@
-#include <glog/logging.h>
+#include "optim/ceres_statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "motor/ceres_statistics.hpp"
+#include "axo/ident/base/residual_correlation.hpp"
 
 namespace axo::ident {
-
-void quiet_solver_logging() { FLAGS_minloglevel = 3; }
 
 void apply_bounds(ceres::Problem& problem, const std::vector<ScalarParameter>& parameters) {
   for (const auto& p : parameters) {
@@ -28,19 +26,9 @@ FitStatistics parameter_statistics(ceres::Problem& problem,
   st.residuals = r.size();
   st.rss = std::inner_product(r.begin(), r.end(), r.begin(), 0.0);
 
-  // Lag-1 autocorrelation within records.
-  double num = 0.0, den = 0.0;
-  std::size_t offset = 0;
-  for (std::size_t n : record_sizes) {
-    for (std::size_t k = 0; k < n; ++k) {
-      den += r[offset + k] * r[offset + k];
-      if (k > 0) num += r[offset + k] * r[offset + k - 1];
-    }
-    offset += n;
-  }
-  st.lag1_autocorrelation = den > 0 ? std::clamp(num / den, -0.999, 0.999) : 0.0;
-  st.variance_inflation =
-      std::max(1.0, (1 + st.lag1_autocorrelation) / (1 - st.lag1_autocorrelation));
+  const ResidualCorrelation correlation = residual_correlation(r, record_sizes);
+  st.lag1_autocorrelation = correlation.lag1_autocorrelation;
+  st.variance_inflation = correlation.variance_inflation;
 
   std::vector<const double*> free_blocks;
   std::vector<double*> held;

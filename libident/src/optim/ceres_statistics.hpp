@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "axo/ident/motor/parameter_estimate.hpp"
+#include "axo/ident/base/parameter_estimate.hpp"
 
 namespace axo::ident {
 

@@ -13,11 +13,14 @@
 //
 // Figures per joint, on the true (not the measured) angle: overshoot beyond the target, the
 // settling time into 2 % of the travel, the steady-state error over the hold's last 0.5 s.
+//
+// The scenarios' motions are a table (scenario_table.hpp), the closed loop and its figures the
+// harness (src/scenarios/scenario_harness.cpp), the checks src/scenarios/scenario_checks.cpp, the
+// report scenario_report.hpp.
 #pragma once
 
 #include <array>
 #include <cstdint>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
@@ -83,11 +86,5 @@ inline constexpr double kRequiredLoadShare = 0.5;
 std::vector<std::pair<std::string, bool>> controller_checks(const ControllerScenarioResult& r);
 /// True when every check passes; axo-controller-sim exits 3 otherwise.
 bool controller_checks_pass(const ControllerScenarioResult& r);
-
-nlohmann::json controller_report_json(const ControllerScenarioResult& r,
-                                      const nlohmann::json& context);
-/// Writes DIR/report.json and DIR/report.html (figures by gnuplot, inline SVG).
-void write_controller_report(const std::string& dir, const ControllerScenarioResult& r,
-                             const nlohmann::json& context);
 
 }  // namespace axo::ident

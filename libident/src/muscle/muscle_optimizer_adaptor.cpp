@@ -1,4 +1,4 @@
-#include "axo/ident/muscle/muscle_fit_problem.hpp"
+#include "axo/ident/muscle/muscle_optimizer_adaptor.hpp"
 
 #include <stdexcept>
 #include <string>
@@ -15,8 +15,8 @@ std::vector<std::string> muscle_parameter_names(const MuscleModelSetup& setup) {
   return out;
 }
 
-MuscleFitProblem::MuscleFitProblem(const MuscleObjective& objective, const MuscleModelSetup& setup,
-                                   ForceHandling forces)
+MuscleOptimizerAdaptor::MuscleOptimizerAdaptor(const FastMuscleObjective& objective,
+                                               const MuscleModelSetup& setup, ForceHandling forces)
     : objective_(objective), setup_(setup), forces_(forces) {
   const std::vector<double> lo = lower(), hi = upper();
   for (std::size_t m = 0; m < objective_.muscles(); ++m) {
@@ -25,7 +25,8 @@ MuscleFitProblem::MuscleFitProblem(const MuscleObjective& objective, const Muscl
   }
 }
 
-void MuscleFitProblem::evaluate(const double* const* x, std::size_t count, Evaluation* out) const {
+void MuscleOptimizerAdaptor::evaluate(const double* const* x, std::size_t count,
+                                      Evaluation* out) const {
   if (forces_ == ForceHandling::as_given) return objective_.evaluate(x, count, out);
   std::vector<double> F(count * objective_.muscles());
   objective_.evaluate_projected_population(std::vector<const double*>(x, x + count),
@@ -33,8 +34,8 @@ void MuscleFitProblem::evaluate(const double* const* x, std::size_t count, Evalu
                                            1);
 }
 
-void MuscleFitProblem::evaluate_population(const std::vector<std::vector<double>>& x,
-                                           std::vector<Evaluation>& out, int threads) const {
+void MuscleOptimizerAdaptor::evaluate_population(const std::vector<std::vector<double>>& x,
+                                                 std::vector<Evaluation>& out, int threads) const {
   std::vector<const double*> p;
   for (const auto& xi : x) p.push_back(xi.data());
   out.resize(x.size());
@@ -45,10 +46,11 @@ void MuscleFitProblem::evaluate_population(const std::vector<std::vector<double>
                                            F.data(), threads);
 }
 
-void MuscleFitProblem::complete(std::vector<double>& x) const {
+void MuscleOptimizerAdaptor::complete(std::vector<double>& x) const {
   if (x.size() != dimension())
-    throw std::invalid_argument("MuscleFitProblem::complete: x has " + std::to_string(x.size()) +
-                                " values, expected " + std::to_string(dimension()));
+    throw std::invalid_argument("MuscleOptimizerAdaptor::complete: x has " +
+                                std::to_string(x.size()) + " values, expected " +
+                                std::to_string(dimension()));
   if (forces_ == ForceHandling::as_given) return;
   std::vector<double> F(objective_.muscles());
   Evaluation e;
@@ -58,18 +60,19 @@ void MuscleFitProblem::complete(std::vector<double>& x) const {
     x[models::hill_index(m, models::HillParameter::F_CEmax)] = F[m];
 }
 
-bool MuscleFitProblem::recombine_blocks(const std::vector<std::vector<double>>& points, int threads,
-                                        std::vector<double>& x, Evaluation& e) const {
+bool MuscleOptimizerAdaptor::recombine_blocks(const std::vector<std::vector<double>>& points,
+                                              int threads, std::vector<double>& x,
+                                              Evaluation& e) const {
   std::vector<const double*> feasible;
   for (const auto& p : points) {
     if (p.size() != dimension())
-      throw std::invalid_argument("MuscleFitProblem::recombine_blocks: a point has " +
+      throw std::invalid_argument("MuscleOptimizerAdaptor::recombine_blocks: a point has " +
                                   std::to_string(p.size()) + " values, expected " +
                                   std::to_string(dimension()));
     if (objective_.violation(p.data()) <= 0) feasible.push_back(p.data());
   }
   if (feasible.size() < 2) return false;
-  const MuscleObjective::MuscleCombination c = objective_.best_muscle_combination(
+  const FastMuscleObjective::MuscleCombination c = objective_.best_muscle_combination(
       feasible, force_lower_.data(), force_upper_.data(), threads);
   x.assign(dimension(), 0.0);
   for (std::size_t m = 0; m < objective_.muscles(); ++m) {
@@ -84,23 +87,24 @@ bool MuscleFitProblem::recombine_blocks(const std::vector<std::vector<double>>& 
   return true;
 }
 
-std::vector<double> MuscleFitProblem::lower() const { return setup_.vector_bounds(setup_.lower); }
+std::vector<double> MuscleOptimizerAdaptor::lower() const {
+  return setup_.vector_bounds(setup_.lower);
+}
 
-std::vector<double> MuscleFitProblem::upper() const { return setup_.vector_bounds(setup_.upper); }
+std::vector<double> MuscleOptimizerAdaptor::upper() const {
+  return setup_.vector_bounds(setup_.upper);
+}
 
-std::vector<std::string> MuscleFitProblem::parameter_names() const {
+std::vector<std::string> MuscleOptimizerAdaptor::parameter_names() const {
   return muscle_parameter_names(setup_);
 }
 
-bool MuscleFitProblem::held(std::size_t j) const {
+bool MuscleOptimizerAdaptor::held(std::size_t j) const {
   return j % models::kHillParameterCount == models::hill_index(0, models::HillParameter::d);
 }
 
-std::vector<std::size_t> MuscleFitProblem::record_sizes() const {
-  std::vector<std::size_t> sizes;
-  for (const auto& e : objective_.exercises())
-    if (e.fit) sizes.push_back(e.torque_Nm.size());
-  return sizes;
+std::vector<std::size_t> MuscleOptimizerAdaptor::record_sizes() const {
+  return objective_.fit_record_sizes();
 }
 
 }  // namespace axo::ident
