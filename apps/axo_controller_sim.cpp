@@ -1,5 +1,6 @@
 // axo-controller-sim: the shipped control loop in closed loop against the simulated arm, with a
-// simulated wearer for the admittance and load scenarios (libident/controller_scenarios.hpp).
+// simulated wearer for the admittance and load scenarios
+// (libident/include/axo/ident/scenarios/controller_scenarios.hpp).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +19,127 @@
 
 using namespace axo;
 
+namespace {
+
+struct Options {
+  std::string arm_pack, muscle_pack, wearer_pack, scenario = "trajectory", out;
+  double mismatch = 0, load = 0.56, lag = ident::kSimulatedDriverCurrentLag_s, lead = -1;
+  bool raw_velocity = false, json = false;
+  std::uint64_t seed = 1;
+};
+
+void add_options(CLI::App& app, Options& o) {
+  app.add_option("--arm", o.arm_pack, "The arm pack the controller runs")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--muscle", o.muscle_pack,
+                 "The estimator's muscle pack (admittance, load; default: the simulated wearer's "
+                 "own parameters)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--wearer", o.wearer_pack,
+                 "Muscle pack of the simulated wearer's true muscles (default: the bundled "
+                 "wearer, datasets/synthetic/wearer/truth.pack.json)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--scenario", o.scenario, "trajectory | admittance | load")
+      ->check(CLI::IsMember({"trajectory", "admittance", "load"}))
+      ->capture_default_str();
+  app.add_option("--mismatch", o.mismatch,
+                 "Plant dynamics x (1 + F) against the pack: masses, inertias, friction")
+      ->check(CLI::Range(-0.9, 5.0))
+      ->capture_default_str();
+  app.add_option("--load-kg", o.load, "The disc of the load scenario [kg]")->capture_default_str();
+  app.add_option("--current-lag", o.lag,
+                 "The drivers' current lag [s] (35-38 ms measured on the thesis's logs; 0 = ideal)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--current-lead", o.lead,
+                 "The controller's compensation of that lag [s] (axo-arm --current-lead; 0 = "
+                 "none; default: the --current-lag, a lead matched to the drives)")
+      ->check(CLI::Range(0.0, 0.5));
+  app.add_flag("--raw-velocity", o.raw_velocity,
+               "Damp with the driver's filtered speed as read (do not undo its 5 Hz filter)");
+  app.add_option("--seed", o.seed, "Seed of the wearer's EMG")->capture_default_str();
+  app.add_option("--out", o.out, "Output folder (created)")->required();
+  cli::add_json_flag(app, o.json);
+}
+
+ident::ControllerScenarioOptions scenario_options(const Options& o, arm::LoadedPacks& packs) {
+  ident::ControllerScenarioOptions so;
+  so.scenario = ident::parse_controller_scenario(o.scenario);
+  so.mismatch = o.mismatch;
+  so.seed = o.seed;
+  so.load_kg = o.load;
+  so.current_lag_s = o.lag;
+  so.current_lead_s = o.lead >= 0 ? o.lead : o.lag;
+  so.undo_velocity_filter = !o.raw_velocity;
+  so.log_dir = o.out;
+  if (so.scenario != ident::ControllerScenario::trajectory) {
+    so.wearer =
+        o.wearer_pack.empty()
+            ? std::make_shared<const runtime::MuscleRuntimeConfig>(ident::bundled_wearer_truth())
+            : runtime::load_muscle_pack(ident::read_pack_file(o.wearer_pack), o.wearer_pack);
+    if (!packs.muscle) packs.muscle = so.wearer;
+  }
+  return so;
+}
+
+/// The figures, the checks and the verdict on the console.
+void print_result(const Options& o, const ident::ControllerScenarioResult& r) {
+  std::printf("%s, mismatch %+.2f:\n", ident::to_string(r.scenario), o.mismatch);
+  const char* names[2] = {"shoulder", "elbow"};
+  const bool with_wearer = r.scenario != ident::ControllerScenario::trajectory;
+  for (int j = 0; j < 2; ++j) {
+    const auto& f = r.joint[j];
+    char overshoot[64] = "-";
+    if (std::isfinite(f.overshoot_rad))
+      std::snprintf(overshoot, sizeof overshoot, "%.4f rad%s", f.overshoot_rad,
+                    with_wearer ? " (past the wearer's intent)"
+                    : f.overshoot_rad <= ident::kNoOvershootTolerance_rad ? " (none)"
+                                                                          : " (OVERSHOOT)");
+    std::printf(
+        "  %-8s target %.3f rad  overshoot %s  settling %.2f s  steady-state error %.4f rad%s\n",
+        names[j], f.target_rad, overshoot, f.settling_time_s, f.steady_state_error_rad,
+        with_wearer                                                             ? ""
+        : f.steady_state_error_rad <= ident::kZeroSteadyStateErrorTolerance_rad ? " (zero)"
+                                                                                : " (NOT ZERO)");
+  }
+  if (r.load_share)
+    std::printf("  load share carried by the arm %.1f %% (requirement 50 %%: %s)\n",
+                100 * *r.load_share, *r.load_share >= 0.5 ? "met" : "NOT met");
+  if (r.estimator_nmse) std::printf("  estimated wearer torque NMSE %.3f\n", *r.estimator_nmse);
+  std::string failed;
+  for (const auto& [name, ok] : ident::controller_checks(r))
+    if (!ok) failed += (failed.empty() ? "" : ", ") + name;
+  std::printf("  verdict: %s\n", failed.empty() ? "PASS (every check met)"
+                                                : ("FAIL (not met: " + failed + ")").c_str());
+  std::printf("  report: %s/report.html\n", o.out.c_str());
+}
+
+int run(const Options& o, int argc, char** argv) {
+  arm::PackPaths paths{o.arm_pack, o.muscle_pack, std::nullopt};
+  arm::LoadedPacks packs = arm::load_packs(paths);
+  const ident::ControllerScenarioOptions so = scenario_options(o, packs);
+  ident::prepare_output_folder(o.out);
+  const ident::ControllerScenarioResult r = ident::run_controller_scenario(packs, so);
+  const nlohmann::json ctx = {
+      {"created", ident::iso_time_now()},
+      {"command", ident::command_line(argc, argv)},
+      {"arm_pack", {{"path", o.arm_pack}, {"checksum", packs.arm->checksum}}},
+      {"seed", o.seed}};
+  ident::write_controller_report(o.out, r, ctx);
+  const int code = ident::controller_checks_pass(r) ? 0 : cli::kVerdictFails;
+  if (o.json) {
+    nlohmann::json j = ident::controller_report_json(r, ctx);
+    j["report_dir"] = o.out;
+    cli::print_json(j);
+    return code;
+  }
+  print_result(o, r);
+  return code;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "axo-controller-sim: runs axo-arm's control loop (computed torque, admittance, estimator, "
@@ -30,112 +152,14 @@ int main(int argc, char** argv) {
       "overshoot and zero steady-state error (trajectory), a load share of at least 50 % (load), "
       "and the run finishing without a fault; exit code 3 when one fails, the report and the "
       "console naming it."};
-  std::string arm_pack, muscle_pack, wearer_pack, scenario = "trajectory", out;
-  double mismatch = 0, load = 0.56;
-  std::uint64_t seed = 1;
-  app.add_option("--arm", arm_pack, "The arm pack the controller runs")
-      ->required()
-      ->check(CLI::ExistingFile);
-  app.add_option("--muscle", muscle_pack,
-                 "The estimator's muscle pack (admittance, load; default: the simulated wearer's "
-                 "own parameters)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--wearer", wearer_pack,
-                 "Muscle pack of the simulated wearer's true muscles (default: the bundled "
-                 "wearer, datasets/synthetic/wearer/truth.pack.json)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--scenario", scenario, "trajectory | admittance | load")
-      ->check(CLI::IsMember({"trajectory", "admittance", "load"}))
-      ->capture_default_str();
-  app.add_option("--mismatch", mismatch,
-                 "Plant dynamics x (1 + F) against the pack: masses, inertias, friction")
-      ->check(CLI::Range(-0.9, 5.0))
-      ->capture_default_str();
-  app.add_option("--load-kg", load, "The disc of the load scenario [kg]")->capture_default_str();
-  double lag = ident::kSimulatedDriverCurrentLag_s;
-  app.add_option("--current-lag", lag,
-                 "The drivers' current lag [s] (35-38 ms measured on the thesis's logs; 0 = ideal)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  double lead = -1;
-  app.add_option("--current-lead", lead,
-                 "The controller's compensation of that lag [s] (axo-arm --current-lead; 0 = "
-                 "none; default: the --current-lag, a lead matched to the drives)")
-      ->check(CLI::Range(0.0, 0.5));
-  bool raw_velocity = false;
-  app.add_flag("--raw-velocity", raw_velocity,
-               "Damp with the driver's filtered speed as read (do not undo its 5 Hz filter)");
-  app.add_option("--seed", seed, "Seed of the wearer's EMG")->capture_default_str();
-  app.add_option("--out", out, "Output folder (created)")->required();
-  bool json = false;
-  cli::add_json_flag(app, json);
+  Options o;
+  add_options(app, o);
   app.footer(cli::exit_codes_footer("a check fails (the report names it)"));
   cli::add_version_flag(app, "axo-controller-sim");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::install_interrupt_handlers("axo-controller-sim");
   try {
-    arm::PackPaths paths{arm_pack, muscle_pack, std::nullopt};
-    arm::LoadedPacks packs = arm::load_packs(paths);
-    ident::ControllerScenarioOptions o;
-    o.scenario = ident::parse_controller_scenario(scenario);
-    o.mismatch = mismatch;
-    o.seed = seed;
-    o.load_kg = load;
-    o.current_lag_s = lag;
-    o.current_lead_s = lead >= 0 ? lead : lag;
-    o.undo_velocity_filter = !raw_velocity;
-    o.log_dir = out;
-    ident::prepare_output_folder(out);
-    if (o.scenario != ident::ControllerScenario::trajectory) {
-      o.wearer =
-          wearer_pack.empty()
-              ? std::make_shared<const runtime::MuscleRuntimeConfig>(ident::bundled_wearer_truth())
-              : runtime::load_muscle_pack(ident::read_pack_file(wearer_pack), wearer_pack);
-      if (!packs.muscle) packs.muscle = o.wearer;
-    }
-    const ident::ControllerScenarioResult r = ident::run_controller_scenario(packs, o);
-    const nlohmann::json ctx = {
-        {"created", ident::iso_time_now()},
-        {"command", ident::command_line(argc, argv)},
-        {"arm_pack", {{"path", arm_pack}, {"checksum", packs.arm->checksum}}},
-        {"seed", seed}};
-    ident::write_controller_report(out, r, ctx);
-    const int code = ident::controller_checks_pass(r) ? 0 : cli::kVerdictFails;
-    if (json) {
-      nlohmann::json j = ident::controller_report_json(r, ctx);
-      j["report_dir"] = out;
-      cli::print_json(j);
-      return code;
-    }
-    std::printf("%s, mismatch %+.2f:\n", ident::to_string(r.scenario), mismatch);
-    const char* names[2] = {"shoulder", "elbow"};
-    const bool upper = r.scenario != ident::ControllerScenario::trajectory;
-    for (int j = 0; j < 2; ++j) {
-      const auto& f = r.joint[j];
-      char overshoot[64] = "-";
-      if (std::isfinite(f.overshoot_rad))
-        std::snprintf(overshoot, sizeof overshoot, "%.4f rad%s", f.overshoot_rad,
-                      upper ? " (past the wearer's intent)"
-                      : f.overshoot_rad <= ident::kNoOvershootTolerance_rad ? " (none)"
-                                                                            : " (OVERSHOOT)");
-      std::printf(
-          "  %-8s target %.3f rad  overshoot %s  settling %.2f s  steady-state error %.4f rad%s\n",
-          names[j], f.target_rad, overshoot, f.settling_time_s, f.steady_state_error_rad,
-          upper                                                                   ? ""
-          : f.steady_state_error_rad <= ident::kZeroSteadyStateErrorTolerance_rad ? " (zero)"
-                                                                                  : " (NOT ZERO)");
-    }
-    if (r.load_share)
-      std::printf("  load share carried by the arm %.1f %% (requirement 50 %%: %s)\n",
-                  100 * *r.load_share, *r.load_share >= 0.5 ? "met" : "NOT met");
-    if (r.estimator_nmse) std::printf("  estimated wearer torque NMSE %.3f\n", *r.estimator_nmse);
-    std::string failed;
-    for (const auto& [name, ok] : ident::controller_checks(r))
-      if (!ok) failed += (failed.empty() ? "" : ", ") + name;
-    std::printf("  verdict: %s\n", failed.empty() ? "PASS (every check met)"
-                                                  : ("FAIL (not met: " + failed + ")").c_str());
-    std::printf("  report: %s/report.html\n", out.c_str());
-    return code;
+    return run(o, argc, argv);
   } catch (const ident::Interrupted&) {
     std::cerr << "axo-controller-sim: interrupted; no report written\n";
     return cli::kInterrupted;

@@ -65,7 +65,7 @@ void BM_Kernel(benchmark::State& state, const std::string& model) {
 }
 
 /// One Jacobian of the polish at the first point, with the polish's steps
-/// (forward_difference_steps: every free parameter, the delays held).
+/// (one_sided_difference_steps: every free parameter, the delays held).
 void BM_Jacobian(benchmark::State& state, const std::string& model, bool whole) {
   Fixture& f = fixture(model);
   const FastMuscleObjective obj(f.data);

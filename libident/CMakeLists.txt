@@ -21,14 +21,21 @@ add_library(axo_ident
   src/io/provenance.cpp
   src/io/session_manifest.cpp
   src/io/value_checks.cpp
+  src/motor/arm_pack.cpp
+  src/motor/arm_records.cpp
   src/motor/arm_refit.cpp
   src/motor/current_reconstruction.cpp
   src/motor/log_screening.cpp
   src/motor/joint_identity_check.cpp
   src/motor/joint_motor_fit.cpp
+  src/motor/joint_records.cpp
   src/motor/motor_fit_config.cpp
   src/motor/motor_fit_run.cpp
   src/motor/motor_pack.cpp
+  src/muscle/calibration_checkpoint.cpp
+  src/muscle/calibration_distributed.cpp
+  src/muscle/calibration_settings.cpp
+  src/muscle/calibration_start.cpp
   src/muscle/fourier_resample.cpp
   src/muscle/kincom_alignment.cpp
   src/muscle/kincom_zero_readings.cpp

@@ -11,7 +11,7 @@ packages=(
   libsodium-dev libfccp-dev libvalijson-dev
   libtbb-dev                        # oneTBB: the calibration's persistent worker pool
   libopenmpi-dev openmpi-bin        # axo-fit-muscle's multistart across processes (mpirun); optional
-  clang-format
+  clang-format clang-tidy             # formatting and the function-size check (scripts/check_function_size.sh)
   clang libclang-rt-14-dev          # the fuzz targets (scripts/fuzz.sh): libFuzzer, ASan, UBSan
   gnuplot-nox                       # axo-validate's plots (SVG)
   mkdocs doxygen python3            # the documentation site and its tests (docs/)

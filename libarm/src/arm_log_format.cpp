@@ -95,12 +95,12 @@ void append_arm_log_row(const ArmLogRecord& r, std::string& out) {
   out += '\n';
 }
 
-bool parse_arm_log_row(std::string_view s, ArmLogRecord& r, std::string* error, int version) {
-  while (!s.empty() && (s.back() == '\r' || s.back() == '\n')) s.remove_suffix(1);
-  const auto& cols = arm_log_columns(version);
-  const std::size_t kJointColumns = static_cast<std::size_t>(joint_columns(version));
+namespace {
+
+/// The row's comma-separated fields, each trimmed of spaces.
+std::vector<std::string_view> split_fields(std::string_view s, std::size_t expected) {
   std::vector<std::string_view> f;
-  f.reserve(cols.size());
+  f.reserve(expected);
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = s.find(',', start);
@@ -111,72 +111,98 @@ bool parse_arm_log_row(std::string_view s, ArmLogRecord& r, std::string* error, 
     if (comma == s.npos) break;
     start = comma + 1;
   }
-  auto fail = [&](const std::string& why) {
-    if (error) *error = why;
+  return f;
+}
+
+/// Reads the fields of one row by column, keeping the first problem in words.
+struct RowFields {
+  const std::vector<std::string_view>& f;
+  const std::vector<std::string>& cols;
+  std::string why;
+
+  bool fail(const std::string& problem) {
+    why = problem;
     return false;
-  };
-  if (f.size() != cols.size())
-    return fail("expected " + std::to_string(cols.size()) + " fields, found " +
-                std::to_string(f.size()));
-  auto dbl = [&](std::size_t i, double& out) {
+  }
+  template <class T>
+  bool number(std::size_t i, T& out) const {
     const auto res = std::from_chars(f[i].data(), f[i].data() + f[i].size(), out);
     return !f[i].empty() && res.ec == std::errc() && res.ptr == f[i].data() + f[i].size();
-  };
-  auto lng = [&](std::size_t i, long long& out) {
-    const auto res = std::from_chars(f[i].data(), f[i].data() + f[i].size(), out);
-    return !f[i].empty() && res.ec == std::errc() && res.ptr == f[i].data() + f[i].size();
-  };
+  }
+  bool real(std::size_t i, double& out) {
+    return number(i, out) || fail("column '" + cols[i] + "': not a number");
+  }
+  /// An integer in [lo, hi]; `expected` says what the column holds.
+  bool integer(std::size_t i, long long lo, long long hi, const std::string& expected, int& out) {
+    long long v = 0;
+    if (!number(i, v) || v < lo || v > hi) return fail("column '" + cols[i] + "': " + expected);
+    out = static_cast<int>(v);
+    return true;
+  }
+  bool flag(std::size_t i, bool& out) {
+    if (f[i] != "0" && f[i] != "1") return fail("column '" + cols[i] + "': expected 0 or 1");
+    out = f[i] == "1";
+    return true;
+  }
+};
+
+bool read_common_columns(RowFields& in, ArmLogRecord& r) {
   long long v = 0;
-  if (!dbl(0, r.t_s)) return fail("column '" + cols[0] + "': not a number");
-  if (!lng(1, v)) return fail("column 'tick': not an integer");
+  if (!in.real(0, r.t_s)) return false;
+  if (!in.number(1, v)) return in.fail("column 'tick': not an integer");
   r.tick = v;
-  bool found = parse_arm_mode(f[2], r.mode);
-  if (!found) return fail("column 'mode': unknown mode '" + std::string(f[2]) + "'");
-  found = false;
+  if (!parse_arm_mode(in.f[2], r.mode))
+    return in.fail("column 'mode': unknown mode '" + std::string(in.f[2]) + "'");
+  bool found = false;
   for (std::size_t k = 0; k < std::size(kStopReasonNames); ++k)
-    if (f[3] == kStopReasonNames[k]) {
+    if (in.f[3] == kStopReasonNames[k]) {
       r.fault = static_cast<std::uint8_t>(k);
       found = true;
     }
-  if (!found) return fail("column 'fault': unknown fault '" + std::string(f[3]) + "'");
-  for (std::size_t i : {std::size_t{4}, std::size_t{5}}) {
-    if (f[i] != "0" && f[i] != "1") return fail("column '" + cols[i] + "': expected 0 or 1");
+  if (!found) return in.fail("column 'fault': unknown fault '" + std::string(in.f[3]) + "'");
+  return in.flag(4, r.enabled) && in.flag(5, r.stale_emg) && in.real(6, r.human_torque_Nm) &&
+         in.real(7, r.tick_us);
+}
+
+/// One joint's columns from `b`; a version 1 log has no `on` column (the row's enable then).
+bool read_joint_columns(RowFields& in, std::size_t b, int version, bool enabled, ArmLogJoint& o) {
+  double* d1[3] = {&o.theta_rad, &o.dtheta_rad_s, &o.current_meas_A};
+  for (std::size_t k = 0; k < 3; ++k)
+    if (!in.real(b + k, *d1[k])) return false;
+  int* i1[3] = {&o.angle_counts, &o.velocity_counts, &o.current_counts};
+  for (std::size_t k = 0; k < 3; ++k)
+    if (!in.integer(b + 3 + k, -1, 1023, "expected an ADC count or -1", *i1[k])) return false;
+  double* d2[5] = {&o.theta_ref_rad, &o.dtheta_ref_rad_s, &o.ddtheta_ref_rad_s2,
+                   &o.integral_error_rad_s, &o.current_cmd_A};
+  for (std::size_t k = 0; k < 5; ++k)
+    if (!in.real(b + 6 + k, *d2[k])) return false;
+  if (!in.integer(b + 11, 0, 255, "expected 0-255", o.pwm)) return false;
+  if (!in.integer(b + 12, 0, 1, "expected 0 or 1", o.dir)) return false;
+  if (version < 2) {
+    o.on = enabled ? 1 : 0;
+    return true;
   }
-  r.enabled = f[4] == "1";
-  r.stale_emg = f[5] == "1";
-  if (!dbl(6, r.human_torque_Nm)) return fail("column 'human_torque_Nm': not a number");
-  if (!dbl(7, r.tick_us)) return fail("column 'tick_us': not a number");
-  for (std::size_t j = 0; j < 2; ++j) {
-    const std::size_t b = kCommonColumns + kJointColumns * j;
-    ArmLogJoint& o = r.joint[j];
-    double* d1[3] = {&o.theta_rad, &o.dtheta_rad_s, &o.current_meas_A};
-    for (std::size_t k = 0; k < 3; ++k)
-      if (!dbl(b + k, *d1[k])) return fail("column '" + cols[b + k] + "': not a number");
-    int* i1[3] = {&o.angle_counts, &o.velocity_counts, &o.current_counts};
-    for (std::size_t k = 0; k < 3; ++k) {
-      if (!lng(b + 3 + k, v) || v < -1 || v > 1023)
-        return fail("column '" + cols[b + 3 + k] + "': expected an ADC count or -1");
-      *i1[k] = static_cast<int>(v);
-    }
-    double* d2[5] = {&o.theta_ref_rad, &o.dtheta_ref_rad_s, &o.ddtheta_ref_rad_s2,
-                     &o.integral_error_rad_s, &o.current_cmd_A};
-    for (std::size_t k = 0; k < 5; ++k)
-      if (!dbl(b + 6 + k, *d2[k])) return fail("column '" + cols[b + 6 + k] + "': not a number");
-    if (!lng(b + 11, v) || v < 0 || v > 255)
-      return fail("column '" + cols[b + 11] + "': expected 0-255");
-    o.pwm = static_cast<int>(v);
-    if (!lng(b + 12, v) || v < 0 || v > 1)
-      return fail("column '" + cols[b + 12] + "': expected 0 or 1");
-    o.dir = static_cast<int>(v);
-    if (version < 2) {
-      o.on = r.enabled ? 1 : 0;
-    } else {
-      if (f[b + 13] != "0" && f[b + 13] != "1")
-        return fail("column '" + cols[b + 13] + "': expected 0 or 1");
-      o.on = f[b + 13] == "1" ? 1 : 0;
-    }
-  }
+  bool on = false;
+  if (!in.flag(b + 13, on)) return false;
+  o.on = on ? 1 : 0;
   return true;
+}
+
+}  // namespace
+
+bool parse_arm_log_row(std::string_view s, ArmLogRecord& r, std::string* error, int version) {
+  while (!s.empty() && (s.back() == '\r' || s.back() == '\n')) s.remove_suffix(1);
+  const auto& cols = arm_log_columns(version);
+  const std::size_t kJointColumns = static_cast<std::size_t>(joint_columns(version));
+  const std::vector<std::string_view> f = split_fields(s, cols.size());
+  RowFields in{f, cols, {}};
+  bool ok = f.size() == cols.size() || in.fail("expected " + std::to_string(cols.size()) +
+                                               " fields, found " + std::to_string(f.size()));
+  ok = ok && read_common_columns(in, r);
+  for (std::size_t j = 0; ok && j < 2; ++j)
+    ok = read_joint_columns(in, kCommonColumns + kJointColumns * j, version, r.enabled, r.joint[j]);
+  if (!ok && error) *error = in.why;
+  return ok;
 }
 
 }  // namespace axo::arm

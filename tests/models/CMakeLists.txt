@@ -4,6 +4,7 @@
 function(axo_models_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE axo::models GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${AXO_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE AXO_TEST_SHARED_DIR="${AXO_SHARED_DIR}"
                                              AXO_TEST_SOURCE_DIR="${AXO_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)

@@ -7,8 +7,8 @@
 #include <numbers>
 #include <random>
 
-#include "../support/golden.hpp"
 #include "axo/models/reference_values.hpp"
+#include "support/golden.hpp"
 
 using namespace axo::models;
 using axo::test::near_rel;

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "../support/golden.hpp"
 #include "axo/models/reference_values.hpp"
+#include "support/golden.hpp"
 
 using namespace axo::models;
 

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "../support/golden.hpp"
 #include "axo/models/butterworth.hpp"
 #include "axo/models/emg_chain.hpp"
 #include "axo/models/hill_muscle.hpp"
 #include "axo/models/muscle_geometry.hpp"
+#include "support/golden.hpp"
 
 using namespace axo::models;
 using axo::test::near_rel;

@@ -32,7 +32,7 @@ def elbow_fit():
 
 def test_the_elbow_fit_recovers_the_identifiable_ratios(elbow_fit):
     # k_t/J, b/J, tau_c/J and sigma (the identifiable combinations) within the 5 % the motor-fit
-    # recovery allows (tests/motor_fit_test.cpp holds the tighter, error-scaled bound).
+    # recovery allows (tests/ident/motor/motor_fit_test.cpp holds the tighter, error-scaled bound).
     r, lines = elbow_fit
     got, truth = r["pack"]["parameters"], truth_joint("elbow")
     for num in ("k_t", "viscous_motor_side", "coulomb_motor_side"):
@@ -99,7 +99,7 @@ def test_bad_arguments_are_value_errors(data):
 
 def test_the_arm_refit_finds_the_links_as_simulated(elbow_fit, data, tmp_path):
     # The bundled two-joint logs were simulated with the configured links: the MAP refit's mass
-    # scale of the links comes back at 1 within 1 % (tests/motor_fit_test.cpp, ArmRecovery), and
+    # scale of the links comes back at 1 within 1 % (tests/ident/motor/motor_fit_test.cpp, ArmRecovery), and
     # the refitted arm explains the held-out pairs.
     shoulder = axo.fit_motor_joint(
         "shoulder", [str(data / "shoulder" / f"motor1_{n}.log")

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <fstream>
 
-#include "../allocation_counter.hpp"
 #include "axo/models/pack/pack_checksum.hpp"
 #include "axo/runtime/arm_runtime_config.hpp"
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/reference_generators.hpp"
 #include "axo/runtime/safety_limits.hpp"
+#include "support/allocation_counter.hpp"
 
 using namespace axo;
 using namespace axo::runtime;

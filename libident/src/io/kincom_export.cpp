@@ -24,17 +24,19 @@ std::string trim(const std::string& s) {
 
 }  // namespace
 
-KinComExport read_kincom_export(const std::string& path) {
-  const std::string text = read_text_file(path);
-  KinComExport k;
-  k.path = path;
+namespace {
 
-  // Metadata block: leading lines that start with '#' (blank lines allowed).
+using Metadata = std::map<std::string, std::pair<std::string, long>>;  ///< key -> value, line
+
+/// The metadata block: leading lines that start with '#' (blank lines allowed), the first the
+/// format's own. `meta_lines` receives the block's last line.
+Metadata read_metadata(const std::string& path, const std::string& text, long& meta_lines) {
   std::istringstream in(text);
   std::string raw;
-  long line_no = 0, meta_lines = 0;
+  long line_no = 0;
+  meta_lines = 0;
   bool magic = false;
-  std::map<std::string, std::pair<std::string, long>> meta;
+  Metadata meta;
   while (std::getline(in, raw)) {
     ++line_no;
     const std::string l = trim(raw);
@@ -66,7 +68,11 @@ KinComExport read_kincom_export(const std::string& path) {
                      text.empty()
                          ? "empty file"
                          : std::string("expected the first line '") + kKinComFirstLine + "'");
+  return meta;
+}
 
+/// The export's fields from its metadata: every key known, every one present, numbers in range.
+void read_fields(const std::string& path, const Metadata& meta, KinComExport& k) {
   static const char* known[] = {"subject",     "exercise",    "mode",
                                 "speed_deg_s", "lever_arm_m", "sample_rate_hz"};
   for (const auto& [key, v] : meta) {
@@ -87,20 +93,27 @@ KinComExport read_kincom_export(const std::string& path) {
     return x;
   };
   k.subject = need("subject").first;
-  {
-    const auto& [v, l] = need("exercise");
-    if (v == "flexion")
-      k.exercise = Exercise::flexion;
-    else if (v == "extension")
-      k.exercise = Exercise::extension;
-    else
-      throw InputError(path, l, "unknown exercise '" + v + "' (expected flexion or extension)");
-  }
+  const auto& [v, l] = need("exercise");
+  if (v == "flexion")
+    k.exercise = Exercise::flexion;
+  else if (v == "extension")
+    k.exercise = Exercise::extension;
+  else
+    throw InputError(path, l, "unknown exercise '" + v + "' (expected flexion or extension)");
   k.mode = need("mode").first;
   k.speed_deg_s = number("speed_deg_s", 0.0, 500.0, "deg/s");
   k.lever_arm_m = number("lever_arm_m", 0.05, 1.0, "m");
   k.sample_rate_Hz = number("sample_rate_hz", 1.0, 10000.0, "Hz");
+}
 
+}  // namespace
+
+KinComExport read_kincom_export(const std::string& path) {
+  const std::string text = read_text_file(path);
+  KinComExport k;
+  k.path = path;
+  long meta_lines = 0;
+  read_fields(path, read_metadata(path, text, meta_lines), k);
   NumericCsvOptions opt;
   opt.skip_lines = meta_lines;
   const NumericTable t =

@@ -27,162 +27,6 @@ namespace axo::ident {
 
 namespace fs = std::filesystem;
 
-std::vector<ArmFitRecord> load_arm_records(const std::vector<std::string>& pairs,
-                                           AngleUnitChoice unit, const MotorFitConfig& config,
-                                           std::vector<LogScreening>* screenings,
-                                           bool check_pairs) {
-  std::vector<ArmFitRecord> out;
-  for (const auto& pair : pairs) {
-    const auto colon = pair.find(':');
-    if (colon == std::string::npos || colon == 0 || colon + 1 == pair.size())
-      throw std::invalid_argument("'" + pair + "': expected SHOULDER_LOG:ELBOW_LOG");
-    const std::string shoulder_path = pair.substr(0, colon), elbow_path = pair.substr(colon + 1);
-    const MotorLog s = read_motor_log(shoulder_path, unit);
-    const MotorLog e = read_motor_log(elbow_path, unit);
-    for (const MotorLog* l : {&s, &e})
-      if (looks_unconnected(*l))
-        throw InputError(l->path, 0,
-                         "this channel looks unconnected (angle still while the velocity floats)");
-    const std::size_t n = std::min(s.size(), e.size());
-    if (n < config.skip_first_rows + 50)
-      throw InputError(shoulder_path, 0,
-                       "too short to fit (" + std::to_string(n) + " common rows)");
-    for (std::size_t k = 0; k < n; ++k)
-      if (s.time_s[k] != e.time_s[k])
-        throw InputError(elbow_path, e.line[k],
-                         "time differs from the shoulder log's line " + std::to_string(s.line[k]) +
-                             ": the two files are not one test");
-    const LogScreening sc[2] = {screen_motor_log(s, models::JointId::shoulder, config),
-                                screen_motor_log(e, models::JointId::elbow, config)};
-    if (screenings) screenings->insert(screenings->end(), {sc[0], sc[1]});
-    // Spans usable on both channels; here an invalid angle is excluded too.
-    auto usable = [&](const LogScreening& x) {
-      std::vector<std::pair<double, double>> u;
-      std::vector<std::pair<double, double>> angle;
-      for (const auto& f : x.findings)
-        if (!f.excludes_velocity) angle.emplace_back(f.start_s, f.end_s);
-      for (auto [a, b] : x.usable) {
-        for (const auto& [c, d] : angle) {
-          if (d < a || c > b) continue;
-          if (c > a) u.emplace_back(a, c);
-          a = std::max(a, d);
-        }
-        if (b > a) u.emplace_back(a, b);
-      }
-      return u;
-    };
-    const auto us = usable(sc[0]), ue = usable(sc[1]);
-    std::vector<std::pair<double, double>> both;
-    for (const auto& [a, b] : us)
-      for (const auto& [c, d] : ue)
-        if (std::min(b, d) > std::max(a, c)) both.emplace_back(std::max(a, c), std::min(b, d));
-    const std::string base = fs::path(shoulder_path).filename().string() + ":" +
-                             fs::path(elbow_path).filename().string();
-    const bool whole = both.size() == 1 && sc[0].excluded_s == 0 && sc[1].excluded_s == 0 &&
-                       sc[0].findings.empty() && sc[1].findings.empty();
-    std::size_t kept = 0;
-    for (const auto& [a, b] : both) {
-      ArmFitRecord r;
-      r.shoulder_path = shoulder_path;
-      r.elbow_path = elbow_path;
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "@%g:%g", std::floor(a * 100) / 100, std::ceil(b * 100) / 100);
-      r.name = whole ? base : base + buf;
-      r.angle_unit = {s.angle_unit, e.angle_unit};
-      r.angle_unit_detected = {s.angle_unit_detected, e.angle_unit_detected};
-      r.velocity_zero_rad_s = {sc[0].velocity_zero.rad_s, sc[1].velocity_zero.rad_s};
-      bool first = true;
-      for (std::size_t k = config.skip_first_rows; k < n; ++k) {
-        const double t = s.time_s[k] - s.time_s[0];
-        if (t < a || t > b) continue;
-        if (first) r.theta0_rad = {s.angle_joint_rad[k], e.angle_joint_rad[k]};
-        first = false;
-        r.time_s.push_back(s.time_s[k]);
-        r.current_logged_A.push_back({s.current_A[k], e.current_A[k]});
-        r.velocity_motor_rad_s.push_back({s.velocity_motor_rad_s[k] - r.velocity_zero_rad_s[0],
-                                          e.velocity_motor_rad_s[k] - r.velocity_zero_rad_s[1]});
-      }
-      if (r.time_s.size() < 50) continue;
-      std::vector<double> c[2];
-      for (const auto& i : r.current_logged_A)
-        for (int j = 0; j < 2; ++j) c[j].push_back(i[j]);
-      const std::vector<double> d0 = current_rate_A_s(r.time_s, c[0]),
-                                d1 = current_rate_A_s(r.time_s, c[1]);
-      for (std::size_t k = 0; k < d0.size(); ++k) r.current_rate_A_s.push_back({d0[k], d1[k]});
-      r.current_A = r.current_logged_A;
-      if (check_pairs)
-        if (const auto why = swapped_pair(r)) throw InputError(shoulder_path, 0, *why);
-      out.push_back(std::move(r));
-      ++kept;
-    }
-    if (kept == 0)
-      throw InputError(shoulder_path, 0,
-                       "nothing left to fit or score in this pair after the screening; give "
-                       "--no-screen to use it anyway, or leave it out");
-  }
-  return out;
-}
-
-void apply_current_monitor(std::vector<ArmFitRecord>& records, const std::array<double, 2>& tau) {
-  for (auto& r : records)
-    for (std::size_t k = 0; k < r.current_A.size(); ++k)
-      for (int j = 0; j < 2; ++j)
-        r.current_A[k][j] = models::motor_current_from_monitor(r.current_logged_A[k][j],
-                                                               r.current_rate_A_s[k][j], tau[j]);
-}
-
-JointPackPrior joint_pack_prior(const nlohmann::json& pack, const std::string& path) {
-  JointPackPrior p;
-  return reading_pack_file(path, [&] {
-    if (pack.contains("current_monitor") && pack["current_monitor"].contains("time_constant_s"))
-      p.monitor_tau_s = pack["current_monitor"]["time_constant_s"].get<double>();
-    const models::JointMotorParameters jp =
-        models::joint_parameters_from_json(models::pack_parameters(pack));
-    const auto& m = jp.motor;
-    const double J = m.inertia_motor_side_kg_m2;
-    p.ratio = {m.torque_constant_Nm_per_A / J, m.friction.viscous_Nm_s_per_rad / J,
-               m.friction.coulomb_Nm / J, m.friction.sigma_s_per_rad};
-    // The larger of the covariance's and the between-log standard errors (the honest one).
-    const char* names[4] = {"k_t", "viscous_motor_side", "coulomb_motor_side", "sigma"};
-    for (int i = 0; i < 4; ++i) {
-      double se = 0;
-      for (const char* block : {"std_error", "std_error_between_logs"})
-        if (pack.contains(block) && pack[block].contains(names[i]) &&
-            pack[block][names[i]].is_number())
-          se = std::max(se, pack[block][names[i]].get<double>());
-      p.std_error[i] = i == 3 ? se : se / J;
-    }
-    return p;
-  });
-}
-
-models::ArmParameters arm_from_joint_packs(const nlohmann::json& shoulder,
-                                           const std::string& shoulder_path,
-                                           const nlohmann::json& elbow,
-                                           const std::string& elbow_path,
-                                           const MotorFitConfig& config) {
-  models::ArmParameters p;
-  const std::pair<const nlohmann::json*, const std::string*> packs[2] = {
-      {&shoulder, &shoulder_path}, {&elbow, &elbow_path}};
-  for (int j = 0; j < 2; ++j) {
-    const auto& pack = *packs[j].first;
-    const std::string& path = *packs[j].second;
-    p.joint[j] = reading_pack_file(path, [&] {
-      models::read_envelope(pack, models::PackKind::joint_motor);
-      return models::joint_parameters_from_json(models::pack_parameters(pack));
-    });
-    if (p.joint[j].joint != static_cast<models::JointId>(j))
-      throw InputError(path, 0,
-                       std::string("field 'parameters.joint': this is the ") +
-                           models::to_string(p.joint[j].joint) + "'s pack, expected the " +
-                           models::to_string(static_cast<models::JointId>(j)) + "'s");
-  }
-  p.links = config.links;
-  return p;
-}
-
-namespace {}  // namespace
-
 std::vector<std::array<double, 2>> simulate_arm_velocities(const models::ArmModel<double>& arm,
                                                            const ArmFitRecord& r,
                                                            const JointVelocitySimulation& sim) {
@@ -315,32 +159,12 @@ void solve_arm(ceres::Problem& problem, ceres::Solver::Summary& summary) {
   if (!summary.IsSolutionUsable()) throw std::runtime_error("arm refit failed: " + summary.message);
 }
 
-ArmRefitResult refit_arm_map(const models::ArmParameters& start,
-                             const std::vector<ArmFitRecord>& fit, const MotorFitConfig& config,
-                             const std::array<JointPackPrior, 2>& priors) {
-  ArmRefitResult out;
-  out.map = true;
-  const models::ArmModel<double> base = start.model();
-  constexpr int kParams = 9;
-  double q[kParams];
-  q[0] = 1.0;
-  for (int j = 0; j < 2; ++j)
-    for (int i = 0; i < 4; ++i) q[1 + 4 * j + i] = priors[j].ratio[i];
-  ceres::Problem problem;
-  std::vector<double*> blocks;
-  for (double& v : q) blocks.push_back(&v);
-  double weight = 1.0;
-  std::vector<ceres::ResidualBlockId> ids;
-  std::vector<std::size_t> sizes;
-  for (const auto& rec : fit) {
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<ArmMapResidual, kParams>(
-        new ArmMapResidual{&rec, base, config.simulation, &weight});
-    for (int b = 0; b < kParams; ++b) cost->AddParameterBlock(1);
-    cost->SetNumResiduals(static_cast<int>(2 * rec.time_s.size()));
-    ids.push_back(problem.AddResidualBlock(cost, nullptr, blocks));
-    sizes.push_back(2 * rec.time_s.size());
-  }
-  // The bench's knowledge of the ratios as a Gaussian prior.
+constexpr int kMapParams = 9;  ///< mu, then per joint k_t/J, b/J, tau_c/J, sigma
+
+/// The bench's knowledge of the ratios as a Gaussian prior; the configured link masses (CAD
+/// notes) known to a factor, a log-normal prior on mu.
+void add_priors(ceres::Problem& problem, double* q, const std::array<JointPackPrior, 2>& priors,
+                const MotorFitConfig& config) {
   for (int j = 0; j < 2; ++j)
     for (int i = 0; i < 4; ++i)
       if (priors[j].std_error[i] > 0) {
@@ -350,10 +174,15 @@ ArmRefitResult refit_arm_map(const models::ArmParameters& start,
         b(0) = priors[j].ratio[i];
         problem.AddResidualBlock(new ceres::NormalPrior(A, b), nullptr, &q[1 + 4 * j + i]);
       }
-  // The configured link masses (CAD notes) are known to a factor: a log-normal prior on mu.
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogScalePrior, 1, 1>(
                                new LogScalePrior{config.arm_link_mass_scale_prior_log_sd}),
                            nullptr, &q[0]);
+}
+
+/// The MAP refit's parameters with their bounds: mu within the configuration's, the ratios a
+/// decade either side of the bench values (sigma within the configuration's bounds).
+std::vector<ScalarParameter> map_parameters(double* q, const std::array<JointPackPrior, 2>& priors,
+                                            const MotorFitConfig& config) {
   const char* joint_name[2] = {"shoulder", "elbow"};
   const char* ratio_name[4] = {"k_t_over_J", "b_over_J", "tau_c_over_J", "sigma"};
   std::vector<ScalarParameter> params;
@@ -370,42 +199,42 @@ ArmRefitResult refit_arm_map(const models::ArmParameters& start,
       params.push_back(
           {std::string(joint_name[j]) + "." + ratio_name[i], &q[1 + 4 * j + i], lo, hi});
     }
-  apply_bounds(problem, params);
-  // The simulation error is far from quadratic in mu (a joint whose torque is too large for the
-  // gravity it meets runs away), so the local refit starts from the best point of a grid over mu,
-  // the ratios at the bench values.
-  {
-    double best = INFINITY, best_mu = 1.0;
-    ceres::Problem::EvaluateOptions eval;
-    eval.residual_blocks = ids;
-    for (double g = config.arm_link_mass_scale_lower;
-         g <= config.arm_link_mass_scale_upper * 1.0001; g *= 1.1) {
-      q[0] = g;
-      double cost = 0;
-      problem.Evaluate(eval, &cost, nullptr, nullptr, nullptr);
-      if (std::isfinite(cost) && cost < best) {
-        best = cost;
-        best_mu = g;
-      }
+  return params;
+}
+
+/// The simulation error is far from quadratic in mu (a joint whose torque is too large for the
+/// gravity it meets runs away), so the local refit starts from the best point of a grid over mu,
+/// the ratios at the bench values.
+double best_mass_scale_on_grid(ceres::Problem& problem,
+                               const std::vector<ceres::ResidualBlockId>& ids, double* q,
+                               const MotorFitConfig& config) {
+  double best = INFINITY, best_mu = 1.0;
+  ceres::Problem::EvaluateOptions eval;
+  eval.residual_blocks = ids;
+  for (double g = config.arm_link_mass_scale_lower; g <= config.arm_link_mass_scale_upper * 1.0001;
+       g *= 1.1) {
+    q[0] = g;
+    double cost = 0;
+    problem.Evaluate(eval, &cost, nullptr, nullptr, nullptr);
+    if (std::isfinite(cost) && cost < best) {
+      best = cost;
+      best_mu = g;
     }
-    q[0] = best_mu;
   }
-  ceres::Solver::Summary summary;
-  for (int pass = 0; pass < 2; ++pass) {
-    weight = residual_weight(problem, ids, sizes, weight);
-    solve_arm(problem, summary);
-  }
-  out.solver_report = summary.BriefReport();
-  out.stats = parameter_statistics(problem, params, sizes);
-  // Back to the physical form: the joints' J as in their packs, the links' masses and inertias x
-  // mu.
-  out.after = start;
-  for (auto& l : out.after.links.link) {
+  return best_mu;
+}
+
+/// Back to the physical form: the joints' J as in their packs, the links' masses and inertias x
+/// mu.
+models::ArmParameters physical_arm(const models::ArmParameters& start, const double* q) {
+  const models::ArmModel<double> base = start.model();
+  models::ArmParameters after = start;
+  for (auto& l : after.links.link) {
     l.mass_kg *= q[0];
     l.inertia_com_kg_m2 *= q[0];
   }
   for (int j = 0; j < 2; ++j) {
-    auto& jp = out.after.joint[j];
+    auto& jp = after.joint[j];
     const double J = base.joints[j].inertia_motor_side_kg_m2;
     const double k_t0 = jp.motor.torque_constant_Nm_per_A;
     jp.motor.torque_constant_Nm_per_A = q[1 + 4 * j] * J;
@@ -415,6 +244,45 @@ ArmRefitResult refit_arm_map(const models::ArmParameters& start,
                            jp.motor.friction.coulomb_Nm / jp.k_f_Nm_per_A,
                            jp.motor.friction.sigma_s_per_rad};
   }
+  return after;
+}
+
+ArmRefitResult refit_arm_map(const models::ArmParameters& start,
+                             const std::vector<ArmFitRecord>& fit, const MotorFitConfig& config,
+                             const std::array<JointPackPrior, 2>& priors) {
+  ArmRefitResult out;
+  out.map = true;
+  const models::ArmModel<double> base = start.model();
+  double q[kMapParams];
+  q[0] = 1.0;
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 4; ++i) q[1 + 4 * j + i] = priors[j].ratio[i];
+  ceres::Problem problem;
+  std::vector<double*> blocks;
+  for (double& v : q) blocks.push_back(&v);
+  double weight = 1.0;
+  std::vector<ceres::ResidualBlockId> ids;
+  std::vector<std::size_t> sizes;
+  for (const auto& rec : fit) {
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<ArmMapResidual, kMapParams>(
+        new ArmMapResidual{&rec, base, config.simulation, &weight});
+    for (int b = 0; b < kMapParams; ++b) cost->AddParameterBlock(1);
+    cost->SetNumResiduals(static_cast<int>(2 * rec.time_s.size()));
+    ids.push_back(problem.AddResidualBlock(cost, nullptr, blocks));
+    sizes.push_back(2 * rec.time_s.size());
+  }
+  add_priors(problem, q, priors, config);
+  const std::vector<ScalarParameter> params = map_parameters(q, priors, config);
+  apply_bounds(problem, params);
+  q[0] = best_mass_scale_on_grid(problem, ids, q, config);
+  ceres::Solver::Summary summary;
+  for (int pass = 0; pass < 2; ++pass) {
+    weight = residual_weight(problem, ids, sizes, weight);
+    solve_arm(problem, summary);
+  }
+  out.solver_report = summary.BriefReport();
+  out.stats = parameter_statistics(problem, params, sizes);
+  out.after = physical_arm(start, q);
   return out;
 }
 
@@ -524,125 +392,6 @@ ArmRefitResult refit_arm(const models::ArmParameters& start, const std::vector<A
   out.fit_after = score_arm(out.after.model(), fit, config.simulation);
   out.validation_before = score_arm(out.before.model(), validation, config.simulation);
   out.validation_after = score_arm(out.after.model(), validation, config.simulation);
-  return out;
-}
-
-namespace {
-
-nlohmann::json arm_scores_json(const ArmScores& s) {
-  nlohmann::json recs = nlohmann::json::array();
-  for (const auto& [name, e] : s.records)
-    recs.push_back({{"name", name}, {"nmse_shoulder", e[0]}, {"nmse_elbow", e[1]}});
-  if (s.records.empty()) return {{"nmse", nullptr}, {"records", recs}};
-  return {{"nmse", s.pooled_nmse},
-          {"nmse_shoulder", s.joint_nmse[0]},
-          {"nmse_elbow", s.joint_nmse[1]},
-          {"records", recs}};
-}
-
-}  // namespace
-
-nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
-                        const Provenance& prov, const nlohmann::json& logs) {
-  nlohmann::json se = nlohmann::json::object(), ab = nlohmann::json::array();
-  estimates_json(r.stats, se, ab);
-  nlohmann::json fit = arm_scores_json(r.fit_after);
-  fit["nmse_before_refit"] = r.fit_before.pooled_nmse;
-  nlohmann::json val = arm_scores_json(r.validation_after);
-  if (!r.validation_before.records.empty())
-    val["nmse_before_refit"] = r.validation_before.pooled_nmse;
-  nlohmann::json notes = {
-      r.map ? "full-arm MAP refit: the links' mass scale mu (masses and inertias of both links "
-              "x mu; the bench logs identify only the joints' ratios to J, the arm's gravity and "
-              "links weigh them against the links) and the ratios k_t/J, b/J, tau_c/J, sigma "
-              "under a Gaussian prior from the joint packs (estimate and the larger standard "
-              "error), mu under a log-normal prior around the configured links; std_error is the "
-              "posterior's"
-            : "full-arm refit (thesis 7.4): k_t and b of both joints fixed from the joint packs; "
-              "tau_c and sigma refitted by simulation error of the motor-side velocities of both "
-              "joints",
-      "the currents are rebuilt with each joint pack's current-monitor time constant "
-      "(i + tau di/dt)",
-      "friction evaluated at the motor speed N dtheta and reflected by N "
-      "(docs/reference/model.md#the-two-joint-arm; the "
-      "authors' code used the joint speed, erratum 10.1)",
-      r.map ? "J of each joint kept from its pack; k_t, b, tau_c from the refitted ratios; k_f "
-              "scaled with k_t, so beta and gamma keep their meaning"
-            : "k_t is identified relative to J; gamma = tau_c / k_f with k_f kept from the joint "
-              "pack",
-      r.map ? "link lengths and centres of mass from the configuration "
-              "(docs/reference/model.md#reference-values); masses and inertias the "
-              "configuration's x the refitted mass scale"
-            : "link parameters from the configuration (docs/reference/model.md#reference-values), "
-              "not fitted"};
-  if (!ab.empty())
-    notes.push_back(
-        "some parameters sit on a bound (see at_bound): their values are limits, not "
-        "estimates");
-  for (const auto& [a, b] : r.stats.strongly_correlated)
-    notes.push_back(a + " and " + b +
-                    " are correlated beyond 0.99: the data determine only a "
-                    "combination of them (for tau_c and sigma: the slope tau_c sigma / 2 near zero "
-                    "speed, which acts like viscous friction)");
-  // What the refit estimated, by the names std_error uses (the links' mass scale and the ratios
-  // to J for the MAP refit; tau_c and sigma for the thesis's): the figures its summary prints.
-  nlohmann::json estimates = nlohmann::json::object();
-  for (const auto& p : r.stats.parameters) estimates[p.name] = p.value;
-  return models::seal(
-      pack_envelope(prov, models::PackKind::arm),
-      {{"parameters", models::to_json(r.after)},
-       {"parameters_before_refit", models::to_json(r.before)},
-       {"estimates", estimates},
-       {"std_error", se},
-       {"at_bound", ab},
-       {"fit", fit},
-       {"validation", val},
-       {"current_monitor", {{"time_constant_s", {r.monitor_tau_s[0], r.monitor_tau_s[1]}}}},
-       {"procedure",
-        {{"refit", r.map ? "map" : "coulomb"},
-         {"solver", r.solver_report},
-         {"hold", to_string(config.simulation.hold)},
-         {"scored_after_driver_filter", config.simulation.driver_filter}}},
-       {"logs", logs},
-       {"config", config.source},
-       {"notes", notes}});
-}
-
-std::string arm_refit_summary(const ArmRefitResult& r) {
-  std::string out = r.map ? "arm: full-arm MAP refit (the links' mass scale free, the ratios to J "
-                            "under the bench packs' prior)\n"
-                          : "arm: full-arm refit of tau_c and sigma (thesis 7.4)\n";
-  char buf[256];
-  for (const auto& p : r.stats.parameters) {
-    const std::string leaf = p.name.substr(p.name.rfind('.') + 1);
-    const char* unit = leaf == "mass_scale"     ? "–"
-                       : leaf == "k_t_over_J"   ? "N m/(A kg m²)"
-                       : leaf == "b_over_J"     ? "1/s"
-                       : leaf == "tau_c_over_J" ? "rad/s²"
-                                                : models::motor_parameter_unit(leaf);
-    if (p.std_error)
-      std::snprintf(buf, sizeof buf, "  %-28s %10.5g %-6s +- %.3g\n", p.name.c_str(), p.value, unit,
-                    *p.std_error);
-    else
-      std::snprintf(
-          buf, sizeof buf, "  %-28s %10.5g %-6s %s\n", p.name.c_str(), p.value, unit,
-          p.at_bound.empty() ? "not identifiable" : ("AT " + p.at_bound + " BOUND").c_str());
-    out += buf;
-  }
-  auto line = [&](const char* what, const ArmScores& a, const ArmScores& b) {
-    if (a.records.empty()) return;
-    std::snprintf(buf, sizeof buf,
-                  "  %-10s velocity NMSE before %.4f -> after %.4f (shoulder %.4f -> %.4f, elbow "
-                  "%.4f -> %.4f)\n",
-                  what, a.pooled_nmse, b.pooled_nmse, a.joint_nmse[0], b.joint_nmse[0],
-                  a.joint_nmse[1], b.joint_nmse[1]);
-    out += buf;
-  };
-  for (const auto& [a, b] : r.stats.strongly_correlated)
-    out += "  note: " + a + " and " + b +
-           " are correlated beyond 0.99 (only a combination is identified)\n";
-  line("fit", r.fit_before, r.fit_after);
-  line("validation", r.validation_before, r.validation_after);
   return out;
 }
 

@@ -151,22 +151,24 @@ VelocityZero estimate_velocity_zero(const MotorLog& log, const MotorFitConfig& c
   return velocity_zero_of(log, config, joint, offered_rows(log, config, start_s, end_s));
 }
 
-LogScreening screen_motor_log(const MotorLog& log, models::JointId joint,
-                              const MotorFitConfig& config, double start_s, double end_s) {
-  LogScreening out;
-  out.path = log.path;
-  const ScreeningConfig& sc = config.screening;
-  const std::vector<std::size_t> rows = offered_rows(log, config, start_s, end_s);
-  out.velocity_zero = velocity_zero_of(log, config, joint, rows);
-  if (rows.size() < 2) return out;
-  const double t0 = log.time_s[0];
-  const double first = log.time_s[rows.front()] - t0, last = log.time_s[rows.back()] - t0;
-  out.duration_s = last - first;
-  auto add = [&](FindingKind kind, double a, double b, std::string reason, bool excludes = true) {
-    out.findings.push_back({kind, a, b, std::move(reason), excludes});
-  };
+namespace {
 
-  if (sc.enabled) {
+/// One log's screening under way: the rows offered, the findings so far; one kind of finding per
+/// function.
+struct ScreeningPass {
+  const MotorLog& log;
+  models::JointId joint;
+  const ScreeningConfig& sc;
+  const std::vector<std::size_t>& rows;
+  LogScreening& out;
+  double t0{}, first{}, last{};
+
+  void add(FindingKind kind, double a, double b, std::string reason, bool excludes = true) {
+    out.findings.push_back({kind, a, b, std::move(reason), excludes});
+  }
+
+  /// An unconnected driver input, and a failed run (the driver produced almost no current).
+  void unconnected_or_failed() {
     if (looks_unconnected(log))
       add(FindingKind::unconnected, first, last,
           "the angle stays still while the velocity floats: an unconnected driver input (use the "
@@ -180,7 +182,10 @@ LogScreening screen_motor_log(const MotorLog& log, models::JointId joint,
           fmt("current above %.3g A in only %.1f %% of the rows (need %.0f %%): the driver "
               "produced almost no current",
               sc.failed_current_A, 100.0 * fraction, 100.0 * sc.failed_min_active_fraction));
-    // Angle sensor out of range: the velocity stays valid.
+  }
+
+  /// Angle sensor out of range: the velocity stays valid.
+  void angle_out_of_range() {
     for (const auto& [a, b] :
          runs(log, rows, [&](std::size_t k) { return !angle_valid(log, k, sc); }))
       add(FindingKind::angle_out_of_range, a, b,
@@ -188,8 +193,11 @@ LogScreening screen_motor_log(const MotorLog& log, models::JointId joint,
               "here, the velocity is kept",
               sc.angle_valid_deg[0], sc.angle_valid_deg[1]),
           false);
-    // End-stop contacts: within the margin of a mechanical stop, plus the settling after (contacts
-    // closer together than that are one: the angle's noise breaks a contact into runs).
+  }
+
+  /// End-stop contacts: within the margin of a mechanical stop, plus the settling after (contacts
+  /// closer together than that are one: the angle's noise breaks a contact into runs).
+  void end_stops() {
     for (double stop : sc.end_stops_deg[static_cast<int>(joint)]) {
       std::vector<std::pair<double, double>> contacts;
       for (const auto& [a, b] : runs(log, rows, [&](std::size_t k) {
@@ -211,10 +219,13 @@ LogScreening screen_motor_log(const MotorLog& log, models::JointId joint,
                 "approach and settling either side): the joint is not free",
                 sc.end_stop_margin_deg, stop, sc.settle_s));
     }
-    // Stalls: the motor at rest for a while under current (stiction). The angle is too noisy
-    // (+-1.5 deg on the elbow) and the motor can wind up the drive without the angle moving, so
-    // rest is judged on the velocity: its 11-point average (0.1 s) within a count of the zero,
-    // a run bridging up to 3 rows that leave it.
+  }
+
+  /// Stalls: the motor at rest for a while under current (stiction). The angle is too noisy
+  /// (+-1.5 deg on the elbow) and the motor can wind up the drive without the angle moving, so
+  /// rest is judged on the velocity: its 11-point average (0.1 s) within a count of the zero,
+  /// a run bridging up to 3 rows that leave it.
+  std::vector<char> rest_mask() const {
     const double step = MeasurementModel{}.velocity_step_rad_s;
     std::vector<char> at_rest(rows.size(), 0);
     for (std::size_t q = 0; q < rows.size(); ++q) {
@@ -224,24 +235,30 @@ LogScreening screen_motor_log(const MotorLog& log, models::JointId joint,
       m /= static_cast<double>(b - a + 1);
       at_rest[q] = std::abs(m - out.velocity_zero.rad_s) <= sc.stall_velocity_counts * step;
     }
-    // The current channel's zero: at rest and (nearly) no current, nothing is commanded.
-    {
-      std::vector<double> quiet;
-      for (std::size_t q = 0; q < rows.size(); ++q)
-        if (at_rest[q] && std::abs(log.current_A[rows[q]]) < sc.failed_current_A)
-          quiet.push_back(log.current_A[rows[q]]);
-      out.current_zero.rows = quiet.size();
-      if (quiet.size() >= 50) {
-        std::nth_element(quiet.begin(), quiet.begin() + quiet.size() / 2, quiet.end());
-        out.current_zero.A = quiet[quiet.size() / 2];
-        const double count = MeasurementModel{}.current_step_A;
-        if (std::abs(*out.current_zero.A) > count)
-          out.current_zero.warning =
-              fmt("the current channel reads %.4f A at rest with no current commanded (%zu rows), "
-                  "%.1f ADC counts from zero: check the driver's monitor offset",
-                  *out.current_zero.A, quiet.size(), std::abs(*out.current_zero.A) / count);
-      }
+    return at_rest;
+  }
+
+  /// The current channel's zero: at rest and (nearly) no current, nothing is commanded.
+  void current_zero(const std::vector<char>& at_rest) {
+    std::vector<double> quiet;
+    for (std::size_t q = 0; q < rows.size(); ++q)
+      if (at_rest[q] && std::abs(log.current_A[rows[q]]) < sc.failed_current_A)
+        quiet.push_back(log.current_A[rows[q]]);
+    out.current_zero.rows = quiet.size();
+    if (quiet.size() >= 50) {
+      std::nth_element(quiet.begin(), quiet.begin() + quiet.size() / 2, quiet.end());
+      out.current_zero.A = quiet[quiet.size() / 2];
+      const double count = MeasurementModel{}.current_step_A;
+      if (std::abs(*out.current_zero.A) > count)
+        out.current_zero.warning =
+            fmt("the current channel reads %.4f A at rest with no current commanded (%zu rows), "
+                "%.1f ADC counts from zero: check the driver's monitor offset",
+                *out.current_zero.A, quiet.size(), std::abs(*out.current_zero.A) / count);
     }
+  }
+
+  /// Stalls: runs at rest of at least the minimum duration under a median current.
+  void stalls(const std::vector<char>& at_rest) {
     std::size_t r = 0;
     while (r < rows.size()) {
       std::size_t e = r;
@@ -278,7 +295,10 @@ LogScreening screen_motor_log(const MotorLog& log, models::JointId joint,
       }
       ++r;
     }
-    // Gaps in the clock.
+  }
+
+  /// Gaps in the clock.
+  void clock_gaps() {
     for (std::size_t q = 1; q < rows.size(); ++q) {
       const double h = log.time_s[rows[q]] - log.time_s[rows[q - 1]];
       if (h > sc.clock_gap_s)
@@ -287,29 +307,59 @@ LogScreening screen_motor_log(const MotorLog& log, models::JointId joint,
                 "here",
                 1e3 * h));
     }
+  }
+
+  /// The spans left to fit between the exclusions.
+  void usable_spans() {
+    // Contacts and stalls disturb the motion around them too (the approach, the rebound, the 5 Hz
+    // filter's memory): they are excluded with settle_s either side.
+    std::vector<std::pair<double, double>> excluded;
+    for (const auto& f : out.findings)
+      if (f.excludes_velocity) {
+        const bool widen = f.kind == FindingKind::end_stop || f.kind == FindingKind::stall;
+        excluded.emplace_back(f.start_s - (widen ? sc.settle_s : 0.0),
+                              f.end_s + (widen ? sc.settle_s : 0.0));
+      }
+    excluded = merged(excluded);
+    double cursor = first;
+    for (const auto& [a, b] : excluded) {
+      const double lo = std::max(a, first), hi = std::min(b, last);
+      if (hi < cursor) continue;
+      if (lo > cursor) out.usable.emplace_back(cursor, lo);
+      out.excluded_s += hi - std::max(lo, cursor);
+      cursor = std::max(cursor, hi);
+    }
+    if (cursor < last) out.usable.emplace_back(cursor, last);
+  }
+};
+
+}  // namespace
+
+LogScreening screen_motor_log(const MotorLog& log, models::JointId joint,
+                              const MotorFitConfig& config, double start_s, double end_s) {
+  LogScreening out;
+  out.path = log.path;
+  const ScreeningConfig& sc = config.screening;
+  const std::vector<std::size_t> rows = offered_rows(log, config, start_s, end_s);
+  out.velocity_zero = velocity_zero_of(log, config, joint, rows);
+  if (rows.size() < 2) return out;
+  ScreeningPass p{log, joint, sc, rows, out};
+  p.t0 = log.time_s[0];
+  p.first = log.time_s[rows.front()] - p.t0;
+  p.last = log.time_s[rows.back()] - p.t0;
+  out.duration_s = p.last - p.first;
+  if (sc.enabled) {
+    p.unconnected_or_failed();
+    p.angle_out_of_range();
+    p.end_stops();
+    const std::vector<char> at_rest = p.rest_mask();
+    p.current_zero(at_rest);
+    p.stalls(at_rest);
+    p.clock_gaps();
     std::sort(out.findings.begin(), out.findings.end(),
               [](const auto& x, const auto& y) { return x.start_s < y.start_s; });
   }
-
-  // Contacts and stalls disturb the motion around them too (the approach, the rebound, the 5 Hz
-  // filter's memory): they are excluded with settle_s either side.
-  std::vector<std::pair<double, double>> excluded;
-  for (const auto& f : out.findings)
-    if (f.excludes_velocity) {
-      const bool widen = f.kind == FindingKind::end_stop || f.kind == FindingKind::stall;
-      excluded.emplace_back(f.start_s - (widen ? sc.settle_s : 0.0),
-                            f.end_s + (widen ? sc.settle_s : 0.0));
-    }
-  excluded = merged(excluded);
-  double cursor = first;
-  for (const auto& [a, b] : excluded) {
-    const double lo = std::max(a, first), hi = std::min(b, last);
-    if (hi < cursor) continue;
-    if (lo > cursor) out.usable.emplace_back(cursor, lo);
-    out.excluded_s += hi - std::max(lo, cursor);
-    cursor = std::max(cursor, hi);
-  }
-  if (cursor < last) out.usable.emplace_back(cursor, last);
+  p.usable_spans();
   return out;
 }
 

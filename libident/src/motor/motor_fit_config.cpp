@@ -116,6 +116,64 @@ Bounded3 bounded(const nlohmann::json& block, const char* key, const std::string
   return b;
 }
 
+void read_screening(const nlohmann::json& j, const std::string& name, MotorFitConfig& c) {
+  const auto& sc = j["screening"];
+  ScreeningConfig& s = c.screening;
+  s.enabled = sc["enabled"];
+  for (int k = 0; k < 2; ++k)
+    s.end_stops_deg[k] =
+        sc["end_stops_deg"][k == 0 ? "shoulder" : "elbow"].get<std::vector<double>>();
+  s.end_stop_margin_deg = sc["end_stop_margin_deg"];
+  s.angle_valid_deg = {sc["angle_valid_deg"][0].get<double>(),
+                       sc["angle_valid_deg"][1].get<double>()};
+  if (!(s.angle_valid_deg[0] < s.angle_valid_deg[1]))
+    throw InputError(name, 0,
+                     "field 'screening.angle_valid_deg': need [lower, upper], lower < upper");
+  s.stall_min_duration_s = sc["stall"]["min_duration_s"];
+  s.stall_velocity_counts = sc["stall"]["velocity_counts"];
+  s.stall_min_current_A = sc["stall"]["min_current_A"];
+  s.failed_current_A = sc["failed_run"]["current_A"];
+  s.failed_min_active_fraction = sc["failed_run"]["min_active_fraction"];
+  s.clock_gap_s = sc["clock_gap_s"];
+  s.settle_s = sc["settle_s"];
+  s.validation_max_flagged_fraction = sc["validation_max_flagged_fraction"];
+}
+
+void read_steady_state(const nlohmann::json& j, const std::string& name, MotorFitConfig& c) {
+  const auto& ss = j["steady_state"];
+  c.smoothing_points = ss["smoothing_points"];
+  if (c.smoothing_points % 2 == 0)
+    throw InputError(name, 0,
+                     "field 'steady_state.smoothing_points': must be odd (a centred average)");
+  c.zero_acceleration_threshold_rad_s2 = ss["zero_acceleration_threshold_rad_s2"];
+  c.steady_window_points = ss["window_points"];
+  if (c.steady_window_points % 2 == 0)
+    throw InputError(name, 0, "field 'steady_state.window_points': must be odd (a centred window)");
+  c.steady_undo_driver_filter = ss["undo_driver_filter"];
+  c.beta = bounded(ss, "beta", "steady_state", name);
+  c.gamma = bounded(ss, "gamma", "steady_state", name);
+  c.sigma = bounded(ss, "sigma", "steady_state", name);
+}
+
+void read_arm(const nlohmann::json& j, const std::string& name, MotorFitConfig& c) {
+  const auto& arm = j["arm"];
+  for (int k = 0; k < 2; ++k) {
+    const auto& l = arm["links"][k];
+    c.links.link[k] = {l["a"], l["m"], l["c"], l["I"]};
+    c.arm_coulomb_lower[k] = arm["lower"]["coulomb_motor_side"][k];
+    c.arm_coulomb_upper[k] = arm["upper"]["coulomb_motor_side"][k];
+    c.arm_sigma_lower[k] = arm["lower"]["sigma"][k];
+    c.arm_sigma_upper[k] = arm["upper"]["sigma"][k];
+  }
+  c.links.gravity_m_s2 = arm["gravity"];
+  c.arm_refit_map = arm["refit"] == "map";
+  c.arm_link_mass_scale_lower = arm["link_mass_scale"]["lower"];
+  c.arm_link_mass_scale_upper = arm["link_mass_scale"]["upper"];
+  c.arm_link_mass_scale_prior_log_sd = arm["link_mass_scale"]["prior_log_sd"];
+  if (!(c.arm_link_mass_scale_lower < 1.0 && 1.0 < c.arm_link_mass_scale_upper))
+    throw InputError(name, 0, "field 'arm.link_mass_scale': need lower < 1 < upper");
+}
+
 }  // namespace
 
 MotorFitConfig load_motor_fit_config(const std::string& user_path) {
@@ -143,39 +201,8 @@ MotorFitConfig load_motor_fit_config(const std::string& user_path) {
       c.monitor_time_constant.initial > c.monitor_time_constant.upper)
     throw InputError(name, 0,
                      "field 'current_monitor': need lower_s < upper_s and initial_s between them");
-  const auto& sc = j["screening"];
-  ScreeningConfig& s = c.screening;
-  s.enabled = sc["enabled"];
-  for (int k = 0; k < 2; ++k)
-    s.end_stops_deg[k] =
-        sc["end_stops_deg"][k == 0 ? "shoulder" : "elbow"].get<std::vector<double>>();
-  s.end_stop_margin_deg = sc["end_stop_margin_deg"];
-  s.angle_valid_deg = {sc["angle_valid_deg"][0].get<double>(),
-                       sc["angle_valid_deg"][1].get<double>()};
-  if (!(s.angle_valid_deg[0] < s.angle_valid_deg[1]))
-    throw InputError(name, 0,
-                     "field 'screening.angle_valid_deg': need [lower, upper], lower < upper");
-  s.stall_min_duration_s = sc["stall"]["min_duration_s"];
-  s.stall_velocity_counts = sc["stall"]["velocity_counts"];
-  s.stall_min_current_A = sc["stall"]["min_current_A"];
-  s.failed_current_A = sc["failed_run"]["current_A"];
-  s.failed_min_active_fraction = sc["failed_run"]["min_active_fraction"];
-  s.clock_gap_s = sc["clock_gap_s"];
-  s.settle_s = sc["settle_s"];
-  s.validation_max_flagged_fraction = sc["validation_max_flagged_fraction"];
-  const auto& ss = j["steady_state"];
-  c.smoothing_points = ss["smoothing_points"];
-  if (c.smoothing_points % 2 == 0)
-    throw InputError(name, 0,
-                     "field 'steady_state.smoothing_points': must be odd (a centred average)");
-  c.zero_acceleration_threshold_rad_s2 = ss["zero_acceleration_threshold_rad_s2"];
-  c.steady_window_points = ss["window_points"];
-  if (c.steady_window_points % 2 == 0)
-    throw InputError(name, 0, "field 'steady_state.window_points': must be odd (a centred window)");
-  c.steady_undo_driver_filter = ss["undo_driver_filter"];
-  c.beta = bounded(ss, "beta", "steady_state", name);
-  c.gamma = bounded(ss, "gamma", "steady_state", name);
-  c.sigma = bounded(ss, "sigma", "steady_state", name);
+  read_screening(j, name, c);
+  read_steady_state(j, name, c);
   const auto& dy = j["dynamic"];
   c.simulation.hold = parse_input_hold(dy["hold"]);
   c.simulation.integrator = dy["integrator"] == "rk4" ? FitIntegrator::rk4 : FitIntegrator::euler;
@@ -188,22 +215,7 @@ MotorFitConfig load_motor_fit_config(const std::string& user_path) {
   c.os_viscous = bounded(os, "viscous_motor_side", "one_stage", name);
   c.os_coulomb = bounded(os, "coulomb_motor_side", "one_stage", name);
   c.os_sigma = bounded(os, "sigma", "one_stage", name);
-  const auto& arm = j["arm"];
-  for (int k = 0; k < 2; ++k) {
-    const auto& l = arm["links"][k];
-    c.links.link[k] = {l["a"], l["m"], l["c"], l["I"]};
-    c.arm_coulomb_lower[k] = arm["lower"]["coulomb_motor_side"][k];
-    c.arm_coulomb_upper[k] = arm["upper"]["coulomb_motor_side"][k];
-    c.arm_sigma_lower[k] = arm["lower"]["sigma"][k];
-    c.arm_sigma_upper[k] = arm["upper"]["sigma"][k];
-  }
-  c.links.gravity_m_s2 = arm["gravity"];
-  c.arm_refit_map = arm["refit"] == "map";
-  c.arm_link_mass_scale_lower = arm["link_mass_scale"]["lower"];
-  c.arm_link_mass_scale_upper = arm["link_mass_scale"]["upper"];
-  c.arm_link_mass_scale_prior_log_sd = arm["link_mass_scale"]["prior_log_sd"];
-  if (!(c.arm_link_mass_scale_lower < 1.0 && 1.0 < c.arm_link_mass_scale_upper))
-    throw InputError(name, 0, "field 'arm.link_mass_scale': need lower < 1 < upper");
+  read_arm(j, name, c);
   return c;
 }
 

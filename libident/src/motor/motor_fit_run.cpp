@@ -5,6 +5,7 @@
 
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/pack_file.hpp"
+#include "axo/ident/motor/arm_pack.hpp"
 #include "axo/ident/motor/arm_refit.hpp"
 #include "axo/ident/motor/joint_identity_check.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"

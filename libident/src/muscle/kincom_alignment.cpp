@@ -25,22 +25,12 @@ double correlation(const std::vector<double>& x, std::size_t offset, const std::
   return (sxy - sx * sy / n) / std::sqrt(vx * vy);
 }
 
-}  // namespace
-
-Alignment align_kincom_to_imu(const KinComExport& kc, const MyoImuLog& imu, double reference_s,
-                              const std::string& exercise, const AlignmentOptions& opt) {
-  const double rate = kc.sample_rate_Hz;
-  const std::size_t n = kc.size();
-  auto fail = [&](const std::string& why) {
-    throw AlignmentError("exercise '" + exercise + "': cannot align the Kin-Com record (" + why +
-                         "); set its offset_s in the session manifest");
-  };
-  if (n < 10 || imu.size() < 10) fail("too few samples");
-  // IMU features on the grid reference_s + j / rate, linear interpolation.
-  const double span = imu.time_s.back() - reference_s;
-  const std::size_t m = static_cast<std::size_t>(std::floor(span * rate)) + 1;
-  if (m < n + 1) fail("the IMU record is shorter than the Kin-Com record");
-  std::vector<double> along(m), across(m);
+/// The forearm accelerometer's gravity along and across the forearm on the grid
+/// reference_s + j / rate, j < m, by linear interpolation.
+void imu_features(const MyoImuLog& imu, double reference_s, double rate, std::size_t m,
+                  std::vector<double>& along, std::vector<double>& across) {
+  along.resize(m);
+  across.resize(m);
   std::size_t i = 0;
   for (std::size_t j = 0; j < m; ++j) {
     const double t = reference_s + static_cast<double>(j) / rate;
@@ -54,6 +44,42 @@ Alignment align_kincom_to_imu(const KinComExport& kc, const MyoImuLog& imu, doub
     along[j] = ax;
     across[j] = std::hypot(ay, az);
   }
+}
+
+/// The best local peak of the score at least `excl` lags from `best` (-2 and `best` for none).
+std::pair<double, std::size_t> next_peak(const std::vector<double>& score, std::size_t best,
+                                         long excl) {
+  const std::size_t lags = score.size();
+  double next = -2.0;
+  std::size_t next_at = best;
+  for (std::size_t L = 0; L < lags; ++L) {
+    if (std::abs(static_cast<long>(L) - static_cast<long>(best)) < excl) continue;
+    const bool local =
+        (L == 0 || score[L] >= score[L - 1]) && (L + 1 == lags || score[L] >= score[L + 1]);
+    if (local && score[L] > next) {
+      next = score[L];
+      next_at = L;
+    }
+  }
+  return {next, next_at};
+}
+
+}  // namespace
+
+Alignment align_kincom_to_imu(const KinComExport& kc, const MyoImuLog& imu, double reference_s,
+                              const std::string& exercise, const AlignmentOptions& opt) {
+  const double rate = kc.sample_rate_Hz;
+  const std::size_t n = kc.size();
+  auto fail = [&](const std::string& why) {
+    throw AlignmentError("exercise '" + exercise + "': cannot align the Kin-Com record (" + why +
+                         "); set its offset_s in the session manifest");
+  };
+  if (n < 10 || imu.size() < 10) fail("too few samples");
+  const double span = imu.time_s.back() - reference_s;
+  const std::size_t m = static_cast<std::size_t>(std::floor(span * rate)) + 1;
+  if (m < n + 1) fail("the IMU record is shorter than the Kin-Com record");
+  std::vector<double> along, across;
+  imu_features(imu, reference_s, rate, m, along, across);
   std::vector<double> kc_along(n), kc_across(n);
   for (std::size_t k = 0; k < n; ++k) {
     kc_along[k] = -std::cos(kc.angle_rad[k]);
@@ -67,18 +93,8 @@ Alignment align_kincom_to_imu(const KinComExport& kc, const MyoImuLog& imu, doub
   std::size_t best = 0;
   for (std::size_t L = 1; L < lags; ++L)
     if (score[L] > score[best]) best = L;
-  const long excl = static_cast<long>(std::lround(opt.exclusion_s * rate));
-  double next = -2.0;
-  std::size_t next_at = best;
-  for (std::size_t L = 0; L < lags; ++L) {
-    if (std::abs(static_cast<long>(L) - static_cast<long>(best)) < excl) continue;
-    const bool local =
-        (L == 0 || score[L] >= score[L - 1]) && (L + 1 == lags || score[L] >= score[L + 1]);
-    if (local && score[L] > next) {
-      next = score[L];
-      next_at = L;
-    }
-  }
+  const auto [next, next_at] =
+      next_peak(score, best, static_cast<long>(std::lround(opt.exclusion_s * rate)));
   double frac = 0.0;
   if (best > 0 && best + 1 < lags) {
     const double a = score[best - 1], b = score[best], c = score[best + 1];

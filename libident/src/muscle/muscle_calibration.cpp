@@ -38,21 +38,25 @@ double muscle_constraint_violation(const double* p) noexcept {
       hill_value(p, HillParameter::L_ts));
 }
 
-CalibrationData load_calibration_data(const std::string& manifest, const MuscleModelSetup& setup,
-                                      const AlignmentOptions& alignment) {
-  CalibrationData d;
-  d.setup = setup;
-  const SessionManifest m = read_session_manifest(manifest);
-  struct Raw {
-    std::array<std::vector<double>, 2> t;
-    std::array<std::vector<std::array<int, 8>>, 2> pod;
-    KinComExport kc;
-    const SessionExercise* ex;
-  };
-  std::vector<Raw> raw;
+namespace {
+
+/// One exercise's recordings as read: both bands' EMG and the Kin-Com export.
+struct RawExercise {
+  std::array<std::vector<double>, 2> t;
+  std::array<std::vector<std::array<int, 8>>, 2> pod;
+  KinComExport kc;
+  const SessionExercise* ex;
+};
+
+/// Every exercise's files read; the bands the model needs must have EMG. `emg_rate_Hz`: the
+/// effective EMG rate pooled over the fit records of band 0
+/// (docs/reference/model.md#emg-to-muscle-activation).
+std::vector<RawExercise> read_exercises(const std::string& manifest, const SessionManifest& m,
+                                        const MuscleModelSetup& setup, double& emg_rate_Hz) {
+  std::vector<RawExercise> raw;
   double samples = 0, span = 0;
   for (const auto& ex : m.exercises) {
-    Raw r{{}, {}, read_kincom_export(ex.kincom_path), &ex};
+    RawExercise r{{}, {}, read_kincom_export(ex.kincom_path), &ex};
     for (const auto& [band, path] : ex.emg_path) {
       const MyoEmgLog e = read_myo_emg(path);
       r.t[band] = e.time_s;
@@ -63,8 +67,7 @@ CalibrationData load_calibration_data(const std::string& manifest, const MuscleM
         throw InputError(manifest, 0,
                          "exercise '" + ex.name + "': the model needs band " +
                              std::to_string(band) + ", which has no EMG here");
-    if (ex.role == ExerciseRole::fit) {  // docs/reference/model.md#emg-to-muscle-activation: pooled
-                                         // over the fit records, band 0
+    if (ex.role == ExerciseRole::fit) {
       samples += static_cast<double>(r.t[0].size() - 1);
       span += r.t[0].back() - r.t[0].front();
     }
@@ -72,59 +75,80 @@ CalibrationData load_calibration_data(const std::string& manifest, const MuscleM
   }
   if (!(span > 0))
     throw InputError(manifest, 0, "no fit exercise with EMG: cannot define the EMG rate");
-  d.emg_rate_Hz = samples / span;
-  for (const Raw& r : raw) {
-    CalibrationExercise e;
-    e.name = r.ex->name;
-    e.fit = r.ex->role == ExerciseRole::fit;
-    if (r.ex->offset_s) {
-      e.alignment = Alignment{*r.ex->offset_s, NAN, NAN, NAN};
-      e.offset_from_manifest = true;
-    } else {
-      if (!r.ex->imu_path.count(1))
-        throw InputError(manifest, 0,
-                         "exercise '" + e.name + "': no forearm IMU to align with; set offset_s");
-      e.alignment = align_kincom_to_imu(r.kc, read_myo_imu(r.ex->imu_path.at(1)), r.t[0].front(),
-                                        e.name, alignment);
-    }
-    std::array<EmgStream, 2> bands;
-    for (int b = 0; b < 2; ++b) {
-      bands[b].time_s = r.t[b];
-      bands[b].pod = r.pod[b];
-    }
-    std::vector<double> elbow;
-    for (double a : r.kc.angle_rad) elbow.push_back(a * 180.0 / std::numbers::pi);
-    const double start = r.t[0].front() + e.alignment.offset_s;
-    if (setup.thesis_emg_mode) {
-      // The thesis: resample the raw EMG between the Kin-Com's start and end to its sample count
-      // (as if equally spaced), then the chain at 100 Hz; no lead-in.
-      const double end = start + static_cast<double>(r.kc.size()) / r.kc.sample_rate_Hz;
-      e.psi.assign(r.kc.size(), {});
-      for (std::size_t k = 0; k < setup.channel.size(); ++k) {
-        const auto [band, pod] = setup.channel[k];
-        std::vector<double> raw;
-        for (std::size_t s2 = 0; s2 < r.t[band].size(); ++s2)
-          if (r.t[band][s2] >= start && r.t[band][s2] < end)
-            raw.push_back(r.pod[band][s2][pod - 1]);
-        if (raw.size() < 10)
-          throw InputError(
-              manifest, 0,
-              "exercise '" + e.name + "': too few EMG samples inside the Kin-Com window");
-        const std::vector<double> res = fourier_resample(raw, r.kc.size());
-        models::EmgEnvelope env(r.kc.sample_rate_Hz);
-        for (std::size_t j2 = 0; j2 < res.size(); ++j2) e.psi[j2][k] = env.step(res[j2]);
-      }
-      e.elbow_deg = elbow;
-      e.window_start = 0;
-    } else {
-      ExerciseGrid g = exercise_grid(setup.channel, d.emg_rate_Hz, bands, start, elbow);
-      e.psi = std::move(g.psi);
-      e.elbow_deg = std::move(g.elbow_deg);
-      e.window_start = g.window_start;
-    }
-    e.torque_Nm = r.kc.torque_Nm;
-    d.exercises.push_back(std::move(e));
+  emg_rate_Hz = samples / span;
+  return raw;
+}
+
+/// The thesis's EMG mode: the raw EMG between the Kin-Com's start and end resampled to its
+/// sample count (as if equally spaced), then the chain at 100 Hz; no lead-in.
+void thesis_mode_envelopes(const std::string& manifest, const RawExercise& r,
+                           const MuscleModelSetup& setup, double start, CalibrationExercise& e) {
+  const double end = start + static_cast<double>(r.kc.size()) / r.kc.sample_rate_Hz;
+  e.psi.assign(r.kc.size(), {});
+  for (std::size_t k = 0; k < setup.channel.size(); ++k) {
+    const auto [band, pod] = setup.channel[k];
+    std::vector<double> raw;
+    for (std::size_t s2 = 0; s2 < r.t[band].size(); ++s2)
+      if (r.t[band][s2] >= start && r.t[band][s2] < end) raw.push_back(r.pod[band][s2][pod - 1]);
+    if (raw.size() < 10)
+      throw InputError(manifest, 0,
+                       "exercise '" + e.name + "': too few EMG samples inside the Kin-Com window");
+    const std::vector<double> res = fourier_resample(raw, r.kc.size());
+    models::EmgEnvelope env(r.kc.sample_rate_Hz);
+    for (std::size_t j2 = 0; j2 < res.size(); ++j2) e.psi[j2][k] = env.step(res[j2]);
   }
+  e.window_start = 0;
+}
+
+/// One exercise on the calibration's grid: aligned (from the manifest, or by the forearm IMU),
+/// its envelopes, elbow angles and measured torque.
+CalibrationExercise calibration_exercise(const std::string& manifest, const RawExercise& r,
+                                         const MuscleModelSetup& setup, double emg_rate_Hz,
+                                         const AlignmentOptions& alignment) {
+  CalibrationExercise e;
+  e.name = r.ex->name;
+  e.fit = r.ex->role == ExerciseRole::fit;
+  if (r.ex->offset_s) {
+    e.alignment = Alignment{*r.ex->offset_s, NAN, NAN, NAN};
+    e.offset_from_manifest = true;
+  } else {
+    if (!r.ex->imu_path.count(1))
+      throw InputError(manifest, 0,
+                       "exercise '" + e.name + "': no forearm IMU to align with; set offset_s");
+    e.alignment = align_kincom_to_imu(r.kc, read_myo_imu(r.ex->imu_path.at(1)), r.t[0].front(),
+                                      e.name, alignment);
+  }
+  std::array<EmgStream, 2> bands;
+  for (int b = 0; b < 2; ++b) {
+    bands[b].time_s = r.t[b];
+    bands[b].pod = r.pod[b];
+  }
+  std::vector<double> elbow;
+  for (double a : r.kc.angle_rad) elbow.push_back(a * 180.0 / std::numbers::pi);
+  const double start = r.t[0].front() + e.alignment.offset_s;
+  if (setup.thesis_emg_mode) {
+    thesis_mode_envelopes(manifest, r, setup, start, e);
+    e.elbow_deg = elbow;
+  } else {
+    ExerciseGrid g = exercise_grid(setup.channel, emg_rate_Hz, bands, start, elbow);
+    e.psi = std::move(g.psi);
+    e.elbow_deg = std::move(g.elbow_deg);
+    e.window_start = g.window_start;
+  }
+  e.torque_Nm = r.kc.torque_Nm;
+  return e;
+}
+
+}  // namespace
+
+CalibrationData load_calibration_data(const std::string& manifest, const MuscleModelSetup& setup,
+                                      const AlignmentOptions& alignment) {
+  CalibrationData d;
+  d.setup = setup;
+  const SessionManifest m = read_session_manifest(manifest);
+  const std::vector<RawExercise> raw = read_exercises(manifest, m, setup, d.emg_rate_Hz);
+  for (const RawExercise& r : raw)
+    d.exercises.push_back(calibration_exercise(manifest, r, setup, d.emg_rate_Hz, alignment));
   return d;
 }
 

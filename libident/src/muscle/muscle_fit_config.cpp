@@ -105,7 +105,9 @@ void read_bounds(const nlohmann::json& j, const FieldRefusal& bad, MuscleModelSe
   for (const char* side : {"lower", "upper"}) {
     if (!j.contains(side)) continue;
     if (!j[side].is_object()) bad(side, "expected an object of parameter names");
-    for (const auto& [name, value] : j[side].items()) {
+    for (const auto& item : j[side].items()) {
+      const std::string name = item.key();
+      const nlohmann::json& value = item.value();
       const auto* f =
           std::find_if(models::kHillParameterTable.begin(), models::kHillParameterTable.end(),
                        [&](const models::HillParameterInfo& i) { return name == i.name; });

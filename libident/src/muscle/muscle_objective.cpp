@@ -291,6 +291,49 @@ std::vector<double> FastMuscleObjective::fit_measured_torque() const {
   return y;
 }
 
+std::vector<std::vector<double>> FastMuscleObjective::fit_shares(
+    const std::vector<const double*>& points, int threads) const {
+  const std::size_t P = points.size(), M = muscles_;
+  // Every point's every share on all the fit samples: vector v = p * M + m.
+  std::vector<std::vector<double>> share(P * M, std::vector<double>(fit_samples_));
+  for_each_batch_and_exercise(P, threads, [&](std::size_t f, std::size_t b) {
+    const std::size_t first = b * kObjectiveLanes, count = std::min(kObjectiveLanes, P - first);
+    std::vector<double*> out(count * M);
+    for (std::size_t l = 0; l < count; ++l)
+      for (std::size_t m = 0; m < M; ++m)
+        out[l * M + m] = share[(first + l) * M + m].data() + fit_offsets_[f];
+    AllShares sink;
+    sink.out = out.data();
+    sink.count = count;
+    sink.muscles = M;
+    run_kernel_exercise(exercises_[fit_exercises_[f]], M, &points[first], count, Ts_, sink);
+  });
+  return share;
+}
+
+namespace {
+
+/// The Gram matrix of the shares (upper triangle; two points' shares of one muscle are never
+/// combined) and their products with the measured torque y.
+void share_gram(const std::vector<std::vector<double>>& share, const std::vector<double>& y,
+                std::size_t M, int threads, std::vector<double>& G, std::vector<double>& by) {
+  const std::size_t V = share.size(), N = y.size();
+  const auto dot = [N](const std::vector<double>& a, const std::vector<double>& b) {
+    double sum = 0;
+    for (std::size_t n = 0; n < N; ++n) sum += a[n] * b[n];
+    return sum;
+  };
+  G.assign(V * V, 0.0);
+  by.resize(V);
+  parallel_tasks(V, threads, [&](std::size_t i) {
+    by[i] = dot(share[i], y);
+    for (std::size_t j = i; j < V; ++j)
+      if (j == i || j % M != i % M) G[i * V + j] = dot(share[i], share[j]);
+  });
+}
+
+}  // namespace
+
 FastMuscleObjective::MuscleCombination FastMuscleObjective::best_muscle_combination(
     const std::vector<const double*>& points, const double* force_lower, const double* force_upper,
     int threads) const {
@@ -305,36 +348,12 @@ FastMuscleObjective::MuscleCombination FastMuscleObjective::best_muscle_combinat
     if (violation(points[k]) > 0)
       throw std::invalid_argument("FastMuscleObjective::best_muscle_combination: point " +
                                   std::to_string(k) + " is not a valid candidate");
-  // Every point's every share on all the fit samples: vector v = p * M + m.
   const std::size_t V = P * M, N = fit_samples_;
-  std::vector<std::vector<double>> share(V, std::vector<double>(N));
-  for_each_batch_and_exercise(P, threads, [&](std::size_t f, std::size_t b) {
-    const std::size_t first = b * kObjectiveLanes, count = std::min(kObjectiveLanes, P - first);
-    std::vector<double*> out(count * M);
-    for (std::size_t l = 0; l < count; ++l)
-      for (std::size_t m = 0; m < M; ++m)
-        out[l * M + m] = share[(first + l) * M + m].data() + fit_offsets_[f];
-    AllShares sink;
-    sink.out = out.data();
-    sink.count = count;
-    sink.muscles = M;
-    run_kernel_exercise(exercises_[fit_exercises_[f]], M, &points[first], count, Ts_, sink);
-  });
   const std::vector<double> y = fit_measured_torque();
-  const auto dot = [N](const std::vector<double>& a, const std::vector<double>& b) {
-    double sum = 0;
-    for (std::size_t n = 0; n < N; ++n) sum += a[n] * b[n];
-    return sum;
-  };
-  // The Gram matrix of the shares (upper triangle; two points' shares of one muscle are never
-  // combined), their products with the measured torque, and its square.
-  std::vector<double> G(V * V, 0.0), by(V);
-  parallel_tasks(V, threads, [&](std::size_t i) {
-    by[i] = dot(share[i], y);
-    for (std::size_t j = i; j < V; ++j)
-      if (j == i || j % M != i % M) G[i * V + j] = dot(share[i], share[j]);
-  });
-  const double yy = dot(y, y);
+  std::vector<double> G, by;
+  share_gram(fit_shares(points, threads), y, M, threads, G, by);
+  double yy = 0;
+  for (std::size_t n = 0; n < N; ++n) yy += y[n] * y[n];
   MuscleCombination best{{}, {}, INFINITY};
   std::vector<std::size_t> from(M, 0);
   double g[ForceGram::M * ForceGram::M]{}, b[ForceGram::M]{}, F[ForceGram::M]{},
@@ -412,34 +431,21 @@ void FastMuscleObjective::fit_residuals_population(const std::vector<const doubl
   });
 }
 
-void FastMuscleObjective::fit_residuals_and_differences(const double* x,
-                                                        const std::vector<std::size_t>& columns,
-                                                        const std::vector<double>& steps, double* r,
-                                                        const std::vector<double*>& J,
-                                                        int threads) const {
-  const std::size_t D = dimension(), K = columns.size();
-  if (steps.size() != K || J.size() != K)
-    throw std::invalid_argument(
-        "FastMuscleObjective::fit_residuals_and_differences: one step and one column per "
-        "parameter");
-  for (std::size_t k = 0; k < K; ++k)
-    if (columns[k] >= D || !(steps[k] != 0.0) || !std::isfinite(steps[k]))
-      throw std::invalid_argument("FastMuscleObjective::fit_residuals_and_differences: column " +
-                                  std::to_string(columns[k]) + " with step " +
-                                  std::to_string(steps[k]) + " (need a parameter index below " +
-                                  std::to_string(D) + " and a finite step other than 0)");
-  std::vector<std::vector<double>> moved(K, std::vector<double>(x, x + D));
-  for (std::size_t k = 0; k < K; ++k) moved[k][columns[k]] += steps[k];
-  // Per muscle, batches of its moved points behind x itself in lane 0 (a muscle without a moved
-  // point still gets one batch: its share at x is part of the residuals).
-  struct Batch {
-    std::size_t muscle;
-    std::vector<std::size_t> points;  ///< indices into columns
-  };
-  std::vector<Batch> batches;
-  for (std::size_t m = 0; m < muscles_; ++m) {
+namespace {
+
+/// Per muscle, batches of its moved points behind x itself in lane 0 (a muscle without a moved
+/// point still gets one batch: its share at x is part of the residuals).
+struct DifferenceBatch {
+  std::size_t muscle;
+  std::vector<std::size_t> points;  ///< indices into columns
+};
+
+std::vector<DifferenceBatch> difference_batches(const std::vector<std::size_t>& columns,
+                                                std::size_t muscles) {
+  std::vector<DifferenceBatch> batches;
+  for (std::size_t m = 0; m < muscles; ++m) {
     std::vector<std::size_t> mine;
-    for (std::size_t k = 0; k < K; ++k)
+    for (std::size_t k = 0; k < columns.size(); ++k)
       if (columns[k] / models::kHillParameterCount == m) mine.push_back(k);
     std::size_t i = 0;
     do {
@@ -450,13 +456,43 @@ void FastMuscleObjective::fit_residuals_and_differences(const double* x,
       i = end;
     } while (i < mine.size());
   }
+  return batches;
+}
+
+void check_difference_columns(std::size_t D, const std::vector<std::size_t>& columns,
+                              const std::vector<double>& steps, const std::vector<double*>& J) {
+  const std::size_t K = columns.size();
+  if (steps.size() != K || J.size() != K)
+    throw std::invalid_argument(
+        "FastMuscleObjective::fit_residuals_and_differences: one step and one column per "
+        "parameter");
+  for (std::size_t k = 0; k < K; ++k)
+    if (columns[k] >= D || !(steps[k] != 0.0) || !std::isfinite(steps[k]))
+      throw std::invalid_argument("FastMuscleObjective::fit_residuals_and_differences: column " +
+                                  std::to_string(columns[k]) + " with step " +
+                                  std::to_string(steps[k]) + " (need a parameter index below " +
+                                  std::to_string(D) + " and a finite step other than 0)");
+}
+
+}  // namespace
+
+void FastMuscleObjective::fit_residuals_and_differences(const double* x,
+                                                        const std::vector<std::size_t>& columns,
+                                                        const std::vector<double>& steps, double* r,
+                                                        const std::vector<double*>& J,
+                                                        int threads) const {
+  const std::size_t D = dimension(), K = columns.size();
+  check_difference_columns(D, columns, steps, J);
+  std::vector<std::vector<double>> moved(K, std::vector<double>(x, x + D));
+  for (std::size_t k = 0; k < K; ++k) moved[k][columns[k]] += steps[k];
+  const std::vector<DifferenceBatch> batches = difference_batches(columns, muscles_);
   // The muscles' shares at x, per fit exercise, from each muscle's first batch.
   const std::size_t E = fit_exercises_.size();
   std::vector<std::vector<std::vector<double>>> at_x(E, std::vector<std::vector<double>>(muscles_));
   // One task per (fit exercise, batch), the longest exercises first.
   parallel_tasks(batches.size() * E, threads, [&](std::size_t t) {
     const std::size_t f = by_length_[t / batches.size()];
-    const Batch& batch = batches[t % batches.size()];
+    const DifferenceBatch& batch = batches[t % batches.size()];
     const KernelExercise& e = exercises_[fit_exercises_[f]];
     const std::size_t N = e.torque_Nm.size(), offset = fit_offsets_[f];
     std::vector<const double*> lanes{x};

@@ -109,6 +109,45 @@ namespace {
 /// The kernel, instantiated twice: without the per-muscle shares it is the very code it was
 /// before they existed (the torque's sum contracts into fused multiply-adds, so keeping it apart
 /// keeps every earlier result to the last bit).
+/// The Hill equilibrium of one muscle at one sample, lane by lane: the safeguarded Newton of
+/// hill_equilibrium (models/hill_muscle.hpp) from the previous sample's state. Returns F_CE (0
+/// where the activation is 0) and advances the contractile element's x. Forced inline: the
+/// kernel is this loop's one caller, and its code (its fused multiply-adds) stays as it was.
+[[gnu::always_inline]] inline vd hill_force(const LaneMuscle& p, const LaneState& s, std::size_t n,
+                                            double dl, vd a, double inv_Ts, vd& x_out) {
+  const vd zero{};
+  const vd dlv = splat(dl);
+  const vd warm = n == 0 ? dlv - 0.5 * p.c.bracket : dlv - (s.dl - s.x);
+  vd lo = dlv - p.c.bracket, hi = dlv;
+  vd xx = warm < lo ? lo : warm;
+  xx = xx > hi ? hi : xx;
+  vl active = a > 0.0;
+  const models::HillSampleTerms<vd> terms = models::hill_sample_terms(p.c, a, inv_Ts);
+  vd F_CE{};
+  for (int it = 0; it < models::kHillMaxIterations && any(active); ++it) {
+    vd r, dr, F;
+    models::hill_residual(p.c, terms, dlv, s.x, xx, r, dr, F, VectorExp{});
+    F_CE = active ? F : F_CE;
+    const vl pos = r > 0.0;
+    lo = (active & pos) ? xx : lo;
+    hi = (active & ~pos) ? xx : hi;
+    const vd newton = r / dr;
+    const vd abs_newton = newton < 0.0 ? -newton : newton;
+    const vl converged = (dr < 0.0) & (abs_newton <= models::kHillStepTolerance);
+    vd next = xx - newton;
+    const vl newton_ok = (dr < 0.0) & (next > lo) & (next < hi);
+    next = (converged | newton_ok) ? next : 0.5 * (lo + hi);
+    const vd step = next - xx;
+    const vd abs_step = step < 0.0 ? -step : step;
+    const vl done = converged | (abs_step <= models::kHillStepTolerance);
+    xx = active ? next : xx;
+    active = active & ~done;
+  }
+  const vl on = a > 0.0;
+  x_out = on ? xx : dlv;
+  return on ? F_CE : zero;
+}
+
 template <bool kPerMuscle>
 void kernel_exercise(const KernelExercise& e, std::size_t first, std::size_t last,
                      const double* const* x, std::size_t count, double Ts, LaneTorqueSink& sink) {
@@ -139,35 +178,8 @@ void kernel_exercise(const KernelExercise& e, std::size_t first, std::size_t las
       // Hill equilibrium: the safeguarded Newton of hill_equilibrium, lane by lane.
       const double dl = e.dl_mm[m][n];
       const vd dlv = splat(dl);
-      const vd warm = n == 0 ? dlv - 0.5 * p.c.bracket : dlv - (s.dl - s.x);
-      vd lo = dlv - p.c.bracket, hi = dlv;
-      vd xx = warm < lo ? lo : warm;
-      xx = xx > hi ? hi : xx;
-      vl active = a > 0.0;
-      const models::HillSampleTerms<vd> terms = models::hill_sample_terms(p.c, a, inv_Ts);
-      vd F_CE{};
-      for (int it = 0; it < models::kHillMaxIterations && any(active); ++it) {
-        vd r, dr, F;
-        models::hill_residual(p.c, terms, dlv, s.x, xx, r, dr, F, VectorExp{});
-        F_CE = active ? F : F_CE;
-        const vl pos = r > 0.0;
-        lo = (active & pos) ? xx : lo;
-        hi = (active & ~pos) ? xx : hi;
-        const vd newton = r / dr;
-        const vd abs_newton = newton < 0.0 ? -newton : newton;
-        const vl converged = (dr < 0.0) & (abs_newton <= models::kHillStepTolerance);
-        vd next = xx - newton;
-        const vl newton_ok = (dr < 0.0) & (next > lo) & (next < hi);
-        next = (converged | newton_ok) ? next : 0.5 * (lo + hi);
-        const vd step = next - xx;
-        const vd abs_step = step < 0.0 ? -step : step;
-        const vl done = converged | (abs_step <= models::kHillStepTolerance);
-        xx = active ? next : xx;
-        active = active & ~done;
-      }
-      const vl on = a > 0.0;
-      xx = on ? xx : dlv;
-      F_CE = on ? F_CE : zero;
+      vd xx;
+      const vd F_CE = hill_force(p, s, n, dl, a, inv_Ts, xx);
       const vd F_PE = p.c.pe_gain * (vexp(p.c.pe_rate * dl) - 1.0);
       if constexpr (kPerMuscle) {
         const vd tau_m = (F_PE + F_CE) * e.arm_m[m][n];

@@ -12,9 +12,11 @@
 
 namespace axo::ident {
 
-nlohmann::json muscle_pack(const ReferenceMuscleObjective& problem, const CalibrationRun& run,
-                           const CalibrationRunSettings& s, const Provenance& prov) {
-  const StartResult& best = run.starts.at(run.best);
+namespace {
+
+/// The muscles' parameters at the best point, and which of them sit on a bound.
+models::MuscleSetParameters best_parameters(const ReferenceMuscleObjective& problem,
+                                            const StartResult& best, nlohmann::json& at_bound) {
   const auto& setup = problem.data().setup;
   const auto lo = problem.lower(), hi = problem.upper();
   models::MuscleSetParameters parameters;
@@ -22,24 +24,32 @@ nlohmann::json muscle_pack(const ReferenceMuscleObjective& problem, const Calibr
   parameters.emg_mode = setup.thesis_emg_mode ? "thesis" : "causal";
   parameters.emg_rate_Hz = problem.data().emg_rate_Hz;
   parameters.geometry = setup.geometry;
-  nlohmann::json at_bound = nlohmann::json::array(), spread = nlohmann::json::object();
+  at_bound = nlohmann::json::array();
   for (std::size_t m = 0; m < setup.muscles.size(); ++m) {
     const std::string name = models::to_string(setup.muscles[m]);
-    models::MuscleChannel channel{
-        {setup.muscles[m],
-         models::hill_parameters_from(&best.x[models::hill_index(m, models::HillParameter::C1)])},
-        setup.channel[m].first,
-        setup.channel[m].second};
-    parameters.muscles.push_back(channel);
+    parameters.muscles.push_back(
+        {{setup.muscles[m],
+          models::hill_parameters_from(&best.x[models::hill_index(m, models::HillParameter::C1)])},
+         setup.channel[m].first,
+         setup.channel[m].second});
     for (const models::HillParameterInfo& f : models::kHillParameterTable) {
       const std::size_t i = models::hill_index(m, f.id);
-      const std::string qualified = name + "." + f.name;
       const double tol = 1e-6 * (hi[i] - lo[i]);
       if (best.x[i] - lo[i] <= tol || hi[i] - best.x[i] <= tol)
-        at_bound.push_back({{"name", qualified},
+        at_bound.push_back({{"name", name + "." + f.name},
                             {"bound", best.x[i] - lo[i] <= tol ? "lower" : "upper"},
                             {"value", best.x[i] - lo[i] <= tol ? lo[i] : hi[i]}});
-      // Spread over the feasible starts: how well the data pin each parameter down.
+    }
+  }
+  return parameters;
+}
+
+/// Each parameter's spread over the feasible starts: how well the data pin it down.
+nlohmann::json spread_over_starts(const MuscleModelSetup& setup, const CalibrationRun& run) {
+  nlohmann::json spread = nlohmann::json::object();
+  for (std::size_t m = 0; m < setup.muscles.size(); ++m)
+    for (const models::HillParameterInfo& f : models::kHillParameterTable) {
+      const std::size_t i = models::hill_index(m, f.id);
       double mean = 0, var = 0;
       int n = 0;
       for (const auto& r : run.starts)
@@ -47,33 +57,39 @@ nlohmann::json muscle_pack(const ReferenceMuscleObjective& problem, const Calibr
           mean += r.x[i];
           ++n;
         }
-      if (n >= 2) {
-        mean /= n;
-        for (const auto& r : run.starts)
-          if (r.best.violation <= 0) var += (r.x[i] - mean) * (r.x[i] - mean);
-        spread[qualified] = std::sqrt(var / (n - 1));
-      }
+      if (n < 2) continue;
+      mean /= n;
+      for (const auto& r : run.starts)
+        if (r.best.violation <= 0) var += (r.x[i] - mean) * (r.x[i] - mean);
+      spread[std::string(models::to_string(setup.muscles[m])) + "." + f.name] =
+          std::sqrt(var / (n - 1));
     }
+  return spread;
+}
+
+/// The fit or the validation exercises' NMSE at the best point, pooled and per record.
+nlohmann::json exercise_scores(const ReferenceMuscleObjective& problem, const StartResult& best,
+                               bool fit) {
+  nlohmann::json recs = nlohmann::json::array();
+  std::vector<std::vector<double>> model;
+  std::vector<std::span<const double>> ms, hs;
+  for (const auto& e : problem.data().exercises)
+    if (e.fit == fit) model.push_back(problem.torque(best.x, e));
+  std::size_t k = 0;
+  for (const auto& e : problem.data().exercises) {
+    if (e.fit != fit) continue;
+    recs.push_back({{"name", e.name}, {"nmse", models::nmse_fitness(e.torque_Nm, model[k])}});
+    ms.emplace_back(e.torque_Nm);
+    hs.emplace_back(model[k]);
+    ++k;
   }
-  auto scores = [&](bool fit) {
-    nlohmann::json recs = nlohmann::json::array();
-    std::vector<std::vector<double>> model;
-    std::vector<std::span<const double>> ms, hs;
-    for (const auto& e : problem.data().exercises)
-      if (e.fit == fit) model.push_back(problem.torque(best.x, e));
-    std::size_t k = 0;
-    for (const auto& e : problem.data().exercises) {
-      if (e.fit != fit) continue;
-      recs.push_back({{"name", e.name}, {"nmse", models::nmse_fitness(e.torque_Nm, model[k])}});
-      ms.emplace_back(e.torque_Nm);
-      hs.emplace_back(model[k]);
-      ++k;
-    }
-    return nlohmann::json{
-        {"nmse", recs.empty() ? nlohmann::json(nullptr)
-                              : nlohmann::json(models::nmse_fitness_pooled(ms, hs))},
-        {"records", recs}};
-  };
+  return nlohmann::json{
+      {"nmse", recs.empty() ? nlohmann::json(nullptr)
+                            : nlohmann::json(models::nmse_fitness_pooled(ms, hs))},
+      {"records", recs}};
+}
+
+nlohmann::json alignment_record(const ReferenceMuscleObjective& problem) {
   nlohmann::json alignment = nlohmann::json::object();
   for (const auto& e : problem.data().exercises) {
     alignment[e.name] = {{"offset_s", e.alignment.offset_s},
@@ -83,6 +99,10 @@ nlohmann::json muscle_pack(const ReferenceMuscleObjective& problem, const Calibr
       alignment[e.name]["margin"] = e.alignment.margin;
     }
   }
+  return alignment;
+}
+
+nlohmann::json convergence_record(const StartResult& best) {
   nlohmann::json convergence = nlohmann::json::array();
   for (std::size_t g = 0; g < best.convergence.size(); ++g) {
     if (!std::isfinite(best.convergence[g])) continue;  // no feasible point yet
@@ -90,31 +110,43 @@ nlohmann::json muscle_pack(const ReferenceMuscleObjective& problem, const Calibr
     convergence.push_back({{"evaluations", best.convergence_evaluations.at(g)},
                            {"best_objective", best.convergence[g]}});
   }
-  // Uncertainty at the best point (methods ending in the LM polish): marginal and conditional
-  // standard errors from the range-scaled Jacobian, and which parameters the data do not pin down
-  // (muscle_polish.hpp).
+  return convergence;
+}
+
+/// Uncertainty at the best point (methods ending in the LM polish): marginal and conditional
+/// standard errors from the range-scaled Jacobian, and which parameters the data do not pin down
+/// (muscle_polish.hpp).
+struct PackUncertainty {
   nlohmann::json std_error = nlohmann::json::object(), conditional = nlohmann::json::object(),
                  correlated = nlohmann::json::array(), poorly = nlohmann::json::array();
   bool have_errors = false;
-  const bool polished = method_polishes(s);
-  const FastMuscleObjective fast(problem.data());  // the uncertainty's and the zero readings'
-  if (polished && best.best.violation <= 0) {
-    const MuscleUncertainty u = muscle_uncertainty(fast, setup, best.x, s.threads);
-    for (std::size_t j = 0; j < u.names.size(); ++j) {
-      if (u.conditional_se[j]) conditional[u.names[j]] = *u.conditional_se[j];
-      if (u.marginal_se[j] && u.identifiable[j]) {
-        std_error[u.names[j]] = *u.marginal_se[j];
-        have_errors = true;
-      }
-      if (u.marginal_se[j] && !u.identifiable[j]) poorly.push_back(u.names[j]);
+};
+
+PackUncertainty pack_uncertainty(const FastMuscleObjective& fast, const MuscleModelSetup& setup,
+                                 const StartResult& best, const CalibrationRunSettings& s) {
+  PackUncertainty out;
+  if (!method_polishes(s) || best.best.violation > 0) return out;
+  const MuscleUncertainty u = muscle_uncertainty(fast, setup, best.x, s.threads);
+  for (std::size_t j = 0; j < u.names.size(); ++j) {
+    if (u.conditional_se[j]) out.conditional[u.names[j]] = *u.conditional_se[j];
+    if (u.marginal_se[j] && u.identifiable[j]) {
+      out.std_error[u.names[j]] = *u.marginal_se[j];
+      out.have_errors = true;
     }
-    for (const auto& [a, b] : u.strongly_correlated) correlated.push_back({a, b});
+    if (u.marginal_se[j] && !u.identifiable[j]) out.poorly.push_back(u.names[j]);
   }
-  const std::string method = method_description(s);
+  for (const auto& [a, b] : u.strongly_correlated) out.correlated.push_back({a, b});
+  return out;
+}
+
+nlohmann::json pack_notes(const CalibrationRun& run, const CalibrationRunSettings& s,
+                          const StartResult& best, const PackUncertainty& unc,
+                          const nlohmann::json& at_bound) {
+  const nlohmann::json& correlated = unc.correlated;
   nlohmann::json notes = {
-      "calibrated with " + method + ", " + std::to_string(run.starts.size()) +
+      "calibrated with " + method_description(s) + ", " + std::to_string(run.starts.size()) +
           " starts; the best start by Deb's rules",
-      have_errors
+      unc.have_errors
           ? "std_error: marginal standard errors at the best point from the Jacobian (residual "
             "variance inflated for lag-1 autocorrelation); conditional_std_error holds the others "
             "fixed; poorly_identifiable lists parameters whose marginal error exceeds half their "
@@ -138,7 +170,12 @@ nlohmann::json muscle_pack(const ReferenceMuscleObjective& problem, const Calibr
         "objective was not changed by it");
   if (best.best.violation > 0)
     notes.push_back("NO FEASIBLE START: the best point violates the constraints");
-  // Where the Kin-Com read zero (kincom_zero_readings.hpp): how much of the objective they make.
+  return notes;
+}
+
+/// Where the Kin-Com read zero (kincom_zero_readings.hpp): how much of the objective they make.
+nlohmann::json zero_readings_record(const FastMuscleObjective& fast, const StartResult& best,
+                                    nlohmann::json& notes) {
   nlohmann::json zero_readings = nullptr;
   if (best.best.violation <= 0) {
     const ZeroReadingSplit z = split_at_zero_readings(fast, best.x);
@@ -163,20 +200,35 @@ nlohmann::json muscle_pack(const ReferenceMuscleObjective& problem, const Calibr
             "(docs/reference/muscle-calibration.md#zero-readings)");
     }
   }
+  return zero_readings;
+}
+
+}  // namespace
+
+nlohmann::json muscle_pack(const ReferenceMuscleObjective& problem, const CalibrationRun& run,
+                           const CalibrationRunSettings& s, const Provenance& prov) {
+  const StartResult& best = run.starts.at(run.best);
+  const auto& setup = problem.data().setup;
+  nlohmann::json at_bound;
+  const models::MuscleSetParameters parameters = best_parameters(problem, best, at_bound);
+  const FastMuscleObjective fast(problem.data());  // the uncertainty's and the zero readings'
+  const PackUncertainty unc = pack_uncertainty(fast, setup, best, s);
+  nlohmann::json notes = pack_notes(run, s, best, unc, at_bound);
+  const nlohmann::json zero_readings = zero_readings_record(fast, best, notes);
   return models::seal(pack_envelope(prov, models::PackKind::muscle),
                       {{"parameters", models::to_json(parameters)},
-                       {"std_error", std_error},
-                       {"conditional_std_error", conditional},
-                       {"poorly_identifiable", poorly},
-                       {"strongly_correlated", correlated},
-                       {"spread_over_starts", spread},
+                       {"std_error", unc.std_error},
+                       {"conditional_std_error", unc.conditional},
+                       {"poorly_identifiable", unc.poorly},
+                       {"strongly_correlated", unc.correlated},
+                       {"spread_over_starts", spread_over_starts(setup, run)},
                        {"at_bound", at_bound},
                        {"objective_mse_Nm2", best.best.objective},
                        {"kincom_zero_readings", zero_readings},
-                       {"fit", scores(true)},
-                       {"validation", scores(false)},
-                       {"alignment", alignment},
-                       {"convergence", convergence},
+                       {"fit", exercise_scores(problem, best, true)},
+                       {"validation", exercise_scores(problem, best, false)},
+                       {"alignment", alignment_record(problem)},
+                       {"convergence", convergence_record(best)},
                        {"optimizer", optimizer_record(s)},
                        {"notes", notes}});
 }

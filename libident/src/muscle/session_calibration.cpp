@@ -39,14 +39,13 @@ std::size_t remove_start_checkpoints(const std::string& folder) {
 
 }  // namespace
 
-SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
-                                            const std::function<void(const std::string&)>& say) {
-  // Everything that can be refused is checked before the alignment and the calibration.
-  const std::filesystem::path parent = std::filesystem::path(r.out).parent_path();
-  check_folder_writable(parent.empty() ? "." : parent.string());
-  MuscleFitConfig config = load_muscle_fit_config(r.model, r.config_path);
+namespace {
+
+/// The settings of the request's method and model, with the configuration's search settings and
+/// (cmaes-lm only) a population prior from earlier packs.
+CalibrationRunSettings request_settings(const SessionCalibrationRequest& r,
+                                        const MuscleFitConfig& config) {
   CalibrationRunSettings s = calibration_settings(r.method, r.model, r.overrides, config.search);
-  config.setup.thesis_emg_mode = r.thesis_emg_mode;
   if (!r.prior_packs.empty()) {
     if (s.method != "cmaes-lm")
       throw std::invalid_argument("--prior: only cmaes-lm starts from a prior, not " + s.method);
@@ -54,6 +53,63 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
     s.cmaes.initial_mean = prior.mean;
     s.cmaes.initial_steps = prior.spread;
   }
+  return s;
+}
+
+/// Each exercise's alignment, in words.
+void tell_alignments(const CalibrationData& data,
+                     const std::function<void(const std::string&)>& tell) {
+  for (const auto& e : data.exercises)
+    tell(printf_text("%s (%s): Kin-Com start %.4f s after the first EMG sample (%s)",
+                     e.name.c_str(), e.fit ? "fit" : "validate", e.alignment.offset_s,
+                     e.offset_from_manifest ? "manifest"
+                                            : ("found, peak " + std::to_string(e.alignment.peak) +
+                                               ", margin " + std::to_string(e.alignment.margin))
+                                                  .c_str()));
+}
+
+/// The interrupted run in words: how far it got, what the checkpoint keeps.
+std::string interruption_text(const CalibrationRun& run, const CalibrationRunSettings& s,
+                              const std::string& checkpoint_path) {
+  const bool kept = !run.starts.empty() || !run.interrupted_partial.empty();
+  std::string text = printf_text(
+      "interrupted after %zu of %d starts%s; no pack written", run.starts.size(), s.starts,
+      run.interrupted_partial.empty() ? "" : (", " + run.interrupted_partial).c_str());
+  text += kept ? "; the checkpoint " + checkpoint_path + " keeps it: run the same command to resume"
+               : std::string("; nothing had finished: the same command starts afresh");
+  return text;
+}
+
+/// The pack's figures in words.
+void tell_result(const CalibrationRun& run, const nlohmann::json& pack,
+                 const std::function<void(const std::string&)>& say) {
+  // NMSE to 4 decimals (the report's precision); null (no such exercises) as "none".
+  const auto nmse_text = [](const nlohmann::json& v) {
+    return v.is_number() ? printf_text("%.4f", v.get<double>()) : std::string("none");
+  };
+  say(printf_text("best objective %.5g N^2 m^2 (start %d); fit NMSE %s, validation NMSE %s",
+                  run.starts[run.best].best.objective, run.starts[run.best].start,
+                  nmse_text(pack["fit"]["nmse"]).c_str(),
+                  nmse_text(pack["validation"]["nmse"]).c_str()));
+  if (const nlohmann::json& z = pack["kincom_zero_readings"];
+      z.is_object() && z["zero_samples"].get<std::size_t>() > 0)
+    say(
+        printf_text("the Kin-Com read 0 N on %.1f %% of the fit samples, %.4g N^2 m^2 of the "
+                    "objective; MSE where it read %.4g N^2 m^2",
+                    100 * z["fraction"].get<double>(), z["fit_mse_at_zeros_Nm2"].get<double>(),
+                    z["fit_mse_where_read_Nm2"].get<double>()));
+}
+
+}  // namespace
+
+SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
+                                            const std::function<void(const std::string&)>& say) {
+  // Everything that can be refused is checked before the alignment and the calibration.
+  const std::filesystem::path parent = std::filesystem::path(r.out).parent_path();
+  check_folder_writable(parent.empty() ? "." : parent.string());
+  MuscleFitConfig config = load_muscle_fit_config(r.model, r.config_path);
+  const CalibrationRunSettings s = request_settings(r, config);
+  config.setup.thesis_emg_mode = r.thesis_emg_mode;
   std::vector<std::string> files = session_files(read_session_manifest(r.session));
   if (!r.config_path.empty()) files.push_back(r.config_path);
   files.insert(files.end(), r.prior_packs.begin(), r.prior_packs.end());
@@ -61,7 +117,7 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
   const std::vector<models::PackInput> inputs = hashed_inputs(files);
   const StartDistribution& d = r.distribution ? *r.distribution : single_process();
   const bool spread = d.size() > 1, root = d.rank() == 0;
-  const auto tell = [&](const std::string& line) {
+  const std::function<void(const std::string&)> tell = [&](const std::string& line) {
     if (root) say(line);
   };
   // One process: one checkpoint file; a job of several: a folder with one file per start.
@@ -79,13 +135,7 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
       spread ? CalibrationCheckpoint{} : read_calibration_checkpoint(checkpoint_path, identity);
   throw_if_stop_requested();
   const CalibrationData data = load_calibration_data(r.session, config.setup, config.alignment);
-  for (const auto& e : data.exercises)
-    tell(printf_text("%s (%s): Kin-Com start %.4f s after the first EMG sample (%s)",
-                     e.name.c_str(), e.fit ? "fit" : "validate", e.alignment.offset_s,
-                     e.offset_from_manifest ? "manifest"
-                                            : ("found, peak " + std::to_string(e.alignment.peak) +
-                                               ", margin " + std::to_string(e.alignment.margin))
-                                                  .c_str()));
+  tell_alignments(data, tell);
   if (const std::string kept = checkpoint_summary(resume); !kept.empty())
     tell("resumed: " + kept + ", read from " + checkpoint_path);
   if (!r.prior_packs.empty())
@@ -102,17 +152,7 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
   if (spread && run.resumed_from > 0)
     tell(printf_text("resumed: %d finished start%s, read from %s", run.resumed_from,
                      run.resumed_from == 1 ? "" : "s", checkpoint_path.c_str()));
-  if (run.interrupted) {
-    const bool kept = !run.starts.empty() || !run.interrupted_partial.empty();
-    SessionCalibrationOutcome out{true, ""};
-    out.interruption = printf_text(
-        "interrupted after %zu of %d starts%s; no pack written", run.starts.size(), s.starts,
-        run.interrupted_partial.empty() ? "" : (", " + run.interrupted_partial).c_str());
-    out.interruption +=
-        kept ? "; the checkpoint " + checkpoint_path + " keeps it: run the same command to resume"
-             : std::string("; nothing had finished: the same command starts afresh");
-    return out;
-  }
+  if (run.interrupted) return {true, interruption_text(run, s, checkpoint_path)};
   if (!root) return {};  // rank 0 writes the pack
   const Provenance prov{"axo-fit-muscle", r.command, iso_time_now(), inputs};
   const nlohmann::json pack = muscle_pack(problem, run, s, prov);
@@ -122,21 +162,7 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
     remove_start_checkpoints(checkpoint_path);
   else
     std::filesystem::remove(checkpoint_path);
-  // NMSE to 4 decimals (the report's precision); null (no such exercises) as "none".
-  const auto nmse_text = [](const nlohmann::json& v) {
-    return v.is_number() ? printf_text("%.4f", v.get<double>()) : std::string("none");
-  };
-  say(printf_text("best objective %.5g N^2 m^2 (start %d); fit NMSE %s, validation NMSE %s",
-                  run.starts[run.best].best.objective, run.starts[run.best].start,
-                  nmse_text(pack["fit"]["nmse"]).c_str(),
-                  nmse_text(pack["validation"]["nmse"]).c_str()));
-  if (const nlohmann::json& z = pack["kincom_zero_readings"];
-      z.is_object() && z["zero_samples"].get<std::size_t>() > 0)
-    say(
-        printf_text("the Kin-Com read 0 N on %.1f %% of the fit samples, %.4g N^2 m^2 of the "
-                    "objective; MSE where it read %.4g N^2 m^2",
-                    100 * z["fraction"].get<double>(), z["fit_mse_at_zeros_Nm2"].get<double>(),
-                    z["fit_mse_where_read_Nm2"].get<double>()));
+  tell_result(run, pack, say);
   say("wrote " + r.out);
   return {};
 }

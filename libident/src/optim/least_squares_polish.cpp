@@ -13,14 +13,14 @@
 
 namespace axo::ident {
 
-std::vector<double> forward_difference_steps(const LeastSquaresProblem& problem,
-                                             const std::vector<double>& x, double fraction) {
+std::vector<double> one_sided_difference_steps(const LeastSquaresProblem& problem,
+                                               const std::vector<double>& x, double fraction) {
   const std::size_t D = problem.dimension();
   if (x.size() != D)
-    throw std::invalid_argument("forward_difference_steps: x has " + std::to_string(x.size()) +
+    throw std::invalid_argument("one_sided_difference_steps: x has " + std::to_string(x.size()) +
                                 " values, expected " + std::to_string(D));
   if (!(fraction > 0 && fraction < 1))
-    throw std::invalid_argument("forward_difference_steps: fraction must be in (0, 1), got " +
+    throw std::invalid_argument("one_sided_difference_steps: fraction must be in (0, 1), got " +
                                 std::to_string(fraction));
   const std::vector<double> lo = problem.lower(), hi = problem.upper();
   std::vector<double> steps(D, 0.0), moved = x;
@@ -40,7 +40,7 @@ std::vector<double> forward_difference_steps(const LeastSquaresProblem& problem,
 
 DifferenceColumns difference_columns(const LeastSquaresProblem& problem,
                                      const std::vector<double>& x, double fraction) {
-  const std::vector<double> h = forward_difference_steps(problem, x, fraction);
+  const std::vector<double> h = one_sided_difference_steps(problem, x, fraction);
   DifferenceColumns c;
   for (std::size_t j = 0; j < h.size(); ++j)
     if (h[j] != 0) {
@@ -70,7 +70,7 @@ class Residuals final : public ceres::DynamicCostFunction {
     std::vector<std::size_t> column;
     std::vector<double> step;
     if (jacobians) {
-      const std::vector<double> h = forward_difference_steps(obj_, x);
+      const std::vector<double> h = one_sided_difference_steps(obj_, x);
       for (std::size_t j = 0; j < D; ++j) {
         if (!jacobians[j]) continue;
         if (h[j] == 0) {
@@ -162,6 +162,76 @@ PolishProblem build_problem(const LeastSquaresProblem& obj, std::vector<double>&
 
 }  // namespace
 
+namespace {
+
+/// H = Js' Js over the free parameters, the Jacobian's columns scaled by their search ranges.
+Eigen::MatrixXd scaled_gram(const std::vector<std::vector<double>>& cols,
+                            const std::vector<std::size_t>& free, const PolishProblem& pp,
+                            std::size_t N) {
+  const std::size_t p = free.size();
+  Eigen::MatrixXd H(p, p);
+  for (std::size_t a = 0; a < p; ++a)
+    for (std::size_t b = a; b < p; ++b) {
+      const std::size_t ja = free[a], jb = free[b];
+      double h = 0;
+      for (std::size_t n = 0; n < N; ++n) h += cols[ja][n] * cols[jb][n];
+      h *= (pp.hi[ja] - pp.lo[ja]) * (pp.hi[jb] - pp.lo[jb]);
+      H(a, b) = H(b, a) = h;
+    }
+  return H;
+}
+
+/// Sequential elimination: the parameter with the largest marginal error (relative to its
+/// range) beyond half the range is poorly identifiable; it is held and the rest re-analysed, so a
+/// flat direction (say L_max once the passive element is negligible) does not swamp the others.
+/// `s` is the residual scale, inflated for autocorrelation.
+void marginal_errors(const Eigen::MatrixXd& Hfull, const std::vector<std::size_t>& free,
+                     const PolishProblem& pp, double s, LeastSquaresUncertainty& u) {
+  const std::size_t p = free.size();
+  std::vector<std::size_t> keep(p);
+  for (std::size_t a = 0; a < p; ++a) keep[a] = a;
+  while (!keep.empty()) {
+    const std::size_t q = keep.size();
+    Eigen::MatrixXd H(q, q);
+    for (std::size_t a = 0; a < q; ++a)
+      for (std::size_t b = 0; b < q; ++b) H(a, b) = Hfull(keep[a], keep[b]);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+    const Eigen::VectorXd lambda = es.eigenvalues().cwiseMax(1e-300);
+    const Eigen::MatrixXd& V = es.eigenvectors();
+    const Eigen::MatrixXd C = V * lambda.cwiseInverse().asDiagonal() * V.transpose();
+    std::size_t worst = 0;
+    double worst_ratio = -1;
+    for (std::size_t a = 0; a < q; ++a) {
+      const double ratio = s * std::sqrt(std::max(0.0, C(a, a)));  // marginal SE / range
+      if (!(ratio <= worst_ratio)) {
+        worst_ratio = ratio;
+        worst = a;
+      }
+    }
+    if (!(worst_ratio > 0.5)) {  // all remaining are identifiable
+      for (std::size_t a = 0; a < q; ++a) {
+        const std::size_t j = free[keep[a]];
+        u.marginal_se[j] = s * (pp.hi[j] - pp.lo[j]) * std::sqrt(std::max(0.0, C(a, a)));
+        u.identifiable[j] = true;
+      }
+      for (std::size_t a = 0; a < q; ++a)
+        for (std::size_t b = a + 1; b < q; ++b) {
+          const double d = std::sqrt(C(a, a) * C(b, b));
+          if (d > 0 && std::abs(C(a, b) / d) > 0.99)
+            u.strongly_correlated.emplace_back(u.names[free[keep[a]]], u.names[free[keep[b]]]);
+        }
+      return;
+    }
+    const std::size_t j = free[keep[worst]];
+    u.marginal_se[j] = std::isfinite(worst_ratio) && worst_ratio < 1e6
+                           ? std::optional<double>(worst_ratio * (pp.hi[j] - pp.lo[j]))
+                           : std::nullopt;
+    keep.erase(keep.begin() + static_cast<std::ptrdiff_t>(worst));
+  }
+}
+
+}  // namespace
+
 LeastSquaresUncertainty least_squares_uncertainty(const LeastSquaresProblem& obj,
                                                   const std::vector<double>& x0, int threads) {
   std::vector<double> x = x0;
@@ -195,67 +265,16 @@ LeastSquaresUncertainty least_squares_uncertainty(const LeastSquaresProblem& obj
   if (!cost.Evaluate(params.data(), r.data(), jac.data()))
     throw std::invalid_argument("uncertainty: x is infeasible");
   const ResidualCorrelation correlation = residual_correlation(r, pp.sizes);
-  const double rss = correlation.sum_of_squares;
   u.variance_inflation = correlation.variance_inflation;
   const std::size_t p = free.size();
-  u.residual_std = N > p ? std::sqrt(rss / static_cast<double>(N - p)) : 0.0;
+  u.residual_std = N > p ? std::sqrt(correlation.sum_of_squares / static_cast<double>(N - p)) : 0.0;
   if (p == 0) return u;
   const double s = u.residual_std * std::sqrt(u.variance_inflation);
-  Eigen::MatrixXd Hfull(p, p);
-  for (std::size_t a = 0; a < p; ++a)
-    for (std::size_t b = a; b < p; ++b) {
-      const std::size_t ja = free[a], jb = free[b];
-      double h = 0;
-      for (std::size_t n = 0; n < N; ++n) h += cols[ja][n] * cols[jb][n];
-      h *= (pp.hi[ja] - pp.lo[ja]) * (pp.hi[jb] - pp.lo[jb]);
-      Hfull(a, b) = Hfull(b, a) = h;
-    }
+  const Eigen::MatrixXd Hfull = scaled_gram(cols, free, pp, N);
   for (std::size_t a = 0; a < p; ++a)
     if (Hfull(a, a) > 0)
       u.conditional_se[free[a]] = s * (pp.hi[free[a]] - pp.lo[free[a]]) / std::sqrt(Hfull(a, a));
-  // Sequential elimination: the parameter with the largest marginal error (relative to its
-  // range) beyond half the range is poorly identifiable; it is held and the rest re-analysed, so a
-  // flat direction (say L_max once the passive element is negligible) does not swamp the others.
-  std::vector<std::size_t> keep(p);
-  for (std::size_t a = 0; a < p; ++a) keep[a] = a;
-  while (!keep.empty()) {
-    const std::size_t q = keep.size();
-    Eigen::MatrixXd H(q, q);
-    for (std::size_t a = 0; a < q; ++a)
-      for (std::size_t b = 0; b < q; ++b) H(a, b) = Hfull(keep[a], keep[b]);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
-    const Eigen::VectorXd lambda = es.eigenvalues().cwiseMax(1e-300);
-    const Eigen::MatrixXd& V = es.eigenvectors();
-    const Eigen::MatrixXd C = V * lambda.cwiseInverse().asDiagonal() * V.transpose();
-    std::size_t worst = 0;
-    double worst_ratio = -1;
-    for (std::size_t a = 0; a < q; ++a) {
-      const double ratio = s * std::sqrt(std::max(0.0, C(a, a)));  // marginal SE / range
-      if (!(ratio <= worst_ratio)) {
-        worst_ratio = ratio;
-        worst = a;
-      }
-    }
-    if (!(worst_ratio > 0.5)) {  // all remaining are identifiable
-      for (std::size_t a = 0; a < q; ++a) {
-        const std::size_t j = free[keep[a]];
-        u.marginal_se[j] = s * (pp.hi[j] - pp.lo[j]) * std::sqrt(std::max(0.0, C(a, a)));
-        u.identifiable[j] = true;
-      }
-      for (std::size_t a = 0; a < q; ++a)
-        for (std::size_t b = a + 1; b < q; ++b) {
-          const double d = std::sqrt(C(a, a) * C(b, b));
-          if (d > 0 && std::abs(C(a, b) / d) > 0.99)
-            u.strongly_correlated.emplace_back(u.names[free[keep[a]]], u.names[free[keep[b]]]);
-        }
-      break;
-    }
-    const std::size_t j = free[keep[worst]];
-    u.marginal_se[j] = std::isfinite(worst_ratio) && worst_ratio < 1e6
-                           ? std::optional<double>(worst_ratio * (pp.hi[j] - pp.lo[j]))
-                           : std::nullopt;
-    keep.erase(keep.begin() + static_cast<std::ptrdiff_t>(worst));
-  }
+  marginal_errors(Hfull, free, pp, s, u);
   return u;
 }
 
@@ -306,6 +325,74 @@ nlohmann::json LevenbergMarquardt::settings() const {
   return out;
 }
 
+namespace {
+
+/// The start and every other candidate polished a few iterations each (on the screen problem),
+/// judged on the whole problem; `from` becomes the best. With `recombine`, the best recombination
+/// of the screened points block by block, when better than that best, goes to `combined`.
+/// Returns the evaluations spent.
+long screen_candidates(const LeastSquaresProblem& ls, const LeastSquaresProblem& sp,
+                       const std::vector<std::vector<double>>& tries, const PolishSettings& ps,
+                       int screen_iterations, bool recombine, int threads,
+                       std::vector<double>& from, std::vector<double>& combined) {
+  long screening = 0;
+  PolishSettings q = ps;
+  q.max_iterations = screen_iterations;
+  q.on_iteration = nullptr;
+  Evaluation best{INFINITY, INFINITY};
+  std::vector<std::vector<double>> screened;
+  for (const auto& t : tries) {
+    const PolishResult s = polish_least_squares(sp, t, q);
+    screening += s.evaluations;
+    screened.push_back(s.x);
+    // Judged on the problem the polish goes on with: a cheaper screen problem's best need not be
+    // the whole one's.
+    Evaluation whole = s.best;
+    if (&sp != &ls) {
+      const double* x = s.x.data();
+      ls.evaluate(&x, 1, &whole);
+      ++screening;
+    }
+    if (better(whole, best)) {
+      best = whole;
+      from = s.x;
+    }
+  }
+  Evaluation e;
+  if (recombine && ls.recombine_blocks(screened, threads, combined, e)) {
+    screening += static_cast<long>(screened.size()) + 1;
+    if (!better(e, best)) combined.clear();
+  }
+  return screening;
+}
+
+/// The recombination polished first, then the best candidate itself; the better end kept, the
+/// second polish's progress going on from the first's.
+PolishResult polish_both(const LeastSquaresProblem& ls, const std::vector<double>& combined,
+                         const std::vector<double>& from, const PolishSettings& ps) {
+  PolishResult pr = polish_least_squares(ls, combined, ps);
+  PolishSettings second = ps;
+  const int first_iterations = pr.iterations;
+  const double first_best = pr.best.objective;
+  second.on_iteration = [&](int iteration, double mse) {
+    if (ps.on_iteration) ps.on_iteration(first_iterations + iteration, std::min(mse, first_best));
+  };
+  PolishResult other = polish_least_squares(ls, from, second);
+  const long spent = pr.evaluations;
+  for (std::size_t k = 0; k < other.history.size(); ++k) {
+    pr.history.push_back(std::min(other.history[k], first_best));
+    pr.history_evaluations.push_back(spent + other.history_evaluations[k]);
+  }
+  pr.evaluations += other.evaluations;
+  if (better(other.best, pr.best)) {
+    pr.x = std::move(other.x);
+    pr.best = other.best;
+  }
+  return pr;
+}
+
+}  // namespace
+
 OptimizerResult LevenbergMarquardt::minimize(const Problem& problem,
                                              const OptimizerRun& run) const {
   const auto* ls = dynamic_cast<const LeastSquaresProblem*>(&problem);
@@ -328,68 +415,22 @@ OptimizerResult LevenbergMarquardt::minimize(const Problem& problem,
   PolishResult pr;
   try {
     if (screen_ > 0 && run.candidates && !run.candidates->empty()) {
-      // The start and every other candidate, a few iterations each; the best goes on.
       const auto* sp = run.screen ? dynamic_cast<const LeastSquaresProblem*>(run.screen) : ls;
       if (!sp)
         throw std::invalid_argument("LevenbergMarquardt: the screen problem has no residuals");
       std::vector<std::vector<double>> tries{*run.start};
       for (const auto& c : *run.candidates)
         if (c != *run.start) tries.push_back(c);
-      if (tries.size() > 1) {
-        PolishSettings q = ps;
-        q.max_iterations = screen_;
-        q.on_iteration = nullptr;
-        Evaluation best{INFINITY, INFINITY};
-        std::vector<std::vector<double>> screened;
-        for (const auto& t : tries) {
-          const PolishResult s = polish_least_squares(*sp, t, q);
-          screening += s.evaluations;
-          screened.push_back(s.x);
-          // Judged on the problem the polish goes on with: a cheaper screen problem's best need
-          // not be the whole one's.
-          Evaluation whole = s.best;
-          if (sp != ls) {
-            const double* x = s.x.data();
-            ls->evaluate(&x, 1, &whole);
-            ++screening;
-          }
-          if (better(whole, best)) {
-            best = whole;
-            from = s.x;
-          }
-        }
-        Evaluation e;
-        if (recombine_ && ls->recombine_blocks(screened, run.threads, combined, e)) {
-          screening += static_cast<long>(screened.size()) + 1;
-          if (!better(e, best)) combined.clear();
-        }
-      }
+      if (tries.size() > 1)
+        screening = screen_candidates(*ls, *sp, tries, ps, screen_, recombine_, run.threads, from,
+                                      combined);
     }
     if (combined.empty()) {
       // One polish where budget() counted two.
       if (recombine_ && run.on_budget) run.on_budget(iterations_);
       pr = polish_least_squares(*ls, from, ps);
     } else {
-      pr = polish_least_squares(*ls, combined, ps);
-      // The second polish's progress goes on from the first's, with the best so far.
-      PolishSettings second = ps;
-      const int first_iterations = pr.iterations;
-      const double first_best = pr.best.objective;
-      second.on_iteration = [&](int iteration, double mse) {
-        if (ps.on_iteration)
-          ps.on_iteration(first_iterations + iteration, std::min(mse, first_best));
-      };
-      PolishResult other = polish_least_squares(*ls, from, second);
-      const long spent = pr.evaluations;
-      for (std::size_t k = 0; k < other.history.size(); ++k) {
-        pr.history.push_back(std::min(other.history[k], first_best));
-        pr.history_evaluations.push_back(spent + other.history_evaluations[k]);
-      }
-      pr.evaluations += other.evaluations;
-      if (better(other.best, pr.best)) {
-        pr.x = std::move(other.x);
-        pr.best = other.best;
-      }
+      pr = polish_both(*ls, combined, from, ps);
     }
   } catch (const Interrupted&) {
     out.interrupted = true;  // no state: a rerun polishes again from the same start

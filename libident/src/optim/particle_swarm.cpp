@@ -49,73 +49,98 @@ PsoResult ParticleSwarm::minimize(
       lo, hi, on_generation);
 }
 
-PsoResult ParticleSwarm::minimize_population(
-    const PopulationEvaluator& f, const std::vector<double>& lo, const std::vector<double>& hi,
-    const std::function<void(int, const Evaluation&)>& on_generation) const {
+namespace {
+
+void check_bounds(const std::vector<double>& lo, const std::vector<double>& hi) {
   if (lo.empty() || lo.size() != hi.size())
     throw std::invalid_argument("ParticleSwarm::minimize: bounds empty or of different sizes");
   for (std::size_t d = 0; d < lo.size(); ++d)
     if (!(lo[d] < hi[d]))
       throw std::invalid_argument("ParticleSwarm::minimize: bound " + std::to_string(d) +
                                   " needs lower < upper");
-  const std::size_t n = static_cast<std::size_t>(s_.particles), D = lo.size();
+}
+
+/// The swarm: positions, velocities, personal bests, each particle's own random stream.
+struct Swarm {
   std::vector<RandomStream> rng;
+  std::vector<std::vector<double>> x, v, pbest;
+  std::vector<Evaluation> fx, fp;
+};
+
+/// lbest: the best personal best in the ring neighbourhood of p.
+std::size_t ring_best(const Swarm& w, std::size_t p, int neighbours) {
+  const std::size_t n = w.x.size();
+  std::size_t l = p;
+  for (int k = 1; k <= neighbours / 2 + neighbours % 2; ++k)
+    for (std::size_t q : {(p + k) % n, (p + n - k % n) % n})
+      if (better(w.fp[q], w.fp[l])) l = q;
+  return l;
+}
+
+/// One particle's move toward its own and its neighbourhood's best, speed-limited; a particle
+/// that would leave the box stops at its wall.
+void move_particle(const PsoSettings& s, const std::vector<double>& lo,
+                   const std::vector<double>& hi, std::size_t p, std::size_t l, Swarm& w) {
+  for (std::size_t d = 0; d < lo.size(); ++d) {
+    const double range = hi[d] - lo[d], vmax = s.max_velocity * range;
+    const double r1 = w.rng[p].uniform(), r2 = w.rng[p].uniform();
+    double nv = s.omega * (w.v[p][d] + s.eta1 * r1 * (w.pbest[p][d] - w.x[p][d]) +
+                           s.eta2 * r2 * (w.pbest[l][d] - w.x[p][d]));
+    nv = std::clamp(nv, -vmax, vmax);
+    double nx = w.x[p][d] + nv;
+    if (nx < lo[d] || nx > hi[d]) {
+      nx = std::clamp(nx, lo[d], hi[d]);
+      nv = 0.0;
+    }
+    w.x[p][d] = nx;
+    w.v[p][d] = nv;
+  }
+}
+
+}  // namespace
+
+PsoResult ParticleSwarm::minimize_population(
+    const PopulationEvaluator& f, const std::vector<double>& lo, const std::vector<double>& hi,
+    const std::function<void(int, const Evaluation&)>& on_generation) const {
+  check_bounds(lo, hi);
+  const std::size_t n = static_cast<std::size_t>(s_.particles), D = lo.size();
+  Swarm w;
   for (std::size_t p = 0; p < n; ++p)
-    rng.emplace_back(derive_seed(s_.seed, "particle " + std::to_string(p)));
-  std::vector<std::vector<double>> x(n, std::vector<double>(D)), v = x, pbest;
+    w.rng.emplace_back(derive_seed(s_.seed, "particle " + std::to_string(p)));
+  w.x.assign(n, std::vector<double>(D));
+  w.v = w.x;
   for (std::size_t p = 0; p < n; ++p)
     for (std::size_t d = 0; d < D; ++d) {
       const double range = hi[d] - lo[d];
-      x[p][d] = rng[p].uniform(lo[d], hi[d]);
-      v[p][d] = s_.max_velocity * range * rng[p].uniform(-1.0, 1.0);
+      w.x[p][d] = w.rng[p].uniform(lo[d], hi[d]);
+      w.v[p][d] = s_.max_velocity * range * w.rng[p].uniform(-1.0, 1.0);
     }
-  std::vector<Evaluation> fx(n), fp(n);
+  w.fx.resize(n);
   PsoResult out;
-  auto evaluate_all = [&]() {
-    f(x, fx);
-    out.evaluations += static_cast<long>(n);
-  };
-  evaluate_all();
-  pbest = x;
-  fp = fx;
+  f(w.x, w.fx);
+  out.evaluations += static_cast<long>(n);
+  w.pbest = w.x;
+  w.fp = w.fx;
   std::size_t g_best = 0;
   for (std::size_t p = 1; p < n; ++p)
-    if (better(fp[p], fp[g_best])) g_best = p;
+    if (better(w.fp[p], w.fp[g_best])) g_best = p;
   for (int gen = 0; gen < s_.generations; ++gen) {
+    for (std::size_t p = 0; p < n; ++p)
+      move_particle(s_, lo, hi, p, ring_best(w, p, s_.neighbours), w);
+    f(w.x, w.fx);
+    out.evaluations += static_cast<long>(n);
     for (std::size_t p = 0; p < n; ++p) {
-      // lbest: the best personal best in the ring neighbourhood of p.
-      std::size_t l = p;
-      for (int k = 1; k <= s_.neighbours / 2 + s_.neighbours % 2; ++k)
-        for (std::size_t q : {(p + k) % n, (p + n - k % n) % n})
-          if (better(fp[q], fp[l])) l = q;
-      for (std::size_t d = 0; d < D; ++d) {
-        const double range = hi[d] - lo[d], vmax = s_.max_velocity * range;
-        const double r1 = rng[p].uniform(), r2 = rng[p].uniform();
-        double nv = s_.omega * (v[p][d] + s_.eta1 * r1 * (pbest[p][d] - x[p][d]) +
-                                s_.eta2 * r2 * (pbest[l][d] - x[p][d]));
-        nv = std::clamp(nv, -vmax, vmax);
-        double nx = x[p][d] + nv;
-        if (nx < lo[d] || nx > hi[d]) {
-          nx = std::clamp(nx, lo[d], hi[d]);
-          nv = 0.0;
-        }
-        x[p][d] = nx;
-        v[p][d] = nv;
+      if (better(w.fx[p], w.fp[p])) {
+        w.fp[p] = w.fx[p];
+        w.pbest[p] = w.x[p];
       }
+      if (better(w.fp[p], w.fp[g_best])) g_best = p;
     }
-    evaluate_all();
-    for (std::size_t p = 0; p < n; ++p) {
-      if (better(fx[p], fp[p])) {
-        fp[p] = fx[p];
-        pbest[p] = x[p];
-      }
-      if (better(fp[p], fp[g_best])) g_best = p;
-    }
-    out.best_per_generation.push_back(fp[g_best].objective);
-    if (on_generation) on_generation(gen, fp[g_best]);
+    out.best_per_generation.push_back(w.fp[g_best].objective);
+    if (on_generation) on_generation(gen, w.fp[g_best]);
   }
-  out.x = pbest[g_best];
-  out.best = fp[g_best];
+  out.x = w.pbest[g_best];
+  out.best = w.fp[g_best];
   return out;
 }
 

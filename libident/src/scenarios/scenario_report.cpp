@@ -121,17 +121,17 @@ void write_controller_report(const std::string& dir, const ControllerScenarioRes
       << ".</p>\n";
   if (r.estimator_nmse)
     h << "<p>Estimated against true wearer torque: NMSE " << fmt(*r.estimator_nmse) << ".</p>\n";
-  const bool upper = r.scenario != ControllerScenario::trajectory;
+  const bool with_wearer = r.scenario != ControllerScenario::trajectory;
   std::vector<PlotPanel> panels{
       {"shoulder [rad]",
        {{"true angle", r.theta_rad[0], "#1f77b4", ""},
-        {upper ? "hold" : "reference", r.reference_rad[0], "#d62728", "2"}}},
+        {with_wearer ? "hold" : "reference", r.reference_rad[0], "#d62728", "2"}}},
       {"elbow [rad]",
        {{"true angle", r.theta_rad[1], "#1f77b4", ""},
-        {upper ? "wearer's intent" : "reference", r.reference_rad[1], "#d62728", "2"}}},
+        {with_wearer ? "wearer's intent" : "reference", r.reference_rad[1], "#d62728", "2"}}},
       {"current [A]",
        {{"shoulder", r.current_A[0], "#2ca02c", ""}, {"elbow", r.current_A[1], "#9467bd", ""}}}};
-  if (upper) {
+  if (with_wearer) {
     PlotPanel p{"elbow torque [N m]",
                 {{"wearer (true)", r.wearer_torque_Nm, "#1f77b4", ""},
                  {"estimated", r.estimated_torque_Nm, "#d62728", "2"}}};
@@ -142,7 +142,7 @@ void write_controller_report(const std::string& dir, const ControllerScenarioRes
     << render_svg_plot(r.time_s, panels, work, "scenario")
     << "<figcaption>True joint angles against the reference (or the wearer's intent), the "
        "currents commanded"
-    << (upper ? ", and the wearer's elbow torque with the on-arm estimate" : "")
+    << (with_wearer ? ", and the wearer's elbow torque with the on-arm estimate" : "")
     << ".</figcaption></figure>\n";
   for (const auto& n : r.notes) h << "<p class=note>" << n << "</p>\n";
   h << "</body></html>\n";

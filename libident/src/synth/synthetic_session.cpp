@@ -119,6 +119,107 @@ std::vector<SessionExerciseSpec> thesis_protocol_exercises() {
           {"extension-5", false, "validate", 60, 10, 130, 10, 3.0, 0.45}};
 }
 
+namespace {
+
+// Both bands are always worn, whatever the model uses: the forearm band's IMU aligns the Kin-Com.
+constexpr int kBands = 2;
+
+/// One exercise as recorded: both bands' EMG, the Kin-Com's start on the Myo clock, its angles.
+struct Recorded {
+  std::array<EmgStream, 2> emg;
+  double kincom_start;
+  std::vector<double> angle;
+};
+
+/// Both bands' EMG of one exercise from `epoch` for `duration` s: two samples per packet, a few
+/// microseconds apart, packets every 20-30 ms; the agonists' pods driven by the effort.
+void record_emg(const runtime::MuscleRuntimeConfig& truth, const SessionExerciseSpec& e,
+                const SessionNoise& noise, double epoch, double duration, RandomStream& rng,
+                Recorded& r) {
+  for (int b = 0; b < kBands; ++b) {
+    double t = epoch + 0.005 * rng.uniform();
+    while (t < epoch + duration) {
+      // Two samples per packet, a few microseconds apart, packets every 20-30 ms.
+      for (int s = 0; s < 2; ++s) {
+        const double ts = t + 2e-6 * s;
+        const double rel = ts - r.kincom_start;
+        const double rep =
+            std::clamp(rel / (2 * (e.angle_hi_deg - e.angle_lo_deg) / e.speed_deg_s), 0.0, 1e9);
+        const double active = rel >= 0 ? 1.0 : 0.2;  // resting during the lead-in
+        const double wave = 0.75 + 0.25 * std::sin(2 * std::numbers::pi * rep);
+        std::array<int, 8> pods{};
+        for (int p = 0; p < 8; ++p) {
+          double drive = noise.emg_background;
+          for (const auto& m : truth.muscles)
+            if (m.band == b && m.pod == p + 1) {
+              const bool agonist = models::is_flexor(m.spec.muscle) == e.flexion;
+              drive = std::max(drive, active * (agonist ? e.effort * wave : 0.08));
+            }
+          const double x = std::round(drive * 120.0 * rng.normal());
+          pods[p] = static_cast<int>(std::clamp(x, -128.0, 127.0));
+        }
+        r.emg[b].time_s.push_back(ts);
+        r.emg[b].pod.push_back(pods);
+      }
+      t += 0.020 + 0.010 * rng.uniform();
+    }
+  }
+}
+
+/// The Kin-Com's export of one exercise: its angles and speeds, the force of the modelled torque
+/// at the lever (never negative: the pad only reads pushes) with the force noise.
+KinComExportRows kincom_rows(const SessionExerciseSpec& e, const Recorded& r,
+                             const ExerciseModelOutput& model, const std::string& subject,
+                             double lever_arm_m, const SessionNoise& noise, RandomStream& rng) {
+  KinComExportRows kc;
+  kc.subject = subject;
+  kc.exercise = e.flexion ? Exercise::flexion : Exercise::extension;
+  kc.speed_deg_s = e.speed_deg_s;
+  kc.lever_arm_m = lever_arm_m;
+  for (std::size_t j = 0; j < r.angle.size(); ++j) {
+    const double vel = j + 1 < r.angle.size() ? (r.angle[j + 1] - r.angle[j]) * 100.0 : 0.0;
+    const double sign = e.flexion ? 1.0 : -1.0;
+    kc.angle_deg.push_back(r.angle[j]);
+    kc.velocity_deg_s.push_back(vel);
+    kc.force_N.push_back(std::max(
+        0.0, sign * model.torque_Nm[j] / lever_arm_m + noise.force_noise_N * rng.normal()));
+  }
+  return kc;
+}
+
+/// One band's IMU: gravity in the band's frame (the upper arm still; the forearm band turning
+/// with the elbow, rolled by `roll` about the forearm) with noise.
+MyoImuRows imu_rows(int b, const Recorded& r, double roll, RandomStream& rng) {
+  MyoImuRows imu;
+  const double t0 = r.emg[b].time_s.front(), t1 = r.emg[b].time_s.back();
+  for (double t = t0 + 0.003; t < t1; t += 0.02) {
+    double ax = 0, ay = -1, az = 0;  // upper arm hanging: still
+    if (b == 1) {
+      const double j =
+          std::clamp((t - r.kincom_start) * 100.0, 0.0, static_cast<double>(r.angle.size() - 1));
+      const double th = r.angle[static_cast<std::size_t>(j)] * std::numbers::pi / 180.0;
+      // Gravity in the forearm frame: x along the forearm, (y, z) rotated by the roll.
+      const double along = -std::cos(th), across = -std::sin(th);
+      ax = along;
+      ay = across * std::cos(roll);
+      az = across * std::sin(roll);
+    }
+    imu.time_s.push_back(t);
+    // The noise is drawn last column first: the order the bundled dataset was made in.
+    std::array<double, 3> a{}, g{};
+    for (int k = 2; k >= 0; --k) g[k] = 0.5 * rng.normal();
+    az += 0.01 * rng.normal();
+    ay += 0.01 * rng.normal();
+    ax += 0.01 * rng.normal();
+    a = {ax, ay, az};
+    imu.accel_g.push_back(a);
+    imu.gyro_deg_s.push_back(g);
+  }
+  return imu;
+}
+
+}  // namespace
+
 SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
                                   const std::vector<SessionExerciseSpec>& exercises,
                                   std::uint64_t seed, const std::string& subject, bool true_offsets,
@@ -126,13 +227,6 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
                                   const SessionNoise& noise) {
   runtime::MuscleRuntimeConfig truth = truth_in;
   SyntheticSession out;
-  // Both bands are always worn, whatever the model uses: the forearm band's IMU aligns the Kin-Com.
-  constexpr int kBands = 2;
-  struct Recorded {
-    std::array<EmgStream, 2> emg;
-    double kincom_start;
-    std::vector<double> angle;
-  };
   std::vector<Recorded> rec;
   double epoch = kEpoch0;
   // 1. EMG streams, Kin-Com angles and timing.
@@ -142,34 +236,7 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
     r.angle = kincom_angles(e, 100.0);
     const double duration = e.lead_in_s + static_cast<double>(r.angle.size()) / 100.0 + 1.0;
     r.kincom_start = epoch + e.lead_in_s + 0.01 * rng.uniform();
-    for (int b = 0; b < kBands; ++b) {
-      double t = epoch + 0.005 * rng.uniform();
-      while (t < epoch + duration) {
-        // Two samples per packet, a few microseconds apart, packets every 20-30 ms.
-        for (int s = 0; s < 2; ++s) {
-          const double ts = t + 2e-6 * s;
-          const double rel = ts - r.kincom_start;
-          const double rep =
-              std::clamp(rel / (2 * (e.angle_hi_deg - e.angle_lo_deg) / e.speed_deg_s), 0.0, 1e9);
-          const double active = rel >= 0 ? 1.0 : 0.2;  // resting during the lead-in
-          const double wave = 0.75 + 0.25 * std::sin(2 * std::numbers::pi * rep);
-          std::array<int, 8> pods{};
-          for (int p = 0; p < 8; ++p) {
-            double drive = noise.emg_background;
-            for (const auto& m : truth.muscles)
-              if (m.band == b && m.pod == p + 1) {
-                const bool agonist = models::is_flexor(m.spec.muscle) == e.flexion;
-                drive = std::max(drive, active * (agonist ? e.effort * wave : 0.08));
-              }
-            const double x = std::round(drive * 120.0 * rng.normal());
-            pods[p] = static_cast<int>(std::clamp(x, -128.0, 127.0));
-          }
-          r.emg[b].time_s.push_back(ts);
-          r.emg[b].pod.push_back(pods);
-        }
-        t += 0.020 + 0.010 * rng.uniform();
-      }
-    }
+    record_emg(truth, e, noise, epoch, duration, rng, r);
     rec.push_back(std::move(r));
     epoch += duration + 60.0;
   }
@@ -194,20 +261,8 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
     RandomStream rng(derive_seed(seed, e.name + "/measure"));
     const ExerciseModelOutput model =
         simulate_exercise_torque(truth, r.emg, r.kincom_start, r.angle);
-    KinComExportRows kc;
-    kc.subject = subject;
-    kc.exercise = e.flexion ? Exercise::flexion : Exercise::extension;
-    kc.speed_deg_s = e.speed_deg_s;
-    kc.lever_arm_m = manifest.lever_arm_m;
-    for (std::size_t j = 0; j < r.angle.size(); ++j) {
-      const double vel = j + 1 < r.angle.size() ? (r.angle[j + 1] - r.angle[j]) * 100.0 : 0.0;
-      const double sign = e.flexion ? 1.0 : -1.0;
-      kc.angle_deg.push_back(r.angle[j]);
-      kc.velocity_deg_s.push_back(vel);
-      kc.force_N.push_back(std::max(0.0, sign * model.torque_Nm[j] / manifest.lever_arm_m +
-                                             noise.force_noise_N * rng.normal()));
-    }
-    out.files[e.name + "_kincom.txt"] = kincom_export_text(kc);
+    out.files[e.name + "_kincom.txt"] =
+        kincom_export_text(kincom_rows(e, r, model, subject, manifest.lever_arm_m, noise, rng));
     SessionExercise ex;
     ex.name = e.name;
     ex.role = e.role == "fit" ? ExerciseRole::fit : ExerciseRole::validate;
@@ -218,33 +273,8 @@ SyntheticSession simulate_session(const runtime::MuscleRuntimeConfig& truth_in,
       const std::string en = e.name + "_emg" + std::to_string(b) + ".csv";
       out.files[en] = myo_emg_text(r.emg[b].time_s, r.emg[b].pod);
       ex.emg_path[b] = en;
-      MyoImuRows imu;
-      const double t0 = r.emg[b].time_s.front(), t1 = r.emg[b].time_s.back();
-      for (double t = t0 + 0.003; t < t1; t += 0.02) {
-        double ax = 0, ay = -1, az = 0;  // upper arm hanging: still
-        if (b == 1) {
-          const double j = std::clamp((t - r.kincom_start) * 100.0, 0.0,
-                                      static_cast<double>(r.angle.size() - 1));
-          const double th = r.angle[static_cast<std::size_t>(j)] * std::numbers::pi / 180.0;
-          // Gravity in the forearm frame: x along the forearm, (y, z) rotated by the roll.
-          const double along = -std::cos(th), across = -std::sin(th);
-          ax = along;
-          ay = across * std::cos(roll);
-          az = across * std::sin(roll);
-        }
-        imu.time_s.push_back(t);
-        // The noise is drawn last column first: the order the bundled dataset was made in.
-        std::array<double, 3> a{}, g{};
-        for (int k = 2; k >= 0; --k) g[k] = 0.5 * rng.normal();
-        az += 0.01 * rng.normal();
-        ay += 0.01 * rng.normal();
-        ax += 0.01 * rng.normal();
-        a = {ax, ay, az};
-        imu.accel_g.push_back(a);
-        imu.gyro_deg_s.push_back(g);
-      }
       const std::string in = e.name + "_imu" + std::to_string(b) + ".csv";
-      out.files[in] = myo_imu_text(imu);
+      out.files[in] = myo_imu_text(imu_rows(b, r, roll, rng));
       ex.imu_path[b] = in;
     }
     out.offset_s[e.name] = r.kincom_start - r.emg[0].time_s.front();

@@ -269,16 +269,10 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
   return out;
 }
 
-void write_report(const std::string& dir, const std::vector<PackValidation>& v,
-                  const ReportContext& ctx) {
-  if (!gnuplot_available())
-    throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
-  prepare_output_folder(dir);
-  const fs::path work = fs::temp_directory_path() / ("axo-report-" + std::to_string(::getpid()));
-  fs::create_directories(work);
-  const nlohmann::json j = report_json(v, ctx);
+namespace {
 
-  std::ostringstream h;
+/// The page's head and the requirements the verdicts are against.
+void html_head(std::ostringstream& h, const ReportContext& ctx) {
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>axo-validate "
        "report</title>\n"
     << "<style>body{font-family:'DejaVu Sans',sans-serif;margin:2em;max-width:1100px}"
@@ -300,9 +294,12 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
        "<th>records</th><th>pooled NMSE</th><th>requirement</th><th>margin</th><th>worst "
        "record</th>"
        "<th>RMS error</th><th>verdict</th></tr>\n";
+}
+
+/// One row of the verdict table per pack. Pooled figures can hide a record that fails (a
+/// flexion/extension pair pools the sign of the exercise): the verdict says so.
+void verdict_rows(std::ostringstream& h, const std::vector<PackValidation>& v) {
   for (const auto& p : v) {
-    // Pooled figures can hide a record that fails (a flexion/extension pair pools the sign of the
-    // exercise): the verdict says so.
     const ValidatedRecord* worst = &p.records.front();
     int failing = 0;
     for (const auto& r : p.records) {
@@ -322,159 +319,185 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
       << "&nbsp;" << nbsp(p.records.front().unit) << "</td><td class=" << verdict << "</td></tr>\n";
   }
   h << "</table>\n";
-  if (j.contains("comparison")) {
-    h << "<h2>Comparison</h2><table><tr><th class=l>record</th><th>NMSE A</th><th>NMSE "
-         "B</th><th>better</th></tr>\n";
-    for (const auto& r : j["comparison"]["records"])
-      h << "<tr><td class=l>" << html_escape(r["name"]) << "</td><td>" << num(r["nmse_a"])
-        << "</td><td>" << num(r["nmse_b"]) << "</td><td>" << r["better"].get<std::string>()
-        << "</td></tr>\n";
-    h << "<tr><th class=l>pooled</th><th>" << num(j["comparison"]["pooled_nmse_a"]) << "</th><th>"
-      << num(j["comparison"]["pooled_nmse_b"])
-      << "</th><th></th></tr></table>\n<p>A = " << html_escape(v[0].pack_path)
-      << ", B = " << html_escape(v[1].pack_path) << "</p>\n";
+}
+
+void comparison_table(std::ostringstream& h, const nlohmann::json& j,
+                      const std::vector<PackValidation>& v) {
+  if (!j.contains("comparison")) return;
+  h << "<h2>Comparison</h2><table><tr><th class=l>record</th><th>NMSE A</th><th>NMSE "
+       "B</th><th>better</th></tr>\n";
+  for (const auto& r : j["comparison"]["records"])
+    h << "<tr><td class=l>" << html_escape(r["name"]) << "</td><td>" << num(r["nmse_a"])
+      << "</td><td>" << num(r["nmse_b"]) << "</td><td>" << r["better"].get<std::string>()
+      << "</td></tr>\n";
+  h << "<tr><th class=l>pooled</th><th>" << num(j["comparison"]["pooled_nmse_a"]) << "</th><th>"
+    << num(j["comparison"]["pooled_nmse_b"])
+    << "</th><th></th></tr></table>\n<p>A = " << html_escape(v[0].pack_path)
+    << ", B = " << html_escape(v[1].pack_path) << "</p>\n";
+}
+
+/// Every scalar of a pack's parameters with its standard error and bound flag, as the pack states
+/// them (nested objects and arrays by their path).
+void parameter_rows(std::ostringstream& h, const nlohmann::json& o, const std::string& pre,
+                    const nlohmann::json& se, const std::vector<std::string>& bounds) {
+  for (const auto& [k, val] : o.items()) {
+    const std::string name = pre.empty() ? k : pre + "." + k;
+    if (val.is_object()) {
+      parameter_rows(h, val, name, se, bounds);
+      continue;
+    }
+    if (val.is_array()) {
+      for (std::size_t i = 0; i < val.size(); ++i)
+        if (val[i].is_object())
+          parameter_rows(h, val[i], name + "[" + std::to_string(i) + "]", se, bounds);
+      continue;
+    }
+    std::string shown = val.is_number() ? num(val.get<double>(), 6) : val.dump();
+    std::string err = "-";
+    if (se.contains(k) && se[k].is_number()) err = num(se[k].get<double>(), 3);
+    const bool at = std::find(bounds.begin(), bounds.end(), k) != bounds.end();
+    h << "<tr><td class=l>" << html_escape(name) << "</td><td>" << html_escape(shown)
+      << "</td><td class=l>" << html_escape(parameter_unit(k, val)) << "</td><td>" << err
+      << "</td><td class=l>"
+      << (at ? "<span class=bound>at a bound: a limit, not an estimate</span>" : "")
+      << "</td></tr>\n";
   }
-  int fig = 0;
-  for (const auto& p : v) {
-    h << "<h2>" << html_escape(p.pack_path) << " (" << models::to_string(p.kind) << ")</h2>\n";
-    // Parameters with standard errors and bound flags, as the pack states them.
-    const nlohmann::json& params = p.pack.value("parameters", nlohmann::json::object());
-    const nlohmann::json& se = p.pack.value("std_error", nlohmann::json::object());
-    std::vector<std::string> bounds;
-    for (const auto& b : p.pack.value("at_bound", nlohmann::json::array()))
-      bounds.push_back(b.value("name", ""));
-    h << "<table><tr><th class=l>parameter</th><th>value</th><th class=l>unit</th><th>standard "
-         "error</th><th class=l>note</th></tr>\n";
-    std::function<void(const nlohmann::json&, const std::string&)> walk =
-        [&](const nlohmann::json& o, const std::string& pre) {
-          for (const auto& [k, val] : o.items()) {
-            const std::string name = pre.empty() ? k : pre + "." + k;
-            if (val.is_object()) {
-              walk(val, name);
-              continue;
-            }
-            if (val.is_array()) {
-              for (std::size_t i = 0; i < val.size(); ++i)
-                if (val[i].is_object()) walk(val[i], name + "[" + std::to_string(i) + "]");
-              continue;
-            }
-            std::string shown = val.is_number() ? num(val.get<double>(), 6) : val.dump();
-            std::string err = "-";
-            if (se.contains(k) && se[k].is_number()) err = num(se[k].get<double>(), 3);
-            const bool at = std::find(bounds.begin(), bounds.end(), k) != bounds.end();
-            h << "<tr><td class=l>" << html_escape(name) << "</td><td>" << html_escape(shown)
-              << "</td><td class=l>" << html_escape(parameter_unit(k, val)) << "</td><td>" << err
-              << "</td><td class=l>"
-              << (at ? "<span class=bound>at a bound: a limit, not an estimate</span>" : "")
-              << "</td></tr>\n";
-          }
-        };
-    if (p.kind == models::PackKind::muscle && params.contains("muscles") &&
-        params["muscles"].is_array()) {
-      // One column per muscle: the 13 parameters side by side.
-      nlohmann::json top = params;
-      top.erase("muscles");
-      walk(top, "");
-      h << "</table>\n<table><tr><th class=l>muscle</th>";
-      for (const auto& mu : params["muscles"])
-        h << "<th>" << html_escape(mu.value("name", "?")) << " (band "
-          << mu["channel"].value("band", 0) << ", pod " << mu["channel"].value("pod", 0)
-          << ")</th>";
-      h << "</tr>\n";
-      for (const models::HillParameterInfo& f : models::kHillParameterTable) {
-        const char* k = f.name;
-        h << "<tr><td class=l>" << k << " [" << f.unit << "]</td>";
-        for (const auto& mu : params["muscles"]) {
-          const std::string full = mu.value("name", "?") + "." + k;
-          h << "<td>" << (mu.contains(k) && mu[k].is_number() ? num(mu[k].get<double>(), 5) : "-");
-          if (se.contains(full) && se[full].is_number())
-            h << " &plusmn; " << num(se[full].get<double>(), 2);
-          if (std::find(bounds.begin(), bounds.end(), full) != bounds.end())
-            h << " <span class=bound>(at a bound)</span>";
-          for (const auto& q : p.pack.value("poorly_identifiable", nlohmann::json::array()))
-            if (q == full) h << " <span class=bound>(poorly identified)</span>";
-          h << "</td>";
-        }
-        h << "</tr>\n";
-      }
-      h << "</table>\n<p>&plusmn;: marginal standard error (local); <i>at a bound</i>: a limit, "
-           "not an estimate; <i>poorly identified</i>: the data do not place it within half its "
-           "search range (see the pack's notes)</p>\n<table>";
-    } else {
-      walk(params, "");
+}
+
+/// A muscle pack's 13 parameters, one column per muscle.
+void muscle_parameter_table(std::ostringstream& h, const PackValidation& p,
+                            const nlohmann::json& params, const nlohmann::json& se,
+                            const std::vector<std::string>& bounds) {
+  h << "</table>\n<table><tr><th class=l>muscle</th>";
+  for (const auto& mu : params["muscles"])
+    h << "<th>" << html_escape(mu.value("name", "?")) << " (band " << mu["channel"].value("band", 0)
+      << ", pod " << mu["channel"].value("pod", 0) << ")</th>";
+  h << "</tr>\n";
+  for (const models::HillParameterInfo& f : models::kHillParameterTable) {
+    const char* k = f.name;
+    h << "<tr><td class=l>" << k << " [" << f.unit << "]</td>";
+    for (const auto& mu : params["muscles"]) {
+      const std::string full = mu.value("name", "?") + "." + k;
+      h << "<td>" << (mu.contains(k) && mu[k].is_number() ? num(mu[k].get<double>(), 5) : "-");
+      if (se.contains(full) && se[full].is_number())
+        h << " &plusmn; " << num(se[full].get<double>(), 2);
+      if (std::find(bounds.begin(), bounds.end(), full) != bounds.end())
+        h << " <span class=bound>(at a bound)</span>";
+      for (const auto& q : p.pack.value("poorly_identifiable", nlohmann::json::array()))
+        if (q == full) h << " <span class=bound>(poorly identified)</span>";
+      h << "</td>";
     }
-    h << "</table>\n";
-    if (p.pack.contains("convergence") && p.pack["convergence"].is_array() &&
-        !p.pack["convergence"].empty())
-      h << "<figure class=plot data-record=\"convergence\">"
-        << convergence_svg(p.pack["convergence"], work, fig++)
-        << "<figcaption>The optimizer's convergence history, as the pack records "
-           "it.</figcaption></figure>\n";
-    for (const auto& note : p.pack.value("notes", nlohmann::json::array()))
-      if (note.is_string())
-        h << "<p class=note>" << html_escape(note.get<std::string>()) << "</p>\n";
-    if (!p.screenings.empty()) {
-      h << "<h3>Screening</h3>\n<figure class=screening>" << screening_svg(p)
-        << "<figcaption>Each log's time line: red, spans excluded from the scores (end-stop "
-           "contacts and stalls with their settling, failed runs, clock gaps); amber, spans "
-           "where only the angle is invalid (the sensor past its range).</figcaption></figure>\n"
-        << "<table><tr><th class=l>log</th><th class=l>finding</th><th>from [s]</th><th>to "
-           "[s]</th><th class=l>reason</th></tr>";
-      std::size_t shown = 0;
-      for (const auto& s : p.screenings) {
-        const std::string name = s.path.substr(s.path.find_last_of('/') + 1);
-        h << "<tr><td class=l>" << html_escape(name) << "</td><td class=l>velocity zero</td><td>"
-          << "</td><td></td><td class=l>" << num(s.velocity_zero.rad_s, 4) << " rad/s ("
-          << html_escape(s.velocity_zero.method) << ")"
-          << (s.velocity_zero.warning.empty() ? "" : ": " + html_escape(s.velocity_zero.warning))
-          << "</td></tr>";
-        if (s.current_zero.A)
-          h << "<tr><td class=l>" << html_escape(name) << "</td><td class=l>current zero</td><td>"
-            << "</td><td></td><td class=l>" << num(*s.current_zero.A, 4) << " A over "
-            << s.current_zero.rows << " rows at rest with nothing commanded"
-            << (s.current_zero.warning.empty() ? "" : ": " + html_escape(s.current_zero.warning))
-            << "</td></tr>";
-        for (const auto& f : s.findings) {
-          h << "<tr><td class=l>" << html_escape(name) << "</td><td class=l>" << to_string(f.kind)
-            << "</td><td>" << num(f.start_s, 4) << "</td><td>" << num(f.end_s, 4)
-            << "</td><td class=l>" << html_escape(f.reason) << "</td></tr>";
-          ++shown;
-        }
-      }
-      h << "</table>\n";
-      if (shown == 0) h << "<p>No findings: every log was scored whole.</p>\n";
-    }
-    for (const auto& r : p.records) {
-      h << "<h3>" << html_escape(r.name) << "</h3>\n<p>NMSE " << num(r.nmse) << " ("
-        << (r.nmse >= p.requirement ? "<span class=pass>pass</span>"
-                                    : "<span class=fail>fail</span>")
-        << " against " << num(p.requirement, 3) << "), RMS error " << num(r.rms, 3) << " " << r.unit
-        << ".";
-      if (r.zero_fraction && *r.zero_fraction > 0) {
-        h << " The Kin-Com read 0 N on " << num(100 * *r.zero_fraction, 3)
-          << " % of the samples (the wearer not pushing the pad; the model is scored against 0 "
-             "there)";
-        if (r.rms_where_read)
-          h << "; RMS error where it read " << num(*r.rms_where_read, 3) << " " << r.unit;
-        h << ".";
-      }
-      if (r.alignment) {
-        if (r.offset_from_manifest)
-          h << " Kin-Com start " << num(r.alignment->offset_s, 5)
-            << " s after the first EMG sample (from the manifest).";
-        else
-          h << " Kin-Com start found at " << num(r.alignment->offset_s, 5)
-            << " s after the first EMG sample, peak " << num(r.alignment->peak)
-            << ", margin over the next peak " << num(r.alignment->margin, 3) << ".";
-      }
-      h << "</p>\n<figure class=plot data-record=\"" << html_escape(r.name) << "\">"
-        << plot_svg(r, work, fig++) << "<figcaption>" << html_escape(r.signal)
-        << ": measured (solid, on top) and modelled (dashed), the full record and a zoom on its "
-           "largest residual; the residual below"
-        << (r.activation.empty() ? "" : ", muscle activations at the bottom")
-        << ".</figcaption></figure>\n";
+    h << "</tr>\n";
+  }
+  h << "</table>\n<p>&plusmn;: marginal standard error (local); <i>at a bound</i>: a limit, "
+       "not an estimate; <i>poorly identified</i>: the data do not place it within half its "
+       "search range (see the pack's notes)</p>\n<table>";
+}
+
+/// The pack's parameters with standard errors and bound flags, as the pack states them.
+void parameter_tables(std::ostringstream& h, const PackValidation& p) {
+  const nlohmann::json& params = p.pack.value("parameters", nlohmann::json::object());
+  const nlohmann::json& se = p.pack.value("std_error", nlohmann::json::object());
+  std::vector<std::string> bounds;
+  for (const auto& b : p.pack.value("at_bound", nlohmann::json::array()))
+    bounds.push_back(b.value("name", ""));
+  h << "<table><tr><th class=l>parameter</th><th>value</th><th class=l>unit</th><th>standard "
+       "error</th><th class=l>note</th></tr>\n";
+  if (p.kind == models::PackKind::muscle && params.contains("muscles") &&
+      params["muscles"].is_array()) {
+    nlohmann::json top = params;
+    top.erase("muscles");
+    parameter_rows(h, top, "", se, bounds);
+    muscle_parameter_table(h, p, params, se, bounds);
+  } else {
+    parameter_rows(h, params, "", se, bounds);
+  }
+  h << "</table>\n";
+}
+
+/// The optimizer's convergence history and the pack's notes.
+void convergence_and_notes(std::ostringstream& h, const PackValidation& p, const fs::path& work,
+                           int& fig) {
+  if (p.pack.contains("convergence") && p.pack["convergence"].is_array() &&
+      !p.pack["convergence"].empty())
+    h << "<figure class=plot data-record=\"convergence\">"
+      << convergence_svg(p.pack["convergence"], work, fig++)
+      << "<figcaption>The optimizer's convergence history, as the pack records "
+         "it.</figcaption></figure>\n";
+  for (const auto& note : p.pack.value("notes", nlohmann::json::array()))
+    if (note.is_string()) h << "<p class=note>" << html_escape(note.get<std::string>()) << "</p>\n";
+}
+
+/// Each log's time line and findings, with the zeros read from it.
+void screening_section(std::ostringstream& h, const PackValidation& p) {
+  if (p.screenings.empty()) return;
+  h << "<h3>Screening</h3>\n<figure class=screening>" << screening_svg(p)
+    << "<figcaption>Each log's time line: red, spans excluded from the scores (end-stop "
+       "contacts and stalls with their settling, failed runs, clock gaps); amber, spans "
+       "where only the angle is invalid (the sensor past its range).</figcaption></figure>\n"
+    << "<table><tr><th class=l>log</th><th class=l>finding</th><th>from [s]</th><th>to "
+       "[s]</th><th class=l>reason</th></tr>";
+  std::size_t shown = 0;
+  for (const auto& s : p.screenings) {
+    const std::string name = s.path.substr(s.path.find_last_of('/') + 1);
+    h << "<tr><td class=l>" << html_escape(name) << "</td><td class=l>velocity zero</td><td>"
+      << "</td><td></td><td class=l>" << num(s.velocity_zero.rad_s, 4) << " rad/s ("
+      << html_escape(s.velocity_zero.method) << ")"
+      << (s.velocity_zero.warning.empty() ? "" : ": " + html_escape(s.velocity_zero.warning))
+      << "</td></tr>";
+    if (s.current_zero.A)
+      h << "<tr><td class=l>" << html_escape(name) << "</td><td class=l>current zero</td><td>"
+        << "</td><td></td><td class=l>" << num(*s.current_zero.A, 4) << " A over "
+        << s.current_zero.rows << " rows at rest with nothing commanded"
+        << (s.current_zero.warning.empty() ? "" : ": " + html_escape(s.current_zero.warning))
+        << "</td></tr>";
+    for (const auto& f : s.findings) {
+      h << "<tr><td class=l>" << html_escape(name) << "</td><td class=l>" << to_string(f.kind)
+        << "</td><td>" << num(f.start_s, 4) << "</td><td>" << num(f.end_s, 4) << "</td><td class=l>"
+        << html_escape(f.reason) << "</td></tr>";
+      ++shown;
     }
   }
+  h << "</table>\n";
+  if (shown == 0) h << "<p>No findings: every log was scored whole.</p>\n";
+}
+
+/// Each record's figures and plot.
+void record_sections(std::ostringstream& h, const PackValidation& p, const fs::path& work,
+                     int& fig) {
+  for (const auto& r : p.records) {
+    h << "<h3>" << html_escape(r.name) << "</h3>\n<p>NMSE " << num(r.nmse) << " ("
+      << (r.nmse >= p.requirement ? "<span class=pass>pass</span>" : "<span class=fail>fail</span>")
+      << " against " << num(p.requirement, 3) << "), RMS error " << num(r.rms, 3) << " " << r.unit
+      << ".";
+    if (r.zero_fraction && *r.zero_fraction > 0) {
+      h << " The Kin-Com read 0 N on " << num(100 * *r.zero_fraction, 3)
+        << " % of the samples (the wearer not pushing the pad; the model is scored against 0 "
+           "there)";
+      if (r.rms_where_read)
+        h << "; RMS error where it read " << num(*r.rms_where_read, 3) << " " << r.unit;
+      h << ".";
+    }
+    if (r.alignment) {
+      if (r.offset_from_manifest)
+        h << " Kin-Com start " << num(r.alignment->offset_s, 5)
+          << " s after the first EMG sample (from the manifest).";
+      else
+        h << " Kin-Com start found at " << num(r.alignment->offset_s, 5)
+          << " s after the first EMG sample, peak " << num(r.alignment->peak)
+          << ", margin over the next peak " << num(r.alignment->margin, 3) << ".";
+    }
+    h << "</p>\n<figure class=plot data-record=\"" << html_escape(r.name) << "\">"
+      << plot_svg(r, work, fig++) << "<figcaption>" << html_escape(r.signal)
+      << ": measured (solid, on top) and modelled (dashed), the full record and a zoom on its "
+         "largest residual; the residual below"
+      << (r.activation.empty() ? "" : ", muscle activations at the bottom")
+      << ".</figcaption></figure>\n";
+  }
+}
+
+/// The self-check the headless test reads.
+void page_script(std::ostringstream& h) {
   h << "<script>\n// Self-check for the headless test: every figure holds a drawn SVG.\n"
        "window.addEventListener('load',function(){var "
        "f=document.querySelectorAll('figure.plot'),ok=0;"
@@ -489,6 +512,31 @@ void write_report(const std::string& dir, const std::vector<PackValidation>& v,
        "document.body.setAttribute('data-layout',wide.length?'overflows: '+wide.join(', '):"
        "'fits '+d.clientWidth+'px');});\n"
        "</script>\n</body></html>\n";
+}
+
+}  // namespace
+
+void write_report(const std::string& dir, const std::vector<PackValidation>& v,
+                  const ReportContext& ctx) {
+  if (!gnuplot_available())
+    throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
+  prepare_output_folder(dir);
+  const fs::path work = fs::temp_directory_path() / ("axo-report-" + std::to_string(::getpid()));
+  fs::create_directories(work);
+  const nlohmann::json j = report_json(v, ctx);
+  std::ostringstream h;
+  html_head(h, ctx);
+  verdict_rows(h, v);
+  comparison_table(h, j, v);
+  int fig = 0;
+  for (const auto& p : v) {
+    h << "<h2>" << html_escape(p.pack_path) << " (" << models::to_string(p.kind) << ")</h2>\n";
+    parameter_tables(h, p);
+    convergence_and_notes(h, p, work, fig);
+    screening_section(h, p);
+    record_sections(h, p, work, fig);
+  }
+  page_script(h);
   write_file_atomically((fs::path(dir) / "report.json").string(), j.dump(2) + "\n");
   write_file_atomically((fs::path(dir) / "report.html").string(), h.str());
   fs::remove_all(work);

@@ -41,19 +41,19 @@ void ComputedTorqueController::request_config(ConfigPtr next) {
   }
 }
 
-ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexcept {
+void ComputedTorqueController::take_pending_config() noexcept {
   // Swap in a pending configuration between ticks; never wait for the lock.
-  if (pending_mutex_.try_lock()) {
-    if (pending_) {
-      retired_ = std::move(active_);
-      active_ = std::move(pending_);
-      pending_.reset();
-    }
-    pending_mutex_.unlock();
+  if (!pending_mutex_.try_lock()) return;
+  if (pending_) {
+    retired_ = std::move(active_);
+    active_ = std::move(pending_);
+    pending_.reset();
   }
-  ControllerOutput out;
+  pending_mutex_.unlock();
+}
 
-  // Sensor checks: a bad reading latches a fault until an explicit reset with good readings.
+void ComputedTorqueController::latch_faults(const ControllerInput& in) noexcept {
+  // A bad reading latches a fault until an explicit reset with good readings.
   Fault now = Fault::none;
   for (int j = 0; j < 2; ++j) {
     const double th = in.theta_rad[j], w = in.dtheta_rad_s[j];
@@ -71,8 +71,58 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
     fault_ = now;
   else if (in.reset_fault)
     fault_ = Fault::none;
-  out.fault = fault_;
+}
 
+ComputedTorqueController::References ComputedTorqueController::references(
+    const ControllerInput& in) noexcept {
+  // The elbow's from the admittance in that mode.
+  References r{in.theta_ref_rad, in.dtheta_ref_rad_s, in.ddtheta_ref_rad_s2};
+  if (in.mode == ControlMode::admittance) {
+    admittance_velocity_ =
+        admittance_a_ * admittance_velocity_ + admittance_b_ * in.human_torque_Nm;
+    r.dtheta[1] = admittance_velocity_;
+    r.theta[1] = in.theta_rad[1] + tick_s_ * admittance_velocity_;
+    r.ddtheta[1] = gains_.admittance_pole_rad_s *
+                   (gains_.admittance_gain / gains_.admittance_pole_rad_s * in.human_torque_Nm -
+                    admittance_velocity_);
+  }
+  return r;
+}
+
+double ComputedTorqueController::limited_current(int j, double i, double e,
+                                                 const ControllerInput& in,
+                                                 bool& saturated) noexcept {
+  const auto& m = active_->model.joints[j];
+  const double limit = max_current_command_A(j, m.torque_constant_Nm_per_A, m.gear_ratio);
+  saturated = false;
+  if (std::abs(i) > limit) {
+    i = std::copysign(limit, i);
+    saturated = true;
+  }
+  // Range of motion: never push further out of it.
+  if ((in.theta_rad[j] >= kSafetyLimits[j].max_angle_rad && i > 0) ||
+      (in.theta_rad[j] <= kSafetyLimits[j].min_angle_rad && i < 0)) {
+    i = 0.0;
+    saturated = true;
+  }
+  // Anti-windup: integrate only while the output is not saturated, within a bound. In the
+  // admittance and torque modes the elbow integrator is off: the admittance re-anchors its
+  // reference to the measurement every tick, so int(e) would only accumulate the lead
+  // T_c dtheta_d and wind up (with it on: 14 % velocity overshoot after 2 s in the test).
+  const bool integrate = !(j == 1 && in.mode != ControlMode::position);
+  if (!saturated && integrate) {
+    integral_[j] += e * tick_s_;
+    const double L = gains_.integral_limit_rad_s;
+    integral_[j] = integral_[j] > L ? L : (integral_[j] < -L ? -L : integral_[j]);
+  }
+  return i;
+}
+
+ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexcept {
+  take_pending_config();
+  ControllerOutput out;
+  latch_faults(in);
+  out.fault = fault_;
   const bool run = in.enable && !in.emergency_stop && fault_ == Fault::none;
   out.emergency_stopped = in.emergency_stop;
   if (!run) {
@@ -87,19 +137,7 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
     admittance_velocity_ = 0.0;
   }
   was_enabled_ = true;
-
-  // References: the elbow's from the admittance in that mode.
-  std::array<double, 2> ref = in.theta_ref_rad, dref = in.dtheta_ref_rad_s,
-                        ddref = in.ddtheta_ref_rad_s2;
-  if (in.mode == ControlMode::admittance) {
-    admittance_velocity_ =
-        admittance_a_ * admittance_velocity_ + admittance_b_ * in.human_torque_Nm;
-    dref[1] = admittance_velocity_;
-    ref[1] = in.theta_rad[1] + tick_s_ * admittance_velocity_;
-    ddref[1] = gains_.admittance_pole_rad_s *
-               (gains_.admittance_gain / gains_.admittance_pole_rad_s * in.human_torque_Nm -
-                admittance_velocity_);
-  }
+  const References r = references(in);
   const bool torque_mode = in.mode == ControlMode::torque;
 
   const models::ArmModel<double>& model = active_->model;
@@ -108,9 +146,9 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
   V y;
   std::array<double, 2> e{}, de{};
   for (int j = 0; j < 2; ++j) {
-    e[j] = ref[j] - in.theta_rad[j];
-    de[j] = dref[j] - in.dtheta_rad_s[j];
-    y(j) = gains_.k_i * integral_[j] + gains_.k_p * e[j] + gains_.k_v * de[j] + ddref[j];
+    e[j] = r.theta[j] - in.theta_rad[j];
+    de[j] = r.dtheta[j] - in.dtheta_rad_s[j];
+    y(j) = gains_.k_i * integral_[j] + gains_.k_p * e[j] + gains_.k_v * de[j] + r.ddtheta[j];
   }
   if (torque_mode) {
     y(1) = 0.0;  // no elbow position loop
@@ -122,7 +160,8 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
   const bool lead = gains_.current_lead_s > 0 && in.mode == ControlMode::position;
   V ff = V::Zero();
   if (lead) {
-    const V qr(ref[0], ref[1]), dqr(dref[0], dref[1]), ddqr(ddref[0], ddref[1]);
+    const V qr(r.theta[0], r.theta[1]), dqr(r.dtheta[0], r.dtheta[1]),
+        ddqr(r.ddtheta[0], r.ddtheta[1]);
     ff = models::arm_inertia_matrix(model, qr) * ddqr + models::arm_bias_Nm(model, qr, dqr);
   }
   for (int j = 0; j < 2; ++j) {
@@ -134,29 +173,8 @@ ControllerOutput ComputedTorqueController::tick(const ControllerInput& in) noexc
         i += gains_.current_lead_s * (i_ff - previous_feed_forward_A_[j]) / tick_s_;
       previous_feed_forward_A_[j] = i_ff;
     }
-    const double limit = max_current_command_A(j, m.torque_constant_Nm_per_A, m.gear_ratio);
     bool saturated = false;
-    if (std::abs(i) > limit) {
-      i = std::copysign(limit, i);
-      saturated = true;
-    }
-    // Range of motion: never push further out of it.
-    if ((in.theta_rad[j] >= kSafetyLimits[j].max_angle_rad && i > 0) ||
-        (in.theta_rad[j] <= kSafetyLimits[j].min_angle_rad && i < 0)) {
-      i = 0.0;
-      saturated = true;
-    }
-    // Anti-windup: integrate only while the output is not saturated, within a bound. In the
-    // admittance and torque modes the elbow integrator is off: the admittance re-anchors its
-    // reference to the measurement every tick, so int(e) would only accumulate the lead
-    // T_c dtheta_d and wind up (with it on: 14 % velocity overshoot after 2 s in the test).
-    const bool integrate = !(j == 1 && in.mode != ControlMode::position);
-    if (!saturated && integrate) {
-      integral_[j] += e[j] * tick_s_;
-      const double L = gains_.integral_limit_rad_s;
-      integral_[j] = integral_[j] > L ? L : (integral_[j] < -L ? -L : integral_[j]);
-    }
-    out.current_A[j] = i;
+    out.current_A[j] = limited_current(j, i, e[j], in, saturated);
     out.saturated[j] = saturated;
     out.driver_enabled[j] = true;
   }

@@ -91,6 +91,18 @@ class ComputedTorqueController {
   double tick_s() const noexcept { return tick_s_; }
 
  private:
+  /// The references of one tick, per joint (the elbow's from the admittance in that mode).
+  struct References {
+    std::array<double, 2> theta, dtheta, ddtheta;
+  };
+  void take_pending_config() noexcept;
+  void latch_faults(const ControllerInput& in) noexcept;
+  References references(const ControllerInput& in) noexcept;
+  /// Joint j's current `i` within its limits (never further out of the range of motion), with
+  /// the integrator advanced by the error `e` while the current is not saturated.
+  double limited_current(int j, double i, double e, const ControllerInput& in,
+                         bool& saturated) noexcept;
+
   ConfigPtr active_;
   std::mutex pending_mutex_;
   ConfigPtr pending_, retired_;

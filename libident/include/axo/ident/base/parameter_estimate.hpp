@@ -1,5 +1,5 @@
 // Estimated parameters with honest uncertainty: the values, standard errors and bound flags a
-// fit reports: plain values, shared by the motor fits (src/motor/ceres_statistics.hpp computes
+// fit reports: plain values, shared by the motor fits (src/optim/ceres_statistics.hpp computes
 // them from a solved Ceres problem) and the least-squares polish (optim/least_squares_polish.hpp).
 #pragma once
 

@@ -20,6 +20,7 @@
 
 #include "axo/ident/base/parameter_estimate.hpp"
 #include "axo/ident/io/motor_log.hpp"
+#include "axo/ident/motor/arm_records.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
 #include "axo/ident/motor/log_screening.hpp"
 #include "axo/ident/motor/motor_fit_config.hpp"
@@ -27,50 +28,6 @@
 #include "axo/models/pack/motor_parameters.hpp"
 
 namespace axo::ident {
-
-struct ArmFitRecord {
-  std::string name;
-  std::string shoulder_path, elbow_path;
-  std::vector<double> time_s;
-  std::vector<std::array<double, 2>> current_A;         ///< [k][0 shoulder, 1 elbow], as simulated
-  std::vector<std::array<double, 2>> current_logged_A;  ///< as logged
-  std::vector<std::array<double, 2>> current_rate_A_s;  ///< rate of the logged current
-  std::vector<std::array<double, 2>> velocity_motor_rad_s;  ///< each channel's own zero removed
-  std::array<double, 2> velocity_zero_rad_s{};
-  std::array<double, 2> theta0_rad{};  ///< at the first used row
-  std::array<AngleUnit, 2> angle_unit{};
-  std::array<bool, 2> angle_unit_detected{};
-};
-
-/// Reads "SHOULDER_LOG:ELBOW_LOG" pairs; the two files must share their time column. Each
-/// channel is screened (log_screening.hpp, for its joint) unless the configuration turns it off,
-/// and each pair is cut into the spans usable on both channels (an angle out of range is excluded
-/// here too: the simulation starts from the logged angles). `screenings` receives each channel's
-/// screening (shoulder, elbow per pair) when given. With `check_pairs`, a pair whose first log does
-/// not carry the arm's weight is refused as swapped (joint_identity_check.hpp).
-std::vector<ArmFitRecord> load_arm_records(const std::vector<std::string>& pairs,
-                                           AngleUnitChoice unit, const MotorFitConfig& config,
-                                           std::vector<LogScreening>* screenings = nullptr,
-                                           bool check_pairs = true);
-
-/// Rebuilds the simulated currents with each joint's monitor time constant [s] (shoulder, elbow).
-void apply_current_monitor(std::vector<ArmFitRecord>& records, const std::array<double, 2>& tau_s);
-
-/// What a joint pack knows beyond its parameters: the monitor's time constant and the
-/// identifiable ratios with their (honest: the larger) standard errors, null when unknown.
-struct JointPackPrior {
-  double monitor_tau_s{0.0};
-  std::array<double, 4> ratio{};      ///< k_t/J, b/J, tau_c/J, sigma
-  std::array<double, 4> std_error{};  ///< 0: no prior (not identifiable or at a bound)
-};
-JointPackPrior joint_pack_prior(const nlohmann::json& pack, const std::string& path);
-
-/// The arm before the refit: joint packs for the motors, the configuration for the links.
-models::ArmParameters arm_from_joint_packs(const nlohmann::json& shoulder,
-                                           const std::string& shoulder_path,
-                                           const nlohmann::json& elbow,
-                                           const std::string& elbow_path,
-                                           const MotorFitConfig& config);
 
 /// CVODES re-simulation of one record: motor-side velocities [k][0 shoulder, 1 elbow], after the
 /// driver filter when sim.driver_filter.
@@ -103,11 +60,5 @@ struct ArmRefitResult {
 ArmRefitResult refit_arm(const models::ArmParameters& start, const std::vector<ArmFitRecord>& fit,
                          const std::vector<ArmFitRecord>& validation, const MotorFitConfig& config,
                          const std::array<JointPackPrior, 2>& priors = {});
-
-/// `logs`: the screening of each channel (recorded as the pack's `logs`).
-nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
-                        const Provenance& provenance,
-                        const nlohmann::json& logs = nlohmann::json::array());
-std::string arm_refit_summary(const ArmRefitResult& r);
 
 }  // namespace axo::ident

@@ -44,7 +44,7 @@ const char* default_muscle_fit_config_text();
 struct MuscleFitConfig {
   MuscleModelSetup setup;
   AlignmentOptions alignment;
-  /// The default search's tuned settings for the model (`search.<model>`): the CMA-ES's, the
+  /// The default search's tuned settings for the model (`search.MODEL`): the CMA-ES's, the
   /// PSO's generations and the polish's. default_calibration_settings() starts from these; their
   /// measured justification is docs/results/calibration-speed.md.
   OptimizerSettings search;

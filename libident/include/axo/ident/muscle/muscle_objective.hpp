@@ -113,6 +113,9 @@ class FastMuscleObjective {
   std::vector<std::size_t> fit_record_sizes() const;
 
  private:
+  /// Every point's every muscle's torque share on all the fit samples, vector p * muscles + m.
+  std::vector<std::vector<double>> fit_shares(const std::vector<const double*>& points,
+                                              int threads) const;
   std::size_t muscles_;
   double Ts_;
   /// The squared-error sum of fit exercise exercises_[e] for `count` valid candidates, per lane.

@@ -5,7 +5,7 @@
 //
 // Each parameter is its own scalar block. The Jacobian is by forward differences through the
 // problem's residuals_and_differences (problem.hpp; the muscle problem moves only the parameter's
-// own muscle), on `threads` threads. Steps are forward_difference_steps below: 1e-7 of each
+// own muscle), on `threads` threads. Steps are one_sided_difference_steps below: 1e-7 of each
 // parameter's range, taken inward at an upper bound or where the forward point would break a
 // constraint. Parameters the problem holds (the muscle delays, integers of grid samples) stay at
 // the start's values. A trial point that breaks a constraint is refused as a failed step, so the
@@ -50,17 +50,17 @@ struct PolishResult {
 /// The fraction of each parameter's range the polish steps by in its forward differences.
 inline constexpr double kPolishStepFraction = 1e-7;
 
-/// The polish's forward-difference step of each parameter at a feasible x: `fraction` of its
+/// The polish's one-sided difference step of each parameter at a feasible x: `fraction` of its
 /// range, forward, or backward where the forward point leaves the box or breaks a constraint; 0
 /// (no column: the Jacobian's column is zero) for a held parameter and where neither direction is
 /// feasible. The one rule the polish, the uncertainty and the benchmarks that time the polish's
 /// Jacobian use. Throws std::invalid_argument when x is of the wrong size or fraction is not in
 /// (0, 1).
-std::vector<double> forward_difference_steps(const LeastSquaresProblem& problem,
-                                             const std::vector<double>& x,
-                                             double fraction = kPolishStepFraction);
+std::vector<double> one_sided_difference_steps(const LeastSquaresProblem& problem,
+                                               const std::vector<double>& x,
+                                               double fraction = kPolishStepFraction);
 
-/// The parameters forward_difference_steps moves (a non-zero step), in order, with their steps:
+/// The parameters one_sided_difference_steps moves (a non-zero step), in order, with their steps:
 /// the `columns` and `steps` of LeastSquaresProblem::residuals_and_differences.
 struct DifferenceColumns {
   std::vector<std::size_t> columns;

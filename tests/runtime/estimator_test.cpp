@@ -6,7 +6,6 @@
 
 #include <cmath>
 
-#include "allocation_counter.hpp"
 #include "axo/ident/sim/arm_simulation.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/models/muscle_torque_model.hpp"
@@ -14,6 +13,7 @@
 #include "axo/runtime/computed_torque_controller.hpp"
 #include "axo/runtime/muscle_runtime_config.hpp"
 #include "axo/runtime/torque_estimator.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/golden.hpp"
 
 using namespace axo;

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <thread>
 
-#include "../allocation_counter.hpp"
-#include "../support/process.hpp"
+#include "support/allocation_counter.hpp"
+#include "support/process.hpp"
 
 using namespace axo::arm;
 

@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "../support/process.hpp"
 #include "axo/arm/arm_link_config.hpp"
 #include "axo/arm/arm_log_format.hpp"
 #include "axo/arm/e3_protocol.hpp"
@@ -19,6 +18,7 @@
 #include "axo/arm/trajectory_check.hpp"
 #include "axo/arm/trajectory_file.hpp"
 #include "axo/runtime/safety_limits.hpp"
+#include "support/process.hpp"
 
 using namespace axo::arm;
 

@@ -346,18 +346,18 @@ TEST(OptimizerInterface, ForwardDifferenceStepsStepInwardAtABoundOrAConstraintAn
   // of its bound, and a backward step of 3e-7 leaves the pin).
   const StepRule p;
   const double h = 1e-7 * 3.0;
-  EXPECT_EQ(forward_difference_steps(p, {0.5, 0.25, 0, 2}), (std::vector<double>{h, h, 0, 0}));
-  EXPECT_EQ(forward_difference_steps(p, {1.0, 0.5, 0, 2}), (std::vector<double>{-h, -h, 0, 0}));
-  EXPECT_EQ(forward_difference_steps(p, {2, -1, 0, 2}), (std::vector<double>{-h, h, 0, 0}));
-  const std::vector<double> coarse = forward_difference_steps(p, {0.5, 0.25, 0, 2}, 1e-3);
+  EXPECT_EQ(one_sided_difference_steps(p, {0.5, 0.25, 0, 2}), (std::vector<double>{h, h, 0, 0}));
+  EXPECT_EQ(one_sided_difference_steps(p, {1.0, 0.5, 0, 2}), (std::vector<double>{-h, -h, 0, 0}));
+  EXPECT_EQ(one_sided_difference_steps(p, {2, -1, 0, 2}), (std::vector<double>{-h, h, 0, 0}));
+  const std::vector<double> coarse = one_sided_difference_steps(p, {0.5, 0.25, 0, 2}, 1e-3);
   EXPECT_DOUBLE_EQ(coarse[0], 3e-3);
   EXPECT_DOUBLE_EQ(coarse[1], 3e-3);
   EXPECT_EQ(coarse[2], 0.0);
   EXPECT_EQ(coarse[3], 0.0);
   EXPECT_EQ(kPolishStepFraction, 1e-7);  // the polish's own, stated in its header
-  EXPECT_THROW(forward_difference_steps(p, {0.5, 0.25, 0}), std::invalid_argument);
+  EXPECT_THROW(one_sided_difference_steps(p, {0.5, 0.25, 0}), std::invalid_argument);
   for (double bad : {0.0, 1.0, -1e-7, double(NAN)})
-    EXPECT_THROW(forward_difference_steps(p, {0.5, 0.25, 0, 2}, bad), std::invalid_argument);
+    EXPECT_THROW(one_sided_difference_steps(p, {0.5, 0.25, 0, 2}, bad), std::invalid_argument);
   // The moved parameters alone, in order, with their steps (x_2 held, x_3 pinned: no column).
   const DifferenceColumns c = difference_columns(p, {2, -1, 0, 2});
   EXPECT_EQ(c.columns, (std::vector<std::size_t>{0, 1}));

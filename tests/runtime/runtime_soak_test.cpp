@@ -11,7 +11,6 @@
 #include <cmath>
 #include <optional>
 
-#include "allocation_counter.hpp"
 #include "axo/ident/base/random_stream.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
@@ -21,6 +20,7 @@
 #include "axo/runtime/muscle_runtime_config.hpp"
 #include "axo/runtime/safety_limits.hpp"
 #include "axo/runtime/torque_estimator.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/golden.hpp"
 
 using namespace axo;
