@@ -48,22 +48,36 @@ ctest --test-dir build-armhf --output-on-failure --parallel "$jobs"
 
 if [ -x build/apps/axo-simulate ]; then
   echo "== armhf axo-arm (qemu-arm) on the simulated board through a pty"
-  work=$(mktemp -d)
-  ./build/apps/axo-simulate trajectory --out "$work/traj.csv" >/dev/null
-  ./build/apps/axo-simulate board --pty --mass-scale 1.1 --initial 0.2 0.3 \
-    --command-log "$work/commands.csv" >"$work/board.out" 2>"$work/board.err" &
-  board=$!
-  for _ in $(seq 50); do [ -s "$work/board.out" ] && break; sleep 0.1; done
-  dev=$(head -1 "$work/board.out")
-  status=0
-  qemu-arm build-armhf/axo-arm --arm datasets/synthetic/truth.pack.json --link "escon:$dev" \
-    --trajectory "$work/traj.csv" --log "$work/log" --quiet 2>"$work/arm.err" || status=$?
-  kill "$board"; wait "$board" || true
-  cat "$work/arm.err"
-  tail -1 "$work/board.err"
-  last=$(tail -1 "$work/commands.csv")
-  rm -rf "$work"
+  # One run against a fresh board. Under qemu's emulation a stall of the emulator can outlast the
+  # loop's 45 ms silence watchdog, which then stops the run (exit 2) as it must: what this check
+  # tests is that the armhf binary speaks the board's protocol and ends on the disabling command,
+  # so a run stopped for silence is tried once more, and said; the deadlines themselves are
+  # measured natively by tests/apps/arm_e2e_test.cpp.
+  armhf_run() {
+    work=$(mktemp -d)
+    ./build/apps/axo-simulate trajectory --out "$work/traj.csv" >/dev/null
+    ./build/apps/axo-simulate board --pty --mass-scale 1.1 --initial 0.2 0.3 \
+      --command-log "$work/commands.csv" >"$work/board.out" 2>"$work/board.err" &
+    board=$!
+    for _ in $(seq 50); do [ -s "$work/board.out" ] && break; sleep 0.1; done
+    dev=$(head -1 "$work/board.out")
+    status=0
+    qemu-arm build-armhf/axo-arm --arm datasets/synthetic/truth.pack.json --link "escon:$dev" \
+      --trajectory "$work/traj.csv" --log "$work/log" --quiet 2>"$work/arm.err" || status=$?
+    kill "$board"; wait "$board" || true
+    cat "$work/arm.err"
+    tail -1 "$work/board.err"
+    last=$(tail -1 "$work/commands.csv")
+    silence=0
+    grep -q "stopped: silence" "$work/arm.err" && silence=1
+    rm -rf "$work"
+    [[ "$last" == *',$0000000000,'* ]] || { echo "armhf axo-arm: last command does not disable the drivers: $last" >&2; exit 1; }
+  }
+  armhf_run
+  if [ "$status" -eq 2 ] && [ "$silence" -eq 1 ]; then
+    echo "armhf axo-arm stopped for silence under qemu (the emulator stalled past the watchdog); once more"
+    armhf_run
+  fi
   [ "$status" -eq 0 ] || { echo "armhf axo-arm exited $status" >&2; exit 1; }
-  [[ "$last" == *',$0000000000,'* ]] || { echo "armhf axo-arm: last command does not disable the drivers: $last" >&2; exit 1; }
 fi
 echo "runtime-only, install + consumer, armhf: passed"
