@@ -6,19 +6,31 @@
 #include "axo/cli/cli_conventions.hpp"
 #include "axo/ident/base/parameter_estimate.hpp"
 #include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/output_guard.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/motor_fit_run.hpp"
 #include "axo/ident/optim/solver_logging.hpp"
 #include "axo/ident/run/interrupt.hpp"
+#include "axo/ident/validate/pack_validation.hpp"
 
 namespace fs = std::filesystem;
 using namespace axo;
 
 namespace {
 
-void check_output(const std::string& out) {
-  const fs::path parent = fs::path(out).parent_path();
-  ident::check_folder_writable(parent.empty() ? "." : parent.string());
+std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+/// Every file the fit reads: the logs (without their @START:END windows), both logs of each
+/// two-joint pair, the joint packs and the configuration. The pack is never written over one.
+std::vector<std::string> fit_inputs(std::vector<std::string> logs, std::vector<std::string> pairs,
+                                    const std::vector<std::string>& others) {
+  std::vector<std::string> in = ident::validation_data_files(logs, pairs, {});
+  for (const std::string& o : others)
+    if (!o.empty()) in.push_back(o);
+  return in;
 }
 
 }  // namespace
@@ -117,7 +129,9 @@ int main(int argc, char** argv) {
   try {
     ident::MotorFitConfig config = ident::load_motor_fit_config(config_path);
     if (!screen) config.screening.enabled = false;
-    check_output(out);
+    ident::check_outputs({{"--out", out}},
+                         fit_inputs(concat(fit_logs, validate_logs), concat(arm_fit, arm_validate),
+                                    {shoulder_pack, elbow_pack, config_path}));
     ident::Provenance prov{
         "axo-fit-motor", ident::command_line(argc, argv), ident::iso_time_now(), {}};
     if (!config_path.empty()) prov.inputs.push_back(ident::hashed_input(config_path));

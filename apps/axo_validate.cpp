@@ -8,6 +8,7 @@
 #include "axo/ident/base/parameter_estimate.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/output_guard.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/optim/solver_logging.hpp"
@@ -146,7 +147,12 @@ int main(int argc, char** argv) {
     if (series_created) std::filesystem::remove_all(o.series, ec);
   };
   try {
-    // Before any scoring: the report can be written, and plotted.
+    // Before any scoring: the report can be written (over no input), and plotted.
+    std::vector<std::string> inputs = list;
+    for (const auto& f : ident::validation_data_files(o.motor_logs, o.arm_logs, o.sessions))
+      inputs.push_back(f);
+    ident::check_output_folder("--out", o.out, {"report.json", "report.html"}, inputs);
+    if (!o.series.empty()) ident::check_output_folder("--series", o.series, {}, inputs);
     ident::prepare_output_folder(o.out);
     if (!o.series.empty()) ident::prepare_output_folder(o.series);
     if (!ident::gnuplot_available())

@@ -85,6 +85,8 @@ axo_test(stop_and_resume_test apps/stop_and_resume_test.cpp)
 unset(AXO_TEST_PROPERTIES)
 add_dependencies(stop_and_resume_test axo-fit-muscle axo-bench)
 axo_test(exit_codes_test apps/exit_codes_test.cpp)
+axo_test(inputs_are_kept_test apps/inputs_are_kept_test.cpp)
+add_dependencies(inputs_are_kept_test axo-fit-muscle axo-fit-motor axo-validate)
 axo_test(progress_and_checkpoint_test ident/run/progress_and_checkpoint_test.cpp)
 add_dependencies(exit_codes_test axo-fit-muscle axo-fit-motor axo-validate axo-pack axo-inspect
                  axo-simulate axo-controller-sim axo-bench axo-arm)

@@ -12,6 +12,7 @@
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/json_infinity.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
+#include "axo/ident/io/output_guard.hpp"
 #include "axo/ident/muscle/muscle_calibration_run.hpp"
 #include "axo/ident/muscle/muscle_optimizer_adaptor.hpp"
 #include "axo/ident/optim/least_squares_polish.hpp"
@@ -155,10 +156,14 @@ CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
                                                   const nlohmann::json& identity) {
   CalibrationCheckpoint out{path, identity, {}, nullptr};
   if (path.empty() || !std::filesystem::exists(path)) return out;
+  // --restart removes only what is a checkpoint (output_guard.hpp): advised only for one.
   const auto damaged = [&](const std::string& why) {
     return InputError(path, 0,
-                      "not a readable calibration checkpoint (" + why +
-                          "); run with --restart to discard it and start afresh");
+                      "not a readable calibration checkpoint (" + why + "); " +
+                          (is_calibration_checkpoint(path)
+                               ? "run with --restart to discard it and start afresh"
+                               : "this file is no checkpoint of this tool and is left as it is: "
+                                 "choose another --checkpoint"));
   };
   nlohmann::json c;
   try {

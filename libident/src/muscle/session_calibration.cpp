@@ -4,6 +4,8 @@
 #include <filesystem>
 
 #include "axo/ident/io/atomic_file.hpp"
+#include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/output_guard.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/io/session_manifest.hpp"
 #include "axo/ident/io/value_checks.hpp"
@@ -30,7 +32,8 @@ std::size_t remove_start_checkpoints(const std::string& folder) {
   std::size_t removed = 0;
   for (const auto& f : fs::directory_iterator(folder)) {
     const std::string name = f.path().filename().string();
-    if (name.rfind("start-", 0) == 0 && f.path().extension() == ".json")
+    if (name.rfind("start-", 0) == 0 && f.path().extension() == ".json" &&
+        is_calibration_checkpoint(f.path().string()))
       removed += fs::remove(f.path()) ? 1 : 0;
   }
   if (fs::is_empty(folder, ec)) fs::remove(folder, ec);
@@ -113,16 +116,29 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
   std::vector<std::string> files = session_files(read_session_manifest(r.session));
   if (!r.config_path.empty()) files.push_back(r.config_path);
   files.insert(files.end(), r.prior_packs.begin(), r.prior_packs.end());
-  // Hashed once, before anything is read: the checkpoint's identity and the pack record the same.
-  const std::vector<models::PackInput> inputs = hashed_inputs(files);
   const StartDistribution& d = r.distribution ? *r.distribution : single_process();
   const bool spread = d.size() > 1, root = d.rank() == 0;
-  const std::function<void(const std::string&)> tell = [&](const std::string& line) {
-    if (root) say(line);
-  };
   // One process: one checkpoint file; a job of several: a folder with one file per start.
   const std::string checkpoint_path =
       !r.checkpoint.empty() ? r.checkpoint : r.out + (spread ? ".checkpoints" : ".checkpoint.json");
+  // No output is an input (output_guard.hpp), and --restart removes only a checkpoint.
+  if (spread) {
+    check_outputs({{"--out", r.out}}, files);
+    check_output_folder("--checkpoint", checkpoint_path, {}, files);
+  } else {
+    check_outputs({{"--out", r.out}, {"--checkpoint", checkpoint_path}}, files);
+    std::error_code ec;
+    if (r.restart && std::filesystem::exists(checkpoint_path, ec) &&
+        !is_calibration_checkpoint(checkpoint_path))
+      throw InputError(checkpoint_path, 0,
+                       "--restart: not a checkpoint of this tool, so not removed; nothing was "
+                       "done (choose another --checkpoint)");
+  }
+  // Hashed once, before anything is read: the checkpoint's identity and the pack record the same.
+  const std::vector<models::PackInput> inputs = hashed_inputs(files);
+  const std::function<void(const std::string&)> tell = [&](const std::string& line) {
+    if (root) say(line);
+  };
   const nlohmann::json identity =
       calibration_identity(s, r.model, r.thesis_emg_mode, config.source, inputs);
   if (r.restart) {
