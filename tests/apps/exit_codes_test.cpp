@@ -133,6 +133,14 @@ TEST(ExitCodes, AFailingVerdictIsThreeAndItsRecordIsMarked) {
   EXPECT_EQ(report["inputs"][0]["path"], pack);
   EXPECT_EQ(report["inputs"][2]["path"], kData + "/shoulder/motor1_rs_60_0.2.log");
   EXPECT_EQ(report["inputs"][2]["sha256"].get<std::string>().size(), 64u);
+  // One verdict everywhere: report.json's `pass` is the exit code's, whatever the pooled score;
+  // `pooled_pass` is the pooled score's alone; the page's verdict cell says FAIL.
+  const auto& pr = report["packs"][0];
+  EXPECT_EQ(pr["pass"], false);
+  EXPECT_EQ(pr["pooled_pass"], pr["pooled_nmse"].get<double>() >= pr["requirement"].get<double>());
+  const std::string html = axo::test::slurp(t / "fail/report.html");
+  EXPECT_NE(html.find("class=fail>FAIL"), std::string::npos);
+  EXPECT_EQ(html.find("PASS pooled"), std::string::npos);
 }
 
 TEST(ExitCodes, APooledPassWithAFailingRecordIsNotAPass) {

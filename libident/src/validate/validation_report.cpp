@@ -233,7 +233,10 @@ nlohmann::json report_json(const std::vector<PackValidation>& v, const ReportCon
                      {"pooled_nmse", p.pooled_nmse},
                      {"pooled_rms", p.pooled_rms},
                      {"unit", p.records.front().unit},
-                     {"pass", p.pass()},
+                     // The verdict: the pooled score and every record (as the console and the
+                     // exit code); pooled_pass is the pooled score's alone.
+                     {"pass", p.every_verdict_passes()},
+                     {"pooled_pass", p.pass()},
                      {"margin", p.margin()},
                      {"records_failing", p.records_failing()},
                      {"records_scored", p.records.size()},
@@ -306,11 +309,12 @@ void verdict_rows(std::ostringstream& h, const std::vector<PackValidation>& v) {
       if (r.nmse < worst->nmse) worst = &r;
       failing += r.nmse < p.requirement;
     }
+    // The console's words: one verdict everywhere.
     const std::string verdict = !p.pass() ? "fail>FAIL"
-                                : failing
-                                    ? "fail>PASS pooled, " + std::to_string(failing) + " of " +
-                                          std::to_string(p.records.size()) + " records fail"
-                                    : "pass>PASS";
+                                : failing ? "fail>FAIL (pooled passes, " + std::to_string(failing) +
+                                                " of " + std::to_string(p.records.size()) +
+                                                " records fail)"
+                                          : "pass>PASS";
     h << "<tr><td class=\"l path\">" << html_escape(p.pack_path) << "</td><td class=l>"
       << models::to_string(p.kind) << "</td><td>" << p.records.size() << "</td><td>"
       << num(p.pooled_nmse) << "</td><td>" << num(p.requirement, 3) << "</td><td>"
