@@ -85,14 +85,14 @@ std::vector<ident::PackValidation> score(const Options& o, const std::vector<std
 
 /// The report (and the series), then the summary; returns the exit code.
 int write_outputs(const Options& o, const std::vector<std::string>& list,
+                  const std::vector<std::string>& data_files,
                   const std::vector<ident::PackValidation>& results, int argc, char** argv) {
   bool every_verdict_passes = true;
   for (const auto& r : results)
     every_verdict_passes = every_verdict_passes && r.every_verdict_passes();
   ident::ReportContext ctx{ident::iso_time_now(), ident::command_line(argc, argv),
                            o.compare.size() == 2, list};
-  for (const auto& f : ident::validation_data_files(o.motor_logs, o.arm_logs, o.sessions))
-    ctx.inputs.push_back(f);
+  ctx.inputs.insert(ctx.inputs.end(), data_files.begin(), data_files.end());
   ident::write_report(o.out, results, ctx);
   std::vector<std::string> series_files;
   if (!o.series.empty()) series_files = ident::write_validation_series(o.series, results);
@@ -148,9 +148,11 @@ int main(int argc, char** argv) {
   };
   try {
     // Before any scoring: the report can be written (over no input), and plotted.
+    // Every data file (the sessions' manifests read once): checked here, recorded in the report.
+    const std::vector<std::string> data_files =
+        ident::validation_data_files(o.motor_logs, o.arm_logs, o.sessions);
     std::vector<std::string> inputs = list;
-    for (const auto& f : ident::validation_data_files(o.motor_logs, o.arm_logs, o.sessions))
-      inputs.push_back(f);
+    inputs.insert(inputs.end(), data_files.begin(), data_files.end());
     ident::check_output_folder("--out", o.out, {"report.json", "report.html"}, inputs);
     if (!o.series.empty()) ident::check_output_folder("--series", o.series, {}, inputs);
     ident::prepare_output_folder(o.out);
@@ -158,7 +160,7 @@ int main(int argc, char** argv) {
     if (!ident::gnuplot_available())
       throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
     const std::vector<ident::PackValidation> results = score(o, list);
-    return write_outputs(o, list, results, argc, argv);
+    return write_outputs(o, list, data_files, results, argc, argv);
   } catch (const ident::Interrupted&) {
     remove_created();
     std::cerr << "axo-validate: interrupted; no report written\n";

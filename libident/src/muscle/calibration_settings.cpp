@@ -1,29 +1,17 @@
+#include "axo/ident/muscle/calibration_settings.hpp"
+
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <memory>
-#include <optional>
 #include <stdexcept>
 
-#include "axo/ident/base/random_stream.hpp"
-#include "axo/ident/io/atomic_file.hpp"
-#include "axo/ident/io/input_error.hpp"
-#include "axo/ident/io/json_infinity.hpp"
-#include "axo/ident/io/numeric_csv.hpp"
-#include "axo/ident/muscle/muscle_calibration_run.hpp"
-#include "axo/ident/muscle/muscle_optimizer_adaptor.hpp"
+#include "axo/ident/muscle/muscle_fit_config.hpp"
 #include "axo/ident/optim/least_squares_polish.hpp"
-#include "muscle/calibration_internals.hpp"
 
 namespace axo::ident {
 
 CalibrationRunSettings default_calibration_settings(const std::string& method,
                                                     const std::string& model,
                                                     const OptimizerSettings& search) {
-  if (model != "2-muscle" && model != "4-muscle")
-    throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
+  check_muscle_model(model);
   CalibrationRunSettings s;
   static_cast<OptimizerSettings&>(s) = search;
   s.method = optimization_method(method).name;
@@ -33,8 +21,7 @@ CalibrationRunSettings default_calibration_settings(const std::string& method,
 
 CalibrationRunSettings default_calibration_settings(const std::string& method,
                                                     const std::string& model) {
-  if (model != "2-muscle" && model != "4-muscle")
-    throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
+  check_muscle_model(model);
   return default_calibration_settings(method, model, load_muscle_fit_config(model).search);
 }
 
@@ -58,8 +45,7 @@ CalibrationRunSettings calibration_settings(const std::string& method, const std
 
 CalibrationRunSettings calibration_settings(const std::string& method, const std::string& model,
                                             const CalibrationOverrides& o) {
-  if (model != "2-muscle" && model != "4-muscle")
-    throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
+  check_muscle_model(model);
   return calibration_settings(method, model, o, load_muscle_fit_config(model).search);
 }
 

@@ -184,9 +184,13 @@ MuscleFitConfig load_muscle_fit_config(const std::string& model, const std::stri
   return c;
 }
 
-MuscleModelSetup thesis_muscle_model(const std::string& model) {
+void check_muscle_model(const std::string& model) {
   if (model != "2-muscle" && model != "4-muscle")
     throw std::invalid_argument("model '" + model + "': expected 2-muscle or 4-muscle");
+}
+
+MuscleModelSetup thesis_muscle_model(const std::string& model) {
+  check_muscle_model(model);
   return load_muscle_fit_config(model).setup;
 }
 

@@ -107,9 +107,8 @@ void tell_result(const CalibrationRun& run, const nlohmann::json& pack,
 
 SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
                                             const std::function<void(const std::string&)>& say) {
-  // Everything that can be refused is checked before the alignment and the calibration.
-  const std::filesystem::path parent = std::filesystem::path(r.out).parent_path();
-  check_folder_writable(parent.empty() ? "." : parent.string());
+  // Everything that can be refused is checked before the alignment and the calibration (the
+  // outputs, their folders included, by check_outputs below).
   MuscleFitConfig config = load_muscle_fit_config(r.model, r.config_path);
   const CalibrationRunSettings s = request_settings(r, config);
   config.setup.thesis_emg_mode = r.thesis_emg_mode;

@@ -45,7 +45,6 @@ namespace {
 ScenarioPlan trajectory_plan() {
   ScenarioPlan p;
   p.initial.theta_rad = {0.0, 0.0};
-  p.intent = {0.3, {}};
   std::vector<double> ts;
   std::vector<std::array<double, 2>> th;
   const runtime::BangBangJerkTrajectory bb(0.0, 1.57, 2.0);

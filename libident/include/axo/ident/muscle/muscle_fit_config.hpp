@@ -37,6 +37,10 @@ struct MuscleModelSetup {
   std::vector<double> vector_bounds(const std::array<double, models::kHillParameterCount>& b) const;
 };
 
+/// Throws std::invalid_argument unless `model` is "2-muscle" or "4-muscle" (the models the
+/// configuration defines), in the words every entry point uses.
+void check_muscle_model(const std::string& model);
+
 /// The compiled-in defaults (configs/fit-muscle.json).
 const char* default_muscle_fit_config_text();
 
