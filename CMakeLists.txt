@@ -119,6 +119,17 @@ add_subdirectory(bench)
 add_subdirectory(docs)
 add_subdirectory(python)
 
+# What the main job (scripts/run.sh) needs and nothing else: the commands it runs, the Python
+# module and the documentation site (the report links into it). `cmake --build build --target
+# main-job`; scripts/test.sh builds everything.
+add_custom_target(main-job)
+add_dependencies(main-job axo-inspect axo-fit-motor axo-fit-muscle axo-validate axo-simulate)
+foreach(t _axo docs)
+  if(TARGET ${t})
+    add_dependencies(main-job ${t})
+  endif()
+endforeach()
+
 # The installed package: `cmake --install build --prefix P` puts the libraries, headers,
 # commands, man pages and bash completions under P, with the CMake package axo
 # (find_package(axo) -> axo::models, axo::arm, axo::ident) and the pkg-config file axo.pc.

@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh
+bash scripts/build.sh main-job   # the commands and the Python module (scripts/test.sh builds the rest)
 bash scripts/python_path.sh   # `python3 -c "import axo"` works from here on
 echo "== Bundled dataset: every log through the strict readers"
 ./build/apps/axo-inspect datasets/synthetic/truth.pack.json datasets/synthetic/*/*.log

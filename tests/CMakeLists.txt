@@ -104,6 +104,11 @@ if(Python3_Interpreter_FOUND)
   if(TARGET docs)
     add_test(NAME docs_site
              COMMAND sh -c "\"${CMAKE_COMMAND}\" --build \"${CMAKE_BINARY_DIR}\" --target docs && \"${Python3_EXECUTABLE}\" \"${AXO_DOCS_TESTS}/check_docs.py\" site \"${AXO_SITE_DIR}\"")
+    set_tests_properties(docs_site PROPERTIES FIXTURES_SETUP docs_site_built)
+    add_test(NAME docs_site_in_a_browser
+             COMMAND ${Python3_EXECUTABLE} ${AXO_DOCS_TESTS}/check_docs.py browser ${AXO_SITE_DIR})
+    set_tests_properties(docs_site_in_a_browser PROPERTIES FIXTURES_REQUIRED docs_site_built
+                         SKIP_RETURN_CODE 77)
   endif()
   file(GLOB AXO_GUIDES CONFIGURE_DEPENDS ${AXO_SOURCE_DIR}/docs/guides/*.md)
   foreach(guide ${AXO_GUIDES})
