@@ -17,6 +17,7 @@
 #include "axo/ident/validate/svg_plot.hpp"
 #include "axo/ident/validate/validation_report.hpp"
 #include "axo/ident/validate/validation_series.hpp"
+#include "axo/ident/validate/verdict_explanation.hpp"
 
 using namespace axo;
 
@@ -50,23 +51,21 @@ void add_options(CLI::App& app, Options& o) {
                  "DIR/<pack>/<record>.csv (time_s, then the record's unit)");
 }
 
-/// One pack's verdict and its records on the console.
+/// One pack's verdict and its records on the console; for a failing pack, why and what to try.
 void print_validation(const std::string& pack, const ident::PackValidation& r) {
-  const std::size_t failing = r.records_failing();
-  const std::string verdict = !r.pass() ? "FAIL"
-                              : failing == 0
-                                  ? "PASS"
-                                  : "FAIL (pooled passes, " + std::to_string(failing) + " of " +
-                                        std::to_string(r.records.size()) + " records fail)";
-  std::printf("%s (%s): pooled NMSE %.4f over %zu records, requirement %.2f: %s (margin %+.3f)\n",
-              pack.c_str(), models::to_string(r.kind), r.pooled_nmse, r.records.size(),
-              r.requirement, verdict.c_str(), r.margin());
+  std::printf("%s (%s): pooled NMSE %s over %zu records, requirement %.2f: %s (margin %s)\n",
+              pack.c_str(), models::to_string(r.kind), ident::fitness_text(r.pooled_nmse).c_str(),
+              r.records.size(), r.requirement, ident::verdict_words(r).c_str(),
+              ident::margin_text(r.pooled_nmse, r.margin()).c_str());
   // The name column as wide as the longest name, so long record names keep the columns.
   int width = 0;
   for (const auto& rec : r.records) width = std::max(width, static_cast<int>(rec.name.size()));
   for (const auto& rec : r.records)
-    std::printf("    %-*s  NMSE %7.4f  RMS %.3f %s%s\n", width, rec.name.c_str(), rec.nmse, rec.rms,
-                rec.unit.c_str(), r.record_passes(rec) ? "" : "  FAIL (below the requirement)");
+    std::printf("    %-*s  NMSE %-8s  RMS %.3f %s%s\n", width, rec.name.c_str(),
+                ident::fitness_text(rec.nmse).c_str(), rec.rms, rec.unit.c_str(),
+                r.record_passes(rec) ? "" : "  FAIL (below the requirement)");
+  for (const auto& c : ident::explain_verdict(r).causes)
+    std::printf("  why: %s\n       try: %s\n", c.seen.c_str(), c.to_try.c_str());
 }
 
 /// Every pack read (before any scoring), then each scored on the data of its kind.
@@ -91,7 +90,7 @@ int write_outputs(const Options& o, const std::vector<std::string>& list,
   for (const auto& r : results)
     every_verdict_passes = every_verdict_passes && r.every_verdict_passes();
   ident::ReportContext ctx{ident::iso_time_now(), ident::command_line(argc, argv),
-                           o.compare.size() == 2, list};
+                           o.compare.size() == 2, list, ident::find_documentation_site()};
   ctx.inputs.insert(ctx.inputs.end(), data_files.begin(), data_files.end());
   ident::write_report(o.out, results, ctx);
   std::vector<std::string> series_files;

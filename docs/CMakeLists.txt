@@ -27,6 +27,8 @@ if(AXO_MKDOCS AND AXO_DOXYGEN)
     COMMAND ${AXO_MKDOCS} build --strict --quiet -f ${CMAKE_BINARY_DIR}/docs/mkdocs.yml
     COMMAND ${CMAKE_COMMAND} -E echo "docs: ${AXO_SITE_DIR}/index.html"
     VERBATIM)
+  # Installed beside the commands when it was built (axo-validate's report links into it).
+  install(DIRECTORY ${AXO_SITE_DIR}/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/html OPTIONAL)
 else()
   message(STATUS "mkdocs or doxygen not found: no docs target (scripts/setup.sh installs both)")
 endif()

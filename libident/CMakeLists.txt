@@ -85,6 +85,7 @@ add_library(axo_ident
   src/validate/pack_validation.cpp
   src/validate/svg_plot.cpp
   src/validate/validation_report.cpp
+  src/validate/verdict_explanation.cpp
   src/validate/validation_series.cpp
 )
 add_library(axo::ident ALIAS axo_ident)
@@ -102,6 +103,9 @@ file(READ ${AXO_SOURCE_DIR}/configs/fit-muscle.json AXO_FIT_MUSCLE_JSON)
 configure_file(src/default_configs.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_configs.cpp @ONLY)
 target_sources(axo_ident PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_configs.cpp)
 target_compile_definitions(axo_ident PUBLIC AXO_VERSION="${PROJECT_VERSION}")
+# The report links into this build tree's documentation site when it was built (docs/).
+set_property(SOURCE src/validate/validation_report.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             AXO_BUILD_SITE_DIR="${CMAKE_BINARY_DIR}/site")
 target_include_directories(axo_ident PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(axo_ident PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

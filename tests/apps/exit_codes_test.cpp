@@ -139,8 +139,22 @@ TEST(ExitCodes, AFailingVerdictIsThreeAndItsRecordIsMarked) {
   EXPECT_EQ(pr["pass"], false);
   EXPECT_EQ(pr["pooled_pass"], pr["pooled_nmse"].get<double>() >= pr["requirement"].get<double>());
   const std::string html = axo::test::slurp(t / "fail/report.html");
-  EXPECT_NE(html.find("class=fail>FAIL"), std::string::npos);
+  EXPECT_NE(html.find("class=\"l fail\">FAIL"), std::string::npos);
   EXPECT_EQ(html.find("PASS pooled"), std::string::npos);
+  // The page opens with the verdict in words, as does report.json: FAIL here, PASS for the pass.
+  EXPECT_NE(html.find("<div id=verdict-banner class=some-fail><p class=\"big fail\">FAIL: 1 of 1 "
+                      "pack fails"),
+            std::string::npos);
+  EXPECT_EQ(report["pass"], false);
+  EXPECT_FALSE(pr["explanation"]["causes"].empty());
+  EXPECT_NE(fail.out.find("  why: "), std::string::npos) << fail.out;
+  const std::string passed = axo::test::slurp(t / "pass/report.html");
+  EXPECT_NE(
+      passed.find("<div id=verdict-banner class=all-pass><p class=\"big pass\">PASS: the pack "
+                  "passes"),
+      std::string::npos);
+  EXPECT_EQ(axo::test::read_json(t / "pass/report.json")["pass"], true);
+  EXPECT_EQ(pass.out.find("  why: "), std::string::npos) << pass.out;
 }
 
 TEST(ExitCodes, APooledPassWithAFailingRecordIsNotAPass) {

@@ -197,34 +197,50 @@ TEST(Validate, ReportOpensInHeadlessChromiumWithEveryPlotDrawn) {
                 &log),
             0)
       << log;
+  // A failing report too: the elbow's pack on a shoulder log (60 s records, drawn as envelopes).
+  ASSERT_NE(run(kBin + "axo-validate --pack " + pack + " --motor-log " + e + "rs_60_0.15.log " +
+                    kData + "/shoulder/motor1_rs_60_0.2.log --out " + (t.path() / "fail").string(),
+                &log),
+            0)
+      << log;
+  ASSERT_NE(log.find("verdict: FAIL (exit code 3)"), std::string::npos) << log;
   const fs::path artifacts = fs::path(AXO_TEST_BINARY_DIR) / "test-artifacts";
   fs::create_directories(artifacts);
-  const std::string flags =
-      "chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-      "--disable-background-networking --disable-component-update --disable-sync "
-      "--enable-logging=stderr "
-      "--user-data-dir=" +
-      (t.path() / "profile").string() + " --virtual-time-budget=5000 --window-size=1280,1000 ";
-  // At a lab laptop's 1280 px: every plot drawn, no horizontal scroll, no table wider than the
-  // window (the page's own script measures and says so in data-layout), and a screenshot of each.
-  for (const auto& [report, plots] : {std::pair{"rep", "2/2"}, std::pair{"cmp", "2/2"}}) {
-    const std::string url = "file://" + (t.path() / report / "report.html").string();
-    std::string dom;
-    ASSERT_EQ(run("timeout 120 " + flags + "--dump-dom " + url, &dom), 0) << dom;
-    EXPECT_NE(dom.find(std::string("data-plots=\"") + plots + "\""), std::string::npos)
-        << report << ": not every plot was drawn";
-    const auto layout = dom.find("data-layout=\"");
-    ASSERT_NE(layout, std::string::npos) << report << ": the layout check did not run";
-    EXPECT_EQ(dom.substr(layout + 13, 4), "fits")
-        << report << ": " << dom.substr(layout, dom.find('"', layout + 13) - layout);
-    EXPECT_EQ(dom.find("CONSOLE"), std::string::npos) << report << ": console messages";
-    EXPECT_EQ(dom.find("Uncaught"), std::string::npos) << report;
-    const fs::path png = artifacts / (std::string("report-") + report + "-1280.png");
-    std::string shot;
-    ASSERT_EQ(run("timeout 120 " + flags + "--screenshot=" + png.string() + " " + url, &shot), 0)
-        << shot;
-    EXPECT_GT(fs::file_size(png), 10000u) << report;
+  // At a lab laptop's 1280 px and a desktop's 1920 px: every plot drawn, no horizontal scroll, no
+  // table wider than the window, no name broken inside a word (names wrap only at separators, so
+  // one that cannot fit overflows its cell), no plot under 80 % of its column, the verdict banner
+  // there (the page's own script measures and says so in data-layout), and a screenshot of each.
+  for (const int width : {1280, 1920}) {
+    const std::string flags =
+        "chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+        "--disable-background-networking --disable-component-update --disable-sync "
+        "--enable-logging=stderr --user-data-dir=" +
+        (t.path() / "profile").string() +
+        " --virtual-time-budget=5000 --window-size=" + std::to_string(width) + ",1000 ";
+    for (const auto& [report, plots] :
+         {std::pair{"rep", "2/2"}, std::pair{"cmp", "2/2"}, std::pair{"fail", "2/2"}}) {
+      const std::string url = "file://" + (t.path() / report / "report.html").string();
+      const std::string where = std::string(report) + " at " + std::to_string(width) + " px";
+      std::string dom;
+      ASSERT_EQ(run("timeout 120 " + flags + "--dump-dom " + url, &dom), 0) << dom;
+      EXPECT_NE(dom.find(std::string("data-plots=\"") + plots + "\""), std::string::npos)
+          << where << ": not every plot was drawn";
+      const auto layout = dom.find("data-layout=\"");
+      ASSERT_NE(layout, std::string::npos) << where << ": the layout check did not run";
+      EXPECT_EQ(dom.substr(layout + 13, 4), "fits")
+          << where << ": " << dom.substr(layout, dom.find('"', layout + 13) - layout);
+      EXPECT_EQ(dom.find("CONSOLE"), std::string::npos) << where << ": console messages";
+      EXPECT_EQ(dom.find("Uncaught"), std::string::npos) << where;
+      const fs::path png =
+          artifacts / ("report-" + std::string(report) + "-" + std::to_string(width) + ".png");
+      std::string shot;
+      ASSERT_EQ(run("timeout 120 " + flags + "--screenshot=" + png.string() + " " + url, &shot), 0)
+          << shot;
+      EXPECT_GT(fs::file_size(png), 10000u) << where;
+    }
   }
+  EXPECT_NE(slurp(t.path() / "fail/report.html").find("FAIL: 1 of 1 pack fails"),
+            std::string::npos);
 }
 
 TEST(Validate, DrawsTheConvergenceHistoryWhenThePackCarriesOne) {
