@@ -52,7 +52,9 @@ int main(int argc, char** argv) {
       "joint",
       "Single-joint fit from bench logs of the tested channel: the thesis's two-stage "
       "procedure (steady-state friction, then k_t and k_f by simulation error) and a "
-      "one-stage fit of the dynamics for comparison");
+      "one-stage fit of the dynamics (k_t, b, tau_c, sigma and the current monitor's lag by "
+      "simulation error); the pack carries the one --method names, by default the one that "
+      "validates better, and records both");
   joint->add_option("--joint", joint_name, "shoulder or elbow")
       ->required()
       ->check(CLI::IsMember({"shoulder", "elbow"}));
@@ -90,8 +92,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> arm_fit, arm_validate;
   auto* arm = app.add_subcommand(
       "arm",
-      "Two-joint refit (thesis 7.4): k_t and b from the joint packs fixed, tau_c and sigma of "
-      "both joints refitted by simulation error on the assembled arm");
+      "Two-joint refit on the assembled arm, by simulation error of both joints' motor-side "
+      "velocities; the configuration's arm.refit chooses what is refitted: map (the default), "
+      "the links' mass scale free and the ratios k_t/J, b/J, tau_c/J and sigma of both joints "
+      "under the joint packs' prior; coulomb, the thesis's refit (7.4): k_t and b fixed from the "
+      "joint packs, tau_c and sigma refitted");
   arm->add_option("--shoulder", shoulder_pack, "joint-motor pack of the shoulder")
       ->required()
       ->check(CLI::ExistingFile);

@@ -87,6 +87,8 @@ unset(AXO_TEST_PROPERTIES)
 add_dependencies(stop_and_resume_test axo-fit-muscle axo-bench)
 axo_test(exit_codes_test apps/exit_codes_test.cpp)
 axo_test(inputs_are_kept_test apps/inputs_are_kept_test.cpp)
+axo_test(help_names_the_method_test apps/help_names_the_method_test.cpp)
+add_dependencies(help_names_the_method_test axo-fit-motor axo-fit-muscle)
 add_dependencies(inputs_are_kept_test axo-fit-muscle axo-fit-motor axo-validate)
 axo_test(progress_and_checkpoint_test ident/run/progress_and_checkpoint_test.cpp)
 add_dependencies(exit_codes_test axo-fit-muscle axo-fit-motor axo-validate axo-pack axo-inspect
