@@ -113,6 +113,17 @@ if(Python3_Interpreter_FOUND)
     set_tests_properties(docs_site_in_a_browser PROPERTIES FIXTURES_REQUIRED docs_site_built
                          SKIP_RETURN_CODE 77)
   endif()
+  # The guides' test itself: a quoted figure that no longer matches its run, and a hedged one,
+  # each fail it with the reason named.
+  foreach(fixture changed-figure hedged-figure)
+    add_test(NAME docs_guide_check_refuses_a_${fixture}
+             COMMAND ${Python3_EXECUTABLE} ${AXO_DOCS_TESTS}/run_guide.py
+                     ${AXO_DOCS_TESTS}/fixtures/${fixture}.md ${AXO_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  endforeach()
+  set_tests_properties(docs_guide_check_refuses_a_changed-figure PROPERTIES
+    PASS_REGULAR_EXPRESSION "reads 0.2322, the guide says 0.18 ± 0.02")
+  set_tests_properties(docs_guide_check_refuses_a_hedged-figure PROPERTIES
+    PASS_REGULAR_EXPRESSION "a hedged figure 'about 2'")
   file(GLOB AXO_GUIDES CONFIGURE_DEPENDS ${AXO_SOURCE_DIR}/docs/guides/*.md)
   foreach(guide ${AXO_GUIDES})
     get_filename_component(name ${guide} NAME_WE)
