@@ -53,8 +53,15 @@ def check_ref(source, base, target, anchor, where, problems):
         problems.append(f"{where}: {target} has no heading for {anchor}")
 
 
+README_LINES = 150  # the README orients; results and recipes live in docs/
+
+
 def links(source):
     problems = []
+    with open(os.path.join(source, "README.md"), encoding="utf-8") as f:
+        n = sum(1 for _ in f)
+    if n > README_LINES:
+        problems.append(f"README.md: {n} lines, over {README_LINES}: move detail into docs/")
     # Doxygen's main page (docs/doxygen) links from the site's api/ folder: the site check reads it.
     pages = sorted(p for p in glob.glob(os.path.join(source, "docs", "**", "*.md"), recursive=True)
                    if f"{os.sep}doxygen{os.sep}" not in p)
