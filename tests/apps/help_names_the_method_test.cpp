@@ -10,7 +10,6 @@
 #include "support/process.hpp"
 
 namespace fs = std::filesystem;
-using axo::test::Child;
 using axo::test::TempDir;
 
 namespace {
@@ -18,16 +17,8 @@ namespace {
 const std::string kApps = std::string(AXO_TEST_BINARY_DIR) + "/apps/";
 const std::string kData = (axo::test::source_dir() / "datasets/synthetic").string();
 
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-Outcome run(std::vector<std::string> argv, const TempDir& t) {
-  static int n = 0;
-  Child c(argv, t.path().string(), "run" + std::to_string(n++));
-  const int code = c.wait();
-  return {code, c.out(), c.err()};
+axo::test::ChildOutcome run(const std::vector<std::string>& argv, const TempDir& t) {
+  return axo::test::run_to_end(argv, t.path().string());
 }
 
 /// The default CLI11 prints for an option with a fixed set of values: `--name TEXT:{a,b}=DEFAULT`.

@@ -11,7 +11,6 @@
 #include "support/process.hpp"
 
 namespace fs = std::filesystem;
-using axo::test::Child;
 using axo::test::slurp;
 using axo::test::TempDir;
 
@@ -20,16 +19,8 @@ namespace {
 const std::string kApps = std::string(AXO_TEST_BINARY_DIR) + "/apps/";
 const fs::path kData = axo::test::source_dir() / "datasets/synthetic";
 
-struct Outcome {
-  int code;
-  std::string err;
-};
-
-Outcome run(const std::vector<std::string>& argv, const TempDir& t) {
-  static int n = 0;
-  Child c(argv, t.path().string(), "run" + std::to_string(n++));
-  const int code = c.wait();
-  return {code, c.err()};
+axo::test::ChildOutcome run(const std::vector<std::string>& argv, const TempDir& t) {
+  return axo::test::run_to_end(argv, t.path().string());
 }
 
 /// A copy of the bundled wearer's session under `t`/w.
@@ -42,7 +33,7 @@ std::string copied_session(const TempDir& t) {
 void expect_refused(const std::vector<std::string>& argv, const std::string& option,
                     const std::string& kept, const TempDir& t) {
   const std::string before = slurp(kept);
-  const Outcome o = run(argv, t);
+  const auto o = run(argv, t);
   EXPECT_EQ(o.code, 1) << o.err;
   EXPECT_NE(o.err.find(option), std::string::npos) << o.err;
   EXPECT_EQ(slurp(kept), before) << kept << " was changed";
@@ -75,7 +66,7 @@ TEST(InputsAreKept, RestartRemovesOnlyACheckpointAndNoMessageAdvisesItForAnother
   const std::string session = copied_session(t);
   const std::string fm = kApps + "axo-fit-muscle";
   const std::string notes = t.write("notes.txt", "the wearer's notes, not a checkpoint\n");
-  const Outcome plain =
+  const auto plain =
       run({fm, "--session", session, "--out", t / "p.json", "--checkpoint", notes}, t);
   EXPECT_EQ(plain.code, 1) << plain.err;
   EXPECT_EQ(plain.err.find("--restart"), std::string::npos)

@@ -145,6 +145,21 @@ class Child {
   int code_{-1};
 };
 
+/// A finished child's exit code and what it wrote to stdout and stderr.
+struct ChildOutcome {
+  int code;
+  std::string out, err;
+};
+
+/// Runs argv (argv[0] the program's path) to its end; its output goes to files in `dir`, named
+/// by a count of the calls so that none overwrites another's.
+inline ChildOutcome run_to_end(const std::vector<std::string>& argv, const std::string& dir) {
+  static int n = 0;
+  Child c(argv, dir, "run" + std::to_string(n++));
+  const int code = c.wait();
+  return {code, c.out(), c.err()};
+}
+
 /// Waits until `path` holds a full first line; returns it ("" after `seconds`).
 inline std::string wait_first_line(const std::string& path, double seconds = 5.0) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
