@@ -161,10 +161,9 @@ int main(int argc, char** argv) {
   try {
     return run(o, argc, argv);
   } catch (const ident::Interrupted&) {
-    std::cerr << "axo-controller-sim: interrupted; no report written\n";
-    return cli::kInterrupted;
+    return cli::report_failure(o.json, "axo-controller-sim", "interrupted; no report written",
+                               cli::kInterrupted);
   } catch (const std::exception& e) {
-    std::cerr << "axo-controller-sim: " << e.what() << "\n";
-    return cli::kBadInput;
+    return cli::report_failure(o.json, "axo-controller-sim", e.what(), cli::kBadInput);
   }
 }

@@ -160,11 +160,10 @@ int main(int argc, char** argv) {
     else
       std::cout << r.summary << "wrote " << out << "\n";
   } catch (const ident::Interrupted&) {
-    std::cerr << "axo-fit-motor: interrupted; no pack written\n";
-    return cli::kInterrupted;
+    return cli::report_failure(json, "axo-fit-motor", "interrupted; no pack written",
+                               cli::kInterrupted);
   } catch (const std::exception& e) {
-    std::cerr << "axo-fit-motor: " << e.what() << "\n";
-    return cli::kBadInput;
+    return cli::report_failure(json, "axo-fit-motor", e.what(), cli::kBadInput);
   }
   return cli::kSuccess;
 }

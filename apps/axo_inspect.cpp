@@ -2,6 +2,7 @@
 // one-line summary of each (or the first problem, naming file and line).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
@@ -33,7 +34,10 @@ int main(int argc, char** argv) {
       "file: duration, rate and ranges, or the first problem with its file and line."};
   std::vector<std::string> files;
   std::string unit = "detect";
-  app.add_option("files", files, "Files to read")->required()->check(CLI::ExistingFile);
+  app.add_option("files", files,
+                 "Files to read (every one is reported: a missing one as missing, and the others "
+                 "still read)")
+      ->required();
   app.add_option("--angle-unit", unit, "Motor logs' angle unit: detect, degrees or radians")
       ->check(CLI::IsMember({"detect", "degrees", "radians"}))
       ->capture_default_str();
@@ -52,6 +56,8 @@ int main(int argc, char** argv) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& f : files) {
     try {
+      if (std::error_code ec; !std::filesystem::exists(f, ec))
+        throw std::runtime_error(f + ": missing (no such file)");
       FileSummary summary = describe_file(f, parse_angle_unit_choice(unit));
       if (!json) std::cout << summary.text << "\n";
       if (!joint.empty() && is_motor_log(f)) {

@@ -59,15 +59,15 @@ int verify(const Options& o, const nlohmann::json& pack) {
   const std::string &key_path = o.key_path, &pack_path = o.pack_path;
   const bool json = o.json;
   const models::PublicKey key = models::public_key_from_json(read_json(key_path), key_path);
-  if (!models::pack_checksum_matches(pack)) {
-    std::cerr << pack_path << ": field 'checksum': does not match the content\n";
-    return 1;
-  }
+  if (!models::pack_checksum_matches(pack))
+    return cli::report_failure(json, "axo-pack",
+                               pack_path + ": field 'checksum': does not match the content",
+                               cli::kBadInput);
   const models::SignatureStatus st = models::pack_signature_status(pack, key);
-  if (st != models::SignatureStatus::valid) {
-    std::cerr << pack_path << ": field 'signature': " << models::to_string(st) << "\n";
-    return 1;
-  }
+  if (st != models::SignatureStatus::valid)
+    return cli::report_failure(
+        json, "axo-pack", pack_path + ": field 'signature': " + models::to_string(st),
+        cli::kBadInput);
   if (json) {
     cli::print_json({{"pack", pack_path},
                      {"checksum", pack["checksum"]},
@@ -141,8 +141,7 @@ int main(int argc, char** argv) {
     if (verify_cmd->parsed()) return verify(o, pack);
     if (inspect_cmd->parsed()) return inspect(o, pack);
   } catch (const std::exception& e) {
-    std::cerr << "axo-pack: " << e.what() << "\n";
-    return 1;
+    return cli::report_failure(o.json, "axo-pack", e.what(), cli::kBadInput);
   }
   return 0;
 }

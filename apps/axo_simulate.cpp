@@ -1,4 +1,6 @@
 // axo-simulate: synthetic lab logs from a parameter pack or the reference values.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -20,6 +22,7 @@
 #include "axo/ident/io/number_text.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
+#include "axo/ident/run/interrupt.hpp"
 #include "axo/ident/synth/bundled_dataset.hpp"
 #include "axo/ident/synth/emg_replay.hpp"
 #include "axo/ident/synth/escon_board_emulator.hpp"
@@ -108,9 +111,19 @@ void run_dataset(const DatasetOptions& o, const Common& c, int argc, char** argv
   opt.command = ident::command_line(argc, argv);
   opt.truth_source = truth.source;
   opt.truth_sha256 = truth.sha256;
-  opt.progress = [](const std::string& rel) { std::cerr << "\r\033[Kwrote " << rel << std::flush; };
+  // Ctrl-C stops between two files (exit 130; the files written so far stay, each whole). The
+  // progress line rewrites itself on a terminal and is one plain line per file elsewhere.
+  ident::install_interrupt_handlers("axo-simulate");
+  const bool terminal = ::isatty(STDERR_FILENO) != 0;
+  opt.progress = [terminal](const std::string& rel) {
+    ident::throw_if_stop_requested();
+    if (terminal)
+      std::cerr << "\r\033[Kwrote " << rel << std::flush;
+    else
+      std::cerr << "wrote " << rel << "\n";
+  };
   const auto files = ident::write_bundled_dataset(o.out, truth.params, opt);
-  std::cerr << "\r\033[K";
+  if (terminal) std::cerr << "\r\033[K";
   std::cout << "wrote " << files.size() << " files into " << o.out << "\n";
 }
 
@@ -530,6 +543,10 @@ int main(int argc, char** argv) {
       run_joint(joint_options, common);
     else if (arm->parsed())
       run_arm_test(arm_options, common);
+  } catch (const ident::Interrupted&) {
+    std::cerr << "axo-simulate: interrupted; the files written before it are whole, the rest "
+                 "missing\n";
+    return cli::kInterrupted;
   } catch (const std::exception& e) {
     std::cerr << "axo-simulate: " << e.what() << "\n";
     return 1;

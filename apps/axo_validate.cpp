@@ -162,11 +162,10 @@ int main(int argc, char** argv) {
     return write_outputs(o, list, data_files, results, argc, argv);
   } catch (const ident::Interrupted&) {
     remove_created();
-    std::cerr << "axo-validate: interrupted; no report written\n";
-    return cli::kInterrupted;
+    return cli::report_failure(o.json, "axo-validate", "interrupted; no report written",
+                               cli::kInterrupted);
   } catch (const std::exception& e) {
     remove_created();
-    std::cerr << "axo-validate: " << e.what() << "\n";
-    return cli::kBadInput;
+    return cli::report_failure(o.json, "axo-validate", e.what(), cli::kBadInput);
   }
 }

@@ -4,7 +4,8 @@
 #   1. a consumer built against find_package(axo) and one against pkg-config (axo.pc), both run;
 #   2. `axo-fit-motor --version` and `man axo-fit-motor` from the prefix;
 #   3. the bash completion of axo-fit-motor completes its subcommands and options;
-#   4. `import axo` from the prefix's Python path.
+#   4. `import axo` from the prefix's Python path;
+#   5. no installed executable or library has an empty or relative RUNPATH (check_runpath.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 generator=()
@@ -52,4 +53,7 @@ echo "completes: $(tr '\n' '|' <<<"$words")"
 echo "== import axo from the prefix"
 pydir=$(dirname "$(find "$prefix" -name __init__.py -path '*axo*' | head -1)")
 PYTHONPATH=$(dirname "$pydir") /usr/bin/python3 -c "import axo; print('axo', axo.__version__, axo.git_revision)"
+
+echo "== no RUNPATH of the installed tree reaches the working directory"
+bash scripts/check_runpath.sh readelf "$prefix"
 echo "install checks: passed"

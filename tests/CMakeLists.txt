@@ -168,13 +168,21 @@ set_tests_properties(function_size PROPERTIES TIMEOUT 1200)
 add_test(NAME history_words COMMAND bash ${AXO_SOURCE_DIR}/scripts/check_history_words.sh
                                     ${AXO_SOURCE_DIR})
 
-# No command loads libraries from where it is run: no RUNPATH or RPATH with an empty or relative
-# entry (the loader takes an empty one for the working directory).
+# No executable or library loads libraries from where it is run: no RUNPATH or RPATH with an
+# empty or relative entry (the loader takes an empty one for the working directory). Every ELF file
+# of the build tree (commands, tests, benchmarks, the Python module); scripts/install_check.sh
+# checks the installed tree the same way.
 find_program(AXO_READELF readelf)
 if(AXO_READELF)
   add_test(NAME no_relative_runpath
            COMMAND bash ${AXO_SOURCE_DIR}/scripts/check_runpath.sh ${AXO_READELF}
-                   $<TARGET_FILE:axo-simulate> $<TARGET_FILE:axo-inspect> $<TARGET_FILE:axo-fit-motor>
-                   $<TARGET_FILE:axo-validate> $<TARGET_FILE:axo-fit-muscle> $<TARGET_FILE:axo-pack>
-                   $<TARGET_FILE:axo-arm> $<TARGET_FILE:axo-controller-sim>)
+                   ${CMAKE_BINARY_DIR}/apps ${CMAKE_BINARY_DIR}/bench ${CMAKE_BINARY_DIR}/tests
+                   ${CMAKE_BINARY_DIR}/python)
+  # ... and the check finds one: a program linked with the RUNPATH "/usr/lib:" (an empty entry).
+  add_test(NAME no_relative_runpath_finds_an_empty_entry
+           COMMAND sh -c "printf 'int main(void){return 0;}' | ${CMAKE_C_COMPILER} -x c - -o \"$0\" -Wl,--enable-new-dtags,-rpath,/usr/lib: && bash \"$1\" \"$2\" \"$0\""
+                   ${CMAKE_BINARY_DIR}/planted-runpath ${AXO_SOURCE_DIR}/scripts/check_runpath.sh
+                   ${AXO_READELF})
+  set_tests_properties(no_relative_runpath_finds_an_empty_entry PROPERTIES
+    PASS_REGULAR_EXPRESSION "planted-runpath: RUNPATH '/usr/lib:' has the entry ''")
 endif()

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "axo/ident/validate/pack_validation.hpp"
 #include "support/golden.hpp"
@@ -146,6 +147,28 @@ TEST(ExitCodes, AFailingVerdictIsThreeAndItsRecordIsMarked) {
       std::string::npos);
   EXPECT_EQ(axo::test::read_json(t / "pass/report.json")["pass"], true);
   EXPECT_EQ(pass.out.find("  why: "), std::string::npos) << pass.out;
+}
+
+TEST(ExitCodes, AJsonCommandThatFailsSaysWhyOnStdoutAsJson) {
+  TempDir t("json");
+  const std::string bad = t.write("bad.log", "not a motor log\n");
+  const auto r = run({kApps + "axo-fit-motor", "joint", "--joint", "elbow", "--fit", bad, "--out",
+                      t / "p.json", "--json"},
+                     t);
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);  // throws, failing the test, if it is not JSON
+  EXPECT_EQ(j["error"]["exit_code"], 1);
+  EXPECT_NE(j["error"]["message"].get<std::string>().find("bad.log"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("axo-fit-motor: "), std::string::npos) << r.err;
+}
+
+TEST(ExitCodes, InspectReportsEveryFileGivenAMissingOneAsMissing) {
+  TempDir t("inspect");
+  const std::string good = kData + "/elbow/motor1_rs_60_0.1.log";
+  const auto r = run({kApps + "axo-inspect", t / "absent.log", good}, t);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("absent.log: missing (no such file)"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("motor1_rs_60_0.1.log: 5999 rows"), std::string::npos) << r.out;
 }
 
 TEST(ExitCodes, APooledPassWithAFailingRecordIsNotAPass) {

@@ -133,6 +133,20 @@ TEST(StopAndResume, AxoBenchStopsWithinASecond) {
   }
 }
 
+TEST(StopAndResume, ADatasetStopsOnCtrlCAndWritesPlainLinesToAFile) {
+  TempDir t("dataset");
+  Child c({std::string(AXO_TEST_BINARY_DIR) + "/apps/axo-simulate", "dataset", "--out",
+           t / "synthetic"},
+          t.path().string(), "dataset");
+  // Its stderr is a file here: one plain line per file written, no terminal control codes.
+  ASSERT_EQ(axo::test::wait_first_line(t / "dataset.err", 30.0).rfind("wrote ", 0), 0u) << c.err();
+  c.signal(SIGINT);
+  EXPECT_EQ(c.wait_for(5.0), 130) << c.err();
+  EXPECT_NE(c.err().find("axo-simulate: interrupted"), std::string::npos) << c.err();
+  EXPECT_EQ(c.err().find('\033'), std::string::npos) << "terminal codes in a file";
+  EXPECT_EQ(c.out().find("files into"), std::string::npos) << "it ran to the end";
+}
+
 TEST(StopAndResume, AMotorFitStopsWithinASecondAndWritesNoPack) {
   TempDir t("motor");
   const std::string d = (axo::test::source_dir() / "datasets/synthetic/shoulder").string();

@@ -60,6 +60,15 @@ inline CLI::Option* add_json_flag(CLI::App& app, bool& json) {
 /// What --json prints.
 inline void print_json(const nlohmann::json& j) { std::printf("%s\n", j.dump(2).c_str()); }
 
+/// A command's failure: "TOOL: MESSAGE" on stderr and, with --json, the same as a JSON document on
+/// stdout, {"error": {"message": ..., "exit_code": ...}}, so that a script reading stdout sees
+/// why. Returns `code`.
+inline int report_failure(bool json, const char* tool, const std::string& message, int code) {
+  std::fprintf(stderr, "%s: %s\n", tool, message.c_str());
+  if (json) print_json({{"error", {{"message", message}, {"exit_code", code}}}});
+  return code;
+}
+
 /// Parses argv into `app`. Returns -1 to go on, or the code to exit with: 0 after --help, 2 for
 /// every usage error (CLI11's own codes are many; one is easier to script against). A first
 /// argument that is neither an option nor one of the app's subcommands is named as an unknown
