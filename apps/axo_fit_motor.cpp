@@ -7,6 +7,7 @@
 #include "axo/ident/base/parameter_estimate.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/output_guard.hpp"
+#include "axo/ident/io/output_lock.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/motor/motor_fit_run.hpp"
 #include "axo/ident/optim/solver_logging.hpp"
@@ -137,6 +138,7 @@ int main(int argc, char** argv) {
     ident::check_outputs({{"--out", out}},
                          fit_inputs(concat(fit_logs, validate_logs), concat(arm_fit, arm_validate),
                                     {shoulder_pack, elbow_pack, config_path}));
+    const ident::OutputLock lock("--out", out);  // one run per pack (output_lock.hpp)
     ident::Provenance prov{
         "axo-fit-motor", ident::command_line(argc, argv), ident::iso_time_now(), {}};
     if (!config_path.empty()) prov.inputs.push_back(ident::hashed_input(config_path));

@@ -9,6 +9,7 @@
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/output_guard.hpp"
+#include "axo/ident/io/output_lock.hpp"
 #include "axo/ident/io/pack_file.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/optim/solver_logging.hpp"
@@ -156,6 +157,7 @@ int main(int argc, char** argv) {
     if (!o.series.empty()) ident::check_output_folder("--series", o.series, {}, inputs);
     ident::prepare_output_folder(o.out);
     if (!o.series.empty()) ident::prepare_output_folder(o.series);
+    const ident::OutputLock lock("--out", o.out);  // one run per report (output_lock.hpp)
     if (!ident::gnuplot_available())
       throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/setup.sh does)");
     const std::vector<ident::PackValidation> results = score(o, list);

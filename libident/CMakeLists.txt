@@ -18,6 +18,7 @@ add_library(axo_ident
   src/io/myo_log.cpp
   src/io/numeric_csv.cpp
   src/io/output_guard.cpp
+  src/io/output_lock.cpp
   src/io/pack_file.cpp
   src/io/provenance.cpp
   src/io/session_manifest.cpp

@@ -2,10 +2,12 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/output_guard.hpp"
+#include "axo/ident/io/output_lock.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/io/session_manifest.hpp"
 #include "axo/ident/io/value_checks.hpp"
@@ -132,6 +134,12 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
       throw InputError(checkpoint_path, 0,
                        "--restart: not a checkpoint of this tool, so not removed; nothing was "
                        "done (choose another --checkpoint)");
+  }
+  // One run per output and checkpoint (output_lock.hpp): the job's first process holds both.
+  std::optional<OutputLock> out_lock, checkpoint_lock;
+  if (root) {
+    out_lock.emplace("--out", r.out);
+    checkpoint_lock.emplace("--checkpoint", checkpoint_path);
   }
   // Hashed once, before anything is read: the checkpoint's identity and the pack record the same.
   const std::vector<models::PackInput> inputs = hashed_inputs(files);
