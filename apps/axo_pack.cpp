@@ -65,9 +65,9 @@ int verify(const Options& o, const nlohmann::json& pack) {
                                cli::kBadInput);
   const models::SignatureStatus st = models::pack_signature_status(pack, key);
   if (st != models::SignatureStatus::valid)
-    return cli::report_failure(
-        json, "axo-pack", pack_path + ": field 'signature': " + models::to_string(st),
-        cli::kBadInput);
+    return cli::report_failure(json, "axo-pack",
+                               pack_path + ": field 'signature': " + models::to_string(st),
+                               cli::kBadInput);
   if (json) {
     cli::print_json({{"pack", pack_path},
                      {"checksum", pack["checksum"]},
