@@ -1,5 +1,7 @@
 // axo-fit-muscle: calibrate Hill muscle models from a Kin-Com + Myo session.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -160,6 +162,29 @@ int calibrate(const Options& o, const ident::StartDistribution& processes, int a
   return cli::kSuccess;
 }
 
+/// An option that acts only with some optimizers, given with another, is named on stderr: the
+/// run goes on as asked, and the user knows the option did nothing.
+void warn_ignored_options(const CLI::App& app, const std::string& optimizer) {
+  struct OnlyWith {
+    const char* option;
+    std::vector<std::string> optimizers;
+  };
+  const OnlyWith rules[] = {{"--particles", {"pso", "pso-lm"}},
+                            {"--generations", {"pso", "pso-lm"}},
+                            {"--polish-iterations", {"cmaes-lm", "pso-lm"}},
+                            {"--evaluations", {"cmaes-lm", "nlopt"}}};
+  for (const auto& r : rules) {
+    if (app.count(r.option) == 0 ||
+        std::find(r.optimizers.begin(), r.optimizers.end(), optimizer) != r.optimizers.end())
+      continue;
+    std::string with;
+    for (const auto& m : r.optimizers) with += (with.empty() ? "" : " or ") + m;
+    std::fprintf(stderr,
+                 "axo-fit-muscle: warning: %s has no effect with --optimizer %s (only %s)\n",
+                 r.option, optimizer.c_str(), with.c_str());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -177,6 +202,7 @@ int main(int argc, char** argv) {
   Options o;
   add_options(app, o);
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
+  warn_ignored_options(app, o.optimizer);
   ident::quiet_solver_logging();
   // Under an MPI launcher the starts are spread over the job's processes (MPI initialised here,
   // after the options, so --help and usage errors need no MPI).

@@ -533,9 +533,15 @@ int main(int argc, char** argv) {
       ident::replay_emg(replay_options.files, replay_options.speed, replay_options.skip, stdout);
     else if (traj->parsed())
       run_trajectory(trajectory_options);
-    else if (board->parsed())
+    else if (board->parsed()) {
+      // A dead channel needs both its number and its time: one alone does nothing.
+      if ((board->count("--dead-channel") > 0) != (board->count("--dead-at") > 0))
+        std::cerr << "axo-simulate: warning: "
+                  << (board->count("--dead-channel") ? "--dead-channel without --dead-at"
+                                                     : "--dead-at without --dead-channel")
+                  << " has no effect (both name the dead channel)\n";
       run_board(board_options, common);
-    else if (session->parsed())
+    } else if (session->parsed())
       run_session(session_options, common);
     else if (dataset->parsed())
       run_dataset(dataset_options, common, argc, argv);

@@ -162,13 +162,30 @@ TEST(ExitCodes, AJsonCommandThatFailsSaysWhyOnStdoutAsJson) {
   EXPECT_NE(r.err.find("axo-fit-motor: "), std::string::npos) << r.err;
 }
 
-TEST(ExitCodes, InspectReportsEveryFileGivenAMissingOneAsMissing) {
+TEST(ExitCodes, InspectReportsEveryFileGivenAMissingOneAsMissingAnEmptyOneAsEmpty) {
   TempDir t("inspect");
   const std::string good = kData + "/elbow/motor1_rs_60_0.1.log";
-  const auto r = run({kApps + "axo-inspect", t / "absent.log", good}, t);
+  const std::string empty = t.write("empty.pack.json", "");
+  const auto r = run({kApps + "axo-inspect", t / "absent.log", empty, good}, t);
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("absent.log: missing (no such file)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("empty.pack.json: empty file: a parameter pack"), std::string::npos)
+      << r.err;
   EXPECT_NE(r.out.find("motor1_rs_60_0.1.log: 5999 rows"), std::string::npos) << r.out;
+}
+
+TEST(ExitCodes, AnOptionWithNoEffectInTheChosenModeIsNamed) {
+  TempDir t("ignored");
+  const auto r =
+      run({kApps + "axo-fit-muscle", "--session", kData + "/wearer/session.json", "--particles",
+           "30", "--evaluations", "300", "--quiet", "--out", t / "w.json"},
+          t);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: --particles has no effect with --optimizer cmaes-lm (only pso or "
+                       "pso-lm)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("--evaluations has no effect"), std::string::npos) << r.err;
 }
 
 TEST(ExitCodes, APooledPassWithAFailingRecordIsNotAPass) {

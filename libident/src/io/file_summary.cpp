@@ -56,6 +56,19 @@ nlohmann::json series_json(const SeriesStats& s) {
 FileSummary describe_file(const std::string& path, AngleUnitChoice unit) {
   const std::string head = first_line(path);
   const std::string name = fs::path(path).filename().string();
+  // An empty JSON file is named as what its name says it is, not as a motor log missing its
+  // header (the reader every other kind falls back to).
+  std::error_code ec;
+  const auto ends_with = [&](const std::string& tail) {
+    return name.size() >= tail.size() &&
+           name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (ends_with(".json") && fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0)
+    throw InputError(path, 0,
+                     std::string("empty file: ") +
+                         (ends_with(".pack.json") ? "a parameter pack"
+                                                  : "a JSON file (a pack or a session manifest)") +
+                         " holds one JSON object (docs/reference/formats.md#packs)");
   if (head.rfind(kInputLogColumns[0], 0) == 0 || name.rfind("input_", 0) == 0) {
     const InputLog l = read_input_log(path);
     nlohmann::json ch = nlohmann::json::array();
