@@ -89,7 +89,8 @@ struct MismatchCase {
   double k_t;       ///< its torque constants (a uniform scale of everything would cancel)
   /// Whether thesis 3.2.1's "no overshoot" holds. It does not when the model under-estimates the
   /// torque the arm needs (lighter dynamics, or a larger k_t): the integrator charges during the
-  /// move and overshoots when the trajectory stops (1.2-1.4 % of the travel; README, "Runtime").
+  /// move and overshoots when the trajectory stops (1.1-1.4 % of the travel;
+  /// docs/reference/runtime.md).
   bool no_overshoot;
 };
 

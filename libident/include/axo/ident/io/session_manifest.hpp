@@ -37,7 +37,8 @@ struct SessionManifest {
   std::vector<SessionExercise> exercises;
 };
 
-/// The JSON Schema the manifest is validated against (documented in the README).
+/// The JSON Schema the manifest is validated against
+/// (`docs/reference/formats.md#session-manifests`).
 const char* session_manifest_schema();
 
 SessionManifest read_session_manifest(const std::string& path);

@@ -1,8 +1,8 @@
-// The validation report: report.json (every figure, machine-readable; schema in the
-// README) and report.html, one self-contained page that opens from disk with no network: a
-// verdict banner first (PASS or FAIL in words, what failed, what to try), the verdict table, then
-// per pack its parameters (standard errors, bound flags) and per record
-// a plot of measured against modelled signal with the residual below (and the activation of each
+// The validation report: report.json (every figure, machine-readable; its fields in
+// docs/reference/formats.md#reportjson) and report.html, one self-contained page that opens from
+// disk with no network: a verdict banner first (PASS or FAIL in words, what failed, what to try),
+// the verdict table, then per pack its parameters (standard errors, bound flags) and per record a
+// plot of measured against modelled signal with the residual below (and the activation of each
 // muscle under it for exercises), and the alignment used. Plots are SVG drawn by gnuplot
 // (Debian's gnuplot-nox), inlined into the page. Both files are written atomically.
 #pragma once
