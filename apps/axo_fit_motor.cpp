@@ -9,6 +9,7 @@
 #include "axo/ident/io/output_guard.hpp"
 #include "axo/ident/io/output_lock.hpp"
 #include "axo/ident/io/provenance.hpp"
+#include "axo/ident/motor/log_intake.hpp"
 #include "axo/ident/motor/motor_fit_run.hpp"
 #include "axo/ident/optim/solver_logging.hpp"
 #include "axo/ident/run/interrupt.hpp"
@@ -61,11 +62,13 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"shoulder", "elbow"}));
   joint
       ->add_option("--fit", fit_logs,
-                   "Motor logs to fit (motor1_*.log of the bench tests); PATH@START:END keeps only "
-                   "that window, in seconds from the first row (to leave out an end stop)")
+                   "Motor logs to fit (motor1_*.log of the bench tests), or folders (every "
+                   "motor1_*.log in them); PATH@START:END keeps only that window, in seconds from "
+                   "the first row (to leave out an end stop). A log that cannot be used is "
+                   "skipped and listed in a table at the end")
       ->required();
   joint->add_option("--validate", validate_logs,
-                    "Held-out motor logs to score (PATH@START:END as --fit)");
+                    "Held-out motor logs or folders to score (PATH@START:END as --fit)");
   joint
       ->add_option("--config", config_path,
                    "JSON merged over configs/fit-motor.json (docs/reference/configuration.md)")
@@ -105,9 +108,11 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   arm->add_option("--fit", arm_fit,
-                  "SHOULDER_LOG:ELBOW_LOG pairs to fit (in the real both/ logs: motor2:motor1)")
+                  "SHOULDER_LOG:ELBOW_LOG pairs to fit (in the real both/ logs: motor2:motor1), "
+                  "or folders (every motor2_X.log:motor1_X.log pair in them); a pair that cannot "
+                  "be used is skipped and listed in a table at the end")
       ->required();
-  arm->add_option("--validate", arm_validate, "SHOULDER_LOG:ELBOW_LOG pairs to score");
+  arm->add_option("--validate", arm_validate, "SHOULDER_LOG:ELBOW_LOG pairs or folders to score");
   arm->add_option("--angle-unit", angle_unit, "Angle unit of the logs: detect, degrees or radians")
       ->check(CLI::IsMember({"detect", "degrees", "radians"}))
       ->capture_default_str();
@@ -136,7 +141,8 @@ int main(int argc, char** argv) {
     ident::MotorFitConfig config = ident::load_motor_fit_config(config_path);
     if (!screen) config.screening.enabled = false;
     ident::check_outputs({{"--out", out}},
-                         fit_inputs(concat(fit_logs, validate_logs), concat(arm_fit, arm_validate),
+                         fit_inputs(ident::joint_log_arguments(concat(fit_logs, validate_logs)),
+                                    ident::arm_pair_arguments(concat(arm_fit, arm_validate)),
                                     {shoulder_pack, elbow_pack, config_path}));
     const ident::OutputLock lock("--out", out);  // one run per pack (output_lock.hpp)
     ident::Provenance prov{

@@ -1,6 +1,7 @@
 // axo-inspect: reads lab logs, session manifests and packs with the strict readers and prints a
 // one-line summary of each (or the first problem, naming file and line).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +26,24 @@ bool is_motor_log(const std::string& path) {
   return head.rfind(csv_header(kMotorLogColumns).substr(0, 14), 0) == 0;
 }
 
+/// The files given, each folder replaced by the regular files in it, in name order.
+std::vector<std::string> in_folders(const std::vector<std::string>& given) {
+  std::vector<std::string> out;
+  for (const auto& g : given) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(g, ec)) {
+      out.push_back(g);
+      continue;
+    }
+    std::vector<std::string> inside;
+    for (const auto& e : std::filesystem::directory_iterator(g))
+      if (e.is_regular_file()) inside.push_back(e.path().string());
+    std::sort(inside.begin(), inside.end());
+    out.insert(out.end(), inside.begin(), inside.end());
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -35,8 +54,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   std::string unit = "detect";
   app.add_option("files", files,
-                 "Files to read (every one is reported: a missing one as missing, and the others "
-                 "still read)")
+                 "Files or folders to read (a folder: every file in it, by name; every one is "
+                 "reported: a missing one as missing, and the others still read)")
       ->required();
   app.add_option("--angle-unit", unit, "Motor logs' angle unit: detect, degrees or radians")
       ->check(CLI::IsMember({"detect", "degrees", "radians"}))
@@ -44,7 +63,8 @@ int main(int argc, char** argv) {
   std::string joint;
   app.add_option("--joint", joint,
                  "Also screen each motor log as this joint's (shoulder or elbow): end stops, "
-                 "stalls, the angle sensor's range, failed runs, clock gaps, the velocity and "
+                 "stalls, the angle sensor's range, failed runs, too little excitation, clock "
+                 "gaps, the velocity and "
                  "current zeros, as axo-fit-motor does before fitting")
       ->check(CLI::IsMember({"shoulder", "elbow"}));
   bool json = false;
@@ -54,7 +74,7 @@ int main(int argc, char** argv) {
   if (const int code = axo::cli::parse(app, argc, argv); code >= 0) return code;
   int failures = 0;
   nlohmann::json out = nlohmann::json::array();
-  for (const auto& f : files) {
+  for (const auto& f : in_folders(files)) {
     try {
       if (std::error_code ec; !std::filesystem::exists(f, ec))
         throw std::runtime_error(f + ": missing (no such file)");

@@ -27,6 +27,7 @@ add_library(axo_ident
   src/motor/arm_records.cpp
   src/motor/arm_refit.cpp
   src/motor/current_reconstruction.cpp
+  src/motor/log_intake.cpp
   src/motor/log_screening.cpp
   src/motor/joint_identity_check.cpp
   src/motor/joint_motor_fit.cpp

@@ -10,6 +10,7 @@
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/motor/current_reconstruction.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
+#include "axo/ident/motor/log_intake.hpp"
 #include "axo/ident/sim/joint_simulation.hpp"
 #include "axo/ident/sim/joint_velocity_simulator.hpp"
 #include "axo/models/current_monitor.hpp"
@@ -146,9 +147,9 @@ PreparedLog prepare_joint_log(const std::string& argument, models::JointId joint
                   "not scored (",
                   100.0 * sc.excluded_fraction(),
                   100.0 * config.screening.validation_max_flagged_fraction);
-    throw InputError(
-        log.path, 0,
-        buf + findings_summary(sc) + "); give --no-screen to score it anyway, or leave it out");
+    throw UnusableLog(
+        log.path,
+        buf + findings_summary(sc) + "); give --no-screen to score it anyway, or leave it out", sc);
   }
   for (const auto& [a, b] : sc.usable) {
     const bool window = sel.start_s > 0 || std::isfinite(sel.end_s);
@@ -159,10 +160,11 @@ PreparedLog prepare_joint_log(const std::string& argument, models::JointId joint
     if (r.time_s.size() >= kMinRows) out.records.push_back(std::move(r));
   }
   if (out.records.empty())
-    throw InputError(log.path, 0,
-                     "nothing left to " + std::string(role == LogRole::fit ? "fit" : "score") +
-                         " after the screening (" + findings_summary(sc) +
-                         "); give --no-screen to use it anyway, or leave it out");
+    throw UnusableLog(log.path,
+                      "nothing left to " + std::string(role == LogRole::fit ? "fit" : "score") +
+                          " after the screening (" + findings_summary(sc) +
+                          "); give --no-screen to use it anyway, or leave it out",
+                      sc);
   return out;
 }
 

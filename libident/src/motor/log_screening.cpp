@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "axo/ident/sim/measurement_model.hpp"
+#include "axo/models/reference_values.hpp"
 
 namespace axo::ident {
 
@@ -78,6 +79,8 @@ const char* to_string(FindingKind k) {
       return "unconnected channel";
     case FindingKind::failed_run:
       return "failed run";
+    case FindingKind::low_excitation:
+      return "too little excitation";
     case FindingKind::end_stop:
       return "end-stop contact";
     case FindingKind::stall:
@@ -182,6 +185,29 @@ struct ScreeningPass {
           fmt("current above %.3g A in only %.1f %% of the rows (need %.0f %%): the driver "
               "produced almost no current",
               sc.failed_current_A, 100.0 * fraction, 100.0 * sc.failed_min_active_fraction));
+  }
+
+  /// Too little excitation: the motor barely leaves stiction (not said of a failed run, whose
+  /// finding says more). The peak current is set against the joint's Coulomb current in the
+  /// reference values (docs/reference/model.md#reference-values).
+  void low_excitation() {
+    if (!out.findings.empty()) return;
+    std::size_t moving = 0;
+    double peak = 0;
+    for (std::size_t k : rows) {
+      moving +=
+          std::abs(log.velocity_motor_rad_s[k] - out.velocity_zero.rad_s) > sc.moving_speed_rad_s;
+      peak = std::max(peak, std::abs(log.current_A[k]));
+    }
+    const double fraction = static_cast<double>(moving) / static_cast<double>(rows.size());
+    if (fraction >= sc.min_moving_fraction) return;
+    const auto ref = models::reference::joint_motor(joint);
+    add(FindingKind::low_excitation, first, last,
+        fmt("the motor moves faster than %.0f rad/s in only %.1f %% of the rows (need %.0f %%), "
+            "under currents up to %.2f A (the %s's Coulomb current is about %.2f A): the joint "
+            "barely leaves stiction, and there is nothing to identify",
+            sc.moving_speed_rad_s, 100.0 * fraction, 100.0 * sc.min_moving_fraction, peak,
+            models::to_string(joint), ref.friction.coulomb_Nm / ref.torque_constant_Nm_per_A));
   }
 
   /// Angle sensor out of range: the velocity stays valid.
@@ -350,6 +376,7 @@ LogScreening screen_motor_log(const MotorLog& log, models::JointId joint,
   out.duration_s = p.last - p.first;
   if (sc.enabled) {
     p.unconnected_or_failed();
+    p.low_excitation();
     p.angle_out_of_range();
     p.end_stops();
     const std::vector<char> at_rest = p.rest_mask();

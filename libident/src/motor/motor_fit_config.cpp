@@ -49,7 +49,8 @@ const char* kSchema = R"({
                      "upper_s": {"type": "number", "minimum": 0, "maximum": 1}}},
     "screening": {"type": "object", "additionalProperties": false,
       "required": ["enabled", "end_stops_deg", "end_stop_margin_deg", "angle_valid_deg", "stall",
-                   "failed_run", "clock_gap_s", "settle_s", "validation_max_flagged_fraction"],
+                   "failed_run", "low_excitation", "clock_gap_s", "settle_s",
+                   "validation_max_flagged_fraction"],
       "properties": {
         "enabled": {"type": "boolean"},
         "end_stops_deg": {"type": "object", "required": ["shoulder", "elbow"], "additionalProperties": false,
@@ -65,6 +66,10 @@ const char* kSchema = R"({
           "required": ["current_A", "min_active_fraction"],
           "properties": {"current_A": {"$ref": "#/definitions/pos"},
                          "min_active_fraction": {"type": "number", "minimum": 0, "maximum": 1}}},
+        "low_excitation": {"type": "object", "additionalProperties": false,
+          "required": ["moving_speed_rad_s", "min_moving_fraction"],
+          "properties": {"moving_speed_rad_s": {"$ref": "#/definitions/pos"},
+                         "min_moving_fraction": {"type": "number", "minimum": 0, "maximum": 1}}},
         "clock_gap_s": {"$ref": "#/definitions/pos"},
         "settle_s": {"type": "number", "minimum": 0, "maximum": 10},
         "validation_max_flagged_fraction": {"type": "number", "minimum": 0, "maximum": 1}}},
@@ -134,6 +139,8 @@ void read_screening(const nlohmann::json& j, const std::string& name, MotorFitCo
   s.stall_min_current_A = sc["stall"]["min_current_A"];
   s.failed_current_A = sc["failed_run"]["current_A"];
   s.failed_min_active_fraction = sc["failed_run"]["min_active_fraction"];
+  s.moving_speed_rad_s = sc["low_excitation"]["moving_speed_rad_s"];
+  s.min_moving_fraction = sc["low_excitation"]["min_moving_fraction"];
   s.clock_gap_s = sc["clock_gap_s"];
   s.settle_s = sc["settle_s"];
   s.validation_max_flagged_fraction = sc["validation_max_flagged_fraction"];

@@ -9,20 +9,42 @@
 #include "axo/ident/motor/arm_refit.hpp"
 #include "axo/ident/motor/joint_identity_check.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
+#include "axo/ident/motor/log_intake.hpp"
 
 namespace axo::ident {
 
 namespace {
 
+/// The usable logs of `args` (folders expanded, log_intake.hpp); the others go to `skipped`.
 std::vector<PreparedLog> prepared_logs(const std::vector<std::string>& args, models::JointId joint,
                                        const MotorFitConfig& config, LogRole role,
-                                       std::vector<models::PackInput>& inputs) {
+                                       std::vector<models::PackInput>& inputs,
+                                       std::vector<SkippedLog>& skipped) {
   std::vector<PreparedLog> out;
-  for (const auto& a : args) {
-    out.push_back(prepare_joint_log(a, joint, config, role));
-    inputs.push_back(hashed_input(parse_log_selection(a).path));
+  for (const auto& a : joint_log_arguments(args)) {
+    try {
+      out.push_back(prepare_joint_log(a, joint, config, role));
+      inputs.push_back(hashed_input(parse_log_selection(a).path));
+    } catch (const InputError& e) {
+      skipped.push_back(skipped_log(a, role == LogRole::fit ? "fit" : "validation", e));
+    }
   }
   return out;
+}
+
+/// Skipped logs join the pack's logs[], marked `skipped`.
+void add_skipped(nlohmann::json& logs, const std::vector<SkippedLog>& skipped) {
+  for (nlohmann::json s : to_json(skipped)) {
+    s["skipped"] = true;
+    logs.push_back(s);
+  }
+}
+
+/// Refuses a fit left with no usable fit log, with the table of what was skipped.
+void require_fit_logs(bool any, const std::vector<SkippedLog>& skipped) {
+  if (!any)
+    throw std::runtime_error("no fit log is usable, so nothing was fitted and no pack written\n" +
+                             skipped_table(skipped));
 }
 
 nlohmann::json logs_json(const std::vector<PreparedLog>& logs, const char* role) {
@@ -50,10 +72,12 @@ std::string screening_summary(const std::vector<PreparedLog>& logs) {
 constexpr double kMethodTieNmse = 0.005;
 
 MotorFitOutcome run_joint_fit(JointFitRequest r) {
+  std::vector<SkippedLog> skipped;
   const auto fit_logs =
-      prepared_logs(r.fit_logs, r.joint, r.config, LogRole::fit, r.provenance.inputs);
-  const auto val_logs =
-      prepared_logs(r.validate_logs, r.joint, r.config, LogRole::validation, r.provenance.inputs);
+      prepared_logs(r.fit_logs, r.joint, r.config, LogRole::fit, r.provenance.inputs, skipped);
+  require_fit_logs(!fit_logs.empty(), skipped);
+  const auto val_logs = prepared_logs(r.validate_logs, r.joint, r.config, LogRole::validation,
+                                      r.provenance.inputs, skipped);
   const auto fit = records_of(fit_logs);
   const auto val = records_of(val_logs);
   const JointFitResult two = fit_joint_two_stage(r.joint, fit, val, r.config);
@@ -100,24 +124,41 @@ MotorFitOutcome run_joint_fit(JointFitRequest r) {
                        *mismatch);
   nlohmann::json logs = logs_json(fit_logs, "fit");
   for (auto& v : logs_json(val_logs, "validation")) logs.push_back(v);
+  add_skipped(logs, skipped);
   MotorFitOutcome out;
   out.pack = joint_motor_pack(two, one, m, why, logs, r.config, r.provenance);
   out.summary = screening_summary(fit_logs) + screening_summary(val_logs) +
                 joint_fit_summary(two, one) + "pack parameters from the " +
-                (m == JointFitMethod::one_stage ? "one" : "two") + "-stage fit: " + why + "\n";
+                (m == JointFitMethod::one_stage ? "one" : "two") + "-stage fit: " + why + "\n" +
+                skipped_table(skipped);
   return out;
 }
 
 MotorFitOutcome run_arm_refit(ArmRefitRequest r) {
   std::vector<LogScreening> fit_screens, val_screens;
-  auto fit = load_arm_records(r.fit_pairs, r.unit, r.config, &fit_screens, r.check_pairs);
-  auto val = load_arm_records(r.validate_pairs, r.unit, r.config, &val_screens, r.check_pairs);
-  for (const auto* list : {&r.fit_pairs, &r.validate_pairs})
-    for (const auto& pair : *list) {
-      const auto colon = pair.find(':');
-      r.provenance.inputs.push_back(hashed_input(pair.substr(0, colon)));
-      r.provenance.inputs.push_back(hashed_input(pair.substr(colon + 1)));
+  std::vector<SkippedLog> skipped;
+  // Each pair on its own: one that cannot be used is skipped, not the end of the refit.
+  auto records = [&](const std::vector<std::string>& pairs, std::vector<LogScreening>& screens,
+                     const char* role) {
+    std::vector<ArmFitRecord> out;
+    for (const std::string& pair : arm_pair_arguments(pairs)) {
+      try {
+        std::vector<LogScreening> sc;
+        auto got = load_arm_records({pair}, r.unit, r.config, &sc, r.check_pairs);
+        const auto colon = pair.find(':');
+        r.provenance.inputs.push_back(hashed_input(pair.substr(0, colon)));
+        r.provenance.inputs.push_back(hashed_input(pair.substr(colon + 1)));
+        out.insert(out.end(), got.begin(), got.end());
+        screens.insert(screens.end(), sc.begin(), sc.end());
+      } catch (const InputError& e) {
+        skipped.push_back(skipped_log(pair, role, e));
+      }
     }
+    return out;
+  };
+  auto fit = records(r.fit_pairs, fit_screens, "fit");
+  require_fit_logs(!fit.empty(), skipped);
+  auto val = records(r.validate_pairs, val_screens, "validation");
   r.provenance.inputs.push_back(hashed_input(r.shoulder_pack));
   r.provenance.inputs.push_back(hashed_input(r.elbow_pack));
   const nlohmann::json shoulder = read_pack_file(r.shoulder_pack),
@@ -135,11 +176,13 @@ MotorFitOutcome run_arm_refit(ArmRefitRequest r) {
       j["role"] = role;
       logs.push_back(j);
     }
+  add_skipped(logs, skipped);
   std::string summary;
   for (const auto* list : {&fit_screens, &val_screens})
     for (const auto& sc : *list) summary += screening_text(sc);
   if (!summary.empty()) summary = "screening:\n" + summary;
-  return {arm_pack(result, r.config, r.provenance, logs), summary + arm_refit_summary(result)};
+  return {arm_pack(result, r.config, r.provenance, logs),
+          summary + arm_refit_summary(result) + skipped_table(skipped)};
 }
 
 }  // namespace axo::ident

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <set>
 
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/motor/joint_motor_fit.hpp"
@@ -116,6 +118,27 @@ TEST(Screening, FailedRunsAndTheUnconnectedChannel) {
   }
 }
 
+TEST(Screening, TooLittleExcitationIsFoundOnExactlyTheLogsTheReadmeNames) {
+  AXO_REQUIRE_SHARED(kLogs + "README.md");
+  // README: "runs at or below the Coulomb level barely move (elbow rs_60_0.0, rs_60_0.05,
+  // sw_60_0.1, e_sin_no_0.5; shoulder s_sin_no_1.1)". The failed runs say so instead.
+  const std::set<std::string> named = {
+      "elbow/motor1_rs_60_0.0.log", "elbow/motor1_rs_60_0.05.log", "elbow/motor1_sw_60_0.1.log",
+      "elbow/motor1_e_sin_no_0.5.log", "shoulder/motor1_s_sin_no_1.1.log"};
+  for (const char* joint : {"elbow", "shoulder"})
+    for (const auto& e : std::filesystem::directory_iterator(test::shared_dir() / kLogs / joint)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("motor1_", 0) != 0) continue;
+      const std::string rel = std::string(joint) + "/" + name;
+      const LogScreening s = screen(rel, std::string(joint) == "elbow" ? kElbow : kShoulder);
+      const auto low = of_kind(s, FindingKind::low_excitation);
+      EXPECT_EQ(low.size(), named.count(rel)) << rel;
+      if (low.empty()) continue;
+      EXPECT_NEAR(low[0].end_s - low[0].start_s, s.duration_s, 1e-9) << rel;  // the whole log
+      EXPECT_NE(low[0].reason.find("stiction"), std::string::npos) << low[0].reason;
+    }
+}
+
 TEST(Screening, TheClockGapOfElbowESinNo06) {
   AXO_REQUIRE_SHARED(kLogs + "README.md");
   // README: "one internal gap of 162 ms (elbow e_sin_no_0.6)".
@@ -203,13 +226,16 @@ TEST(MotorFitRefusals, WrongJointSwappedPairAndAFailedValidationRun) {
     EXPECT_FALSE(std::filesystem::exists(out));
   }
   {
+    // A failed validation run is skipped (not scored), named in the table, and the fit goes on.
     const auto r = test::run_command(fit + " joint --joint shoulder --fit " +
                                      real("shoulder/motor1_rs_60_0.1.log") + " --validate " +
                                      real("shoulder/motor1_s_sin_no_2.log") + " --out " + out);
-    EXPECT_NE(r.exit_code(), 0) << r.output;
-    EXPECT_NE(r.output.find("motor1_s_sin_no_2.log"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("failed run"), std::string::npos) << r.output;
-    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_EQ(r.exit_code(), 0) << r.output;
+    const auto table = r.output.find("skipped logs (1):");
+    ASSERT_NE(table, std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("motor1_s_sin_no_2.log", table), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("failed run", table), std::string::npos) << r.output;
+    std::filesystem::remove(out);
   }
   // A right pairing fits; the same pair swapped is refused before any fitting.
   const std::string sh = dir / "s.json", el = dir / "e.json";
@@ -225,7 +251,9 @@ TEST(MotorFitRefusals, WrongJointSwappedPairAndAFailedValidationRun) {
   const auto swapped =
       test::run_command(fit + " arm --shoulder " + sh + " --elbow " + el + " --fit " + both +
                         "motor1_both_sine.log:" + both + "motor2_both_sine.log --out " + out);
-  EXPECT_NE(swapped.exit_code(), 0) << swapped.output;
+  // The only pair skipped: nothing left to fit, refused with the table.
+  EXPECT_EQ(swapped.exit_code(), 1) << swapped.output;
+  EXPECT_NE(swapped.output.find("no fit log is usable"), std::string::npos) << swapped.output;
   EXPECT_NE(swapped.output.find("the pair looks swapped"), std::string::npos) << swapped.output;
   EXPECT_FALSE(std::filesystem::exists(out));
   const auto right =

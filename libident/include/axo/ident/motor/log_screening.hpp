@@ -5,9 +5,13 @@
 // almost no current), an unconnected channel and gaps in the clock. Each finding carries its time
 // span (seconds from the log's first row, as `@START:END` windows) and a reason a person can read.
 //
-// Findings that break the velocity model (end stops, stalls, clock gaps, failed runs) exclude
-// their span from fits and scores; an angle out of range does not (the fits use velocity and
-// current; the velocity stays valid there) but keeps the span out of the velocity-zero estimate.
+// A log with too little excitation (the motor barely leaves stiction: its speed exceeds the
+// configured moving speed in too few rows) holds nothing to identify: it is flagged whole.
+//
+// Findings that break the velocity model (end stops, stalls, clock gaps, failed runs, too little
+// excitation) exclude their span from fits and scores; an angle out of range does not (the fits use
+// velocity and current; the velocity stays valid there) but keeps the span out of the velocity-zero
+// estimate.
 //
 // The velocity channel's zero is estimated from each log rather than assumed: the integral of the
 // logged motor-side velocity must equal N times the change of the joint angle, so over a stretch
@@ -31,7 +35,15 @@
 
 namespace axo::ident {
 
-enum class FindingKind { unconnected, failed_run, end_stop, stall, angle_out_of_range, clock_gap };
+enum class FindingKind {
+  unconnected,
+  failed_run,
+  low_excitation,
+  end_stop,
+  stall,
+  angle_out_of_range,
+  clock_gap
+};
 const char* to_string(FindingKind k);
 
 struct ScreeningFinding {

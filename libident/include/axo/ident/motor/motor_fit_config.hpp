@@ -28,6 +28,9 @@ struct ScreeningConfig {
   /// for at least the duration, under a median current of at least min_current_A.
   double stall_min_duration_s{1.0}, stall_velocity_counts{1.0}, stall_min_current_A{0.2};
   double failed_current_A{0.05}, failed_min_active_fraction{0.1};
+  /// Too little excitation: the motor-side speed (zero removed) exceeds moving_speed_rad_s in
+  /// fewer than min_moving_fraction of the rows; the joint barely leaves stiction.
+  double moving_speed_rad_s{20.0}, min_moving_fraction{0.05};
   double clock_gap_s{0.05};
   double settle_s{0.3};  ///< flagged spans are widened by this after their end
   double validation_max_flagged_fraction{0.5};
