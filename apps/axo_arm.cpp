@@ -43,6 +43,7 @@ struct Options {
          sim_lag = ident::kSimulatedDriverCurrentLag_s;
   std::vector<double> sim_initial{0.0, 0.3};
   bool sim_unpaced = false;
+  bool allow_poor = false;
 #endif
 };
 
@@ -56,6 +57,9 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--trust", o.trust,
                  "Public key file (axo-pack keygen's KEY.pub): load only packs it signed")
       ->check(CLI::ExistingFile);
+  app.add_flag("--allow-poor-pack", o.allow_poor,
+               "Run packs their fitter marked poor (written with --accept-poor: validation below "
+               "the requirement, parameters on a bound or not determined); refused without it");
   app.add_option("--link", o.link,
                  "sim | escon:DEVICE[:BAUD] (the lab's ESCON logger board; its firmware from "
                  "the link configuration, late-2016 by default: 115200 baud, '$' + 10 digits "
@@ -257,7 +261,7 @@ int run(const Options& o) {
   auto say = [&](const std::string& s) {
     if (!o.quiet) std::cerr << "axo-arm: " << s << "\n";
   };
-  arm::PackPaths paths{o.arm_pack, o.muscle_pack, std::nullopt};
+  arm::PackPaths paths{o.arm_pack, o.muscle_pack, std::nullopt, o.allow_poor};
   std::unique_ptr<arm::ArmLink> link_ptr;
   try {
     if (!o.trust.empty())

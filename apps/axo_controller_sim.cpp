@@ -77,7 +77,8 @@ ident::ControllerScenarioOptions scenario_options(const Options& o, arm::LoadedP
     so.wearer =
         o.wearer_pack.empty()
             ? std::make_shared<const runtime::MuscleRuntimeConfig>(ident::bundled_wearer_truth())
-            : runtime::load_muscle_pack(ident::read_pack_file(o.wearer_pack), o.wearer_pack);
+            : runtime::load_muscle_pack(ident::read_pack_file(o.wearer_pack), o.wearer_pack,
+                                        runtime::offline_study());
     if (!packs.muscle) packs.muscle = so.wearer;
   }
   return so;

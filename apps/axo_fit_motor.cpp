@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "axo/cli/cli_conventions.hpp"
+#include "axo/ident/base/pack_quality.hpp"
 #include "axo/ident/base/parameter_estimate.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/output_guard.hpp"
@@ -129,10 +130,16 @@ int main(int argc, char** argv) {
                 "Fit pairs even when the first log does not carry the arm's weight (the gravity "
                 "signature of the shoulder)");
 
-  bool json = false;
-  cli::add_json_flag(*joint, json);
-  cli::add_json_flag(*arm, json);
-  app.footer(cli::exit_codes_footer());
+  bool json = false, accept_poor = false;
+  for (auto* sub : {joint, arm}) {
+    cli::add_json_flag(*sub, json);
+    sub->add_flag("--accept-poor", accept_poor,
+                  "Write the pack even when it is poor (its validation, or without --validate "
+                  "its fit, below the requirement NMSE 0.8; a parameter on a bound; one the data "
+                  "should determine without a standard error), marked poor in its quality: the "
+                  "runtime and axo-arm refuse it unless given --allow-poor-pack");
+  }
+  app.footer(cli::exit_codes_footer("the fit ran but its pack is poor, and was not written"));
   cli::add_version_flag(app, "axo-fit-motor");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   ident::quiet_solver_logging();
@@ -161,12 +168,23 @@ int main(int argc, char** argv) {
                                     ident::parse_angle_unit_choice(angle_unit), check_pairs, config,
                                     prov});
     const nlohmann::json& pack = r.pack;
+    // Deployable or not (pack_quality.hpp): a poor pack is written only when asked.
+    const ident::PackQuality quality = ident::assess_pack_quality(
+        pack, joint->parsed() ? models::PackKind::joint_motor : models::PackKind::arm);
+    if (quality.poor && !accept_poor) {
+      if (!json) std::cout << r.summary << ident::quality_verdict_line(quality, false) << "\n";
+      return json ? cli::report_failure(json, "axo-fit-motor",
+                                        ident::quality_verdict_line(quality, false),
+                                        cli::kVerdictFails)
+                  : cli::kVerdictFails;
+    }
     ident::write_file_atomically(out, pack.dump(2) + "\n");
     if (json)
       cli::print_json(
           {{"command", joint->parsed() ? "joint" : "arm"}, {"pack_file", out}, {"pack", pack}});
     else
-      std::cout << r.summary << "wrote " << out << "\n";
+      std::cout << r.summary << "wrote " << out << "\n"
+                << ident::quality_verdict_line(quality, true) << "\n";
   } catch (const ident::Interrupted&) {
     return cli::report_failure(json, "axo-fit-motor", "interrupted; no pack written",
                                cli::kInterrupted);

@@ -25,7 +25,7 @@ struct Options {
   std::string session, model = "2-muscle", optimizer = "cmaes-lm", out, checkpoint;
   std::string config_path, emg_mode = "causal";
   std::vector<std::string> prior;
-  bool restart = false, quiet = false, json = false;
+  bool restart = false, quiet = false, json = false, accept_poor = false;
   /// What the options give; the method's defaults fill the rest (ident::calibration_settings).
   ident::CalibrationOverrides overrides;
 };
@@ -82,6 +82,13 @@ void add_options(CLI::App& app, Options& o) {
                  "OUT.checkpoints) with one file per start");
   cli::add_json_flag(app, o.json);
   app.add_flag("--restart", o.restart, "Discard an existing checkpoint and start afresh");
+  app.add_flag("--accept-poor", o.accept_poor,
+               "Write the pack even when it is poor (a validation exercise, the pooled "
+               "validation, or without validation exercises the fit, below the requirement NMSE "
+               "0.75; a parameter on a bound or poorly identified), marked poor in its quality: "
+               "the runtime and axo-arm refuse it unless given --allow-poor-pack. Without it a "
+               "poor pack is not written (exit 3) and the finished calibration stays in the "
+               "checkpoint, so the same command with --accept-poor writes it at once");
   app.add_flag("--quiet", o.quiet, "No progress lines");
   app.add_option(
          "--emg-mode", o.emg_mode,
@@ -114,6 +121,7 @@ ident::SessionCalibrationRequest request(const Options& o,
   r.out = o.out;
   r.checkpoint = o.checkpoint;
   r.restart = o.restart;
+  r.accept_poor = o.accept_poor;
   r.quiet = o.quiet;
   r.distribution = &processes;
   // The recorded command leaves out --threads: the result does not depend on it, and two runs
@@ -138,24 +146,32 @@ int calibrate(const Options& o, const ident::StartDistribution& processes, int a
           std::fflush(stdout);
         });
     if (outcome.interrupted) {
-      if (root) std::fprintf(stderr, "axo-fit-muscle: %s\n", outcome.interruption.c_str());
-      return cli::kInterrupted;
+      if (!root) return cli::kInterrupted;
+      return cli::report_failure(o.json, "axo-fit-muscle", outcome.interruption, cli::kInterrupted);
+    }
+    if (outcome.poor_not_written) {
+      if (!root) return cli::kVerdictFails;
+      if (!o.json) return cli::kVerdictFails;  // the verdict line was the last on stdout
+      return cli::report_failure(o.json, "axo-fit-muscle", outcome.verdict, cli::kVerdictFails);
     }
     if (o.json && root)
       cli::print_json(
           {{"pack_file", o.out}, {"messages", lines}, {"pack", ident::read_pack_file(o.out)}});
   } catch (const ident::Interrupted&) {
-    std::fprintf(stderr, "axo-fit-muscle: interrupted before the calibration; nothing written\n");
-    return cli::kInterrupted;
+    return cli::report_failure(o.json && root, "axo-fit-muscle",
+                               "interrupted before the calibration; nothing written",
+                               cli::kInterrupted);
   } catch (const ident::DistributedRunError& e) {
     // Every process knows it (gathered): said once.
-    if (root) std::cerr << "axo-fit-muscle: " << e.what() << "\n";
-    return cli::kBadInput;
+    if (!root) return cli::kBadInput;
+    return cli::report_failure(o.json, "axo-fit-muscle", e.what(), cli::kBadInput);
   } catch (const std::exception& e) {
     // Only this process knows it: said with its rank, and the job ended (the others could be
     // waiting for this one).
-    std::cerr << "axo-fit-muscle: " << e.what()
-              << (processes.size() > 1 ? " (" + processes.label() + ")" : "") << "\n";
+    cli::report_failure(
+        o.json && processes.size() == 1, "axo-fit-muscle",
+        e.what() + (processes.size() > 1 ? " (" + processes.label() + ")" : std::string()),
+        cli::kBadInput);
     processes.abort(cli::kBadInput);
     return cli::kBadInput;
   }
@@ -197,7 +213,8 @@ int main(int argc, char** argv) {
       "checkpoint with the same command; a checkpoint of other data or settings is refused. "
       "Under mpirun (or srun) the starts are spread over the processes and the pack is the "
       "single process's (built with Open MPI)."};
-  app.footer(cli::exit_codes_footer());
+  app.footer(cli::exit_codes_footer(
+      "the calibration ran but its pack is poor, and was not written (--accept-poor)"));
   cli::add_version_flag(app, "axo-fit-muscle");
   Options o;
   add_options(app, o);

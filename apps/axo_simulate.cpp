@@ -331,7 +331,9 @@ void run_session(const SessionOptions& o, const Common& c) {
     noise = w.noise;
   }
   if (o.model == "2-muscle") truth = ident::two_muscle_truth(truth);
-  if (!o.pack.empty()) truth = *runtime::load_muscle_pack(ident::read_pack_file(o.pack), o.pack);
+  if (!o.pack.empty())
+    truth =
+        *runtime::load_muscle_pack(ident::read_pack_file(o.pack), o.pack, runtime::offline_study());
   fs::create_directories(o.out);
   ident::check_folder_writable(o.out);
   const ident::SyntheticSession s = ident::simulate_session(truth, exercises, c.seed, "S-SYN",

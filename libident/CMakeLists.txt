@@ -4,6 +4,7 @@
 # calibration; optim/ the optimizers; validate/ pack validation and reports; run/ interrupts and
 # progress. Ceres, NLopt and SUNDIALS are private: no public header includes them.
 add_library(axo_ident
+  src/base/pack_quality.cpp
   src/base/residual_correlation.cpp
   src/io/atomic_file.cpp
   src/io/controller_log.cpp

@@ -33,8 +33,11 @@ echo "== axo-fit-motor arm: full-arm refit on the two-joint logs (motor2 = shoul
 echo "packs written to $out/ (elbow, shoulder, arm)"
 echo "== axo-fit-muscle: 2-muscle calibration of the bundled wearer (default cmaes-lm: CMA-ES, then LM polish)"
 rm -f "$out/wearer-2muscle.pack.json.checkpoint.json"  # a fresh calibration every run
+# The 2-muscle model cannot make this wearer's flexion torque (the wearer was simulated with four
+# muscles), and several parameters end on a bound: the pack is poor, and is written, marked poor
+# (the arm refuses it), only because it is asked for here, to be scored below.
 ./build/apps/axo-fit-muscle --session $d/wearer/session.json --model 2-muscle --seed 1 \
-  --out "$out/wearer-2muscle.pack.json"
+  --accept-poor --out "$out/wearer-2muscle.pack.json"
 echo "== axo-validate: the packs on held-out data (elbow logs, two-joint logs, the wearer's validation exercises)"
 # Exit code 3 means the run went through and a verdict fails: the report says which (the 2-muscle
 # pack fails one of the wearer's held-out exercises). Anything else is an error.

@@ -86,6 +86,7 @@ class PackReloader {
 LoadedPacks load_packs(const PackPaths& paths) {
   runtime::PackTrust trust;
   trust.key = paths.trust;
+  trust.allow_poor = paths.allow_poor;
   LoadedPacks p;
   p.arm = runtime::load_arm_pack(read_pack_file(paths.arm), paths.arm, trust);
   if (!paths.muscle.empty())

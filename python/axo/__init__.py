@@ -94,7 +94,7 @@ def calibrate_muscles(session: str, model: str = "2-muscle", method: str = "cmae
                       generations: int = 0, polish_iterations: int = 0, threads: int = 0,
                       emg_mode: str = "causal", config: str = "", out: str = "",
                       checkpoint: str = "", restart: bool = False, prior: Sequence[str] = (),
-                      progress: Progress = None) -> Dict[str, Any]:
+                      accept_poor: bool = False, progress: Progress = None) -> Dict[str, Any]:
     """Calibrates a wearer's Hill muscle parameters, as ``axo-fit-muscle`` does.
 
     ``method`` is one of the command's ``--optimizer`` names (cmaes-lm, pso-lm, pso, nlopt, ...).
@@ -104,13 +104,17 @@ def calibrate_muscles(session: str, model: str = "2-muscle", method: str = "cmae
     checkpoint beside it, so an interrupted call resumes); without, nothing is left on disk.
     ``prior`` is the command's ``--prior``: earlier wearers' muscle packs of the same model, whose
     mean and spread the CMA-ES starts from (cmaes-lm only; recorded in the pack).
+    The pack's ``quality`` says whether it is poor (docs/reference/formats.md#pack-quality); a
+    poor pack is written to ``out`` only with ``accept_poor`` (the command's ``--accept-poor``),
+    else ValueError names why (the finished calibration stays in the checkpoint). Returned
+    without ``out``, it is always returned, marked.
     Returns ``{"pack": dict, "lines": [...], "records": [...]}``, the records being every exercise
     re-simulated with the pack.
     """
     return _axo.calibrate_muscles(str(session), model, method, seed, starts, evaluations,
                                   particles, generations, polish_iterations, threads, emg_mode,
                                   str(config), str(out), str(checkpoint), restart,
-                                  [str(p) for p in prior], progress)
+                                  [str(p) for p in prior], accept_poor, progress)
 
 
 def validate(packs: Sequence[str], motor_logs: Sequence[str] = (), arm_pairs: Sequence[str] = (),

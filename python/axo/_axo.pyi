@@ -34,7 +34,7 @@ def calibrate_muscles(session: str, model: str = ..., method: str = ..., seed: i
                       starts: int = ..., evaluations: int = ..., particles: int = ...,
                       generations: int = ..., polish_iterations: int = ..., threads: int = ...,
                       emg_mode: str = ..., config: str = ..., out: str = ..., checkpoint: str = ...,
-                      restart: bool = ..., prior: List[str] = ...,
+                      restart: bool = ..., prior: List[str] = ..., accept_poor: bool = ...,
                       progress: Optional[Callable[[str], Any]] = ...) -> Dict[str, Any]: ...
 def validate(packs: List[str], motor_logs: List[str] = ..., arm_pairs: List[str] = ...,
              sessions: List[str] = ..., all_exercises: bool = ...,

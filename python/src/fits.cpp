@@ -135,7 +135,8 @@ py::dict calibrate_muscles(const std::string& session, const std::string& model,
                            long evaluations, int particles, int generations, int polish_iterations,
                            int threads, const std::string& emg_mode, const std::string& config_path,
                            const std::string& out, const std::string& checkpoint, bool restart,
-                           const std::vector<std::string>& prior, const py::object& progress) {
+                           const std::vector<std::string>& prior, bool accept_poor,
+                           const py::object& progress) {
   if (emg_mode != "causal" && emg_mode != "thesis")
     throw py::value_error("emg_mode: '" + emg_mode + "' is not one of causal, thesis");
   if (threads < 0 || starts < 0 || evaluations < 0 || particles < 0 || generations < 0 ||
@@ -185,6 +186,9 @@ py::dict calibrate_muscles(const std::string& session, const std::string& model,
           req.out = pack_path;
           req.checkpoint = checkpoint;
           req.restart = restart;
+          // A pack returned, not written where the caller asked, carries its quality and is
+          // always returned; one written to `out` follows the command line's rule.
+          req.accept_poor = accept_poor || out.empty();
           req.quiet = true;  // the lines go to the callback, not to a terminal meter
           req.command = "axo.calibrate_muscles";
           Result res;
@@ -194,7 +198,7 @@ py::dict calibrate_muscles(const std::string& session, const std::string& model,
             q.push(line);
           });
           res.lines = lines;
-          if (!res.outcome.interrupted) {
+          if (!res.outcome.interrupted && !res.outcome.poor_not_written) {
             res.pack = ident::read_pack_file(pack_path);
             res.on_all_exercises =
                 ident::validate_pack(pack_path, res.pack, {{}, {}, {session}, true});
@@ -211,6 +215,10 @@ py::dict calibrate_muscles(const std::string& session, const std::string& model,
     PyErr_SetString(PyExc_KeyboardInterrupt, r.outcome.interruption.c_str());
     throw py::error_already_set();
   }
+  if (r.outcome.poor_not_written)
+    throw py::value_error(r.outcome.verdict + " (out=" + out +
+                          "; accept_poor=True writes it; the finished calibration is kept in its "
+                          "checkpoint)");
   py::dict d;
   d["pack"] = to_python(r.pack);
   d["lines"] = r.lines;
@@ -285,7 +293,7 @@ void bind_fits(py::module_& m) {
         py::arg("polish_iterations") = 0, py::arg("threads") = 0, py::arg("emg_mode") = "causal",
         py::arg("config") = "", py::arg("out") = "", py::arg("checkpoint") = "",
         py::arg("restart") = false, py::arg("prior") = std::vector<std::string>{},
-        py::arg("progress") = py::none());
+        py::arg("accept_poor") = false, py::arg("progress") = py::none());
   m.def("validate", &validate, py::arg("packs"), py::arg("motor_logs") = std::vector<std::string>{},
         py::arg("arm_pairs") = std::vector<std::string>{},
         py::arg("sessions") = std::vector<std::string>{}, py::arg("all_exercises") = false,

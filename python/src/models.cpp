@@ -74,7 +74,8 @@ py::dict simulate_joint(const py::dict& pack, const InputArray& time_s, const In
 }
 
 runtime::ConfigPtr arm_config(const py::dict& pack) {
-  return runtime::load_arm_pack(from_python(pack), "pack given from Python");
+  return runtime::load_arm_pack(from_python(pack), "pack given from Python",
+                                runtime::offline_study());
 }
 
 py::dict simulate_arm(const py::dict& pack, const InputArray& time_s,
@@ -116,7 +117,8 @@ py::array_t<double> emg_envelope(const InputArray& raw, double sample_rate_Hz) {
 }
 
 runtime::MuscleConfigPtr muscle_config(const py::dict& pack) {
-  return runtime::load_muscle_pack(from_python(pack), "pack given from Python");
+  return runtime::load_muscle_pack(from_python(pack), "pack given from Python",
+                                   runtime::offline_study());
 }
 
 /// The elbow torque of the pack's muscles for psi (N, M) at the angles (N each) [deg].

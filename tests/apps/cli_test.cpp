@@ -28,17 +28,29 @@ const std::string kData = (axo::test::source_dir() / "datasets/synthetic").strin
 
 }  // namespace
 
-TEST(FitMotorCli, BadLogNamesFileAndLineAndWritesNothing) {
+TEST(FitMotorCli, BadLogNamesFileAndLineAndIsSkipped) {
   Dir d;
   const std::string good = kData + "/elbow/motor1_rs_60_0.1.log";
   const std::string bad = d.write("bad.log", "time,angle,velocity,current\n0,1,2,3\n10,1,nan,3\n");
   const std::string out = (d / "out.pack.json");
-  const auto r =
-      run("axo-fit-motor joint --joint elbow --fit " + good + " " + bad + " --out " + out);
-  EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find(bad + ":3: column 'velocity': 'nan' is not finite"), std::string::npos)
+  // With a usable log beside it: skipped, named with its line in the table, the fit goes on.
+  const auto r = run("axo-fit-motor joint --joint elbow --accept-poor --fit " + good + " " + bad +
+                     " --out " + out);
+  EXPECT_EQ(r.status, 0) << r.output;
+  const auto table = r.output.find("skipped logs (1):");
+  ASSERT_NE(table, std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(bad + ":3: column 'velocity': 'nan' is not finite", table),
+            std::string::npos)
       << r.output;
-  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(fs::exists(out));
+  // Alone: nothing to fit, refused, nothing written.
+  const std::string out2 = (d / "out2.pack.json");
+  const auto alone = run("axo-fit-motor joint --joint elbow --fit " + bad + " --out " + out2);
+  EXPECT_NE(alone.status, 0);
+  EXPECT_NE(alone.output.find(bad + ":3: column 'velocity': 'nan' is not finite"),
+            std::string::npos)
+      << alone.output;
+  EXPECT_FALSE(fs::exists(out2));
 }
 
 TEST(FitMotorCli, UnconnectedChannelIsRefused) {

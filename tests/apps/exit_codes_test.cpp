@@ -178,7 +178,7 @@ TEST(ExitCodes, AnOptionWithNoEffectInTheChosenModeIsNamed) {
   TempDir t("ignored");
   const auto r =
       run({kApps + "axo-fit-muscle", "--session", kData + "/wearer/session.json", "--particles",
-           "30", "--evaluations", "300", "--quiet", "--out", t / "w.json"},
+           "30", "--evaluations", "300", "--quiet", "--accept-poor", "--out", t / "w.json"},
           t);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: --particles has no effect with --optimizer cmaes-lm (only pso or "

@@ -21,7 +21,9 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kWearer = (axo::test::source_dir() / "datasets/synthetic/wearer").string();
-const std::string kTool = std::string(AXO_TEST_BINARY_DIR) + "/apps/axo-fit-muscle";
+// Short calibrations make poor packs (formats.md#pack-quality): these tests are about the
+// calibration's mechanics, so they accept them.
+const std::string kTool = std::string(AXO_TEST_BINARY_DIR) + "/apps/axo-fit-muscle --accept-poor";
 // The pack's creation time fixed (so checksums compare); as root, Open MPI wants both of the
 // others. --oversubscribe lets a test ask for more ranks than cores.
 const std::string kEnv =

@@ -38,12 +38,13 @@ std::string elbow_fit(const TempDir& t, const std::vector<std::string>& extra) {
                                    kData + "/elbow/motor1_sw_60_0.2.log",
                                    "--validate",
                                    kData + "/elbow/motor1_rs_60_0.15.log",
+                                   "--accept-poor",  // a forced two-stage fit is poor here
                                    "--out",
                                    t / ("elbow" + std::to_string(extra.size()) + ".json")};
   argv.insert(argv.end(), extra.begin(), extra.end());
   const auto r = run(argv, t);
   EXPECT_EQ(r.code, 0) << r.err;
-  return argv[10];
+  return argv[11];
 }
 
 }  // namespace
@@ -93,9 +94,10 @@ TEST(HelpNamesTheMethod, CalibrationsDefaultOptimizerIsTheOneThePackRecords) {
   const std::string named = default_of(help.out, "--optimizer");
   ASSERT_FALSE(named.empty()) << help.out;
   const std::string out = t / "wearer.json";
-  const auto r = run({kApps + "axo-fit-muscle", "--session", kData + "/wearer/session.json",
-                      "--model", "2-muscle", "--evaluations", "600", "--quiet", "--out", out},
-                     t);
+  const auto r =
+      run({kApps + "axo-fit-muscle", "--session", kData + "/wearer/session.json", "--model",
+           "2-muscle", "--evaluations", "600", "--quiet", "--accept-poor", "--out", out},
+          t);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(axo::test::read_json(out)["optimizer"]["name"], named);
 }

@@ -51,7 +51,7 @@ TEST(OneRunPerOutput, ACalibrationHoldsItsCheckpointToo) {
   const std::string session = kData + "/wearer/session.json";
   const std::string ck = t / "shared.checkpoint.json";
   Child first({kApps + "axo-fit-muscle", "--session", session, "--out", t / "a.json",
-               "--checkpoint", ck, "--quiet"},
+               "--checkpoint", ck, "--quiet", "--accept-poor"},
               t.path().string(), "first");
   ASSERT_FALSE(axo::test::wait_first_line(ck + ".lock", 10.0).empty()) << first.err();
   const auto second = axo::test::run_to_end({kApps + "axo-fit-muscle", "--session", session,

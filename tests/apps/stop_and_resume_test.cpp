@@ -38,14 +38,19 @@ std::string copy_wearer(const TempDir& t) {
 
 /// The default 4-muscle calibration (about 20 s on 2 cores): long enough to interrupt at 6 s.
 std::vector<std::string> default_run(const std::string& session, const std::string& out) {
-  return {kFitMuscle, "--session", session, "--model", "4-muscle", "--out", out};
+  // Its pack is poor (formats.md#pack-quality); these tests are about stopping and resuming.
+  return {kFitMuscle, "--session", session, "--model", "4-muscle", "--accept-poor", "--out", out};
 }
 
 /// A short multistart whose first start ends (and is checkpointed) within a second.
 std::vector<std::string> short_run(const std::string& session, const std::string& out) {
-  return {kFitMuscle, "--session",           session, "--starts", "40", "--evaluations",
-          "200",      "--polish-iterations", "3",     "--seed",   "5",  "--out",
-          out};
+  return {kFitMuscle, "--session",
+          session,    "--starts",
+          "40",       "--evaluations",
+          "200",      "--polish-iterations",
+          "3",        "--seed",
+          "5",        "--accept-poor",
+          "--out",    out};
 }
 
 void wait_for_file(const std::string& path, double seconds) {

@@ -155,7 +155,7 @@ def test_screening_json_holds_the_zeros(fit_motor):
 
 def test_fit_muscle_json_holds_every_printed_figure(tmp_path):
     args = ["axo-fit-muscle", "--session", DATA / "wearer" / "session.json", "--quiet", "--out",
-            tmp_path / "m.pack.json", "--seed", "2"]
+            tmp_path / "m.pack.json", "--seed", "2", "--accept-poor"]
     text = run(args)
     document = json.loads(run(args + ["--json"]))
     assert document["pack"]["kind"] == "muscle"

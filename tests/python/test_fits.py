@@ -135,8 +135,11 @@ def test_calibrate_muscles_gives_the_commands_pack(data, tmp_path):
     r = axo.calibrate_muscles(session, seed=3, progress=lines.append)
     assert r["pack"]["kind"] == "muscle" and r["lines"] == lines
     out = tmp_path / "cli.pack.json"
+    # The pack is poor (formats.md#pack-quality): the command writes it only when asked; the call
+    # returns it marked.
+    assert r["pack"]["quality"]["poor"] is True
     subprocess.run([os.environ["AXO_FIT_MUSCLE"], "--session", session, "--seed", "3", "--quiet",
-                    "--out", str(out)], check=True, capture_output=True)
+                    "--accept-poor", "--out", str(out)], check=True, capture_output=True)
     assert json.loads(out.read_text())["parameters"] == r["pack"]["parameters"]
     assert len(r["records"]) == 4
     for rec in r["records"]:
@@ -162,7 +165,8 @@ def test_a_prior_reaches_the_cmaes_and_is_refused_elsewhere(data, tmp_path):
     # input; a method without a CMA-ES refuses it.
     session = str(data / "wearer" / "session.json")
     first = tmp_path / "first.pack.json"
-    axo.calibrate_muscles(session, evaluations=200, polish_iterations=5, out=str(first))
+    axo.calibrate_muscles(session, evaluations=200, polish_iterations=5, out=str(first),
+                          accept_poor=True)
     r = axo.calibrate_muscles(session, evaluations=200, polish_iterations=5, seed=5,
                               prior=[first])
     start = r["pack"]["optimizer"]["cmaes_start"]

@@ -37,6 +37,20 @@ std::string error_of(const nlohmann::json& pack) {
 
 }  // namespace
 
+TEST(PackLoader, APackMarkedPoorIsRefusedUnlessAllowed) {
+  nlohmann::json p = truth_arm_pack();
+  p["quality"] = {{"poor", true},
+                  {"reasons", {"validation NMSE 0.7 is below the requirement 0.80"}}};
+  p = models::seal_pack(p);
+  const std::string e = error_of(p);
+  EXPECT_NE(e.find("p.json: field 'quality'"), std::string::npos) << e;
+  EXPECT_NE(e.find("below the requirement"), std::string::npos) << e;
+  EXPECT_NE(load_arm_pack(p, "p.json", PackTrust{std::nullopt, true}), nullptr);
+  EXPECT_NE(load_arm_pack(p, "p.json", offline_study()), nullptr);
+  p["quality"]["poor"] = false;
+  EXPECT_EQ(error_of(models::seal_pack(p)), "(accepted)");
+}
+
 TEST(PackLoader, AcceptsAGoodArmPack) {
   const ConfigPtr c = load_arm_pack(truth_arm_pack(), "p.json");
   EXPECT_DOUBLE_EQ(c->arm.joint[1].motor.torque_constant_Nm_per_A, 0.0764);

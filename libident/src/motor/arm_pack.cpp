@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "axo/ident/base/pack_quality.hpp"
 #include "axo/ident/base/residual_correlation.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/pack_file.hpp"
@@ -43,7 +44,8 @@ nlohmann::json arm_scores_json(const ArmScores& s) {
 }  // namespace
 
 nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
-                        const Provenance& prov, const nlohmann::json& logs) {
+                        const Provenance& prov, const nlohmann::json& logs,
+                        const nlohmann::json& joint_packs) {
   nlohmann::json se = nlohmann::json::object(), ab = nlohmann::json::array();
   estimates_json(r.stats, se, ab);
   nlohmann::json fit = arm_scores_json(r.fit_after);
@@ -90,22 +92,25 @@ nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
   for (const auto& p : r.stats.parameters) estimates[p.name] = p.value;
   return models::seal(
       pack_envelope(prov, models::PackKind::arm),
-      {{"parameters", models::to_json(r.after)},
-       {"parameters_before_refit", models::to_json(r.before)},
-       {"estimates", estimates},
-       {"std_error", se},
-       {"at_bound", ab},
-       {"fit", fit},
-       {"validation", val},
-       {"current_monitor", {{"time_constant_s", {r.monitor_tau_s[0], r.monitor_tau_s[1]}}}},
-       {"procedure",
-        {{"refit", r.map ? "map" : "coulomb"},
-         {"solver", r.solver_report},
-         {"hold", to_string(config.simulation.hold)},
-         {"scored_after_driver_filter", config.simulation.driver_filter}}},
-       {"logs", logs},
-       {"config", config.source},
-       {"notes", notes}});
+      with_quality(
+          {{"parameters", models::to_json(r.after)},
+           {"parameters_before_refit", models::to_json(r.before)},
+           {"estimates", estimates},
+           {"std_error", se},
+           {"at_bound", ab},
+           {"fit", fit},
+           {"validation", val},
+           {"current_monitor", {{"time_constant_s", {r.monitor_tau_s[0], r.monitor_tau_s[1]}}}},
+           {"procedure",
+            {{"refit", r.map ? "map" : "coulomb"},
+             {"solver", r.solver_report},
+             {"hold", to_string(config.simulation.hold)},
+             {"scored_after_driver_filter", config.simulation.driver_filter}}},
+           {"logs", logs},
+           {"config", config.source},
+           {"joint_packs", joint_packs},
+           {"notes", notes}},
+          models::PackKind::arm));
 }
 
 std::string arm_refit_summary(const ArmRefitResult& r) {

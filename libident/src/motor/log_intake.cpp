@@ -78,7 +78,8 @@ UnusableLog::UnusableLog(const std::string& file, const std::string& problem,
     : InputError(file, 0, problem), screening_(std::move(screening)) {}
 
 SkippedLog skipped_log(const std::string& argument, const char* role, const InputError& error) {
-  SkippedLog s{argument, role, std::nullopt, {}, std::string(error.what())};
+  SkippedLog s{argument,     role,        std::nullopt, {}, std::string(error.what()),
+               error.file(), error.line()};
   if (const auto* u = dynamic_cast<const UnusableLog*>(&error)) {
     const LogScreening& sc = u->screening();
     s.usable_s = sc.duration_s - sc.excluded_s;

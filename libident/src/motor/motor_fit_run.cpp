@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/pack_file.hpp"
@@ -40,11 +41,21 @@ void add_skipped(nlohmann::json& logs, const std::vector<SkippedLog>& skipped) {
   }
 }
 
-/// Refuses a fit left with no usable fit log, with the table of what was skipped.
+/// Refuses a fit left with no usable fit log, with the table of what was skipped; the error
+/// names the first skipped fit log's file and line (the only one, when one log was given).
 void require_fit_logs(bool any, const std::vector<SkippedLog>& skipped) {
-  if (!any)
-    throw std::runtime_error("no fit log is usable, so nothing was fitted and no pack written\n" +
-                             skipped_table(skipped));
+  if (any) return;
+  std::string file;
+  long line = 0;
+  for (const auto& s : skipped)
+    if (s.role == "fit") {
+      file = s.file;
+      line = s.line;
+      break;
+    }
+  throw InputError(
+      file, line,
+      "no fit log is usable, so nothing was fitted and no pack written\n" + skipped_table(skipped));
 }
 
 nlohmann::json logs_json(const std::vector<PreparedLog>& logs, const char* role) {
@@ -181,7 +192,14 @@ MotorFitOutcome run_arm_refit(ArmRefitRequest r) {
   for (const auto* list : {&fit_screens, &val_screens})
     for (const auto& sc : *list) summary += screening_text(sc);
   if (!summary.empty()) summary = "screening:\n" + summary;
-  return {arm_pack(result, r.config, r.provenance, logs),
+  nlohmann::json joint_packs = nlohmann::json::array();
+  for (const auto& [joint, path, pack] :
+       {std::tuple{"shoulder", &r.shoulder_pack, &shoulder}, {"elbow", &r.elbow_pack, &elbow}})
+    joint_packs.push_back(
+        {{"joint", joint},
+         {"path", *path},
+         {"poor", pack->value("quality", nlohmann::json::object()).value("poor", false)}});
+  return {arm_pack(result, r.config, r.provenance, logs, joint_packs),
           summary + arm_refit_summary(result) + skipped_table(skipped)};
 }
 

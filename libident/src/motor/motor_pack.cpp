@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "axo/ident/base/pack_quality.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/models/pack/motor_parameter_table.hpp"
 #include "axo/models/pack/pack_envelope.hpp"
@@ -241,7 +242,8 @@ nlohmann::json joint_motor_pack(const JointFitResult& r, const std::optional<One
           {"one_stage_validation_nmse", os->validation.pooled_nmse},
           {"one_stage_beats_two_stage", os->validation.pooled_nmse > r.validation.pooled_nmse}};
   }
-  return models::seal(pack_envelope(prov, models::PackKind::joint_motor), pack);
+  return models::seal(pack_envelope(prov, models::PackKind::joint_motor),
+                      with_quality(pack, models::PackKind::joint_motor));
 }
 
 std::string joint_fit_summary(const JointFitResult& r, const std::optional<OneStageResult>& os) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "axo/ident/base/pack_quality.hpp"
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/muscle/kincom_zero_readings.hpp"
 #include "axo/ident/muscle/muscle_polish.hpp"
@@ -216,21 +217,22 @@ nlohmann::json muscle_pack(const ReferenceMuscleObjective& problem, const Calibr
   nlohmann::json notes = pack_notes(run, s, best, unc, at_bound);
   const nlohmann::json zero_readings = zero_readings_record(fast, best, notes);
   return models::seal(pack_envelope(prov, models::PackKind::muscle),
-                      {{"parameters", models::to_json(parameters)},
-                       {"std_error", unc.std_error},
-                       {"conditional_std_error", unc.conditional},
-                       {"poorly_identifiable", unc.poorly},
-                       {"strongly_correlated", unc.correlated},
-                       {"spread_over_starts", spread_over_starts(setup, run)},
-                       {"at_bound", at_bound},
-                       {"objective_mse_Nm2", best.best.objective},
-                       {"kincom_zero_readings", zero_readings},
-                       {"fit", exercise_scores(problem, best, true)},
-                       {"validation", exercise_scores(problem, best, false)},
-                       {"alignment", alignment_record(problem)},
-                       {"convergence", convergence_record(best)},
-                       {"optimizer", optimizer_record(s)},
-                       {"notes", notes}});
+                      with_quality({{"parameters", models::to_json(parameters)},
+                                    {"std_error", unc.std_error},
+                                    {"conditional_std_error", unc.conditional},
+                                    {"poorly_identifiable", unc.poorly},
+                                    {"strongly_correlated", unc.correlated},
+                                    {"spread_over_starts", spread_over_starts(setup, run)},
+                                    {"at_bound", at_bound},
+                                    {"objective_mse_Nm2", best.best.objective},
+                                    {"kincom_zero_readings", zero_readings},
+                                    {"fit", exercise_scores(problem, best, true)},
+                                    {"validation", exercise_scores(problem, best, false)},
+                                    {"alignment", alignment_record(problem)},
+                                    {"convergence", convergence_record(best)},
+                                    {"optimizer", optimizer_record(s)},
+                                    {"notes", notes}},
+                                   models::PackKind::muscle));
 }
 
 }  // namespace axo::ident

@@ -35,7 +35,7 @@ MusclePrior muscle_prior_from_packs(const std::vector<std::string>& paths,
                                     const MuscleModelSetup& setup) {
   std::vector<runtime::MuscleRuntimeConfig> configs;
   for (const std::string& path : paths) {
-    const auto c = runtime::load_muscle_pack(read_pack_file(path), path);
+    const auto c = runtime::load_muscle_pack(read_pack_file(path), path, runtime::offline_study());
     for (models::Muscle m : setup.muscles) {
       const bool has =
           std::any_of(c->muscles.begin(), c->muscles.end(),

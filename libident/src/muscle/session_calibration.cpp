@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "axo/ident/base/pack_quality.hpp"
 #include "axo/ident/io/atomic_file.hpp"
 #include "axo/ident/io/input_error.hpp"
 #include "axo/ident/io/output_guard.hpp"
@@ -92,9 +93,10 @@ void tell_result(const CalibrationRun& run, const nlohmann::json& pack,
   const auto nmse_text = [](const nlohmann::json& v) {
     return v.is_number() ? printf_text("%.4f", v.get<double>()) : std::string("none");
   };
-  say(printf_text("best objective %.5g N^2 m^2 (start %d); fit NMSE %s, validation NMSE %s",
-                  run.starts[run.best].best.objective, run.starts[run.best].start,
-                  nmse_text(pack["fit"]["nmse"]).c_str(),
+  // Starts numbered from 1, as the progress lines number them ("start 1/4").
+  say(printf_text("best objective %.5g N^2 m^2 (start %d of %zu); fit NMSE %s, validation NMSE %s",
+                  run.starts[run.best].best.objective, run.starts[run.best].start + 1,
+                  run.starts.size(), nmse_text(pack["fit"]["nmse"]).c_str(),
                   nmse_text(pack["validation"]["nmse"]).c_str()));
   if (const nlohmann::json& z = pack["kincom_zero_readings"];
       z.is_object() && z["zero_samples"].get<std::size_t>() > 0)
@@ -103,6 +105,28 @@ void tell_result(const CalibrationRun& run, const nlohmann::json& pack,
                     "objective; MSE where it read %.4g N^2 m^2",
                     100 * z["fraction"].get<double>(), z["fit_mse_at_zeros_Nm2"].get<double>(),
                     z["fit_mse_where_read_Nm2"].get<double>()));
+}
+
+/// The finished calibration's pack: written (and the checkpoint removed, a rerun computes afresh)
+/// unless it is poor and not accepted; then the finished starts stay in the checkpoint (written
+/// after each start), so the same command with --accept-poor writes the pack at once.
+SessionCalibrationOutcome finish(const SessionCalibrationRequest& r, const CalibrationRun& run,
+                                 const nlohmann::json& pack, const std::string& checkpoint_path,
+                                 bool spread, const std::function<void(const std::string&)>& say) {
+  const PackQuality quality = assess_pack_quality(pack, models::PackKind::muscle);
+  const bool write = !quality.poor || r.accept_poor;
+  if (write) {
+    write_file_atomically(r.out, pack.dump(2) + "\n");
+    if (spread)
+      remove_start_checkpoints(checkpoint_path);
+    else
+      std::filesystem::remove(checkpoint_path);
+  }
+  tell_result(run, pack, say);
+  const std::string verdict = quality_verdict_line(quality, write);
+  if (write) say("wrote " + r.out);
+  say(write ? verdict : verdict + " (the finished calibration is kept in " + checkpoint_path + ")");
+  return {false, "", !write, verdict};
 }
 
 }  // namespace
@@ -175,19 +199,10 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
   if (spread && run.resumed_from > 0)
     tell(printf_text("resumed: %d finished start%s, read from %s", run.resumed_from,
                      run.resumed_from == 1 ? "" : "s", checkpoint_path.c_str()));
-  if (run.interrupted) return {true, interruption_text(run, s, checkpoint_path)};
+  if (run.interrupted) return {true, interruption_text(run, s, checkpoint_path), false, ""};
   if (!root) return {};  // rank 0 writes the pack
   const Provenance prov{"axo-fit-muscle", r.command, iso_time_now(), inputs};
-  const nlohmann::json pack = muscle_pack(problem, run, s, prov);
-  write_file_atomically(r.out, pack.dump(2) + "\n");
-  // The run is finished: a rerun computes afresh.
-  if (spread)
-    remove_start_checkpoints(checkpoint_path);
-  else
-    std::filesystem::remove(checkpoint_path);
-  tell_result(run, pack, say);
-  say("wrote " + r.out);
-  return {};
+  return finish(r, run, muscle_pack(problem, run, s, prov), checkpoint_path, spread, say);
 }
 
 }  // namespace axo::ident

@@ -174,7 +174,7 @@ PackValidation muscle_validation(const std::string& pack_path, const nlohmann::j
                                    kTorqueRequirement);
   runtime::MuscleConfigPtr cfg;
   try {
-    cfg = runtime::load_muscle_pack(v.pack, pack_path);
+    cfg = runtime::load_muscle_pack(v.pack, pack_path, runtime::offline_study());
   } catch (const runtime::PackError& e) {
     throw InputError(pack_path, 0, std::string(e.what()).substr(pack_path.size() + 2));
   }

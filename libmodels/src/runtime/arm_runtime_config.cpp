@@ -6,6 +6,17 @@ namespace axo::runtime {
 
 void check_pack_trust(const nlohmann::json& pack, const std::string& source,
                       const PackTrust& trust) {
+  // A pack its fitter judged poor (written only with --accept-poor) is not run unless allowed.
+  if (!trust.allow_poor && pack.is_object() && pack.contains("quality") &&
+      pack["quality"].is_object() && pack["quality"].value("poor", false)) {
+    std::string why;
+    if (pack["quality"].contains("reasons") && pack["quality"]["reasons"].is_array())
+      for (const auto& r : pack["quality"]["reasons"])
+        if (r.is_string()) why += (why.empty() ? "" : "; ") + r.get<std::string>();
+    throw PackError(source + ": field 'quality': the fitter marked this pack poor (" +
+                    (why.empty() ? std::string("no reason recorded") : why) +
+                    "); it is not run unless allowed (axo-arm --allow-poor-pack)");
+  }
   if (!trust.key) return;
   const models::SignatureStatus st = models::pack_signature_status(pack, trust.key);
   if (st == models::SignatureStatus::valid) return;

@@ -227,7 +227,7 @@ TEST(MotorFitRefusals, WrongJointSwappedPairAndAFailedValidationRun) {
   }
   {
     // A failed validation run is skipped (not scored), named in the table, and the fit goes on.
-    const auto r = test::run_command(fit + " joint --joint shoulder --fit " +
+    const auto r = test::run_command(fit + " joint --joint shoulder --accept-poor --fit " +
                                      real("shoulder/motor1_rs_60_0.1.log") + " --validate " +
                                      real("shoulder/motor1_s_sin_no_2.log") + " --out " + out);
     EXPECT_EQ(r.exit_code(), 0) << r.output;
@@ -237,13 +237,14 @@ TEST(MotorFitRefusals, WrongJointSwappedPairAndAFailedValidationRun) {
     EXPECT_NE(r.output.find("failed run", table), std::string::npos) << r.output;
     std::filesystem::remove(out);
   }
-  // A right pairing fits; the same pair swapped is refused before any fitting.
+  // A right pairing fits; the same pair swapped is refused before any fitting. One log per joint
+  // makes poor packs (the viscous term on its bound): accepted, this is about the pairing.
   const std::string sh = dir / "s.json", el = dir / "e.json";
-  ASSERT_EQ(test::run_command(fit + " joint --joint shoulder --fit " +
+  ASSERT_EQ(test::run_command(fit + " joint --joint shoulder --accept-poor --fit " +
                               real("shoulder/motor1_rs_60_0.1.log") + " --out " + sh)
                 .exit_code(),
             0);
-  ASSERT_EQ(test::run_command(fit + " joint --joint elbow --fit " +
+  ASSERT_EQ(test::run_command(fit + " joint --joint elbow --accept-poor --fit " +
                               real("elbow/motor1_rs_60_0.2.log") + " --out " + el)
                 .exit_code(),
             0);
@@ -256,9 +257,9 @@ TEST(MotorFitRefusals, WrongJointSwappedPairAndAFailedValidationRun) {
   EXPECT_NE(swapped.output.find("no fit log is usable"), std::string::npos) << swapped.output;
   EXPECT_NE(swapped.output.find("the pair looks swapped"), std::string::npos) << swapped.output;
   EXPECT_FALSE(std::filesystem::exists(out));
-  const auto right =
-      test::run_command(fit + " arm --shoulder " + sh + " --elbow " + el + " --fit " + both +
-                        "motor2_both_sine.log:" + both + "motor1_both_sine.log --out " + out);
+  const auto right = test::run_command(fit + " arm --accept-poor --shoulder " + sh + " --elbow " +
+                                       el + " --fit " + both + "motor2_both_sine.log:" + both +
+                                       "motor1_both_sine.log --out " + out);
   EXPECT_EQ(right.exit_code(), 0) << right.output;
   // axo-validate refuses the failed run too; --no-screen scores it (the user's override).
   const auto refused =
@@ -266,9 +267,9 @@ TEST(MotorFitRefusals, WrongJointSwappedPairAndAFailedValidationRun) {
                         real("shoulder/motor1_s_sin_no_2.log") + " --out " + (dir / "rep"));
   EXPECT_EQ(refused.exit_code(), 1) << refused.output;
   EXPECT_NE(refused.output.find("failed run"), std::string::npos) << refused.output;
-  const auto overridden =
-      test::run_command(fit + " joint --joint shoulder --no-screen --method one-stage --fit " +
-                        real("shoulder/motor1_rs_60_0.1.log") + " --validate " +
-                        real("shoulder/motor1_s_sin_no_2.log") + " --out " + out);
+  const auto overridden = test::run_command(
+      fit + " joint --joint shoulder --no-screen --method one-stage --accept-poor --fit " +
+      real("shoulder/motor1_rs_60_0.1.log") + " --validate " +
+      real("shoulder/motor1_s_sin_no_2.log") + " --out " + out);
   EXPECT_EQ(overridden.exit_code(), 0) << overridden.output;
 }

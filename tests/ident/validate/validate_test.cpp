@@ -179,8 +179,8 @@ TEST(Validate, ReportOpensInHeadlessChromiumWithEveryPlotDrawn) {
   // Two calibrations side by side: the one-stage pack against a two-stage one on the same log.
   const std::string e = kData + "/elbow/motor1_";
   const std::string two = (t.path() / "elbow-two-stage.pack.json").string();
-  ASSERT_EQ(run(kBin + "axo-fit-motor joint --joint elbow --method two-stage --fit " + e +
-                    "rs_60_0.1.log " + e + "sw_60_0.2.log --out " + two,
+  ASSERT_EQ(run(kBin + "axo-fit-motor joint --joint elbow --method two-stage --accept-poor --fit " +
+                    e + "rs_60_0.1.log " + e + "sw_60_0.2.log --out " + two,
                 &log),
             0)
       << log;

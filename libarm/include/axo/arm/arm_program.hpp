@@ -44,6 +44,7 @@ namespace axo::arm {
 struct PackPaths {
   std::string arm, muscle;  ///< muscle may be empty
   std::optional<models::PublicKey> trust;
+  bool allow_poor{false};  ///< run packs marked poor (runtime::PackTrust::allow_poor)
 };
 
 struct LoadedPacks {

@@ -6,6 +6,9 @@
 // the field. The safety limits (safety_limits.hpp) are not part of it: they are compiled in, and
 // no pack can raise them.
 //
+// Quality: a pack its fitter marked poor (`quality.poor`: validation below the requirement,
+// parameters on a bound or not determined) is refused unless the PackTrust allows it.
+//
 // Trust: with a PackTrust holding a public key, every loader also refuses a pack that is unsigned,
 // whose signature does not verify, or that another key signed (pack_signature.hpp); without one,
 // signatures are not required.
@@ -23,12 +26,20 @@
 
 namespace axo::runtime {
 
-/// Which packs the runtime accepts: any sealed pack (no key), or only packs signed by `key`.
+/// Which packs the runtime accepts: any sealed pack (no key), or only packs signed by `key`; and
+/// never a pack its fitter marked poor (`quality.poor`, written only with --accept-poor) unless
+/// `allow_poor` (axo-arm's --allow-poor-pack).
 struct PackTrust {
   std::optional<models::PublicKey> key;
+  bool allow_poor{false};
 };
 
-/// Throws PackError naming `signature` when `trust` has a key and the pack is not signed by it.
+/// What the offline tools pass (validation, simulation, priors, Python): any sealed pack, poor ones
+/// included. They study packs; only the arm runs them.
+inline PackTrust offline_study() { return {std::nullopt, true}; }
+
+/// Throws PackError naming `quality` when the pack is marked poor and `trust` does not allow it,
+/// and naming `signature` when `trust` has a key and the pack is not signed by it.
 void check_pack_trust(const nlohmann::json& pack, const std::string& source,
                       const PackTrust& trust);
 

@@ -10,10 +10,13 @@
 
 namespace axo::ident {
 
-/// `logs`: the screening of each channel (recorded as the pack's `logs`).
+/// `logs`: the screening of each channel (recorded as the pack's `logs`); `joint_packs`: the joint
+/// packs the refit started from, each {joint, path, poor} (a refit on a poor one is poor too,
+/// pack_quality.hpp).
 nlohmann::json arm_pack(const ArmRefitResult& r, const MotorFitConfig& config,
                         const Provenance& provenance,
-                        const nlohmann::json& logs = nlohmann::json::array());
+                        const nlohmann::json& logs = nlohmann::json::array(),
+                        const nlohmann::json& joint_packs = nlohmann::json::array());
 std::string arm_refit_summary(const ArmRefitResult& r);
 
 }  // namespace axo::ident

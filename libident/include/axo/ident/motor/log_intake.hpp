@@ -24,7 +24,7 @@
 namespace axo::ident {
 
 /// Joint-fit log arguments with each folder replaced by its `motor1_*.log` files. Throws
-/// InputError naming a folder that holds none, or a folder given a window (FOLDER@START:END).
+/// InputError naming a folder that holds none, or a folder given a window ("FOLDER@START:END").
 std::vector<std::string> joint_log_arguments(const std::vector<std::string>& args);
 
 /// Arm-refit pair arguments with each folder replaced by its `motor2_X.log:motor1_X.log` pairs.
@@ -38,6 +38,8 @@ struct SkippedLog {
   std::optional<double> usable_s;     ///< after the screening; unset when it was not screened
   std::vector<std::string> findings;  ///< the screening's kinds of finding, once each
   std::string why;                    ///< the problem, as the error said it
+  std::string file;                   ///< the file the error names, and its line (0: none)
+  long line{0};
 };
 
 /// A log that the screening left nothing usable in: an InputError that carries the screening,

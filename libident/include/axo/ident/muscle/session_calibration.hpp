@@ -27,6 +27,9 @@ struct SessionCalibrationRequest {
   /// per start)
   std::string checkpoint;
   bool restart{false};  ///< discard an existing checkpoint first
+  /// Write the pack even when it is poor (pack_quality.hpp), marked so; without it a poor pack is
+  /// not written and the finished calibration stays in the checkpoint.
+  bool accept_poor{false};
   bool quiet{false};    ///< no progress lines
   std::string command;  ///< recorded in the pack (leave out what the result does not depend on)
   /// The processes the starts are spread over (null: this one alone). Under a job of several,
@@ -38,6 +41,9 @@ struct SessionCalibrationOutcome {
   bool interrupted{false};
   /// When interrupted: what was kept and how to go on, in words (for stderr).
   std::string interruption;
+  /// The pack was poor and not written (no accept_poor); `verdict` says why.
+  bool poor_not_written{false};
+  std::string verdict;  ///< the closing verdict line (quality_verdict_line), also said
 };
 
 /// Runs the request; `say` receives each line for stdout (the alignment of each exercise, a

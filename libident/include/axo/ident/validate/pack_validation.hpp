@@ -12,14 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "axo/ident/base/requirements.hpp"
 #include "axo/ident/motor/log_screening.hpp"
 #include "axo/ident/muscle/kincom_alignment.hpp"
 #include "axo/models/pack/pack_envelope.hpp"
 
 namespace axo::ident {
-
-inline constexpr double kMechanicalRequirement = 0.8;  ///< thesis 3.2.2
-inline constexpr double kTorqueRequirement = 0.75;     ///< thesis 3.2.3
 
 struct ValidatedRecord {
   std::string name;
