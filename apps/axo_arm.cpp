@@ -277,8 +277,8 @@ int run(const Options& o) {
     link_ptr = open_link(o, packs, wiring, refused);
     if (!refused.empty()) {
       link_ptr->send_zero();
-      std::cerr << "axo-arm: refused, the drivers stay off: " << refused << "\n";
-      return 1;
+      return cli::report_failure(o.json, "axo-arm", "refused, the drivers stay off: " + refused,
+                                 cli::kBadInput);
     }
     std::unique_ptr<arm::JointTrajectory> traj;
     if (!o.trajectory.empty()) {
@@ -302,8 +302,7 @@ int run(const Options& o) {
     return arm::run_supervised(frame, control, say);
   } catch (const std::exception& e) {
     if (link_ptr) link_ptr->send_zero();
-    std::cerr << "axo-arm: " << e.what() << "\n";
-    return 1;
+    return cli::report_failure(o.json, "axo-arm", e.what(), cli::kBadInput);
   }
 }
 

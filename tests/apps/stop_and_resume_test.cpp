@@ -242,6 +242,53 @@ TEST(StopAndResume, AnEditedKinComValueAnEditedEmgFileOrAChangedOptionRefuseTheR
   EXPECT_FALSE(fs::exists(checkpoint)) << "a finished run keeps no checkpoint";
 }
 
+TEST(StopAndResume, ACopiedSessionResumesAndAnEditedCheckpointIsRefused) {
+  TempDir t("content");
+  const std::string session = copy_wearer(t), out = t / "pack.json";
+  const std::string checkpoint = out + ".checkpoint.json";
+  leave_checkpoint(short_run(session, out), checkpoint, t);
+  // The same data in another folder, reached by another path: the same calibration, resumed.
+  const fs::path copy = t.path() / "elsewhere" / "copy";
+  fs::create_directories(copy.parent_path());
+  fs::copy(fs::path(session).parent_path(), copy, fs::copy_options::recursive);
+  {
+    Child c(short_run((copy / "session.json").string(), out), t.path().string(), "copied");
+    wait_for_file(t / "copied.out", 5);
+    for (int i = 0;
+         i < 500 && axo::test::slurp(t / "copied.out").find("resumed") == std::string::npos; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    EXPECT_NE(axo::test::slurp(t / "copied.out").find("resumed:"), std::string::npos)
+        << axo::test::slurp(t / "copied.out") << c.err();
+    c.signal(SIGINT);
+    EXPECT_EQ(c.wait(), 130) << c.err();
+  }
+  // A start's point moved out of its bounds and its objective lowered, the identity intact.
+  nlohmann::json c = nlohmann::json::parse(axo::test::slurp(checkpoint));
+  ASSERT_FALSE(c["starts"].empty());
+  const nlohmann::json original = c;
+  c["starts"][0]["x"][4] = 1e9;
+  c["starts"][0]["objective"] = 0.001;
+  std::ofstream(checkpoint) << c.dump();
+  {
+    const auto [code, log] = run(short_run(session, out), t, "edited");
+    EXPECT_EQ(code, 1) << log;
+    EXPECT_NE(log.find("start 1: biceps.L_max_mm = 1e+09 is outside its bounds [200, 900]"),
+              std::string::npos)
+        << log;
+    EXPECT_NE(log.find("--restart"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // Only the objective edited: recomputed from the point, it disagrees.
+  c = original;
+  c["starts"][0]["objective"] = 0.001;
+  std::ofstream(checkpoint) << c.dump();
+  const auto [code, log] = run(short_run(session, out), t, "objective");
+  EXPECT_EQ(code, 1) << log;
+  EXPECT_NE(log.find("records the objective 0.001 N^2 m^2, its point gives"), std::string::npos)
+      << log;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(StopAndResume, ACorruptCheckpointIsRefusedBeforeTheAlignment) {
   TempDir t("corrupt");
   const std::string out = t / "pack.json";

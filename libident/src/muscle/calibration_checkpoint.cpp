@@ -92,8 +92,11 @@ using namespace detail;
 nlohmann::json calibration_identity(const CalibrationRunSettings& s, const std::string& model,
                                     bool thesis_emg_mode, const nlohmann::json& configuration,
                                     const std::vector<models::PackInput>& input_files) {
-  nlohmann::json inputs = nlohmann::json::object();
-  for (const auto& in : input_files) inputs[in.path] = in.sha256;
+  // In the order the files are read (the manifest, its exercises' files as it lists them, the
+  // configuration, the priors), matched by content: the same data reached by another path or
+  // copied to another folder is the same calibration. The path is kept for the messages only.
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const auto& in : input_files) inputs.push_back({{"path", in.path}, {"sha256", in.sha256}});
   return {{"tool_version", AXO_VERSION},
           {"model", model},
           {"emg_mode", thesis_emg_mode ? "thesis" : "causal"},
@@ -109,17 +112,18 @@ std::vector<std::string> identity_differences(const nlohmann::json& before,
     return j.is_object() && j.contains(k) ? j[k] : nlohmann::json();
   };
   const auto in0 = get(before, "inputs"), in1 = get(now, "inputs");
-  if (in1.is_object())
-    for (const auto& [path, sha] : in1.items()) {
-      if (!in0.is_object() || !in0.contains(path))
-        out.push_back("input file " + path + " was not an input of the checkpointed run");
-      else if (in0[path] != sha)
-        out.push_back("input file " + path + " changed since the checkpoint (its SHA-256 differs)");
-    }
-  if (in0.is_object())
-    for (const auto& [path, sha] : in0.items())
-      if (!in1.is_object() || !in1.contains(path))
-        out.push_back("input file " + path + " of the checkpointed run is not an input now");
+  const std::size_t n0 = in0.is_array() ? in0.size() : 0, n1 = in1.is_array() ? in1.size() : 0;
+  for (std::size_t k = 0; k < std::min(n0, n1); ++k)
+    if (in0[k].value("sha256", "") != in1[k].value("sha256", ""))
+      out.push_back("input file " + in1[k].value("path", std::string("?")) +
+                    " changed since the checkpoint (its SHA-256 differs from that of " +
+                    in0[k].value("path", std::string("?")) + " then)");
+  for (std::size_t k = n1; k < n0; ++k)
+    out.push_back("input file " + in0[k].value("path", std::string("?")) +
+                  " of the checkpointed run is not an input now");
+  for (std::size_t k = n0; k < n1; ++k)
+    out.push_back("input file " + in1[k].value("path", std::string("?")) +
+                  " was not an input of the checkpointed run");
   for (const char* k : {"tool_version", "model", "emg_mode"})
     if (get(before, k) != get(now, k))
       out.push_back(std::string(k == std::string("tool_version") ? "the tool's version"
@@ -203,6 +207,85 @@ CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
     throw damaged(e.what());
   }
   return out;
+}
+
+namespace {
+
+std::string number_text(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+/// Throws the checkpoint's refusal: what is wrong, and that it is not used.
+[[noreturn]] void refuse_state(const std::string& path, const std::string& what) {
+  throw InputError(path, 0,
+                   what +
+                       ": the checkpoint was edited or damaged and is not used; run with "
+                       "--restart to discard it and start afresh");
+}
+
+/// One start's point and objective: finite, the problem's size, within its bounds.
+void check_start(const std::string& path, const StartResult& r, const LeastSquaresProblem& p,
+                 const std::vector<double>& lo, const std::vector<double>& hi) {
+  const std::string where = "start " + std::to_string(r.start + 1);
+  if (r.x.size() != p.dimension())
+    refuse_state(path, where + " has " + std::to_string(r.x.size()) + " parameter values, the " +
+                           "model " + std::to_string(p.dimension()));
+  const std::vector<std::string> names = p.parameter_names();
+  for (std::size_t k = 0; k < r.x.size(); ++k) {
+    const std::string name = k < names.size() ? names[k] : "x[" + std::to_string(k) + "]";
+    if (!std::isfinite(r.x[k])) refuse_state(path, where + ": " + name + " is not finite");
+    const double slack = 1e-9 * std::max(1.0, std::abs(hi[k] - lo[k]));
+    if (r.x[k] < lo[k] - slack || r.x[k] > hi[k] + slack)
+      refuse_state(path, where + ": " + name + " = " + number_text(r.x[k]) +
+                             " is outside its bounds [" + number_text(lo[k]) + ", " +
+                             number_text(hi[k]) + "]");
+  }
+  // An objective may be infinite (a start that found no feasible point), never NaN.
+  if (std::isnan(r.best.objective) || std::isnan(r.best.violation) || r.best.violation < 0)
+    refuse_state(path, where + ": its objective is not a number");
+}
+
+/// Every number in `j` (objects and arrays walked) finite; nulls (infinities) are allowed.
+bool all_finite(const nlohmann::json& j) {
+  if (j.is_number()) return std::isfinite(j.get<double>());
+  if (j.is_array() || j.is_object())
+    for (const auto& v : j)
+      if (!all_finite(v)) return false;
+  return true;
+}
+
+}  // namespace
+
+void check_resumed_state(const CalibrationCheckpoint& c, const LeastSquaresProblem& problem,
+                         double relative_tolerance) {
+  const std::vector<double> lo = problem.lower(), hi = problem.upper();
+  for (const auto& r : c.finished) check_start(c.path, r, problem, lo, hi);
+  if (c.partial.is_object()) {
+    if (!c.partial["result"].is_null())
+      check_start(c.path, from_json(c.partial["result"]), problem, lo, hi);
+    if (!all_finite(c.partial["state"]))
+      refuse_state(c.path, "the state of start " +
+                               std::to_string(c.partial.value("start", -1) + 1) +
+                               " under way holds a number that is not finite");
+  }
+  if (c.finished.empty()) return;
+  std::size_t b = 0;
+  for (std::size_t k = 1; k < c.finished.size(); ++k)
+    if (better(c.finished[k].best, c.finished[b].best)) b = k;
+  const StartResult& best = c.finished[b];
+  const double* x = best.x.data();
+  Evaluation e;
+  problem.evaluate(&x, 1, &e);
+  const double recorded = best.best.objective;
+  const bool same = e.objective == recorded ||
+                    std::abs(e.objective - recorded) <=
+                        relative_tolerance * std::max(std::abs(e.objective), 1e-300);
+  if (!same)
+    refuse_state(c.path, "start " + std::to_string(best.start + 1) + " records the objective " +
+                             number_text(recorded) + " N^2 m^2, its point gives " +
+                             number_text(e.objective));
 }
 
 std::string checkpoint_summary(const CalibrationCheckpoint& c) {

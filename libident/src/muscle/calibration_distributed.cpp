@@ -41,6 +41,7 @@ nlohmann::json run_own_starts(const MuscleOptimizerAdaptor& problem,
     for (int k = d.rank(); k < s.starts; k += d.size()) {
       const std::string path = folder.empty() ? "" : start_checkpoint_path(folder, k);
       const CalibrationCheckpoint c = read_calibration_checkpoint(path, identity);
+      check_resumed_state(c, problem);  // what was read back is checked before it is trusted
       if (!c.finished.empty()) {
         if (c.finished.size() != 1 || c.finished[0].start != k)
           throw InputError(path, 0,

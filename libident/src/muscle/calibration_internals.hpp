@@ -17,7 +17,7 @@ namespace axo::ident::detail {
 
 /// The checkpoint format this tool writes and reads (3: a start under way is its algorithm's index,
 /// state and the result before it, whatever the method).
-inline constexpr int kCheckpointVersion = 3;
+inline constexpr int kCheckpointVersion = 4;  ///< 4: inputs matched by content, in order
 
 /// What one start needs besides the problem: the stop flag and where its progress goes.
 struct StartContext {

@@ -12,6 +12,8 @@
 #include "axo/ident/io/provenance.hpp"
 #include "axo/ident/io/session_manifest.hpp"
 #include "axo/ident/io/value_checks.hpp"
+#include "axo/ident/muscle/calibration_checkpoint.hpp"
+#include "axo/ident/muscle/muscle_optimizer_adaptor.hpp"
 #include "axo/ident/muscle/muscle_pack.hpp"
 #include "axo/ident/muscle/muscle_prior.hpp"
 #include "axo/ident/run/interrupt.hpp"
@@ -192,6 +194,11 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
     tell(printf_text("%d starts over %d processes (start k on rank k mod %d)", s.starts, d.size(),
                      d.size()));
   const ReferenceMuscleObjective problem(data);
+  if (!resume.finished.empty() || resume.partial.is_object()) {
+    // What was read back is checked against the data before it is trusted.
+    const FastMuscleObjective fast(data);
+    check_resumed_state(resume, MuscleOptimizerAdaptor(fast, data.setup));
+  }
   const CalibrationRun run =
       spread ? run_calibration_distributed(problem, s, checkpoint_path, identity, d, stop_flag(),
                                            progress_mode_for(2, r.quiet))

@@ -93,21 +93,34 @@ TEST(CheckpointIdentity, NamesEveryChangeInWords) {
   EXPECT_TRUE(identity_differences(identity(1, "bb"), identity(1, "bb")).empty());
   const auto d = identity_differences(identity(1, "bb"), identity(2, "cc"));
   ASSERT_EQ(d.size(), 2u);
-  EXPECT_EQ(d[0], "input file s/k.txt changed since the checkpoint (its SHA-256 differs)");
+  EXPECT_EQ(d[0],
+            "input file s/k.txt changed since the checkpoint (its SHA-256 differs from that of "
+            "s/k.txt then)");
   EXPECT_EQ(d[1], "optimizer setting 'seed': 1 in the checkpoint, 2 now");
   auto other = identity(1, "bb");
   other["configuration"]["alignment"]["max_lag_s"] = 3;
   other["tool_version"] = "9.9.9";
-  other["inputs"].erase("s/k.txt");
-  other["inputs"]["s/new.txt"] = "dd";
+  other["inputs"].push_back({{"path", "s/new.txt"}, {"sha256", "dd"}});
   const auto e = identity_differences(identity(1, "bb"), other);
-  ASSERT_EQ(e.size(), 4u);
+  ASSERT_EQ(e.size(), 3u);
   EXPECT_EQ(e[0], "input file s/new.txt was not an input of the checkpointed run");
-  EXPECT_EQ(e[1], "input file s/k.txt of the checkpointed run is not an input now");
-  EXPECT_EQ(e[2].rfind("the tool's version: ", 0), 0u) << e[2];
-  EXPECT_EQ(e[3],
+  EXPECT_EQ(e[1].rfind("the tool's version: ", 0), 0u) << e[1];
+  EXPECT_EQ(e[2],
             "the configuration (configs/fit-muscle.json merged with --config) differs at "
             "/alignment/max_lag_s");
+}
+
+TEST(CheckpointIdentity, TheSameContentUnderOtherPathsIsTheSameCalibration) {
+  CalibrationRunSettings s = default_calibration_settings("cmaes-lm", "2-muscle");
+  const auto here =
+      calibration_identity(s, "2-muscle", false, {}, {{"s/session.json", "aa"}, {"s/k.txt", "bb"}});
+  const auto copied = calibration_identity(
+      s, "2-muscle", false, {}, {{"/elsewhere/copy/session.json", "aa"}, {"../copy/k.txt", "bb"}});
+  EXPECT_TRUE(identity_differences(here, copied).empty());
+  // The same files in another order are another calibration (the order is the manifest's).
+  const auto swapped =
+      calibration_identity(s, "2-muscle", false, {}, {{"s/k.txt", "bb"}, {"s/session.json", "aa"}});
+  EXPECT_EQ(identity_differences(here, swapped).size(), 2u);
 }
 
 TEST(CheckpointIdentity, ThreadsAreNotPartOfIt) {

@@ -10,6 +10,7 @@
 
 #include "axo/ident/muscle/calibration_settings.hpp"
 #include "axo/ident/muscle/calibration_start_result.hpp"
+#include "axo/ident/optim/problem.hpp"
 #include "axo/models/pack/pack_envelope.hpp"
 
 namespace axo::ident {
@@ -40,6 +41,14 @@ struct CalibrationCheckpoint {
 /// option, the configuration, the tool's version) and how to start afresh (--restart).
 CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
                                                   const nlohmann::json& identity);
+
+/// Checks what a checkpoint read back holds before it is trusted: every finished start's point
+/// (and that of a partial start's result) has problem.dimension() finite values within the
+/// problem's bounds, no objective is NaN (infinite: no feasible point was found), the numbers of a partial start's state are finite,
+/// and the best finished start's objective, recomputed from its point, agrees with the recorded
+/// one to `relative_tolerance`. Throws InputError naming the file, the start and the value.
+void check_resumed_state(const CalibrationCheckpoint& c, const LeastSquaresProblem& problem,
+                         double relative_tolerance = 1e-6);
 
 /// What a checkpoint holds, in words ("1 finished start and start 2 at CMA-ES evaluation 4008"),
 /// or "" when it holds nothing.
