@@ -8,7 +8,12 @@ The same C++ core as the command-line tools (``axo-fit-motor``, ``axo-fit-muscle
   :func:`read_session_manifest` (typed records, SI units; bad input raises :class:`InputError`);
 * fits: :func:`fit_motor_joint`, :func:`fit_motor_arm`, :func:`calibrate_muscles` (the commands'
   options, a ``progress`` callback, Ctrl-C raises KeyboardInterrupt), each returning the pack as
-  a dict and, per record, ``measured``, ``modelled`` and ``residual`` series;
+  a dict and, per record, ``measured``, ``modelled`` and ``residual`` series. The callback
+  receives :class:`Progress` objects: ``kind`` "message" for each line the command prints
+  (``text``), "progress" for each update of a progress meter, with the figures the command's
+  progress line shows (``phase``, ``done``, ``budget``, ``units``, ``status``,
+  ``best_objective``, ``rate_per_s``, ``elapsed_s``, ``remaining_s``), at its rate (at most two a
+  second per meter); ``str()`` of either is its text;
 * :func:`validate` (the report's figures and series), :func:`load_pack`, :func:`verify_pack`,
   :func:`seal_pack`;
 * models: :func:`friction_current`, :func:`friction_torque`, :func:`simulate_joint`,
@@ -26,6 +31,7 @@ from ._axo import (  # noqa: F401  (re-exported)
     ComputedTorqueController,
     InputError,
     PackError,
+    Progress,
     TorqueEstimator,
     emg_envelope,
     friction_current,
@@ -57,13 +63,13 @@ git_revision: str = _axo.git_revision
 pack_format: str = _axo.pack_format
 pack_version: int = _axo.pack_version
 
-Progress = Optional[Callable[[str], Any]]
+ProgressCallback = Optional[Callable[[Progress], Any]]
 
 
 def fit_motor_joint(joint: str, fit_logs: Sequence[str], validate_logs: Sequence[str] = (),
                     method: str = "auto", one_stage: bool = True, check_joint: bool = True,
                     screen: bool = True, config: str = "",
-                    progress: Progress = None) -> Dict[str, Any]:
+                    progress: ProgressCallback = None) -> Dict[str, Any]:
     """Fits one joint's friction and motor constants, as ``axo-fit-motor joint`` does.
 
     ``joint`` is "shoulder" or "elbow"; logs may carry ``@START:END`` windows; ``method`` is
@@ -80,7 +86,7 @@ def fit_motor_joint(joint: str, fit_logs: Sequence[str], validate_logs: Sequence
 def fit_motor_arm(shoulder_pack: str, elbow_pack: str, fit_pairs: Sequence[str],
                   validate_pairs: Sequence[str] = (), angle_unit: str = "detect",
                   check_pairs: bool = True, config: str = "",
-                  progress: Progress = None) -> Dict[str, Any]:
+                  progress: ProgressCallback = None) -> Dict[str, Any]:
     """Refits the whole arm from two joint-motor packs, as ``axo-fit-motor arm`` does.
 
     Pairs are ``"SHOULDER_LOG:ELBOW_LOG"``. Returns the same shape as :func:`fit_motor_joint`.
@@ -94,7 +100,7 @@ def calibrate_muscles(session: str, model: str = "2-muscle", method: str = "cmae
                       generations: int = 0, polish_iterations: int = 0, threads: int = 0,
                       emg_mode: str = "causal", config: str = "", out: str = "",
                       checkpoint: str = "", restart: bool = False, prior: Sequence[str] = (),
-                      accept_poor: bool = False, progress: Progress = None) -> Dict[str, Any]:
+                      accept_poor: bool = False, progress: ProgressCallback = None) -> Dict[str, Any]:
     """Calibrates a wearer's Hill muscle parameters, as ``axo-fit-muscle`` does.
 
     ``method`` is one of the command's ``--optimizer`` names (cmaes-lm, pso-lm, pso, nlopt, ...).
@@ -119,7 +125,7 @@ def calibrate_muscles(session: str, model: str = "2-muscle", method: str = "cmae
 
 def validate(packs: Sequence[str], motor_logs: Sequence[str] = (), arm_pairs: Sequence[str] = (),
              sessions: Sequence[str] = (), all_exercises: bool = False,
-             progress: Progress = None) -> List[Dict[str, Any]]:
+             progress: ProgressCallback = None) -> List[Dict[str, Any]]:
     """Scores packs on held-out data, as ``axo-validate`` does (without writing a report).
 
     Returns one dict per pack: ``kind``, ``requirement``, ``pooled_nmse``, ``pooled_rms``,

@@ -194,6 +194,8 @@ py::dict calibrate_muscles(const std::string& session, const std::string& model,
           Result res;
           std::vector<std::string> lines;
           res.outcome = ident::calibrate_session(req, [&](const std::string& line) {
+            // A pack returned, not written: no line names the private temporary file.
+            if (out.empty() && line.rfind("wrote ", 0) == 0) return;
             lines.push_back(line);
             q.push(line);
           });
@@ -279,6 +281,26 @@ py::dict verify_pack(const std::string& path, const std::string& trusted_key_fil
 }  // namespace
 
 void bind_fits(py::module_& m) {
+  py::class_<Progress>(m, "Progress",
+                       "One progress item: kind 'message' (a line the command prints; text) or "
+                       "'progress' (a meter's update: phase, done, budget, units, status, "
+                       "best_objective, rate_per_s, elapsed_s, remaining_s; text is the line a "
+                       "terminal shows). str() gives the text.")
+      .def_property_readonly("kind", [](const Progress& p) { return p.kind; })
+      .def_property_readonly("text", [](const Progress& p) { return p.event.text; })
+      .def_property_readonly("phase", [](const Progress& p) { return p.event.task; })
+      .def_property_readonly("done", [](const Progress& p) { return p.event.done; })
+      .def_property_readonly("budget", [](const Progress& p) { return p.event.budget; })
+      .def_property_readonly("units", [](const Progress& p) { return p.event.units; })
+      .def_property_readonly("status", [](const Progress& p) { return p.event.status; })
+      .def_property_readonly("best_objective",
+                             [](const Progress& p) { return p.event.best_objective; })
+      .def_property_readonly("rate_per_s", [](const Progress& p) { return p.event.rate_per_s; })
+      .def_property_readonly("elapsed_s", [](const Progress& p) { return p.event.elapsed_s; })
+      .def_property_readonly("remaining_s", [](const Progress& p) { return p.event.remaining_s; })
+      .def("__str__", [](const Progress& p) { return p.event.text; })
+      .def("__repr__",
+           [](const Progress& p) { return "<Progress " + p.kind + ": " + p.event.text + ">"; });
   m.def("fit_motor_joint", &fit_motor_joint, py::arg("joint"), py::arg("fit_logs"),
         py::arg("validate_logs") = std::vector<std::string>{}, py::arg("method") = "auto",
         py::arg("one_stage") = true, py::arg("check_joint") = true, py::arg("screen") = true,

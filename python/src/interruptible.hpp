@@ -4,6 +4,11 @@
 // flag (run/interrupt.hpp), waits for the work to unwind (it polls that flag in every optimizer
 // generation, Ceres iteration and simulated tick), clears the flag and raises KeyboardInterrupt.
 // An exception the work throws is re-thrown on the calling thread.
+//
+// The callback receives Progress objects (bound in fits.cpp): kind "message" for each line the
+// command line prints on stdout (text only), kind "progress" for each update of a progress meter
+// (run/progress_meter.hpp: phase, done, budget, units, best objective, rate, elapsed, remaining,
+// at the terminal's rate), delivered in the order they came.
 #pragma once
 
 #include <pybind11/pybind11.h>
@@ -17,37 +22,65 @@
 #include <string>
 
 #include "axo/ident/run/interrupt.hpp"
+#include "axo/ident/run/progress_meter.hpp"
 
 namespace axo::python {
 
 namespace py = pybind11;
 
-/// Progress lines from the worker, delivered on the calling thread.
+/// What the callback receives: a message line, or a meter's update.
+struct Progress {
+  std::string kind;            ///< "message" or "progress"
+  ident::ProgressEvent event;  ///< for a message, only its text
+};
+
+/// Progress from the worker, delivered on the calling thread.
 class ProgressQueue {
  public:
   void push(std::string line) {
+    ident::ProgressEvent e;
+    e.text = std::move(line);
+    push_progress({"message", std::move(e)});
+  }
+  void push_progress(Progress p) {
     std::lock_guard<std::mutex> lock(m_);
-    lines_.push_back(std::move(line));
+    items_.push_back(std::move(p));
   }
   void deliver(const py::object& callback) {
-    std::deque<std::string> now;
+    std::deque<Progress> now;
     {
       std::lock_guard<std::mutex> lock(m_);
-      now.swap(lines_);
+      now.swap(items_);
     }
     if (!callback.is_none())
-      for (const auto& l : now) callback(l);
+      for (auto& p : now) callback(py::cast(std::move(p)));
   }
 
  private:
   std::mutex m_;
-  std::deque<std::string> lines_;
+  std::deque<Progress> items_;
+};
+
+/// The meters' updates go to `queue` while it lives; the sink before is put back after.
+class MeterEventsTo {
+ public:
+  explicit MeterEventsTo(ProgressQueue& queue)
+      : before_(ident::set_progress_sink([&queue](const ident::ProgressEvent& e) {
+          queue.push_progress({"progress", e});
+        })) {}
+  ~MeterEventsTo() { ident::set_progress_sink(std::move(before_)); }
+  MeterEventsTo(const MeterEventsTo&) = delete;
+  MeterEventsTo& operator=(const MeterEventsTo&) = delete;
+
+ private:
+  ident::ProgressSink before_;
 };
 
 template <class Result>
 Result run_interruptible(const std::function<Result(ProgressQueue&)>& work,
                          const py::object& progress) {
   ProgressQueue queue;
+  const MeterEventsTo events(queue);
   ident::stop_flag().store(false);
   std::future<Result> done;
   {

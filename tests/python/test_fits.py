@@ -41,7 +41,7 @@ def test_the_elbow_fit_recovers_the_identifiable_ratios(elbow_fit):
     assert got["sigma"] == pytest.approx(truth["sigma"], rel=0.05)
     assert r["pack"]["kind"] == "joint-motor"
     assert "k_t" in r["summary"]
-    assert lines and lines[0].startswith("fitting the elbow")
+    assert lines and lines[0].kind == "message" and str(lines[0]).startswith("fitting the elbow")
 
 
 def test_the_fit_records_carry_measured_modelled_and_residual(elbow_fit):
@@ -133,7 +133,9 @@ def test_calibrate_muscles_gives_the_commands_pack(data, tmp_path):
     session = str(data / "wearer" / "session.json")
     lines = []
     r = axo.calibrate_muscles(session, seed=3, progress=lines.append)
-    assert r["pack"]["kind"] == "muscle" and r["lines"] == lines
+    messages = [str(p) for p in lines if p.kind == "message"]
+    assert r["pack"]["kind"] == "muscle" and r["lines"] == messages
+    assert not any("axo-calibration-" in m for m in messages), messages  # no temporary file
     out = tmp_path / "cli.pack.json"
     # The pack is poor (formats.md#pack-quality): the command writes it only when asked; the call
     # returns it marked.
@@ -146,6 +148,33 @@ def test_calibrate_muscles_gives_the_commands_pack(data, tmp_path):
         np.testing.assert_array_equal(rec["residual"], rec["measured"] - rec["modelled"])
     [v] = axo.validate([out], sessions=[session])
     assert v["kind"] == "muscle" and v["pooled_nmse"] > 0.75
+
+
+def test_a_calibrations_progress_reaches_python_at_least_once_a_second(data):
+    # The command line's progress line as figures, at its rate: during the search (the CMA-ES)
+    # the callback is called at least once a second (the command's terminal line is redrawn
+    # twice a second), with the phase, done of the budget, the best objective, the rate, elapsed
+    # and remaining. The polish reports per Levenberg-Marquardt iteration, as the command does.
+    events = []
+    t0 = time.monotonic()
+    axo.calibrate_muscles(str(data / "wearer" / "session.json"), seed=2, evaluations=40000,
+                          progress=lambda p: events.append((time.monotonic() - t0, p)))
+    meter = [(t, p) for t, p in events if p.kind == "progress"]
+    search = [t for t, p in meter if "CMA-ES" in p.phase]
+    assert len(search) >= 3, [str(p) for _, p in events]
+    gaps = [b - a for a, b in zip(search, search[1:])]
+    every = [t for t, _ in meter]
+    print(f"{len(search)} progress events in the {search[-1] - search[0]:.1f} s search, longest "
+          f"gap {max(gaps):.2f} s; {len(meter)} in all, longest gap "
+          f"{max(b - a for a, b in zip(every, every[1:])):.2f} s")
+    assert max(gaps) <= 1.0
+    assert any("LM polish" in p.phase for _, p in meter)
+    for _, p in meter:
+        assert p.phase.startswith("start 1/1") and p.units and p.budget > 0
+        assert 0 <= p.done <= p.budget * 1.001 and p.elapsed_s >= 0 and p.rate_per_s >= 0
+        assert p.best_objective is None or p.best_objective > 0
+        assert str(p) == p.text and p.phase in p.text
+    assert any(p.best_objective is not None and p.remaining_s is not None for _, p in meter)
 
 
 def test_the_calibrations_settings_reach_the_optimizer(data):

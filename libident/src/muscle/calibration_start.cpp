@@ -99,8 +99,10 @@ OptimizerResult run_algorithm(const MuscleOptimizerAdaptor& problem,
   run.on_budget = [&](double budget) { meter.set_budget(budget); };
   run.on_progress = [&](double done, const Evaluation& best, const std::string& status) {
     if (s.on_generation && !early) s.on_generation(best.objective);
-    meter.update(done, (status.empty() ? "" : status + ", ") + (early ? "early objective, " : "") +
-                           objective_text(best));
+    meter.update(done,
+                 (status.empty() ? "" : status + ", ") + (early ? "early objective, " : "") +
+                     objective_text(best),
+                 best.objective);
   };
   OptimizerResult r =
       algorithm.minimize(early ? static_cast<const Problem&>(*c.early) : problem, run);

@@ -4,9 +4,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 
 namespace axo::ident {
+
+namespace {
+std::mutex& sink_mutex() {
+  static std::mutex m;
+  return m;
+}
+ProgressSink& sink() {
+  static ProgressSink s;
+  return s;
+}
+}  // namespace
+
+ProgressSink set_progress_sink(ProgressSink s) {
+  std::lock_guard<std::mutex> lock(sink_mutex());
+  std::swap(sink(), s);
+  return s;
+}
 
 ProgressMode progress_mode_for(int fd, bool quiet) {
   if (quiet) return ProgressMode::quiet;
@@ -23,6 +41,18 @@ ProgressMeter::ProgressMeter(std::string task, double budget, std::string units,
       start_(std::chrono::steady_clock::now()),
       last_(start_) {
   if (!(budget > 0)) throw std::invalid_argument("ProgressMeter: budget must be positive");
+  // The sink learns of the phase when it begins, not at its first update.
+  bool any = false;
+  {
+    std::lock_guard<std::mutex> lock(sink_mutex());
+    any = static_cast<bool>(sink());
+  }
+  if (any) {
+    const ProgressMode mode = mode_;
+    mode_ = ProgressMode::quiet;  // the event only: a terminal line waits for real progress
+    update(0.0, "");
+    mode_ = mode;
+  }
 }
 
 ProgressMeter::~ProgressMeter() { finish(); }
@@ -61,9 +91,23 @@ std::string ProgressMeter::line(double done, const std::string& status) const {
   return s;
 }
 
-void ProgressMeter::update(double done, const std::string& status) {
-  if (mode_ == ProgressMode::quiet) return;
+void ProgressMeter::update(double done, const std::string& status,
+                           std::optional<double> best_objective) {
   const auto now = std::chrono::steady_clock::now();
+  if (!evented_ || now - last_event_ >= std::chrono::milliseconds(500)) {
+    std::lock_guard<std::mutex> lock(sink_mutex());
+    if (sink()) {
+      evented_ = true;
+      last_event_ = now;
+      const double elapsed = std::chrono::duration<double>(now - start_).count();
+      const double rate = elapsed > 0 ? done / elapsed : 0.0;
+      ProgressEvent e{task_,          done, budget_, units_,       status,
+                      best_objective, rate, elapsed, std::nullopt, line(done, status)};
+      if (rate > 0 && done < budget_) e.remaining_s = (budget_ - done) / rate;
+      sink()(e);
+    }
+  }
+  if (mode_ == ProgressMode::quiet) return;
   if (mode_ == ProgressMode::terminal) {
     if (drawn_ && now - last_ < std::chrono::milliseconds(500)) return;
     std::fprintf(out_, "\r\033[K%s", line(done, status).c_str());
