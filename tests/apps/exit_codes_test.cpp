@@ -166,8 +166,21 @@ TEST(ExitCodes, InspectReportsEveryFileGivenAMissingOneAsMissingAnEmptyOneAsEmpt
   TempDir t("inspect");
   const std::string good = kData + "/elbow/motor1_rs_60_0.1.log";
   const std::string empty = t.write("empty.pack.json", "");
-  const auto r = run({kApps + "axo-inspect", t / "absent.log", empty, good}, t);
+  // Each kind's emptiness as that kind's (the lab's names say which), not a motor log's.
+  const std::string kincom = t.write("flexion-1_kincom.txt", ""),
+                    emg = t.write("flexion-1_emg0.csv", ""),
+                    imu = t.write("flexion-1_imu1.csv", "");
+  const auto r = run({kApps + "axo-inspect", t / "absent.log", empty, good, kincom, emg, imu}, t);
   EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("flexion-1_kincom.txt:1: empty file: a Kin-Com export begins"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("flexion-1_emg0.csv:1: empty file: expected a header line 'time,pod1"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("flexion-1_imu1.csv:1: empty file: expected a header line 'time,ax"),
+            std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("absent.log: missing (no such file)"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("empty.pack.json: empty file: a parameter pack"), std::string::npos)
       << r.err;

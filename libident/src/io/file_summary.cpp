@@ -69,6 +69,13 @@ FileSummary describe_file(const std::string& path, AngleUnitChoice unit) {
                          (ends_with(".pack.json") ? "a parameter pack"
                                                   : "a JSON file (a pack or a session manifest)") +
                          " holds one JSON object (docs/reference/formats.md#packs)");
+  // Other empty files: read by the reader their name says (the lab's names), which says what the
+  // file should begin with.
+  if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0) {
+    if (name.find("kincom") != std::string::npos) (void)read_kincom_export(path);
+    if (name.find("_emg") != std::string::npos) (void)read_myo_emg(path);
+    if (name.find("_imu") != std::string::npos) (void)read_myo_imu(path);
+  }
   if (head.rfind(kInputLogColumns[0], 0) == 0 || name.rfind("input_", 0) == 0) {
     const InputLog l = read_input_log(path);
     nlohmann::json ch = nlohmann::json::array();

@@ -66,7 +66,8 @@ Metadata read_metadata(const std::string& path, const std::string& text, long& m
   if (!magic)
     throw InputError(path, 1,
                      text.empty()
-                         ? "empty file"
+                         ? std::string("empty file: a Kin-Com export begins with the line '") +
+                               kKinComFirstLine + "'"
                          : std::string("expected the first line '") + kKinComFirstLine + "'");
   return meta;
 }

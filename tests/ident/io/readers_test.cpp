@@ -347,7 +347,7 @@ TEST(KinComReader, RefusesBadMetadataAndRows) {
   EXPECT_EQ(error_of(d, [&] { read_kincom_export(d.write("f.txt", with("0.22", "zero"))); }),
             "<dir>/f.txt:6: column 'lever_arm_m': 'zero' is not a number");
   EXPECT_EQ(error_of(d, [&] { read_kincom_export(d.write("g.txt", "")); }),
-            "<dir>/g.txt:1: empty file");
+            "<dir>/g.txt:1: empty file: a Kin-Com export begins with the line '# kincom-export 1'");
 }
 
 namespace {
