@@ -279,9 +279,9 @@ void check_resumed_state(const CalibrationCheckpoint& c, const LeastSquaresProbl
   Evaluation e;
   problem.evaluate(&x, 1, &e);
   const double recorded = best.best.objective;
-  const bool same = e.objective == recorded ||
-                    std::abs(e.objective - recorded) <=
-                        relative_tolerance * std::max(std::abs(e.objective), 1e-300);
+  const bool same =
+      e.objective == recorded || std::abs(e.objective - recorded) <=
+                                     relative_tolerance * std::max(std::abs(e.objective), 1e-300);
   if (!same)
     refuse_state(c.path, "start " + std::to_string(best.start + 1) + " records the objective " +
                              number_text(recorded) + " N^2 m^2, its point gives " +

@@ -44,9 +44,10 @@ CalibrationCheckpoint read_calibration_checkpoint(const std::string& path,
 
 /// Checks what a checkpoint read back holds before it is trusted: every finished start's point
 /// (and that of a partial start's result) has problem.dimension() finite values within the
-/// problem's bounds, no objective is NaN (infinite: no feasible point was found), the numbers of a partial start's state are finite,
-/// and the best finished start's objective, recomputed from its point, agrees with the recorded
-/// one to `relative_tolerance`. Throws InputError naming the file, the start and the value.
+/// problem's bounds, no objective is NaN (infinite: no feasible point was found), the numbers of a
+/// partial start's state are finite, and the best finished start's objective, recomputed from its
+/// point, agrees with the recorded one to `relative_tolerance`. Throws InputError naming the file,
+/// the start and the value.
 void check_resumed_state(const CalibrationCheckpoint& c, const LeastSquaresProblem& problem,
                          double relative_tolerance = 1e-6);
 
