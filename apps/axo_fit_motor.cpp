@@ -142,6 +142,12 @@ int main(int argc, char** argv) {
   app.footer(cli::exit_codes_footer("the fit ran but its pack is poor, and was not written"));
   cli::add_version_flag(app, "axo-fit-motor");
   if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
+  // An option the chosen mode would ignore is refused, by name.
+  if (joint->parsed() && !one_stage && method == "one-stage") {
+    std::cerr << "axo-fit-motor: --method one-stage has no effect with --no-one-stage (the "
+                 "one-stage fit is not run); give one or the other\n";
+    return cli::kUsage;
+  }
   ident::quiet_solver_logging();
   ident::install_interrupt_handlers("axo-fit-motor");
   try {

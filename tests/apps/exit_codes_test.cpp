@@ -199,6 +199,15 @@ TEST(ExitCodes, AnOptionWithNoEffectInTheChosenModeIsNamed) {
             std::string::npos)
       << r.err;
   EXPECT_EQ(r.err.find("--evaluations has no effect"), std::string::npos) << r.err;
+  // A joint fit told to take the one-stage fit it is told not to run: refused before any work.
+  const auto m = run({kApps + "axo-fit-motor", "joint", "--joint", "elbow", "--fit",
+                      kData + "/elbow/motor1_rs_60_0.1.log", "--no-one-stage", "--method",
+                      "one-stage", "--out", t / "m.json"},
+                     t);
+  EXPECT_EQ(m.code, 2) << m.err;
+  EXPECT_NE(m.err.find("--method one-stage has no effect with --no-one-stage"), std::string::npos)
+      << m.err;
+  EXPECT_FALSE(fs::exists(t / "m.json"));
 }
 
 TEST(ExitCodes, APooledPassWithAFailingRecordIsNotAPass) {
