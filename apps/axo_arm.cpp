@@ -43,8 +43,8 @@ struct Options {
          sim_lag = ident::kSimulatedDriverCurrentLag_s;
   std::vector<double> sim_initial{0.0, 0.3};
   bool sim_unpaced = false;
-  bool allow_poor = false;
 #endif
+  bool allow_poor = false;
 };
 
 void add_options(CLI::App& app, Options& o) {
