@@ -11,6 +11,7 @@ add_library(axo_ident
   src/io/file_summary.cpp
   src/io/input_error.cpp
   src/io/input_log.cpp
+  src/io/json_field_line.cpp
   src/io/json_schema_check.cpp
   src/io/kincom_export.cpp
   src/io/log_summary.cpp
@@ -54,6 +55,7 @@ add_library(axo_ident
   src/muscle/muscle_polish.cpp
   src/muscle/muscle_prior.cpp
   src/muscle/session_calibration.cpp
+  src/muscle/session_checks.cpp
   src/optim/box_least_squares.cpp
   src/optim/ceres_statistics.cpp
   src/optim/solver_logging.cpp

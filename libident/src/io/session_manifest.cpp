@@ -6,6 +6,7 @@
 #include <set>
 
 #include "axo/ident/io/input_error.hpp"
+#include "axo/ident/io/json_field_line.hpp"
 #include "axo/ident/io/json_schema_check.hpp"
 #include "axo/ident/io/numeric_csv.hpp"
 
@@ -43,7 +44,8 @@ const char* session_manifest_schema() {
                   "patternProperties": {"^[01]$": {"type": "string", "minLength": 1}}},
           "imu": {"type": "object", "additionalProperties": false,
                   "patternProperties": {"^[01]$": {"type": "string", "minLength": 1}}},
-          "offset_s": {"type": ["number", "null"], "minimum": 0}
+          "offset_s": {"type": ["number", "null"], "minimum": 0},
+          "lever_arm_note": {"type": "string", "minLength": 1}
         }
       }
     }
@@ -76,7 +78,8 @@ std::string resolve_inside(const std::string& manifest, const fs::path& folder,
 }  // namespace
 
 SessionManifest read_session_manifest(const std::string& path) {
-  const nlohmann::json doc = parse_json_text(path, read_text_file(path));
+  const std::string text = read_text_file(path);
+  const nlohmann::json doc = parse_json_text(path, text);
   check_against_schema(path, doc, session_manifest_schema());
 
   SessionManifest m;
@@ -88,9 +91,22 @@ SessionManifest read_session_manifest(const std::string& path) {
   std::set<std::string> sides;
   for (const auto& [k, v] : doc["bands"].items()) {
     if (!sides.insert(v.get<std::string>()).second)
-      throw InputError(path, 0, "field 'bands': two bands are both '" + v.get<std::string>() + "'");
+      throw InputError(path, json_field_line(text, {"bands"}),
+                       "field 'bands': two bands are both '" + v.get<std::string>() + "'");
+    // The calibration reads band 0 as the upper arm's and band 1 as the forearm's (the muscles'
+    // channels in configs/fit-muscle.json, the alignment by the forearm's IMU).
+    const std::string expected = k == "0" ? "upper-arm" : "forearm";
+    if (v.get<std::string>() != expected)
+      throw InputError(path, json_field_line(text, {"bands", k}),
+                       "field 'bands." + k + "': '" + v.get<std::string>() + "', but band " + k +
+                           " is the " + expected +
+                           " band (band 0 on the upper arm, band 1 on the forearm, as the "
+                           "calibration's channels and alignment read them): record the bands "
+                           "so, or name each band's files under its number");
     m.bands[std::stoi(k)] = v.get<std::string>();
   }
+  // No file named twice: each exercise is its own recording.
+  std::map<std::string, std::string> named;  // resolved path -> the field that named it first
   std::set<std::string> names;
   const auto& ex = doc["exercises"];
   for (std::size_t i = 0; i < ex.size(); ++i) {
@@ -103,6 +119,16 @@ SessionManifest read_session_manifest(const std::string& path) {
     s.role = e["role"].get<std::string>() == "fit" ? ExerciseRole::fit : ExerciseRole::validate;
     s.kincom_path =
         resolve_inside(path, m.folder, where + ".kincom", e["kincom"].get<std::string>());
+    const auto once = [&](const std::string& file, const std::string& field,
+                          const std::vector<JsonStep>& at) {
+      const auto [it, fresh] = named.emplace(file, field);
+      if (!fresh)
+        throw InputError(path, json_field_line(text, at),
+                         "field '" + field + "': '" + fs::path(file).filename().string() +
+                             "' is already named by '" + it->second +
+                             "'; each exercise is its own recording");
+    };
+    once(s.kincom_path, where + ".kincom", {"exercises", i, "kincom"});
     for (const char* kind : {"emg", "imu"}) {
       if (!e.contains(kind)) continue;
       for (const auto& [k, v] : e[kind].items()) {
@@ -114,10 +140,12 @@ SessionManifest read_session_manifest(const std::string& path) {
         auto& target = std::string(kind) == "emg" ? s.emg_path : s.imu_path;
         target[band] =
             resolve_inside(path, m.folder, where + "." + kind + "." + k, v.get<std::string>());
+        once(target[band], where + "." + kind + "." + k, {"exercises", i, kind, k});
       }
     }
     if (e.contains("offset_s") && !e["offset_s"].is_null())
       s.offset_s = e["offset_s"].get<double>();
+    if (e.contains("lever_arm_note")) s.lever_arm_note = e["lever_arm_note"].get<std::string>();
     m.exercises.push_back(std::move(s));
   }
   return m;
@@ -148,6 +176,7 @@ std::string session_manifest_text(const SessionManifest& m) {
                          {"emg", nlohmann::json::object()},
                          {"imu", nlohmann::json::object()},
                          {"offset_s", e.offset_s ? nlohmann::json(*e.offset_s) : nullptr}};
+    if (!e.lever_arm_note.empty()) ex["lever_arm_note"] = e.lever_arm_note;
     for (const auto& [band, file] : e.emg_path) ex["emg"][std::to_string(band)] = file;
     for (const auto& [band, file] : e.imu_path) ex["imu"][std::to_string(band)] = file;
     j["exercises"].push_back(ex);

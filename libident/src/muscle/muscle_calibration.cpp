@@ -13,6 +13,7 @@
 #include "axo/ident/io/session_manifest.hpp"
 #include "axo/ident/muscle/fourier_resample.hpp"
 #include "axo/ident/muscle/muscle_exercise_model.hpp"
+#include "axo/ident/muscle/session_checks.hpp"
 #include "axo/models/emg_chain.hpp"
 
 namespace axo::ident {
@@ -40,12 +41,14 @@ double muscle_constraint_violation(const double* p) noexcept {
 
 namespace {
 
-/// One exercise's recordings as read: both bands' EMG and the Kin-Com export.
+/// One exercise's recordings as read: both bands' EMG and the Kin-Com export, and what the
+/// session's checks need of them.
 struct RawExercise {
   std::array<std::vector<double>, 2> t;
   std::array<std::vector<std::array<int, 8>>, 2> pod;
   KinComExport kc;
   const SessionExercise* ex;
+  ExerciseRecording recording;
 };
 
 /// Every exercise's files read; the bands the model needs must have EMG. `emg_rate_Hz`: the
@@ -56,12 +59,17 @@ std::vector<RawExercise> read_exercises(const std::string& manifest, const Sessi
   std::vector<RawExercise> raw;
   double samples = 0, span = 0;
   for (const auto& ex : m.exercises) {
-    RawExercise r{{}, {}, read_kincom_export(ex.kincom_path), &ex};
+    RawExercise r{{}, {}, read_kincom_export(ex.kincom_path), &ex, {}};
     for (const auto& [band, path] : ex.emg_path) {
       const MyoEmgLog e = read_myo_emg(path);
       r.t[band] = e.time_s;
       r.pod[band] = e.pod;
     }
+    for (const auto& [band, path] : ex.imu_path)
+      r.recording.gravity_turn_deg[band] = gravity_turn_deg(read_myo_imu(path));
+    if (!r.t[0].empty()) r.recording.emg_span_s = r.t[0].back() - r.t[0].front();
+    r.recording.kincom_duration_s = r.kc.duration_s();
+    r.recording.kincom_lever_arm_m = r.kc.lever_arm_m;
     for (const auto& [band, pod] : setup.channel)
       if (r.t[band].empty())
         throw InputError(manifest, 0,
@@ -147,6 +155,9 @@ CalibrationData load_calibration_data(const std::string& manifest, const MuscleM
   d.setup = setup;
   const SessionManifest m = read_session_manifest(manifest);
   const std::vector<RawExercise> raw = read_exercises(manifest, m, setup, d.emg_rate_Hz);
+  std::vector<ExerciseRecording> recordings;
+  for (const RawExercise& r : raw) recordings.push_back(r.recording);
+  d.warnings = check_session_recordings(manifest, m, recordings);
   for (const RawExercise& r : raw)
     d.exercises.push_back(calibration_exercise(manifest, r, setup, d.emg_rate_Hz, alignment));
   return d;

@@ -184,6 +184,7 @@ SessionCalibrationOutcome calibrate_session(const SessionCalibrationRequest& r,
       spread ? CalibrationCheckpoint{} : read_calibration_checkpoint(checkpoint_path, identity);
   throw_if_stop_requested();
   const CalibrationData data = load_calibration_data(r.session, config.setup, config.alignment);
+  for (const std::string& w : data.warnings) tell(w);
   tell_alignments(data, tell);
   if (const std::string kept = checkpoint_summary(resume); !kept.empty())
     tell("resumed: " + kept + ", read from " + checkpoint_path);

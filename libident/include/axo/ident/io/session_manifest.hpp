@@ -26,6 +26,8 @@ struct SessionExercise {
   std::map<int, std::string> emg_path;  ///< band -> file
   std::map<int, std::string> imu_path;  ///< band -> file
   std::optional<double> offset_s;       ///< Kin-Com start after band 0's first EMG sample
+  /// Why this exercise's Kin-Com lever arm differs from the session's ("" when it does not).
+  std::string lever_arm_note;
 };
 
 struct SessionManifest {

@@ -38,9 +38,11 @@ struct CalibrationData {
   MuscleModelSetup setup;
   double emg_rate_Hz{};
   std::vector<CalibrationExercise> exercises;
+  std::vector<std::string> warnings;  ///< the session's checks (session_checks.hpp), one line each
 };
 
-/// Reads a session, aligns each exercise (or takes its offset_s), runs the envelopes.
+/// Reads a session, checks it against its recordings (session_checks.hpp), aligns each exercise
+/// (or takes its offset_s), runs the envelopes.
 CalibrationData load_calibration_data(const std::string& manifest, const MuscleModelSetup& setup,
                                       const AlignmentOptions& alignment = {});
 
