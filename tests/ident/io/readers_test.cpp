@@ -487,8 +487,11 @@ TEST(WritersBesideReaders, EveryFormatReadsBackWhatItsWriterWrote) {
   SessionExercise x;
   x.name = "flexion-1";
   x.kincom_path = "k.txt";
-  x.emg_path = {{0, "e.csv"}, {1, "e.csv"}};
-  x.imu_path = {{0, "u.csv"}, {1, "u.csv"}};
+  // Each band its own files (a file named twice is refused: the manifest's own check).
+  fs::copy_file(fs::path(d.path()) / "e.csv", fs::path(d.path()) / "e1.csv");
+  fs::copy_file(fs::path(d.path()) / "u.csv", fs::path(d.path()) / "u1.csv");
+  x.emg_path = {{0, "e.csv"}, {1, "e1.csv"}};
+  x.imu_path = {{0, "u.csv"}, {1, "u1.csv"}};
   x.offset_s = 1.25;
   s.exercises = {x};
   const SessionManifest r =
