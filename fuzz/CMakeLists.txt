@@ -17,6 +17,7 @@ add_library(axo_fuzz_code STATIC
   ${AXO_SOURCE_DIR}/libident/src/io/kincom_export.cpp
   ${AXO_SOURCE_DIR}/libident/src/io/session_manifest.cpp
   ${AXO_SOURCE_DIR}/libident/src/io/json_schema_check.cpp
+  ${AXO_SOURCE_DIR}/libident/src/io/json_field_line.cpp
   ${AXO_SOURCE_DIR}/libident/src/io/provenance.cpp
   ${AXO_SOURCE_DIR}/libident/src/io/pack_file.cpp
   ${AXO_SOURCE_DIR}/libident/src/io/number_text.cpp
